@@ -1,0 +1,60 @@
+/* testlib.h: a minimal unit-test harness for rattle.
+ *
+ * Each test file defines cases with TEST(name) { ... }; cases register
+ * themselves at load time (a gcc/clang constructor), so adding a file under
+ * tests/unit/ is all it takes.  tests/unit/main.c runs them, optionally
+ * filtered by a substring given on the command line, and ends with the line
+ * "unit: N passed, N failed" counting test CASES (a case fails if any of its
+ * checks fails).  Checks never abort the case: every failed check is printed
+ * with file, line and the values involved, so one run shows all breakage.
+ */
+#ifndef RATTLE_TESTLIB_H
+#define RATTLE_TESTLIB_H
+
+#include <math.h>
+#include <stdio.h>
+
+typedef void (*test_fn)(void);
+
+void test_register(const char *name, test_fn fn, const char *file);
+/* Records a failed check in the running case; returns 0 so it can be used in
+ * expressions.  fmt describes the failure. */
+int test_fail(const char *file, int line, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+/* Number of failed checks so far in the running case. */
+int test_case_failures(void);
+
+#define TEST(name)                                                          \
+    static void name(void);                                                 \
+    __attribute__((constructor)) static void test_reg_##name(void)          \
+    {                                                                       \
+        test_register(#name, name, __FILE__);                               \
+    }                                                                       \
+    static void name(void)
+
+#define CHECK(cond)                                                         \
+    ((cond) ? 1 : test_fail(__FILE__, __LINE__, "CHECK(%s)", #cond))
+
+#define CHECK_MSG(cond, ...)                                                \
+    ((cond) ? 1 : test_fail(__FILE__, __LINE__, __VA_ARGS__))
+
+/* |a - b| <= tol, and neither is NaN. */
+#define CHECK_NEAR(a, b, tol)                                               \
+    do {                                                                    \
+        double check_a_ = (a), check_b_ = (b), check_t_ = (tol);            \
+        if (!(fabs(check_a_ - check_b_) <= check_t_))                       \
+            test_fail(__FILE__, __LINE__,                                   \
+                      "CHECK_NEAR(%s, %s, %s): %.17g vs %.17g (diff %.3g)", \
+                      #a, #b, #tol, check_a_, check_b_,                     \
+                      fabs(check_a_ - check_b_));                           \
+    } while (0)
+
+#define CHECK_INT(a, b)                                                     \
+    do {                                                                    \
+        long long check_a_ = (long long)(a), check_b_ = (long long)(b);     \
+        if (check_a_ != check_b_)                                           \
+            test_fail(__FILE__, __LINE__, "CHECK_INT(%s, %s): %lld vs %lld",\
+                      #a, #b, check_a_, check_b_);                          \
+    } while (0)
+
+#endif
