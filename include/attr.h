@@ -1,0 +1,114 @@
+/* attr: the attractors of the noiseless map at given parameters, their
+ * basin fractions, their labels, and the labels of single states.
+ *
+ * FINDING (attr_find).  Initial conditions are drawn on the section
+ * s = s0 (default -0.5): v0 uniform in [vmin, vmax] (default [-3, 3]), tau0
+ * uniform in [0, 2 pi), sample i from rng stream i of the seed.  Each is
+ * iterated without noise (attr_classify_state) until it is confirmed on a
+ * known periodic attractor, or settles on a new cycle (cycle_detect, then
+ * Newton, cycle.h: kept if stable), or the impact budget runs out; then it
+ * is "chaotic" if the largest Lyapunov exponent over the last
+ * ATTR_LYAP_TAIL impacts exceeds ATTR_CHAOS_LYAP, else "unresolved".
+ * Basin fractions are counts / samples with the binomial standard error
+ * sqrt(f (1 - f) / samples).
+ *
+ * LABELLING RULE (deterministic, documented in README).  Periodic attractors
+ * are sorted by: impacts per period q (ascending), forcing periods m
+ * (ascending), number of impacts per period on the wall s = -1
+ * (descending), then the smallest impact phase (ascending); they are named
+ * A, B, C, ... in that order.  A chaotic attractor is named "chaotic".  At
+ * the paper's parameters (alpha 1.985) both attractors have q = 5, m = 1;
+ * the one with three impacts per period on s = -1 comes first and is A: it
+ * is the orbit that continues down to the boundary crisis near alpha = 1.96
+ * (the test suite checks this by continuation), and B, with two impacts on
+ * s = -1, is born near alpha = 1.98.
+ *
+ * STATE LABELS.  The proximity label of a pre-impact state is the
+ * attractor whose cycle has a point within tol of it (attr_proximity); the
+ * basin label is where the noiseless map takes it (attr_classify_state).
+ * All functions are pure (no globals, no I/O): threads may share a const
+ * attr_set.
+ */
+#ifndef RATTLE_ATTR_H
+#define RATTLE_ATTR_H
+
+#include <stdint.h>
+
+#include "cycle.h"
+#include "map.h"
+#include "model.h"
+
+#define ATTR_MAX 16
+#define ATTR_LYAP_TAIL 2000
+#define ATTR_CHAOS_LYAP 0.005
+
+enum attr_kind { ATTR_PERIODIC = 0, ATTR_CHAOTIC = 1 };
+
+/* Outcome of one classification: an attractor index >= 0, or one of: */
+#define ATTR_NEW_CYCLE (-1)   /* settled on a stable cycle not in the set */
+#define ATTR_CHAOS (-2)       /* no cycle within the budget, lambda1 > threshold */
+#define ATTR_UNRESOLVED (-3)  /* no cycle within the budget, not clearly chaotic */
+#define ATTR_FAILED (-4)      /* the map failed (stalled, stuck forever) */
+
+struct attr_config {
+    double s0, vmin, vmax;    /* the section and the v0 range */
+    int samples;              /* initial conditions (default 400) */
+    uint64_t seed;            /* sample i uses rng stream i of this seed */
+    int max_impacts;          /* budget per sample (default 20000) */
+    int qmax;                 /* longest cycle looked for (default 32) */
+    double detect_tol;        /* cycle detection tolerance (default 1e-7) */
+    double match_tol;         /* on a known cycle: this close, q+1 impacts running (1e-5) */
+};
+
+struct attractor {
+    char label[12];
+    enum attr_kind kind;
+    struct cycle cyc;         /* periodic: the refined cycle */
+    double lyap[2];           /* periodic: from Floquet; chaotic: QR on the tail */
+    int count;                /* samples that ended here */
+    double fraction, fraction_err;
+    double mean_impacts;      /* mean impacts to reach it */
+};
+
+struct attr_set {
+    struct model_params p;
+    struct attr_config cfg;
+    int n;                    /* attractors, periodic first (in label order) */
+    struct attractor a[ATTR_MAX];
+    int samples;
+    int unresolved, failed;   /* counts */
+    double unresolved_fraction, unresolved_err;
+    int chaotic_index;        /* index of the chaotic attractor, or -1 */
+};
+
+/* Defaults listed above. */
+struct attr_config attr_default_config(void);
+
+/* Finds the attractors of p (alpha of p, no noise) and their basin
+ * fractions.  Returns 0, or -1 for bad parameters/config. */
+int attr_find(const struct model_params *p, const struct attr_config *cfg,
+              struct attr_set *out);
+
+/* Classifies a pre-impact state (or, with attr_classify_ic, an initial
+ * condition in the gap) against the set's periodic attractors.  Returns an
+ * attractor index or ATTR_NEW_CYCLE / ATTR_CHAOS / ATTR_UNRESOLVED /
+ * ATTR_FAILED; *impacts (if non-NULL) gets the impacts used; for
+ * ATTR_NEW_CYCLE *found (if non-NULL) gets the cycle; for chaos/unresolved
+ * *lyap1 (if non-NULL) gets the tail exponent. */
+int attr_classify_state(const struct attr_set *set, const struct map_state *x,
+                        int max_impacts, int *impacts, struct cycle *found,
+                        double *lyap1);
+int attr_classify_ic(const struct attr_set *set, double s0, double v0, double tau0,
+                     int max_impacts, int *impacts, struct cycle *found,
+                     double *lyap1);
+
+/* Index of the periodic attractor with a cycle point within tol of x, or -1. */
+int attr_proximity(const struct attr_set *set, const struct map_state *x, double tol);
+
+/* Index of the attractor labelled `label` (e.g. "A"), or -1. */
+int attr_by_label(const struct attr_set *set, const char *label);
+
+/* Impacts per period on the wall s = -1. */
+int attr_lower_wall_count(const struct cycle *c);
+
+#endif

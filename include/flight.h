@@ -1,0 +1,57 @@
+/* flight: the exact free flight of the tooth between two impacts.
+ *
+ * Launched at phase theta0 (tau mod 2 pi) from (s0, v0), with c = v0 - alpha
+ * cos theta0 - gamma/beta, the flight is (MODEL.md, t = tau - tau0 >= 0)
+ *     v(t) = alpha cos(theta0+t) + gamma/beta + c e^{-beta t}
+ *     s(t) = s0 + alpha (sin(theta0+t) - sin theta0) + (gamma/beta) t
+ *              + c (1 - e^{-beta t}) / beta
+ *     s''(t) = -alpha sin(theta0+t) - beta c e^{-beta t}.
+ *
+ * Accuracy: the displacement ds = s - s0 and v are evaluated in two forms.
+ * For t >= FLIGHT_SHORT_T the formulas above (absolute error a few ulp of
+ * alpha + gamma/beta*t + |c|).  For short flights they would cancel (ds is
+ * ~v0 t while the terms are ~alpha t), so there they are rewritten as
+ *     ds = v0 phi1 + alpha [cos th0 (beta t^2 g2(beta t) - (t - sin t))
+ *                           - 2 sin th0 sin^2(t/2)] + gamma t^2 g2(beta t)
+ *     v  = v0 E + alpha [cos th0 (-2 sin^2(t/2) - expm1(-beta t))
+ *                        - sin th0 sin t] + gamma phi1
+ * with E = e^{-beta t}, phi1 = -expm1(-beta t)/beta and g2(x) = (e^{-x} - 1
+ * + x)/x^2, t - sin t and g2 from their Taylor series: every term is then of
+ * the size of the result, so a flight of 1e-9 keeps full relative precision.
+ */
+#ifndef RATTLE_FLIGHT_H
+#define RATTLE_FLIGHT_H
+
+/* Below this flight time the cancellation-free form is used. */
+#define FLIGHT_SHORT_T 0.0625
+
+struct flight {
+    double alpha, beta, gamma; /* alpha: the effective (noisy) alpha of this flight */
+    double theta0, sin0, cos0; /* launch phase and its sine and cosine */
+    double s0, v0;
+    double c;      /* v0 - alpha cos theta0 - gamma/beta */
+    double gob;    /* gamma / beta */
+};
+
+/* One point of a flight, t after launch. */
+struct flight_point {
+    double ds;     /* s(t) - s0 */
+    double v;      /* s'(t) */
+    double acc;    /* s''(t) */
+    double jerk;   /* s'''(t) */
+    double E;      /* e^{-beta t} */
+};
+
+void flight_init(struct flight *f, double alpha, double beta, double gamma,
+                 double theta0, double s0, double v0);
+
+/* Evaluates the flight at t >= 0 (t < 0 is treated as 0). */
+void flight_eval(const struct flight *f, double t, struct flight_point *out);
+
+/* Upper bounds, valid for every time >= t, on |s''| and |s'''| and
+ * |s''''|: alpha + beta^k |c| e^{-beta t}, k = 1, 2, 3. */
+double flight_bound_acc(const struct flight *f, double E_at_t);
+double flight_bound_jerk(const struct flight *f, double E_at_t);
+double flight_bound_snap(const struct flight *f, double E_at_t);
+
+#endif

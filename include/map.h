@@ -1,0 +1,117 @@
+/* map: the impact map of the gear-rattling model, with its next-impact
+ * finder, chatter detection and sticking (shared/MODEL.md).
+ *
+ * STATES.  A map state is the tooth just BEFORE an impact: phase tau mod 2pi,
+ * whole periods elapsed, wall s (exactly 0 or -1) and the arrival velocity v
+ * (v > 0 at s = 0, v < 0 at s = -1).  map_step applies Newton's reset
+ * v -> -r v and flies to the next impact.  map_first_impact starts from an
+ * arbitrary initial condition (s0, v0, tau0) inside the gap instead.
+ *
+ * THE FINDER AND ITS NO-MISS GUARANTEE.  The flight is marched in steps that
+ * are certified never to reach a wall.  At a point t of the flight with
+ * distance d to a wall, velocity v towards it and exact acceleration A, the
+ * jerk is bounded for all later times by J = alpha + beta^2 |c| e^{-beta t}
+ * (flight.h), so over a trial interval [t, t+h] the acceleration satisfies
+ *     A - J h <= s'' <= A + J h   (also clamped to |s''| <= alpha + beta|c|E).
+ * With K the upper bound for the wall s = 0 (lower bound for s = -1), the
+ * comparison parabola d - v u - K u^2/2 bounds the true distance from below
+ * on the whole interval, so no crossing can occur before its first root u*:
+ * the step taken is min(h, u*) for both walls.  Since every step ends
+ * strictly inside the gap, the first crossing is never jumped over: not a
+ * grazing one, not one of two close crossings, not one right after a start
+ * on the wall.  The march ends at an impact when a wall is within
+ * MAP_WALL_TOL and the velocity points into it.  Because the comparison
+ * parabola is tangent to the true path to second order, approaching
+ * steps converge cubically (a few steps per flight), and an interval on
+ * which the bound shows no root is certified whole, so free stretches of
+ * flight are crossed in one step (the trial h doubles after each).
+ *
+ * CHATTER AND STICKING.  An impact arriving with |v| < MAP_CHATTER_V while
+ * the free acceleration a(tau) pushes into the wall starts an accumulating
+ * sequence whose remaining impacts sum to t_acc = 2 r |v| / (|a| (1 - r));
+ * the map skips them and puts the tooth in contact at tau + t_acc, where it
+ * stays (s = wall, v = 0) until a(tau) changes sign (solved in closed form);
+ * the flight from the release is started with a step certified by the
+ * fourth-order bound.  The step reports it (MAP_STUCK).  If a(tau) never
+ * changes sign (gamma > alpha sqrt(1 + beta^2)) the tooth stays forever
+ * (MAP_STUCK_FOREVER).
+ *
+ * WORK BOUND.  A flight takes at most MAP_MAX_STEPS steps and at most
+ * MAP_MAX_FLIGHT time units; past either the step fails with MAP_STALLED, so
+ * no input can hang a caller.
+ *
+ * Thread safety: all functions are pure functions of their arguments.
+ */
+#ifndef RATTLE_MAP_H
+#define RATTLE_MAP_H
+
+#include "model.h"
+
+#define MAP_WALL_TOL  1e-13   /* an impact: a wall within this distance */
+#define MAP_CHATTER_V 1e-6    /* below this arrival speed chatter is accumulated */
+#define MAP_MAX_STEPS 20000   /* hard bound on finder steps per flight */
+#define MAP_MAX_FLIGHT 1.0e4  /* hard bound on one flight's duration */
+
+enum map_status {
+    MAP_OK = 0,          /* an ordinary impact */
+    MAP_STUCK = 1,       /* the step went through a sticking phase, then flew to an impact */
+    MAP_STUCK_FOREVER = 2, /* stuck and never released: *next is the contact state, v = 0 */
+    MAP_STALLED = 3,     /* the work bound was hit: *next is unspecified */
+    MAP_BAD_INPUT = 4    /* a non-finite state or parameter */
+};
+
+struct map_state {
+    double phase;        /* tau mod 2 pi, in [0, 2 pi) */
+    long long periods;   /* tau = 2 pi * periods + phase */
+    double s;            /* 0 or -1 at an impact (anything in [-1, 0] for an initial condition) */
+    double v;            /* arrival velocity (initial velocity for an initial condition) */
+};
+
+/* What happened during one step. */
+struct map_step_info {
+    double delta;        /* tau_{n+1} - tau_n: flight time, including any sticking */
+    double stick_time;   /* time spent in contact (0 unless MAP_STUCK) */
+    double launch_phase; /* phase at which the last free flight started */
+    double launch_v;     /* its launch velocity (-r v_n, or 0 after a release) */
+    double launch_s;     /* its launch position */
+    int steps;           /* finder steps used */
+    enum map_status status;
+};
+
+/* Impact n -> impact n+1 with effective amplitude alpha_eff (alpha of p is
+ * ignored: the caller applies noise).  Returns the status (also in info). */
+enum map_status map_step(const struct model_params *p, double alpha_eff,
+                         const struct map_state *pre, struct map_state *next,
+                         struct map_step_info *info);
+
+/* From an initial condition (s0 in [-1, 0], v0, phase): the first impact.
+ * A start on a wall with velocity into it (or zero) is an impact at once. */
+enum map_status map_first_impact(const struct model_params *p, double alpha_eff,
+                                 const struct map_state *ic, struct map_state *next,
+                                 struct map_step_info *info);
+
+/* The free flight from a launch (s, v, phase) to the first impact, with no
+ * reset and no chatter handling: the finder alone, for tests and for the
+ * continuous-time views.  Returns MAP_OK, MAP_STALLED or MAP_BAD_INPUT. */
+enum map_status map_find_impact(const struct model_params *p, double alpha_eff,
+                                double phase, double s0, double v0,
+                                double *t_impact, double *v_impact, int *wall,
+                                int *steps);
+
+/* Wall of an arrival velocity: 0 if v > 0, -1 otherwise. */
+static inline int map_wall_of(double v) { return v > 0 ? 0 : -1; }
+
+/* Analytic Jacobian of the step pre -> next in coordinates (v, tau), for a
+ * step without sticking (MODEL.md, implicit function theorem):
+ *     J = [[dv'/dv, dv'/dtau], [dtau'/dv, dtau'/dtau]].
+ * Its determinant is r^2 e^{-beta Delta} |v_n| / |v_{n+1}|.  For a step with
+ * sticking the map is locally constant and J is set to zero; returns -1 then
+ * (and for a non-finite result), 0 otherwise. */
+int map_jacobian(const struct model_params *p, double alpha_eff,
+                 const struct map_state *pre, const struct map_state *next,
+                 const struct map_step_info *info, double J[2][2]);
+
+/* Absolute tau of a state: 2 pi periods + phase. */
+double map_tau(const struct map_state *st);
+
+#endif

@@ -1,0 +1,478 @@
+/* axes.c: nice ticks, tick labels, axes layout and drawing, legend and
+ * reference lines; see include/canvas.h.
+ *
+ * Layout works outside in: the rows (title, plot, axis, labels, x title)
+ * fix the plot height, the height fixes the y ticks, their labels fix the
+ * left margin and so the plot width, and the width fixes the x ticks.  When
+ * something does not fit, one decoration is dropped and the layout is
+ * recomputed; the set of decorations only shrinks, so this terminates. */
+#include "canvas.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+/* Smallest plot area worth decorating: below this the frame and labels
+ * would take more room than the data. */
+enum { MIN_PLOT_W = 4, MIN_PLOT_H = 2 };
+
+/* Longest tick label canvas_tick_label produces, with room to spare. */
+enum { LABEL_MAX = 32 };
+
+/* Relative slack when deciding whether a multiple of the step lies inside
+ * the range: 6.283 / 1 must count 0..6, and 0.3 / 0.1 must count 3. */
+#define TICK_EPS 1e-9
+
+/* ------------------------------------------------------------- ticks */
+
+static int count_multiples(double lo, double hi, double step, double *k0)
+{
+    double a = ceil(lo / step - TICK_EPS), b = floor(hi / step + TICK_EPS);
+    *k0 = a;
+    double n = b - a + 1.0;
+    if (!(n > 0.0))
+        return 0;
+    return n > 1e9 ? 1000000000 : (int)n;
+}
+
+int canvas_ticks(double lo, double hi, int max_ticks, double *out, int cap,
+                 double *step)
+{
+    if (max_ticks < 1 || cap < 1 || !isfinite(lo) || !isfinite(hi))
+        return 0;
+    if (lo > hi) {
+        double t = lo;
+        lo = hi;
+        hi = t;
+    }
+    double span = hi - lo;
+    if (!(span > 0.0) || !isfinite(span))
+        return 0;
+    /* Start one decade below the step that would give max_ticks ticks and
+     * walk up 1, 2, 5, 10, ...: the first that fits is the smallest. */
+    int k = (int)floor(log10(span / max_ticks)) - 1;
+    static const double mult[3] = {1.0, 2.0, 5.0};
+    for (int iter = 0; iter < 3 * 40; iter++) {
+        double s = mult[iter % 3] * pow(10.0, k + iter / 3);
+        if (!(s > 0.0) || !isfinite(s))
+            break;
+        double k0;
+        int n = count_multiples(lo, hi, s, &k0);
+        if (n <= max_ticks) {
+            if (n > cap)
+                n = cap;
+            for (int i = 0; i < n; i++) {
+                double v = (k0 + i) * s;
+                /* Snap values that are zero up to rounding, so no "-0". */
+                out[i] = fabs(v) < s * TICK_EPS ? 0.0 : v;
+            }
+            if (step)
+                *step = s;
+            return n;
+        }
+    }
+    return 0;
+}
+
+/* Fixed point with d decimals, without printf's %f (whose decimal point
+ * follows LC_NUMERIC: a TUI that calls setlocale would print "0,5"). */
+static int fmt_fixed(double v, int d, char *buf, size_t cap)
+{
+    long long scale = 1;
+    for (int i = 0; i < d; i++)
+        scale *= 10;
+    long long n = llround(v * (double)scale);
+    const char *sign = n < 0 ? "-" : "";
+    long long a = n < 0 ? -n : n;
+    if (d == 0)
+        return snprintf(buf, cap, "%s%lld", sign, a);
+    return snprintf(buf, cap, "%s%lld.%0*lld", sign, a / scale, d, a % scale);
+}
+
+int canvas_tick_label(double v, double step, char *buf, size_t cap)
+{
+    if (!isfinite(v))
+        return snprintf(buf, cap, "%s", v != v ? "nan" : v > 0 ? "inf" : "-inf");
+    if (!(step > 0.0) || !isfinite(step))
+        step = fabs(v) > 0.0 ? fabs(v) : 1.0;
+    if (fabs(v) < step * TICK_EPS)
+        v = 0.0;
+    int d = step >= 1.0 ? 0 : (int)ceil(-log10(step) - TICK_EPS);
+    if (step >= 1e-6 && fabs(v) < 1e7 && d <= 6)
+        return fmt_fixed(v, d, buf, cap);
+    if (v == 0.0)
+        return snprintf(buf, cap, "0");
+    int e = (int)floor(log10(fabs(v)));
+    int dm = (int)ceil(e - log10(step) - TICK_EPS);
+    if (dm < 0)
+        dm = 0;
+    if (dm > 6)
+        dm = 6;
+    double mant = v / pow(10.0, e);
+    /* Rounding may carry the mantissa to 10: renormalise. */
+    double r = pow(10.0, dm);
+    if (fabs(round(mant * r) / r) >= 10.0) {
+        e++;
+        mant /= 10.0;
+    }
+    char m[LABEL_MAX];
+    fmt_fixed(mant, dm, m, sizeof m);
+    return snprintf(buf, cap, "%se%c%02d", m, e < 0 ? '-' : '+', e < 0 ? -e : e);
+}
+
+/* Row of data y / column of data x in a map, whatever the other
+ * coordinate's range (fixed the same way canvas_map_cell fixes it). */
+static int map_row(const struct canvas_map *m, double y, int *row)
+{
+    double a = m->x0, b = m->x1;
+    canvas_range_fix(&a, &b);
+    return canvas_map_cell(m, a, y, NULL, row);
+}
+
+static int map_col(const struct canvas_map *m, double x, int *col)
+{
+    double a = m->y0, b = m->y1;
+    canvas_range_fix(&a, &b);
+    return canvas_map_cell(m, x, a, col, NULL);
+}
+
+/* ------------------------------------------------------------ layout */
+
+static int has_text(const char *s) { return s && *s; }
+
+/* Picks the y ticks for a plot of height h: the most ticks whose rows are
+ * at least two apart (a blank row between labels). */
+static void choose_yticks(struct canvas_axes *ax)
+{
+    struct canvas_map *m = &ax->map;
+    ax->ny = 0;
+    ax->ystep = 0.0;
+    int hi = (m->area.h + 1) / 2;
+    if (hi > CANVAS_MAX_TICKS)
+        hi = CANVAS_MAX_TICKS;
+    for (int n = hi; n >= 1; n--) {
+        double t[CANVAS_MAX_TICKS], s = 0.0;
+        int got = canvas_ticks(ax->y_min, ax->y_max, n, t, CANVAS_MAX_TICKS, &s);
+        int ok = got > 0, prev = 0, first = 1;
+        for (int i = 0; i < got && ok; i++) {
+            int row;
+            if (!map_row(m, t[i], &row)) {
+                ok = 0;
+                break;
+            }
+            if (!first && (row - prev < 2 && prev - row < 2))
+                ok = 0;
+            prev = row;
+            first = 0;
+        }
+        if (ok) {
+            ax->ny = got;
+            memcpy(ax->yticks, t, (size_t)got * sizeof t[0]);
+            ax->ystep = s;
+            return;
+        }
+    }
+}
+
+/* Picks the x ticks: the most whose centred labels fit inside the outer
+ * rectangle with a blank between neighbours.  Returns 0 if none fit. */
+static int choose_xticks(struct canvas_axes *ax)
+{
+    struct canvas_map *m = &ax->map;
+    ax->nx = 0;
+    ax->xstep = 0.0;
+    int hi = m->area.w / 2 + 1;
+    if (hi > CANVAS_MAX_TICKS)
+        hi = CANVAS_MAX_TICKS;
+    long left = ax->outer.x, right = (long)ax->outer.x + ax->outer.w;
+    for (int n = hi; n >= 1; n--) {
+        double t[CANVAS_MAX_TICKS], s = 0.0;
+        int got = canvas_ticks(ax->x_min, ax->x_max, n, t, CANVAS_MAX_TICKS, &s);
+        int ok = got > 0;
+        long prev_end = left - 1;
+        for (int i = 0; i < got && ok; i++) {
+            char lab[LABEL_MAX];
+            int col, len = canvas_tick_label(t[i], s, lab, sizeof lab);
+            if (!map_col(m, t[i], &col)) {
+                ok = 0;
+                break;
+            }
+            long start = col - len / 2;
+            if (start < left || start + len > right || start <= prev_end)
+                ok = 0;
+            prev_end = start + len;
+        }
+        if (ok) {
+            ax->nx = got;
+            memcpy(ax->xticks, t, (size_t)got * sizeof t[0]);
+            ax->xstep = s;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+enum fit { FIT_OK, FIT_TOO_SMALL, FIT_XLABELS };
+
+static enum fit try_layout(struct canvas_axes *ax, unsigned sh)
+{
+    int top = ((sh & (CANVAS_AXES_TITLE | CANVAS_AXES_YTITLE)) ? 1 : 0) +
+              ((sh & CANVAS_AXES_BOX) ? 1 : 0);
+    int bottom = ((sh & CANVAS_AXES_FRAME) ? 1 : 0) +
+                 ((sh & CANVAS_AXES_XLABELS) ? 1 : 0) +
+                 ((sh & CANVAS_AXES_XTITLE) ? 1 : 0);
+    int right = (sh & CANVAS_AXES_BOX) ? 1 : 0;
+    struct canvas_map *m = &ax->map;
+    m->x0 = ax->x_min, m->x1 = ax->x_max, m->y0 = ax->y_min, m->y1 = ax->y_max;
+    m->area.y = ax->outer.y + top;
+    m->area.h = ax->outer.h - top - bottom;
+    ax->nx = ax->ny = 0;
+    if (m->area.h < MIN_PLOT_H)
+        return FIT_TOO_SMALL;
+    m->area.x = ax->outer.x; /* provisional, for the y tick rows */
+    m->area.w = 1;
+    choose_yticks(ax);
+    int lw = 0;
+    if (sh & CANVAS_AXES_YLABELS)
+        for (int i = 0; i < ax->ny; i++) {
+            char lab[LABEL_MAX];
+            int len = canvas_tick_label(ax->yticks[i], ax->ystep, lab, sizeof lab);
+            if (len > lw)
+                lw = len;
+        }
+    int left = lw + ((sh & CANVAS_AXES_FRAME) ? 1 : 0);
+    m->area.x = ax->outer.x + left;
+    m->area.w = ax->outer.w - left - right;
+    if (m->area.w < MIN_PLOT_W)
+        return FIT_TOO_SMALL;
+    if (!choose_xticks(ax) && (sh & CANVAS_AXES_XLABELS))
+        return FIT_XLABELS;
+    return FIT_OK;
+}
+
+void canvas_axes_layout(struct canvas_axes *ax)
+{
+    canvas_range_fix(&ax->x_min, &ax->x_max);
+    canvas_range_fix(&ax->y_min, &ax->y_max);
+    unsigned sh = CANVAS_AXES_FRAME | CANVAS_AXES_XLABELS | CANVAS_AXES_YLABELS;
+    if (has_text(ax->title))
+        sh |= CANVAS_AXES_TITLE;
+    if (has_text(ax->x_title))
+        sh |= CANVAS_AXES_XTITLE;
+    if (has_text(ax->y_title))
+        sh |= CANVAS_AXES_YTITLE;
+    if (ax->box)
+        sh |= CANVAS_AXES_BOX;
+    sh &= ~ax->hide;
+    static const unsigned drop_order[] = {
+        CANVAS_AXES_BOX,    CANVAS_AXES_YTITLE,  CANVAS_AXES_XTITLE,
+        CANVAS_AXES_TITLE,  CANVAS_AXES_YLABELS, CANVAS_AXES_XLABELS,
+        CANVAS_AXES_FRAME};
+    size_t next = 0;
+    for (;;) {
+        enum fit f = try_layout(ax, sh);
+        if (f == FIT_OK)
+            break;
+        if (f == FIT_XLABELS) {
+            sh &= ~CANVAS_AXES_XLABELS;
+            continue;
+        }
+        while (next < sizeof drop_order / sizeof drop_order[0] &&
+               !(sh & drop_order[next]))
+            next++;
+        if (next == sizeof drop_order / sizeof drop_order[0]) {
+            /* Bare data: the whole outer rectangle (maybe empty). */
+            sh = 0;
+            ax->map.area = ax->outer;
+            if (ax->map.area.w < 0)
+                ax->map.area.w = 0;
+            if (ax->map.area.h < 0)
+                ax->map.area.h = 0;
+            ax->nx = ax->ny = 0;
+            break;
+        }
+        sh &= ~drop_order[next];
+    }
+    if (!(sh & CANVAS_AXES_FRAME)) {
+        /* Ticks are drawn on the frame; without it they are meaningless. */
+        if (!(sh & CANVAS_AXES_XLABELS))
+            ax->nx = 0;
+        if (!(sh & CANVAS_AXES_YLABELS))
+            ax->ny = 0;
+    }
+    ax->shown = sh;
+}
+
+/* ------------------------------------------------------------- draw */
+
+static int in_rect(const struct canvas_rect *r, long x, long y)
+{
+    return x >= r->x && y >= r->y && x < (long)r->x + r->w &&
+           y < (long)r->y + r->h;
+}
+
+static void put(struct canvas *c, const struct canvas_rect *clip, long x,
+                long y, uint32_t g, int fg, unsigned attr)
+{
+    if (!in_rect(clip, x, y))
+        return;
+    const struct canvas_cell *old = canvas_cell(c, (int)x, (int)y);
+    if (old)
+        canvas_set_cell(c, (int)x, (int)y, g, fg, old->bg, attr);
+}
+
+/* Text from x on row y, clipped to [x, limit) and to clip; returns the
+ * column after the last cell drawn. */
+static long text_clip(struct canvas *c, const struct canvas_rect *clip, long x,
+                      long y, const char *s, long limit, int fg, unsigned attr)
+{
+    if (x < clip->x)
+        x = clip->x;
+    long right = (long)clip->x + clip->w;
+    if (limit > right)
+        limit = right;
+    if (y < clip->y || y >= (long)clip->y + clip->h || x >= limit)
+        return x;
+    long n = limit - x;
+    int drawn = canvas_text(c, (int)x, (int)y, s, (int)(n > 4096 ? 4096 : n), fg,
+                            CANVAS_COLOR_DEFAULT, attr);
+    return x + drawn;
+}
+
+void canvas_axes_draw(struct canvas *c, const struct canvas_axes *ax)
+{
+    const struct canvas_rect *o = &ax->outer;
+    const struct canvas_map *m = &ax->map;
+    unsigned sh = ax->shown;
+    int fg = ax->fg;
+    long px = m->area.x, py = m->area.y, pw = m->area.w, ph = m->area.h;
+    long axis_row = py + ph;
+    int box = (sh & CANVAS_AXES_BOX) != 0;
+
+    if (sh & CANVAS_AXES_FRAME) {
+        for (long y = py; y < py + ph; y++)
+            put(c, o, px - 1, y, 0x2502, fg, 0);           /* │ */
+        for (long x = px; x < px + pw; x++)
+            put(c, o, x, axis_row, 0x2500, fg, 0);         /* ─ */
+        put(c, o, px - 1, axis_row, 0x2514, fg, 0);        /* └ */
+        if (box) {
+            for (long x = px; x < px + pw; x++)
+                put(c, o, x, py - 1, 0x2500, fg, 0);
+            for (long y = py; y < py + ph; y++)
+                put(c, o, px + pw, y, 0x2502, fg, 0);
+            put(c, o, px - 1, py - 1, 0x250C, fg, 0);      /* ┌ */
+            put(c, o, px + pw, py - 1, 0x2510, fg, 0);     /* ┐ */
+            put(c, o, px + pw, axis_row, 0x2518, fg, 0);   /* ┘ */
+        }
+        for (int i = 0; i < ax->nx; i++) {
+            int col;
+            if (map_col(m, ax->xticks[i], &col))
+                put(c, o, col, axis_row, 0x252C, fg, 0);   /* ┬ */
+        }
+        for (int i = 0; i < ax->ny; i++) {
+            int row;
+            if (map_row(m, ax->yticks[i], &row))
+                put(c, o, px - 1, row, 0x2524, fg, 0);     /* ┤ */
+        }
+    }
+    long below = axis_row + ((sh & CANVAS_AXES_FRAME) ? 1 : 0);
+    if (sh & CANVAS_AXES_XLABELS) {
+        for (int i = 0; i < ax->nx; i++) {
+            char lab[LABEL_MAX];
+            int col, len = canvas_tick_label(ax->xticks[i], ax->xstep, lab, sizeof lab);
+            if (map_col(m, ax->xticks[i], &col))
+                text_clip(c, o, col - len / 2, below, lab, (long)o->x + o->w, fg, 0);
+        }
+        below++;
+    }
+    if (sh & CANVAS_AXES_YLABELS) {
+        long right = px - ((sh & CANVAS_AXES_FRAME) ? 1 : 0);
+        for (int i = 0; i < ax->ny; i++) {
+            char lab[LABEL_MAX];
+            int row, len = canvas_tick_label(ax->yticks[i], ax->ystep, lab, sizeof lab);
+            if (map_row(m, ax->yticks[i], &row))
+                text_clip(c, o, right - len, row, lab, right, fg, 0);
+        }
+    }
+    if (sh & CANVAS_AXES_XTITLE) {
+        long len = canvas_utf8_len(ax->x_title);
+        long x = px + (pw - len) / 2;
+        text_clip(c, o, x, below, ax->x_title, (long)o->x + o->w, fg, 0);
+    }
+    long title_from = o->x;
+    if (sh & CANVAS_AXES_YTITLE)
+        title_from = text_clip(c, o, o->x, o->y, ax->y_title,
+                               (long)o->x + o->w, fg, 0) + 1;
+    if (sh & CANVAS_AXES_TITLE) {
+        long len = canvas_utf8_len(ax->title);
+        long x = px + (pw - len) / 2;
+        if (x + len > (long)o->x + o->w)
+            x = (long)o->x + o->w - len;
+        if (x < title_from)
+            x = title_from;
+        text_clip(c, o, x, o->y, ax->title, (long)o->x + o->w, fg, CANVAS_ATTR_BOLD);
+    }
+}
+
+/* ----------------------------------------------------- legend, lines */
+
+int canvas_legend(struct canvas *c, const struct canvas_rect *area,
+                  const struct canvas_legend_entry *entries, int n, int fg)
+{
+    if (!entries || n <= 0 || area->w <= 0 || area->h <= 0)
+        return 0;
+    int lw = 0;
+    for (int i = 0; i < n; i++) {
+        int len = canvas_utf8_len(entries[i].label);
+        if (len > lw)
+            lw = len;
+    }
+    long width = 2 + (long)lw;
+    if (width > area->w)
+        width = area->w;
+    int rows = n < area->h ? n : area->h;
+    long x = (long)area->x + area->w - width;
+    for (int i = 0; i < rows; i++) {
+        long y = (long)area->y + i;
+        for (long k = x; k < x + width; k++)
+            put(c, area, k, y, ' ', CANVAS_COLOR_DEFAULT, 0);
+        uint32_t mk = entries[i].marker ? entries[i].marker : 0x2588;
+        put(c, area, x, y, mk, entries[i].color, 0);
+        if (width > 2)
+            text_clip(c, area, x + 2, y, entries[i].label, x + width, fg, 0);
+    }
+    return rows;
+}
+
+static void ref_cell(struct canvas *c, const struct canvas_map *m, long x,
+                     long y, uint32_t g, int fg, unsigned flags)
+{
+    const struct canvas_cell *old = canvas_cell(c, (int)x, (int)y);
+    if (!old || !in_rect(&m->area, x, y))
+        return;
+    if ((flags & CANVAS_LINE_UNDER) && old->glyph != ' ')
+        return;
+    canvas_set_cell(c, (int)x, (int)y, g, fg, old->bg, 0);
+}
+
+void canvas_hline(struct canvas *c, const struct canvas_map *m, double y,
+                  int fg, unsigned flags)
+{
+    int row;
+    if (!map_row(m, y, &row))
+        return;
+    for (int i = 0; i < m->area.w; i++)
+        if (!(flags & CANVAS_LINE_DASHED) || i % 2 == 0)
+            ref_cell(c, m, (long)m->area.x + i, row, 0x2500, fg, flags);
+}
+
+void canvas_vline(struct canvas *c, const struct canvas_map *m, double x,
+                  int fg, unsigned flags)
+{
+    int col;
+    if (!map_col(m, x, &col))
+        return;
+    for (int i = 0; i < m->area.h; i++)
+        if (!(flags & CANVAS_LINE_DASHED) || i % 2 == 0)
+            ref_cell(c, m, col, (long)m->area.y + i, 0x2502, fg, flags);
+}

@@ -1,0 +1,278 @@
+/* attr.c: attractor finding, basin fractions and labels; see include/attr.h. */
+#include "attr.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "lyap.h"
+#include "rng.h"
+
+/* How often (in impacts) a running classification looks for a new cycle. */
+#define DETECT_EVERY 16
+
+struct attr_config attr_default_config(void)
+{
+    struct attr_config c = {
+        .s0 = -0.5, .vmin = -3, .vmax = 3, .samples = 400, .seed = 1,
+        .max_impacts = 20000, .qmax = 32, .detect_tol = 1e-7, .match_tol = 1e-5,
+    };
+    return c;
+}
+
+int attr_lower_wall_count(const struct cycle *c)
+{
+    int k = 0;
+    for (int i = 0; i < c->q; i++)
+        k += c->pts[i].s < -0.5;
+    return k;
+}
+
+static int same_cycle(const struct cycle *a, const struct cycle *b, double tol)
+{
+    if (a->q != b->q || a->m != b->m)
+        return 0;
+    return cycle_distance(a, &b->pts[0]) <= tol;
+}
+
+int attr_proximity(const struct attr_set *set, const struct map_state *x, double tol)
+{
+    for (int i = 0; i < set->n; i++)
+        if (set->a[i].kind == ATTR_PERIODIC && cycle_distance(&set->a[i].cyc, x) <= tol)
+            return i;
+    return -1;
+}
+
+int attr_by_label(const struct attr_set *set, const char *label)
+{
+    for (int i = 0; i < set->n; i++)
+        if (strcmp(set->a[i].label, label) == 0)
+            return i;
+    return -1;
+}
+
+int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
+                        int max_impacts, int *impacts, struct cycle *found,
+                        double *lyap1)
+{
+    const struct model_params *p = &set->p;
+    const struct attr_config *cfg = &set->cfg;
+    int qmax = cfg->qmax < CYCLE_MAX_Q ? cfg->qmax : CYCLE_MAX_Q;
+    int H = 2 * qmax;              /* history window for detection */
+    struct map_state hist[2 * CYCLE_MAX_Q];
+    int nh = 0;
+    struct map_state cur = *x0, nx;
+    struct map_step_info info;
+    int candidate = -1, run = 0;   /* known attractor being confirmed */
+    struct lyap ly;
+    lyap_init(&ly);
+    int tail_start = max_impacts - ATTR_LYAP_TAIL;
+    if (tail_start < max_impacts / 2)
+        tail_start = max_impacts / 2;
+    int n;
+    for (n = 0; n < max_impacts; n++) {
+        /* confirmation against known cycles */
+        int k = attr_proximity(set, &cur, cfg->match_tol);
+        if (k >= 0 && k == candidate) {
+            if (++run > set->a[k].cyc.q) {
+                if (impacts)
+                    *impacts = n;
+                return k;
+            }
+        } else {
+            candidate = k;
+            run = k >= 0;
+        }
+        /* history ring, kept in time order by shifting (H is small) */
+        if (nh == H) {
+            memmove(hist, hist + 1, sizeof hist[0] * (size_t)(H - 1));
+            nh--;
+        }
+        hist[nh++] = cur;
+        if (nh == H && n % DETECT_EVERY == 0 && candidate < 0) {
+            int q = cycle_detect(hist, nh, qmax, cfg->detect_tol);
+            if (q > 0) {
+                struct cycle c;
+                if (cycle_refine(p, &cur, q, &c) == 0 && c.stable) {
+                    for (int i = 0; i < set->n; i++)
+                        if (set->a[i].kind == ATTR_PERIODIC &&
+                            same_cycle(&set->a[i].cyc, &c, 1e-6)) {
+                            if (impacts)
+                                *impacts = n;
+                            return i;
+                        }
+                    if (found)
+                        *found = c;
+                    if (impacts)
+                        *impacts = n;
+                    return ATTR_NEW_CYCLE;
+                }
+            }
+        }
+        enum map_status st = map_step(p, p->alpha, &cur, &nx, &info);
+        if (st != MAP_OK && st != MAP_STUCK) {
+            if (impacts)
+                *impacts = n;
+            return ATTR_FAILED;
+        }
+        if (n >= tail_start) {
+            double J[2][2];
+            int ok = map_jacobian(p, p->alpha, &cur, &nx, &info, J);
+            lyap_add(&ly, J, ok, info.delta);
+        }
+        cur = nx;
+    }
+    if (impacts)
+        *impacts = n;
+    double l[2];
+    lyap_exponents(&ly, l);
+    if (lyap1)
+        *lyap1 = l[0];
+    return l[0] > ATTR_CHAOS_LYAP ? ATTR_CHAOS : ATTR_UNRESOLVED;
+}
+
+int attr_classify_ic(const struct attr_set *set, double s0, double v0, double tau0,
+                     int max_impacts, int *impacts, struct cycle *found, double *lyap1)
+{
+    struct map_state ic = {.phase = model_reduce_phase(tau0, 0), .periods = 0, .s = s0, .v = v0};
+    struct map_state first;
+    struct map_step_info info;
+    enum map_status st = map_first_impact(&set->p, set->p.alpha, &ic, &first, &info);
+    if (st != MAP_OK) {
+        if (impacts)
+            *impacts = 0;
+        return ATTR_FAILED;
+    }
+    first.periods = 0;
+    int r = attr_classify_state(set, &first, max_impacts, impacts, found, lyap1);
+    if (impacts)
+        (*impacts)++;
+    return r;
+}
+
+/* Impacts over which the spectrum of a chaotic attractor is measured. */
+#define CHAOS_RUN 100000
+
+static void chaos_spectrum(const struct model_params *p, double s0, double v0,
+                           double tau0, int transient, double out[2])
+{
+    struct map_state ic = {.phase = model_reduce_phase(tau0, 0), .s = s0, .v = v0};
+    struct map_state cur, nx;
+    struct map_step_info info;
+    out[0] = out[1] = NAN;
+    if (map_first_impact(p, p->alpha, &ic, &cur, &info) != MAP_OK)
+        return;
+    struct lyap ly;
+    lyap_init(&ly);
+    for (int n = 0; n < transient + CHAOS_RUN; n++) {
+        enum map_status st = map_step(p, p->alpha, &cur, &nx, &info);
+        if (st != MAP_OK && st != MAP_STUCK)
+            break;
+        if (n >= transient) {
+            double J[2][2];
+            int ok = map_jacobian(p, p->alpha, &cur, &nx, &info, J);
+            lyap_add(&ly, J, ok, info.delta);
+        }
+        cur = nx;
+    }
+    lyap_exponents(&ly, out);
+}
+
+/* sort key of the labelling rule (attr.h) */
+static int label_cmp(const struct attractor *x, const struct attractor *y)
+{
+    const struct cycle *a = &x->cyc, *b = &y->cyc;
+    if (a->q != b->q)
+        return a->q < b->q ? -1 : 1;
+    if (a->m != b->m)
+        return a->m < b->m ? -1 : 1;
+    int la = attr_lower_wall_count(a), lb = attr_lower_wall_count(b);
+    if (la != lb)
+        return la > lb ? -1 : 1;
+    if (a->pts[0].phase != b->pts[0].phase)
+        return a->pts[0].phase < b->pts[0].phase ? -1 : 1;
+    return 0;
+}
+
+int attr_find(const struct model_params *p, const struct attr_config *cfg,
+              struct attr_set *out)
+{
+    if (model_params_check(p, 0) != 0 || cfg->samples < 1 || cfg->max_impacts < 1 ||
+        !(cfg->s0 >= -1 && cfg->s0 <= 0) || !(cfg->vmax > cfg->vmin) ||
+        !isfinite(cfg->vmin) || !isfinite(cfg->vmax) || cfg->qmax < 1)
+        return -1;
+    memset(out, 0, sizeof *out);
+    out->p = *p;
+    out->cfg = *cfg;
+    out->chaotic_index = -1;
+    double chaos_v0 = 0, chaos_tau0 = 0;
+    long long sum_impacts[ATTR_MAX] = {0};
+    int outcome_chaos = 0;
+    for (int i = 0; i < cfg->samples; i++) {
+        struct rng g;
+        rng_seed(&g, cfg->seed, (uint64_t)i);
+        double v0 = cfg->vmin + (cfg->vmax - cfg->vmin) * rng_uniform(&g);
+        double tau0 = MODEL_TWO_PI * rng_uniform(&g);
+        struct cycle c;
+        int used = 0;
+        double l1 = NAN;
+        int k = attr_classify_ic(out, cfg->s0, v0, tau0, cfg->max_impacts, &used, &c, &l1);
+        if (k == ATTR_NEW_CYCLE) {
+            if (out->n < ATTR_MAX - 1) {
+                struct attractor *a = &out->a[out->n];
+                a->kind = ATTR_PERIODIC;
+                a->cyc = c;
+                a->lyap[0] = c.lyap[0];
+                a->lyap[1] = c.lyap[1];
+                k = out->n++;
+            } else {
+                k = ATTR_UNRESOLVED;
+            }
+        }
+        if (k >= 0) {
+            out->a[k].count++;
+            sum_impacts[k] += used;
+        } else if (k == ATTR_CHAOS) {
+            outcome_chaos++;
+            if (outcome_chaos == 1) {
+                chaos_v0 = v0;
+                chaos_tau0 = tau0;
+            }
+        } else if (k == ATTR_FAILED) {
+            out->failed++;
+        } else {
+            out->unresolved++;
+        }
+    }
+    for (int k = 0; k < out->n; k++)
+        out->a[k].mean_impacts = out->a[k].count ? (double)sum_impacts[k] / out->a[k].count : 0;
+    /* label: insertion sort of the periodic attractors by the rule */
+    for (int i = 1; i < out->n; i++)
+        for (int j = i; j > 0 && label_cmp(&out->a[j], &out->a[j - 1]) < 0; j--) {
+            struct attractor t = out->a[j];
+            out->a[j] = out->a[j - 1];
+            out->a[j - 1] = t;
+        }
+    for (int i = 0; i < out->n; i++)
+        snprintf(out->a[i].label, sizeof out->a[i].label, "%c", 'A' + i);
+    if (outcome_chaos) {
+        /* the spectrum of the chaotic attractor: a run of CHAOS_RUN impacts
+         * from the first sample that ended there, after its transient */
+        struct attractor *a = &out->a[out->n];
+        a->kind = ATTR_CHAOTIC;
+        snprintf(a->label, sizeof a->label, "chaotic");
+        a->count = outcome_chaos;
+        chaos_spectrum(p, cfg->s0, chaos_v0, chaos_tau0, cfg->max_impacts, a->lyap);
+        out->chaotic_index = out->n++;
+    }
+    out->samples = cfg->samples;
+    for (int k = 0; k < out->n; k++) {
+        double f = (double)out->a[k].count / cfg->samples;
+        out->a[k].fraction = f;
+        out->a[k].fraction_err = sqrt(f * (1 - f) / cfg->samples);
+    }
+    double fu = (double)(out->unresolved + out->failed) / cfg->samples;
+    out->unresolved_fraction = fu;
+    out->unresolved_err = sqrt(fu * (1 - fu) / cfg->samples);
+    return 0;
+}

@@ -1,0 +1,188 @@
+/* cycle.c: detection, Newton refinement and Floquet multipliers of periodic
+ * orbits; method in include/cycle.h. */
+#include "cycle.h"
+
+#include <math.h>
+#include <string.h>
+
+/* phase difference folded into (-pi, pi] */
+static double dphase(double a, double b)
+{
+    double d = a - b;
+    d -= MODEL_TWO_PI * floor(d / MODEL_TWO_PI + 0.5);
+    return d;
+}
+
+static double state_dist(const struct map_state *a, const struct map_state *b)
+{
+    if ((a->s > -0.5) != (b->s > -0.5))
+        return INFINITY;
+    double dv = fabs(a->v - b->v), dp = fabs(dphase(a->phase, b->phase));
+    return dv > dp ? dv : dp;
+}
+
+int cycle_detect(const struct map_state *hist, int n, int qmax, double tol)
+{
+    if (qmax > CYCLE_MAX_Q)
+        qmax = CYCLE_MAX_Q;
+    for (int q = 1; q <= qmax && 2 * q <= n; q++) {
+        int ok = 1;
+        for (int i = n - q; i < n && ok; i++)
+            if (!(state_dist(&hist[i], &hist[i - q]) <= tol))
+                ok = 0;
+        if (ok)
+            return q;
+    }
+    return 0;
+}
+
+/* q steps from x, product Jacobian P (left-multiplied) and end state;
+ * walls[] gets the wall sequence.  0 or -1. */
+static int return_map(const struct model_params *p, const struct map_state *x, int q,
+                      struct map_state *end, double P[2][2], int *walls)
+{
+    struct map_state cur = *x, nx;
+    struct map_step_info info;
+    P[0][0] = 1; P[0][1] = 0; P[1][0] = 0; P[1][1] = 1;
+    for (int k = 0; k < q; k++) {
+        if (map_step(p, p->alpha, &cur, &nx, &info) != MAP_OK)
+            return -1;
+        double J[2][2];
+        if (map_jacobian(p, p->alpha, &cur, &nx, &info, J) != 0)
+            return -1;
+        double R[2][2];
+        for (int i = 0; i < 2; i++)
+            for (int j = 0; j < 2; j++)
+                R[i][j] = J[i][0] * P[0][j] + J[i][1] * P[1][j];
+        memcpy(P, R, sizeof R);
+        walls[k] = nx.s > -0.5 ? 0 : -1;
+        cur = nx;
+    }
+    *end = cur;
+    return 0;
+}
+
+int cycle_refine(const struct model_params *p, const struct map_state *x0, int q,
+                 struct cycle *out)
+{
+    if (q < 1 || q > CYCLE_MAX_Q)
+        return -1;
+    struct map_state x = *x0, end;
+    x.periods = 0;
+    double P[2][2];
+    int walls0[CYCLE_MAX_Q], walls[CYCLE_MAX_Q];
+    if (return_map(p, &x, q, &end, P, walls0) != 0)
+        return -1;
+    int m = (int)lround((map_tau(&end) - map_tau(&x)) / MODEL_TWO_PI);
+    if (m < 1)
+        return -1;
+    double res = INFINITY;
+    int it;
+    for (it = 0; it < 30; it++) {
+        if (return_map(p, &x, q, &end, P, walls) != 0)
+            return -1;
+        if (memcmp(walls, walls0, sizeof(int) * (size_t)q) != 0)
+            return -1;
+        double F0 = end.v - x.v;
+        double F1 = map_tau(&end) - map_tau(&x) - MODEL_TWO_PI * m;
+        res = fmax(fabs(F0), fabs(F1));
+        if (res < CYCLE_NEWTON_TOL)
+            break;
+        /* (P - I) dx = -F, in coordinates (v, tau) */
+        double a = P[0][0] - 1, b = P[0][1], c = P[1][0], d = P[1][1] - 1;
+        double det = a * d - b * c;
+        if (!(fabs(det) > 1e-300))
+            return -1;
+        double dv = (-F0 * d + F1 * b) / det;
+        double dt = (-F1 * a + F0 * c) / det;
+        /* damp wild steps: Newton must stay in the basin of one branch */
+        double scale = fmax(fabs(dv), fabs(dt));
+        if (scale > 0.1) {
+            dv *= 0.1 / scale;
+            dt *= 0.1 / scale;
+        }
+        x.v += dv;
+        long long k;
+        x.phase = model_reduce_phase(x.phase + dt, &k);
+        x.periods = 0;
+        if ((x.s == 0 && !(x.v > 0)) || (x.s == -1 && !(x.v < 0)))
+            return -1;
+    }
+    if (!(res < CYCLE_NEWTON_TOL))
+        return -1;
+    /* the points, P at the refined point (from the last return_map) */
+    struct cycle c = {0};
+    c.q = q;
+    c.m = m;
+    c.newton_iters = it;
+    c.residual = res;
+    struct map_state cur = x, nx;
+    struct map_step_info info;
+    int start = 0;
+    struct map_state pts[CYCLE_MAX_Q];
+    for (int k = 0; k < q; k++) {
+        pts[k] = cur;
+        pts[k].periods = 0;
+        if (pts[k].phase < pts[start].phase)
+            start = k;
+        if (map_step(p, p->alpha, &cur, &nx, &info) != MAP_OK)
+            return -1;
+        cur = nx;
+    }
+    for (int k = 0; k < q; k++)
+        c.pts[k] = pts[(start + k) % q];
+    double tr = P[0][0] + P[1][1], det = P[0][0] * P[1][1] - P[0][1] * P[1][0];
+    double disc = 0.25 * tr * tr - det;
+    if (disc >= 0) {
+        double sq = sqrt(disc);
+        /* stable form for the smaller root */
+        double m1 = 0.5 * tr + (tr >= 0 ? sq : -sq);
+        double m2 = m1 != 0 ? det / m1 : 0.5 * tr - sq;
+        if (m1 < m2) {
+            double t = m1;
+            m1 = m2;
+            m2 = t;
+        }
+        c.mu_re[0] = m1;
+        c.mu_re[1] = m2;
+        c.lyap[0] = log(fabs(m1)) / q;
+        c.lyap[1] = log(fabs(m2)) / q;
+        if (c.lyap[0] < c.lyap[1]) {
+            double t = c.lyap[0];
+            c.lyap[0] = c.lyap[1];
+            c.lyap[1] = t;
+        }
+        c.stable = fabs(m1) < 1 && fabs(m2) < 1;
+    } else {
+        double im = sqrt(-disc);
+        c.complex_pair = 1;
+        c.mu_re[0] = c.mu_re[1] = 0.5 * tr;
+        c.mu_im[0] = im;
+        c.mu_im[1] = -im;
+        c.lyap[0] = c.lyap[1] = 0.5 * log(fabs(det)) / q;
+        c.stable = det < 1;
+    }
+    c.mean_delta = MODEL_TWO_PI * m / q;
+    *out = c;
+    return 0;
+}
+
+int cycle_nearest(const struct cycle *c, const struct map_state *x)
+{
+    int best = -1;
+    double bd = INFINITY;
+    for (int k = 0; k < c->q; k++) {
+        double d = state_dist(&c->pts[k], x);
+        if (d < bd) {
+            bd = d;
+            best = k;
+        }
+    }
+    return best;
+}
+
+double cycle_distance(const struct cycle *c, const struct map_state *x)
+{
+    int k = cycle_nearest(c, x);
+    return k < 0 ? INFINITY : state_dist(&c->pts[k], x);
+}
