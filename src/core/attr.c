@@ -159,7 +159,7 @@ static void chaos_spectrum(const struct model_params *p, double s0, double v0,
     struct map_state ic = {.phase = model_reduce_phase(tau0, 0), .s = s0, .v = v0};
     struct map_state cur, nx;
     struct map_step_info info;
-    out[0] = out[1] = NAN;
+    out[0] = out[1] = ((double)NAN);
     if (map_first_impact(p, p->alpha, &ic, &cur, &info) != MAP_OK)
         return;
     struct lyap ly;
@@ -215,7 +215,7 @@ int attr_find(const struct model_params *p, const struct attr_config *cfg,
         double tau0 = MODEL_TWO_PI * rng_uniform(&g);
         struct cycle c;
         int used = 0;
-        double l1 = NAN;
+        double l1 = ((double)NAN);
         int k = attr_classify_ic(out, cfg->s0, v0, tau0, cfg->max_impacts, &used, &c, &l1);
         if (k == ATTR_NEW_CYCLE) {
             if (out->n < ATTR_MAX - 1) {

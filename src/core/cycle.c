@@ -16,7 +16,7 @@ static double dphase(double a, double b)
 static double state_dist(const struct map_state *a, const struct map_state *b)
 {
     if ((a->s > -0.5) != (b->s > -0.5))
-        return INFINITY;
+        return HUGE_VAL;
     double dv = fabs(a->v - b->v), dp = fabs(dphase(a->phase, b->phase));
     return dv > dp ? dv : dp;
 }
@@ -76,7 +76,7 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
     int m = (int)lround((map_tau(&end) - map_tau(&x)) / MODEL_TWO_PI);
     if (m < 1)
         return -1;
-    double res = INFINITY;
+    double res = HUGE_VAL;
     int it;
     for (it = 0; it < 30; it++) {
         if (return_map(p, &x, q, &end, P, walls) != 0)
@@ -170,7 +170,7 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
 int cycle_nearest(const struct cycle *c, const struct map_state *x)
 {
     int best = -1;
-    double bd = INFINITY;
+    double bd = HUGE_VAL;
     for (int k = 0; k < c->q; k++) {
         double d = state_dist(&c->pts[k], x);
         if (d < bd) {
@@ -184,5 +184,5 @@ int cycle_nearest(const struct cycle *c, const struct map_state *x)
 double cycle_distance(const struct cycle *c, const struct map_state *x)
 {
     int k = cycle_nearest(c, x);
-    return k < 0 ? INFINITY : state_dist(&c->pts[k], x);
+    return k < 0 ? HUGE_VAL : state_dist(&c->pts[k], x);
 }

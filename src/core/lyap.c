@@ -54,7 +54,7 @@ void lyap_add(struct lyap *l, const double J[2][2], int ok, double delta)
 void lyap_exponents(const struct lyap *l, double out[2])
 {
     if (l->steps == 0) {
-        out[0] = out[1] = NAN;
+        out[0] = out[1] = ((double)NAN);
         return;
     }
     out[0] = l->sum[0] / (double)l->steps;
@@ -63,5 +63,5 @@ void lyap_exponents(const struct lyap *l, double out[2])
 
 double lyap_mean_delta(const struct lyap *l)
 {
-    return l->steps ? l->sum_delta / (double)l->steps : NAN;
+    return l->steps ? l->sum_delta / (double)l->steps : ((double)NAN);
 }

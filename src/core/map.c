@@ -32,7 +32,7 @@ double map_tau(const struct map_state *st)
 
 /* Smallest u > 0 at which the comparison distance d - w u - K u^2/2 (d >= 0,
  * w: approach speed, K: bound on the approach acceleration) reaches zero;
- * INFINITY if it never does.  Written in the two forms that avoid
+ * HUGE_VAL if it never does.  Written in the two forms that avoid
  * cancellation. */
 static double first_root(double d, double w, double K)
 {
@@ -42,7 +42,7 @@ static double first_root(double d, double w, double K)
         return w <= 0 ? (sq - w) / K : 2.0 * d / (w + sq);
     }
     if (w <= 0 || disc < 0)
-        return INFINITY;
+        return HUGE_VAL;
     return 2.0 * d / (w + sqrt(disc));
 }
 
@@ -143,7 +143,7 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
         if (!(tn > t)) {
             /* a step below the resolution of t: nudge by one ulp so the
              * march cannot freeze; the work bound still applies. */
-            tn = nextafter(t, INFINITY);
+            tn = nextafter(t, HUGE_VAL);
         }
         t = tn;
         if (t > t_max || !isfinite(t)) {
@@ -285,7 +285,7 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
                 next->s = w;
                 next->v = 0;
                 info->status = MAP_STUCK_FOREVER;
-                info->delta = INFINITY;
+                info->delta = HUGE_VAL;
                 return MAP_STUCK_FOREVER;
             }
             if (th_rel < th_stick)

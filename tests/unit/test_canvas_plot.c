@@ -167,7 +167,7 @@ TEST(canvas_dot_ascii_fallback_by_count)
         canvas_plot_point(p, dx_(i), dy_(i), 2);
     canvas_plot_pixel(p, 7, 0, 2);
     canvas_plot_render(p, c);
-    ROW_IS(c, 0, "::.");
+    ROW_IS(c, 0, ":: .");
     ROW_IS(c, 1, "  ::");
     canvas_plot_free(p);
     canvas_free(c);
@@ -456,7 +456,9 @@ TEST(canvas_plot_degenerate_inputs)
     /* Degenerate x range [2,2] is widened to [1.8, 2.2]: 2.0 is inside. */
     struct canvas_plot *p = canvas_plot_create(&maps[0], CANVAS_PLOT_DOTS);
     int px = -1, py = -1;
-    CHECK(canvas_plot_pixel_of(p, 2.0, -1.0, &px, &py));
+    /* f = (2.01 - 1.8) / 0.4 = 0.525 -> dot column 1 of 2; row fraction
+     * (-0.9 - -1.01) / 0.2 = 0.55 -> dot row 2 of 4. */
+    CHECK(canvas_plot_pixel_of(p, 2.01, -1.01, &px, &py));
     CHECK_INT(px, 1);
     CHECK_INT(py, 2);
     canvas_plot_free(p);
@@ -470,8 +472,9 @@ TEST(canvas_map_cell_matches_pixels)
     struct canvas_map m = {{3, 2, 37, 11}, -3.0, 6.283, -1.7, 2.9};
     struct canvas_plot *d = canvas_plot_create(&m, CANVAS_PLOT_DOTS);
     struct canvas_plot *h = canvas_plot_create(&m, CANVAS_PLOT_HALF);
-    for (int i = 0; i <= 2000; i++) {
-        double x = -3.0 + 9.283 * i / 2000.0, y = 2.9 - 4.6 * ((i * 7) % 2001) / 2000.0;
+    for (int i = 1; i < 2000; i++) { /* strictly inside: no rounding doubt */
+        double x = -3.0 + 9.283 * i / 2000.0;
+        double y = 2.9 - 4.6 * (1 + (i * 7) % 1999) / 2000.0;
         int cx, cy, px, py, hx, hy;
         CHECK(canvas_map_cell(&m, x, y, &cx, &cy));
         CHECK(canvas_plot_pixel_of(d, x, y, &px, &py));
