@@ -22,6 +22,7 @@ static const struct command commands[] = {
     {"uncertainty", cli_uncertainty_main, "uncertainty exponent of the basin boundary"},
     {"merge", cli_merge_main, "join basin tiles into one map"},
     {"hop", cli_hop_main, "basin-hopping statistics against sigma"},
+    {"bifurcation", cli_bifurcation_main, "bifurcation diagram: tau mod 2pi against alpha"},
 };
 
 static void usage(FILE *f)
