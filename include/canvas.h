@@ -337,7 +337,8 @@ struct canvas_axes {
 };
 
 /* Computes map, shown and ticks from outer, ranges, titles and hide.  Never
- * fails; the plot area may be empty for a tiny outer rectangle. */
+ * fails; the plot area may be empty for a tiny outer rectangle.  A negative
+ * outer size becomes 0, and one reaching past INT_MAX is cut. */
 void canvas_axes_layout(struct canvas_axes *ax);
 /* Draws what ax->shown says, clipped to ax->outer and to the grid.  Does not
  * clear the area first. */
@@ -350,8 +351,8 @@ struct canvas_legend_entry {
 };
 /* A legend box in the top-right corner of area: one entry per row, marker,
  * space, label; the rows are cleared first so the legend is readable over
- * data.  Labels are truncated to the area; entries beyond its height are
- * dropped.  Returns the number of entries drawn. */
+ * data.  Labels (in colour fg) are truncated to the area; entries beyond
+ * its height are dropped.  Returns the number of entries drawn. */
 int canvas_legend(struct canvas *c, const struct canvas_rect *area,
                   const struct canvas_legend_entry *entries, int n, int fg);
 

@@ -26,8 +26,11 @@
  * which the bound shows no root is certified whole, so free stretches of
  * flight are crossed in one step (the trial h doubles after each).
  *
- * CHATTER AND STICKING.  An impact arriving with |v| < MAP_CHATTER_V while
- * the free acceleration a(tau) pushes into the wall starts an accumulating
+ * CHATTER AND STICKING.  An impact arriving with |v| < MAP_CHATTER_V, or
+ * whose next bounce would rise less than MAP_CHATTER_HEIGHT off the wall
+ * (r^2 v^2 / 2|a| < MAP_CHATTER_HEIGHT, too close to the wall tolerance to
+ * resolve), while the free acceleration a(tau) pushes into the wall starts
+ * an accumulating
  * sequence whose remaining impacts sum to t_acc = 2 r |v| / (|a| (1 - r));
  * the map skips them and puts the tooth in contact at tau + t_acc, where it
  * stays (s = wall, v = 0) until a(tau) changes sign (solved in closed form);
@@ -49,6 +52,7 @@
 
 #define MAP_WALL_TOL  1e-13   /* an impact: a wall within this distance */
 #define MAP_CHATTER_V 1e-6    /* below this arrival speed chatter is accumulated */
+#define MAP_CHATTER_HEIGHT (100 * MAP_WALL_TOL) /* ... or below this bounce height */
 #define MAP_MAX_STEPS 20000   /* hard bound on finder steps per flight */
 #define MAP_MAX_FLIGHT 1.0e4  /* hard bound on one flight's duration */
 

@@ -8,6 +8,7 @@
  * recomputed; the set of decorations only shrinks, so this terminates. */
 #include "canvas.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -224,11 +225,11 @@ static enum fit try_layout(struct canvas_axes *ax, unsigned sh)
     int right = (sh & CANVAS_AXES_BOX) ? 1 : 0;
     struct canvas_map *m = &ax->map;
     m->x0 = ax->x_min, m->x1 = ax->x_max, m->y0 = ax->y_min, m->y1 = ax->y_max;
-    m->area.y = ax->outer.y + top;
     m->area.h = ax->outer.h - top - bottom;
     ax->nx = ax->ny = 0;
     if (m->area.h < MIN_PLOT_H)
         return FIT_TOO_SMALL;
+    m->area.y = ax->outer.y + top;
     m->area.x = ax->outer.x; /* provisional, for the y tick rows */
     m->area.w = 1;
     choose_yticks(ax);
@@ -241,10 +242,10 @@ static enum fit try_layout(struct canvas_axes *ax, unsigned sh)
                 lw = len;
         }
     int left = lw + ((sh & CANVAS_AXES_FRAME) ? 1 : 0);
-    m->area.x = ax->outer.x + left;
     m->area.w = ax->outer.w - left - right;
     if (m->area.w < MIN_PLOT_W)
         return FIT_TOO_SMALL;
+    m->area.x = ax->outer.x + left;
     if (!choose_xticks(ax) && (sh & CANVAS_AXES_XLABELS))
         return FIT_XLABELS;
     return FIT_OK;
@@ -252,6 +253,17 @@ static enum fit try_layout(struct canvas_axes *ax, unsigned sh)
 
 void canvas_axes_layout(struct canvas_axes *ax)
 {
+    /* Absurd rectangles are cut so that x + w and y + h stay ints: all
+     * later arithmetic can then stay in int without overflow. */
+    struct canvas_rect *o = &ax->outer;
+    if (o->w < 0)
+        o->w = 0;
+    if (o->h < 0)
+        o->h = 0;
+    if ((long)o->x + o->w > INT_MAX)
+        o->w = INT_MAX - o->x;
+    if ((long)o->y + o->h > INT_MAX)
+        o->h = INT_MAX - o->y;
     canvas_range_fix(&ax->x_min, &ax->x_max);
     canvas_range_fix(&ax->y_min, &ax->y_max);
     unsigned sh = CANVAS_AXES_FRAME | CANVAS_AXES_XLABELS | CANVAS_AXES_YLABELS;
@@ -314,7 +326,8 @@ static int in_rect(const struct canvas_rect *r, long x, long y)
 static void put(struct canvas *c, const struct canvas_rect *clip, long x,
                 long y, uint32_t g, int fg, unsigned attr)
 {
-    if (!in_rect(clip, x, y))
+    if (!in_rect(clip, x, y) || x < 0 || y < 0 || x >= canvas_width(c) ||
+        y >= canvas_height(c))
         return;
     const struct canvas_cell *old = canvas_cell(c, (int)x, (int)y);
     if (old)
@@ -331,7 +344,8 @@ static long text_clip(struct canvas *c, const struct canvas_rect *clip, long x,
     long right = (long)clip->x + clip->w;
     if (limit > right)
         limit = right;
-    if (y < clip->y || y >= (long)clip->y + clip->h || x >= limit)
+    if (y < clip->y || y >= (long)clip->y + clip->h || x >= limit ||
+        x >= canvas_width(c))
         return x;
     long n = limit - x;
     int drawn = canvas_text(c, (int)x, (int)y, s, (int)(n > 4096 ? 4096 : n), fg,
@@ -349,16 +363,21 @@ void canvas_axes_draw(struct canvas *c, const struct canvas_axes *ax)
     long axis_row = py + ph;
     int box = (sh & CANVAS_AXES_BOX) != 0;
 
+    /* Loops run over the part of the plot area that is on the grid only:
+     * an area far off the grid costs nothing. */
+    long gx0 = px < 0 ? 0 : px, gy0 = py < 0 ? 0 : py;
+    long gx1 = px + pw < canvas_width(c) ? px + pw : canvas_width(c);
+    long gy1 = py + ph < canvas_height(c) ? py + ph : canvas_height(c);
     if (sh & CANVAS_AXES_FRAME) {
-        for (long y = py; y < py + ph; y++)
+        for (long y = gy0; y < gy1; y++)
             put(c, o, px - 1, y, 0x2502, fg, 0);           /* │ */
-        for (long x = px; x < px + pw; x++)
+        for (long x = gx0; x < gx1; x++)
             put(c, o, x, axis_row, 0x2500, fg, 0);         /* ─ */
         put(c, o, px - 1, axis_row, 0x2514, fg, 0);        /* └ */
         if (box) {
-            for (long x = px; x < px + pw; x++)
+            for (long x = gx0; x < gx1; x++)
                 put(c, o, x, py - 1, 0x2500, fg, 0);
-            for (long y = py; y < py + ph; y++)
+            for (long y = gy0; y < gy1; y++)
                 put(c, o, px + pw, y, 0x2502, fg, 0);
             put(c, o, px - 1, py - 1, 0x250C, fg, 0);      /* ┌ */
             put(c, o, px + pw, py - 1, 0x2510, fg, 0);     /* ┐ */
@@ -447,9 +466,10 @@ int canvas_legend(struct canvas *c, const struct canvas_rect *area,
 static void ref_cell(struct canvas *c, const struct canvas_map *m, long x,
                      long y, uint32_t g, int fg, unsigned flags)
 {
-    const struct canvas_cell *old = canvas_cell(c, (int)x, (int)y);
-    if (!old || !in_rect(&m->area, x, y))
+    if (x < 0 || y < 0 || x >= canvas_width(c) || y >= canvas_height(c) ||
+        !in_rect(&m->area, x, y))
         return;
+    const struct canvas_cell *old = canvas_cell(c, (int)x, (int)y);
     if ((flags & CANVAS_LINE_UNDER) && old->glyph != ' ')
         return;
     canvas_set_cell(c, (int)x, (int)y, g, fg, old->bg, 0);
@@ -461,7 +481,11 @@ void canvas_hline(struct canvas *c, const struct canvas_map *m, double y,
     int row;
     if (!map_row(m, y, &row))
         return;
-    for (int i = 0; i < m->area.w; i++)
+    /* Only the on-grid part of the area is walked (long: no overflow). */
+    long w = (long)canvas_width(c) - m->area.x;
+    if (w > m->area.w)
+        w = m->area.w;
+    for (long i = m->area.x < 0 ? -(long)m->area.x : 0; i < w; i++)
         if (!(flags & CANVAS_LINE_DASHED) || i % 2 == 0)
             ref_cell(c, m, (long)m->area.x + i, row, 0x2500, fg, flags);
 }
@@ -472,7 +496,10 @@ void canvas_vline(struct canvas *c, const struct canvas_map *m, double x,
     int col;
     if (!map_col(m, x, &col))
         return;
-    for (int i = 0; i < m->area.h; i++)
+    long h = (long)canvas_height(c) - m->area.y;
+    if (h > m->area.h)
+        h = m->area.h;
+    for (long i = m->area.y < 0 ? -(long)m->area.y : 0; i < h; i++)
         if (!(flags & CANVAS_LINE_DASHED) || i % 2 == 0)
             ref_cell(c, m, col, (long)m->area.y + i, 0x2502, fg, flags);
 }

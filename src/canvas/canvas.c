@@ -100,7 +100,7 @@ void canvas_resize(struct canvas *c, int w, int h)
         return;
     struct canvas_cell *cells = alloc_cells(w, h);
     int cw = w < c->w ? w : c->w, ch = h < c->h ? h : c->h;
-    for (int y = 0; y < ch; y++)
+    for (int y = 0; cw > 0 && y < ch; y++) /* memcpy(NULL, ...) is UB */
         memcpy(&cells[(size_t)y * (size_t)w], &c->cells[(size_t)y * (size_t)c->w],
                (size_t)cw * sizeof *cells);
     free(c->cells);

@@ -9,6 +9,7 @@
  * reference lines and data always agree on where a value is. */
 #include "canvas.h"
 
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -101,10 +102,15 @@ int canvas_map_cell(const struct canvas_map *m, double x, double y, int *cx,
     double fx = frac_of(x, x0, x1), fy = frac_of(y, y1, y0);
     if (!inside01(fx) || !inside01(fy))
         return 0;
+    /* long: an area placed near INT_MAX must not overflow */
+    long gx = (long)m->area.x + frac_to_index(fx, m->area.w);
+    long gy = (long)m->area.y + frac_to_index(fy, m->area.h);
+    if (gx > INT_MAX || gy > INT_MAX)
+        return 0;
     if (cx)
-        *cx = m->area.x + frac_to_index(fx, m->area.w);
+        *cx = (int)gx;
     if (cy)
-        *cy = m->area.y + frac_to_index(fy, m->area.h);
+        *cy = (int)gy;
     return 1;
 }
 
@@ -118,7 +124,8 @@ struct canvas_plot *canvas_plot_create(const struct canvas_map *m,
     canvas_range_fix(&p->map.x0, &p->map.x1);
     canvas_range_fix(&p->map.y0, &p->map.y1);
     int w = m->area.w, h = m->area.h;
-    if (w <= 0 || h <= 0 || w > CANVAS_MAX_DIM || h > CANVAS_MAX_DIM)
+    if (w <= 0 || h <= 0 || w > CANVAS_MAX_DIM || h > CANVAS_MAX_DIM ||
+        (long)m->area.x + w > INT_MAX || (long)m->area.y + h > INT_MAX)
         w = h = 0; /* nothing to draw on (or an absurd request) */
     p->map.area.w = w;
     p->map.area.h = h;

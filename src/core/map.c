@@ -266,7 +266,7 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     /* chatter: slow arrival while pushed in; also when the next bounce
      * would stay within a few wall tolerances of the wall */
     int chatter = pushes_into(w, a) &&
-                  (vin < MAP_CHATTER_V || r * r * vin * vin < 200.0 * MAP_WALL_TOL * fabs(a));
+                  (vin < MAP_CHATTER_V || r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * fabs(a));
     struct flight f;
     double t_imp = 0, v_imp = 0;
     int wall = 0, steps = 0;

@@ -63,8 +63,8 @@ TEST(canvas_ticks_nice_values)
     CHECK(n == 7 && t[3] == 0.0 && !signbit(t[3]));
     /* Bad input. */
     CHECK_INT(canvas_ticks(1, 1, 5, t, CANVAS_MAX_TICKS, NULL), 0);
-    CHECK_INT(canvas_ticks(NAN, 1, 5, t, CANVAS_MAX_TICKS, NULL), 0);
-    CHECK_INT(canvas_ticks(0, INFINITY, 5, t, CANVAS_MAX_TICKS, NULL), 0);
+    CHECK_INT(canvas_ticks((double)NAN, 1, 5, t, CANVAS_MAX_TICKS, NULL), 0);
+    CHECK_INT(canvas_ticks(0, (double)INFINITY, 5, t, CANVAS_MAX_TICKS, NULL), 0);
     CHECK_INT(canvas_ticks(0, 1, 0, t, CANVAS_MAX_TICKS, NULL), 0);
     CHECK_INT(canvas_ticks(0, 1, 5, t, 0, NULL), 0);
     CHECK_INT(canvas_ticks(-1e308, 1e308, 5, t, CANVAS_MAX_TICKS, NULL), 0);
@@ -93,7 +93,7 @@ TEST(canvas_tick_labels)
     LABEL_IS(1.2, 0.2, "1.2");
     LABEL_IS(0.05, 0.05, "0.05");
     LABEL_IS(-0.05, 0.01, "-0.05");
-    LABEL_IS(-1e-17, 0.1, "0");
+    LABEL_IS(-1e-17, 0.1, "0.0"); /* not "-0.0" */
     LABEL_IS(1.4e-3, 2e-4, "0.0014");
     LABEL_IS(5000, 1000, "5000");
     LABEL_IS(3e-7, 1e-7, "3e-07");
@@ -289,7 +289,7 @@ TEST(canvas_axes_degrade_order)
 TEST(canvas_axes_degenerate_ranges)
 {
     struct canvas_axes ax = {.outer = {0, 0, 40, 12}, .x_min = 5, .x_max = 5,
-                             .y_min = NAN, .y_max = INFINITY};
+                             .y_min = (double)NAN, .y_max = (double)INFINITY};
     canvas_axes_layout(&ax);
     CHECK(ax.x_min < 5 && ax.x_max > 5);
     CHECK(isfinite(ax.y_min) && isfinite(ax.y_max) && ax.y_min < ax.y_max);
@@ -353,7 +353,7 @@ TEST(canvas_reference_lines)
     /* Outside the range or NaN: nothing. */
     canvas_clear(c);
     canvas_hline(c, &m, 5.0, 1, 0);
-    canvas_vline(c, &m, NAN, 1, 0);
+    canvas_vline(c, &m, (double)NAN, 1, 0);
     for (int y = 0; y < 4; y++)
         ROW_IS(c, y, "      ");
     /* Dashed horizontal in ASCII mode. */
@@ -361,5 +361,29 @@ TEST(canvas_reference_lines)
     canvas_hline(a, &m, 2.0, 1, CANVAS_LINE_DASHED); /* y = top -> row 0 */
     ROW_IS(a, 0, " - -  ");
     canvas_free(a);
+    canvas_free(c);
+}
+
+TEST(canvas_lines_far_off_grid_are_cheap_and_safe)
+{
+    struct canvas *c = canvas_create(8, 4, CANVAS_BRAILLE);
+    struct canvas_map huge = {{-2000000000, -2000000000, 2100000000, 2100000000},
+                              0.0, 1.0, 0.0, 1.0};
+    canvas_hline(c, &huge, 0.5, 1, 0);
+    canvas_vline(c, &huge, 0.5, 1, CANVAS_LINE_DASHED);
+    struct canvas_map far = {{2147483000, 5, 647, 3}, 0.0, 1.0, 0.0, 1.0};
+    canvas_hline(c, &far, 0.5, 1, 0);
+    canvas_vline(c, &far, 0.5, 1, 0);
+    struct canvas_map edge = {{2147483600, 0, 47, 1}, 0.0, 1.0, 0.0, 1.0};
+    int cx = 0;
+    CHECK(canvas_map_cell(&edge, 1.0, 0.5, &cx, NULL));
+    CHECK_INT(cx, 2147483646);
+    struct canvas_plot *p = canvas_plot_create(&far, CANVAS_PLOT_DOTS);
+    canvas_plot_point(p, 0.5, 0.5, 1);
+    canvas_plot_render(p, c);
+    canvas_plot_free(p);
+    for (int y = 0; y < 4; y++)
+        for (int x = 0; x < 8; x++)
+            CHECK(canvas_cell(c, x, y)->glyph == ' '); /* all off-grid */
     canvas_free(c);
 }

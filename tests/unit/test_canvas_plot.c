@@ -125,8 +125,8 @@ TEST(canvas_line_bresenham_diagonal_and_horizontal)
     canvas_plot_clear(p);
     canvas_clear(c);
     canvas_plot_line(p, -5, -5, -1, -1, 3);
-    canvas_plot_line(p, NAN, 1, 2, 2, 3);
-    canvas_plot_line(p, 1, 1, INFINITY, 2, 3);
+    canvas_plot_line(p, (double)NAN, 1, 2, 2, 3);
+    canvas_plot_line(p, 1, 1, (double)INFINITY, 2, 3);
     canvas_plot_render(p, c);
     ROW_IS(c, 0, "    ");
     ROW_IS(c, 1, "    ");
@@ -283,7 +283,7 @@ TEST(canvas_ramps_monotone)
                   canvas_ramp_color(ramps[r], 0, CANVAS_DEPTH_256));
         CHECK_INT(canvas_ramp_color(ramps[r], 7, CANVAS_DEPTH_256),
                   canvas_ramp_color(ramps[r], 1, CANVAS_DEPTH_256));
-        CHECK_INT(canvas_ramp_color(ramps[r], NAN, CANVAS_DEPTH_256),
+        CHECK_INT(canvas_ramp_color(ramps[r], (double)NAN, CANVAS_DEPTH_256),
                   canvas_ramp_color(ramps[r], 0, CANVAS_DEPTH_256));
     }
     /* The top of heat is white, its bottom a red. */
@@ -296,7 +296,7 @@ TEST(canvas_density_ascii_chars_monotone)
 {
     static const char order[] = " .:-=+*#%@";
     CHECK_INT(canvas_density_ascii(0.0), ' ');
-    CHECK_INT(canvas_density_ascii(NAN), ' ');
+    CHECK_INT(canvas_density_ascii((double)NAN), ' ');
     CHECK_INT(canvas_density_ascii(1.0), '@');
     CHECK_INT(canvas_density_ascii(5.0), '@');
     CHECK(canvas_density_ascii(1e-9) != ' ');
@@ -410,10 +410,10 @@ TEST(canvas_range_fix_widens)
     canvas_range_fix(&a, &b);
     CHECK_NEAR(a, -1, 0);
     CHECK_NEAR(b, 1, 0);
-    a = NAN, b = NAN;
+    a = (double)NAN, b = (double)NAN;
     canvas_range_fix(&a, &b);
     CHECK(a == 0 && b == 1);
-    a = -INFINITY, b = 3;
+    a = -(double)INFINITY, b = 3;
     canvas_range_fix(&a, &b);
     CHECK(a == 2 && b == 3);
     a = 1e10, b = 1e10 + 1e-4; /* relatively degenerate */
@@ -432,7 +432,7 @@ TEST(canvas_plot_degenerate_inputs)
     struct canvas *c = canvas_create(3, 3, CANVAS_BRAILLE);
     struct canvas_map maps[] = {
         {{0, 0, 1, 1}, 2.0, 2.0, -1.0, -1.0},        /* degenerate ranges */
-        {{0, 0, 3, 3}, NAN, NAN, INFINITY, -INFINITY},
+        {{0, 0, 3, 3}, (double)NAN, (double)NAN, (double)INFINITY, -(double)INFINITY},
         {{0, 0, 0, 0}, 0.0, 1.0, 0.0, 1.0},          /* empty area */
         {{1, 1, -4, 2}, 0.0, 1.0, 0.0, 1.0},
         {{-5, -5, 100, 100}, 0.0, 1.0, 0.0, 1.0},    /* beyond the grid */
@@ -443,7 +443,7 @@ TEST(canvas_plot_degenerate_inputs)
             struct canvas_plot *p = canvas_plot_create(&maps[i], (enum canvas_plot_kind)kind);
             canvas_plot_point(p, 2.0, -1.0, 1);
             canvas_plot_point(p, 0.5, 0.5, 1);
-            canvas_plot_point(p, NAN, 0.5, 1);
+            canvas_plot_point(p, (double)NAN, 0.5, 1);
             canvas_plot_line(p, -1, -1, 3, 3, 2);
             canvas_plot_count(p, 0.5, 0.5);
             canvas_plot_count(p, 2.0, -1.0);
@@ -485,7 +485,7 @@ TEST(canvas_map_cell_matches_pixels)
         CHECK_INT(cy, 2 + hy / 2);
     }
     CHECK(!canvas_map_cell(&m, 7.0, 0.0, NULL, NULL));
-    CHECK(!canvas_map_cell(&m, 0.0, NAN, NULL, NULL));
+    CHECK(!canvas_map_cell(&m, 0.0, (double)NAN, NULL, NULL));
     /* Reversed axis: x0 > x1 puts x0 on the left still. */
     struct canvas_map r = {{0, 0, 10, 1}, 10.0, 0.0, 0.0, 1.0};
     int cx;

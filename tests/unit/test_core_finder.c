@@ -1,0 +1,286 @@
+/* Tests of the next-impact finder (map.h): against a brute-force dense
+ * sampler, on constructed exact grazings, and on chatter and sticking. */
+#include "testlib.h"
+
+#include <stdlib.h>
+
+#include "flight.h"
+#include "map.h"
+#include "model.h"
+#include "rng.h"
+
+/* Brute force: does the flight leave the gap before time T?  Dense samples
+ * (n per flight), and between samples the parabola through three
+ * consecutive samples is checked for an extremum beyond a wall, so a graze
+ * between samples is seen too.  Returns the first suspicious time or -1. */
+static double dense_first_exit(const struct flight *f, double T, int n, double slack)
+{
+    struct flight_point a, b, c;
+    double h = T / n;
+    flight_eval(f, 0, &a);
+    flight_eval(f, h, &b);
+    for (int i = 1; i < n; i++) {
+        double t = (i + 1) * h;
+        flight_eval(f, t, &c);
+        double sb = f->s0 + b.ds;
+        if (sb > slack || sb < -1 - slack)
+            return i * h;
+        /* extremum of the quadratic through (a, b, c) */
+        double sa = f->s0 + a.ds, sc = f->s0 + c.ds;
+        double curv = sa - 2 * sb + sc;
+        if (curv != 0) {
+            double u = 0.5 * (sa - sc) / curv; /* vertex offset from b, in steps */
+            if (u > -1 && u < 1) {
+                double ext = sb - 0.25 * (sa - sc) * u;
+                if (ext > slack || ext < -1 - slack)
+                    return (i + u) * h;
+            }
+        }
+        a = b;
+        b = c;
+    }
+    return -1;
+}
+
+TEST(finder_agrees_with_dense_sampler_on_10000_flights)
+{
+    struct rng g;
+    rng_seed(&g, 2024, 0);
+    struct model_params p = model_paper_params();
+    int disagree = 0, stalled = 0, flights = 10000;
+    for (int k = 0; k < flights; k++) {
+        double alpha = 1.5 + rng_uniform(&g);
+        double th = MODEL_TWO_PI * rng_uniform(&g);
+        double speed = pow(10, -6 + 6.5 * rng_uniform(&g)); /* 1e-6 .. 3 */
+        double s0, v0;
+        int kind = k % 4;
+        if (kind == 0) {        /* launched from s = 0, moving away */
+            s0 = 0; v0 = -speed;
+        } else if (kind == 1) { /* from s = -1 */
+            s0 = -1; v0 = speed;
+        } else {                /* from inside, either direction */
+            s0 = -rng_uniform(&g);
+            v0 = rng_uniform(&g) < 0.5 ? speed : -speed;
+        }
+        double t, v;
+        int wall, steps;
+        enum map_status st = map_find_impact(&p, alpha, th, s0, v0, &t, &v, &wall, &steps);
+        if (st != MAP_OK) {
+            stalled++;
+            continue;
+        }
+        struct flight f;
+        flight_init(&f, alpha, p.beta, p.gamma, th, s0, v0);
+        struct flight_point pt;
+        flight_eval(&f, t, &pt);
+        double s_end = s0 + pt.ds;
+        /* the impact is on the reported wall, moving into it */
+        int ok = fabs(s_end - wall) < 1e-9 && (wall == 0 ? v >= 0 : v <= 0);
+        /* and nothing left the gap before it */
+        double ex = dense_first_exit(&f, t * (1 - 1e-9), 3000, 1e-12);
+        if (ex >= 0)
+            ok = 0;
+        if (!ok) {
+            if (disagree < 5)
+                printf("    flight %d: alpha %.6f th %.6f s0 %.6g v0 %.6g -> t %.9g wall %d; dense exit at %.9g, s_end %.3g\n",
+                       k, alpha, th, s0, v0, t, wall, ex, s_end);
+            disagree++;
+        }
+    }
+    CHECK_INT(disagree, 0);
+    CHECK_INT(stalled, 0);
+}
+
+/* An exact graze: the flight through (tau_g, s = -delta, v = 0) with
+ * a(tau_g) < 0, so s has a maximum -delta at tau_g (delta > 0: it misses
+ * the wall s = 0 by delta; delta < 0: it crosses by |delta|).  The launch
+ * is the state T earlier on the same exact solution, obtained by flying
+ * the ODE backwards: the solution formula holds for negative t too. */
+static void graze_launch(double alpha, double beta, double gamma, double tau_g,
+                         double delta, double T, double *th0, double *s0, double *v0)
+{
+    /* v(t) = alpha cos(tau) + g/b + c e^{-b (tau - tau_g)}, c = -alpha cos tau_g - g/b */
+    double gob = gamma / beta;
+    double c = 0 - alpha * cos(tau_g) - gob;
+    double tau = tau_g - T, e = exp(beta * T); /* e^{-beta (tau - tau_g)} */
+    *v0 = alpha * cos(tau) + gob + c * e;
+    *s0 = -delta + alpha * (sin(tau) - sin(tau_g)) + gob * (tau - tau_g) + c * (1 - e) / beta;
+    *th0 = model_reduce_phase(tau, 0);
+}
+
+TEST(finder_constructed_grazings_hit_or_miss_as_they_must)
+{
+    struct model_params p = model_paper_params();
+    double alpha = 1.985;
+    int checked = 0;
+    struct rng g;
+    rng_seed(&g, 99, 0);
+    for (int k = 0; k < 40; k++) {
+        /* tau_g where the free acceleration pulls away from s = 0 strongly */
+        double tau_g = 0.6 + 2.0 * rng_uniform(&g);
+        double acc = model_free_accel(alpha, p.beta, p.gamma, tau_g);
+        if (acc > -0.5)
+            continue;
+        for (int e = -11; e <= -6; e++) {
+            for (int sign = -1; sign <= 1; sign += 2) {
+                double delta = sign * pow(10, e);
+                double th0, s0, v0;
+                double T = 0.25;
+                graze_launch(alpha, p.beta, p.gamma, tau_g, delta, T, &th0, &s0, &v0);
+                if (!(s0 < -0.01 && s0 > -0.99))
+                    continue;
+                double t, v;
+                int wall, steps;
+                enum map_status st = map_find_impact(&p, alpha, th0, s0, v0, &t, &v, &wall, &steps);
+                CHECK(st == MAP_OK);
+                checked++;
+                /* the crossing time of the parabola -delta + acc u^2/2 */
+                if (delta < 0) {
+                    double u = sqrt(2 * -delta / -acc);
+                    CHECK_MSG(wall == 0 && fabs(t - (T - u)) < 1e-3 * u + 1e-9,
+                              "graze delta %.0e: expected hit at %.12g, got wall %d t %.12g",
+                              delta, T - u, wall, t);
+                } else {
+                    CHECK_MSG(!(wall == 0 && fabs(t - T) < 1e-2),
+                              "graze delta %.0e: expected a miss, got wall %d at t %.12g",
+                              delta, wall, t);
+                }
+            }
+        }
+    }
+    CHECK(checked >= 60);
+}
+
+/* Pre-impact state at wall w with arrival speed v, at a phase where the
+ * free acceleration pushes into w hardest. */
+static struct map_state chatter_start(const struct model_params *p, int w, double vin)
+{
+    double phi = atan2(1.0, p->beta);
+    /* a = gamma + alpha R cos(tau + phi): max at tau = -phi, min at pi - phi */
+    double tau = w == 0 ? -phi : M_PI - phi;
+    struct map_state st = {.phase = model_reduce_phase(tau, 0), .periods = 0, .s = w,
+                           .v = w == 0 ? vin : -vin};
+    return st;
+}
+
+static void check_chatter(int w)
+{
+    struct model_params p = model_paper_params();
+    double v0 = 1e-3;
+    struct map_state st = chatter_start(&p, w, v0), nx;
+    double a = model_free_accel(p.alpha, p.beta, p.gamma, st.phase);
+    double t_acc = 2 * p.r * v0 / (fabs(a) * (1 - p.r));
+    double elapsed = 0;
+    struct map_step_info info;
+    int n;
+    for (n = 0; n < 10000; n++) {
+        enum map_status s = map_step(&p, p.alpha, &st, &nx, &info);
+        CHECK(s == MAP_OK || s == MAP_STUCK);
+        if (s == MAP_STUCK)
+            break;
+        CHECK_INT(nx.s, w); /* chatter stays on its wall */
+        elapsed += info.delta;
+        st = nx;
+    }
+    CHECK_MSG(n < 10000, "no sticking after %d impacts", n);
+    /* impacts before the switch (map.h): arrival speeds fall by r per
+     * impact from v0 until below MAP_CHATTER_V or until the bounce height
+     * r^2 v^2 / 2|a| is within MAP_CHATTER_HEIGHT of the wall */
+    double v_switch = fmax(MAP_CHATTER_V, sqrt(2 * MAP_CHATTER_HEIGHT * fabs(a)) / p.r);
+    int expect_n = (int)ceil(log(v_switch / v0) / log(p.r));
+    CHECK_MSG(abs(n - expect_n) <= 3, "chatter impacts %d, expected about %d", n, expect_n);
+    /* contact begins at about the accumulation time 2 r v0 / (a (1 - r)) */
+    double stick_start = elapsed + (info.launch_phase - info.stick_time - st.phase);
+    CHECK_MSG(fabs(stick_start - t_acc) < 0.03 * t_acc,
+              "sticking after %.6g, accumulation time %.6g", stick_start, t_acc);
+    /* release: where a(tau) changes sign, pulling away from the wall */
+    double ar = model_free_accel(p.alpha, p.beta, p.gamma, info.launch_phase);
+    CHECK_NEAR(ar, 0, 1e-9);
+    double after = model_free_accel(p.alpha, p.beta, p.gamma, info.launch_phase + 1e-3);
+    CHECK(w == 0 ? after < 0 : after > 0);
+    double before = model_free_accel(p.alpha, p.beta, p.gamma, info.launch_phase - 1e-3);
+    CHECK(w == 0 ? before > 0 : before < 0);
+    CHECK(info.stick_time > 0);
+    /* and the flight after the release leaves the wall and ends on an impact */
+    CHECK(fabs(nx.v) > 0);
+}
+
+TEST(finder_chatter_at_upper_wall_ends_in_sticking)
+{
+    check_chatter(0);
+}
+
+TEST(finder_chatter_at_lower_wall_ends_in_sticking)
+{
+    check_chatter(-1);
+}
+
+TEST(finder_sticks_forever_when_gamma_dominates)
+{
+    /* gamma > alpha sqrt(1 + beta^2): a(tau) > 0 always, the tooth ends
+     * pressed on s = 0 for good, and the map must say so, not spin */
+    struct model_params p = model_paper_params();
+    p.alpha = 0.05;
+    struct map_state ic = {.phase = 1.0, .s = -0.5, .v = 0.0}, st, nx;
+    struct map_step_info info;
+    CHECK(map_first_impact(&p, p.alpha, &ic, &st, &info) == MAP_OK);
+    enum map_status s = MAP_OK;
+    int n;
+    for (n = 0; n < 100000 && (s == MAP_OK || s == MAP_STUCK); n++) {
+        s = map_step(&p, p.alpha, &st, &nx, &info);
+        st = nx;
+    }
+    CHECK_INT(s, MAP_STUCK_FOREVER);
+    CHECK_INT(st.s, 0);
+}
+
+TEST(finder_work_is_bounded_on_extreme_inputs)
+{
+    /* none of these may hang: each returns some status promptly */
+    struct model_params p = model_paper_params();
+    double alphas[] = {0, 1e-9, 1e3, 1e6};
+    double betas[] = {1e-9, 1e-3, 10, 1000};
+    double gammas[] = {0, -5, 5, 1e3};
+    int n = 0;
+    for (int i = 0; i < 4; i++)
+        for (int j = 0; j < 4; j++)
+            for (int k = 0; k < 4; k++) {
+                p.alpha = alphas[i];
+                p.beta = betas[j];
+                p.gamma = gammas[k];
+                struct map_state ic = {.phase = 0.3, .s = -0.5, .v = 0.1}, st, nx;
+                struct map_step_info info;
+                if (map_first_impact(&p, p.alpha, &ic, &st, &info) != MAP_OK)
+                    continue;
+                for (int m = 0; m < 50; m++) {
+                    enum map_status s = map_step(&p, p.alpha, &st, &nx, &info);
+                    CHECK(info.steps <= MAP_MAX_STEPS);
+                    if (s != MAP_OK && s != MAP_STUCK)
+                        break;
+                    st = nx;
+                }
+                n++;
+            }
+    CHECK(n > 0);
+}
+
+TEST(finder_start_on_wall_moving_in_is_an_immediate_impact)
+{
+    struct model_params p = model_paper_params();
+    struct map_state ic = {.phase = 2.0, .s = 0, .v = 1e-7}, nx;
+    struct map_step_info info;
+    CHECK(map_first_impact(&p, p.alpha, &ic, &nx, &info) == MAP_OK);
+    CHECK_NEAR(nx.phase, 2.0, 0);
+    CHECK_INT(nx.s, 0);
+    /* a start on the wall moving away with a tiny speed is a short flight
+     * back to the same wall when the acceleration pushes in */
+    double phi = atan2(1.0, p.beta);
+    double tau = model_reduce_phase(-phi, 0);
+    double a = model_free_accel(p.alpha, p.beta, p.gamma, tau);
+    double t, v;
+    int wall, steps;
+    CHECK(map_find_impact(&p, p.alpha, tau, 0, -1e-6, &t, &v, &wall, &steps) == MAP_OK);
+    CHECK_INT(wall, 0);
+    CHECK_MSG(fabs(t - 2e-6 / a) < 1e-3 * 2e-6 / a, "return after %.6g, expected %.6g", t, 2e-6 / a);
+    CHECK_NEAR(v, 1e-6, 1e-9);
+}
