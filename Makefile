@@ -50,36 +50,48 @@ build/.deps-ok:
 deps: build/.deps-ok
 
 # --- plain build ------------------------------------------------------------
+# V=1 shows the full commands
+Q := $(if $(V),,@)
+
 $(OBJ_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
 
 ./rattle: $(call objs,$(OBJ_DIR),$(SRC))
-	$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
 
 build/test_unit: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(TEST_SRC))
-	$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
 
 build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
-	$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
 
 # --- ASan + UBSan ----------------------------------------------------------
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -O1 $(ASAN_FLAGS) -MMD -MP -c $< -o $@
+	@$(if $(Q),echo "  CC asan $<")
+	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
-	$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
 $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
-	$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- TSan (threads: engine, jobs) --------------------------------------------
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
-	$(CC) $(CFLAGS_ALL) -O1 $(TSAN_FLAGS) -MMD -MP -c $< -o $@
+	@$(if $(Q),echo "  CC tsan $<")
+	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(TSAN_FLAGS) -MMD -MP -c $< -o $@
 $(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(LIB_SRC) $(TEST_SRC))
-	$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- entry points -------------------------------------------------------------
 run: ./rattle

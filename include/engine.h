@@ -31,6 +31,54 @@
  * impacts carry the label ENGINE_LABEL_UNKNOWN, then the index of the
  * attractor whose cycle the impact is near (attr_proximity), or
  * ENGINE_LABEL_NONE.
+ *
+ * ---- Additions by the engine implementation (compatible: nothing above
+ * ---- was changed or removed) ----
+ *
+ * DETERMINISM.  The orbit is orbit_init(p, sigma, seed, stream 0, s0, v0,
+ * tau0, lyapunov 1): the impacts published for a (parameters, seed, ic) are
+ * bit for bit those of orbit_advance on such an orbit, whatever the speed,
+ * the pauses, the clears or how often the UI syncs.  Commands that change
+ * the trajectory take effect between chunks.
+ *
+ * EPOCHS.  Each epoch restarts the impact numbering (engine_impact.n counts
+ * from 1 in the epoch), the running Lyapunov estimates (a fresh QR frame:
+ * the orbit's lyap is re-initialised) and the density histogram.  The
+ * published ring is NOT emptied by a new epoch (impacts carry their epoch,
+ * so views can mark the change); ENGINE_CLEAR empties it.  Sigma changes
+ * start an epoch but keep the attractors (they are those of the noiseless
+ * map); seed, ic and reset restart the orbit from the initial condition.
+ *
+ * LABEL TOLERANCE.  An impact is labelled with attractor k when a point of
+ * k's cycle on the same wall is within engine_config.label_tol (default
+ * ENGINE_LABEL_TOL = 1e-3) in max(|dv|, |dphase|) (attr_proximity).  The
+ * attractors are found with attr_find at the current alpha, beta, gamma,
+ * r, seed 1, ENGINE_ATTR_SAMPLES samples of at most ENGINE_ATTR_MAX_IMPACTS
+ * impacts each (attr.h defaults otherwise), on a second worker thread; a
+ * result for parameters that have changed meanwhile is dropped, and only
+ * the newest request is computed (requests coalesce).
+ *
+ * PUBLISHING RATE.  While running, the engine appends impacts to a private
+ * staging buffer and publishes at most every ENGINE_PUBLISH_INTERVAL
+ * seconds (and whenever it is about to sleep, after commands, after a
+ * step), so per-impact bookkeeping takes no lock.  The wake pipe gets one
+ * byte per publication that follows a drain (engine_sync drains it), so
+ * the pipe never fills; both ends are O_NONBLOCK and close-on-exec.
+ *
+ * DENSITY HISTOGRAM.  Per epoch, the impact section is binned on an
+ * ENGINE_HIST_W x ENGINE_HIST_H grid: column ix = floor(tau_mod / 2pi * W),
+ * row iy = floor((v - vmin) / (vmax - vmin) * H) (row 0 is the lowest v),
+ * counts in hist[iy * W + ix].  The v range is engine_config.hist_vmin /
+ * hist_vmax (default [-2.5, 2.5], which holds the section for alpha in
+ * [1.5, 2.5] at the paper's beta, gamma, r); impacts outside it are
+ * counted in hist_outside.  ENGINE_SET_HIST_RANGE changes the range (and
+ * empties the histogram).  engine_sync copies the histogram (W*H*4 bytes)
+ * only when its generation changed.
+ *
+ * THREADS AND SIGNALS.  The engine thread and the attractor worker block
+ * every signal; only the UI's thread handles them.  engine_send, engine_sync
+ * and engine_barrier may be called from any thread (each view struct by one
+ * thread at a time).
  */
 #ifndef RATTLE_ENGINE_H
 #define RATTLE_ENGINE_H
@@ -45,6 +93,18 @@
 #define ENGINE_LABEL_UNKNOWN (-10)   /* attractors not known yet */
 #define ENGINE_LABEL_NONE (-1)       /* not near any known attractor */
 
+/* Additions (see the comment above). */
+#define ENGINE_QUEUE_CAP 256         /* commands waiting at most; then engine_send says -1 */
+#define ENGINE_LABEL_TOL 1e-3        /* default proximity tolerance for labels */
+#define ENGINE_ATTR_SAMPLES 200      /* attr_find samples on a parameter change */
+#define ENGINE_ATTR_MAX_IMPACTS 5000 /* attr_find budget per sample */
+#define ENGINE_PUBLISH_INTERVAL 0.002 /* s: publish at most this often when flat out */
+#define ENGINE_HIST_W 256            /* density histogram columns (tau_mod in [0, 2pi)) */
+#define ENGINE_HIST_H 128            /* density histogram rows (v in [hist_vmin, hist_vmax)) */
+#define ENGINE_HIST_VMIN (-2.5)
+#define ENGINE_HIST_VMAX 2.5
+#define ENGINE_SPEED_MIN 1.0         /* paced speeds below this are raised to it */
+
 struct engine_config {
     struct model_params p;
     double sigma;
@@ -54,6 +114,11 @@ struct engine_config {
     int paused;          /* start paused */
     int ring_capacity;   /* impacts kept for the views (default 1 << 16) */
     int find_attractors; /* run attr_find on parameter changes (default 1) */
+    /* additions; engine_default_config sets them, and a zero means the default */
+    double label_tol;    /* ENGINE_LABEL_TOL */
+    double hist_vmin, hist_vmax; /* ENGINE_HIST_VMIN, ENGINE_HIST_VMAX (both 0: default) */
+    int attr_samples;    /* ENGINE_ATTR_SAMPLES */
+    int attr_max_impacts; /* ENGINE_ATTR_MAX_IMPACTS */
 };
 
 void engine_default_config(struct engine_config *cfg);
@@ -68,7 +133,9 @@ enum engine_cmd_kind {
     ENGINE_RESET,        /* restart from the initial condition, same seed */
     ENGINE_CLEAR,        /* empty the published ring and histograms */
     ENGINE_SET_SPEED,    /* x[0] impacts per second, ENGINE_SPEED_MAX flat out */
-    ENGINE_QUIT          /* used by engine_destroy */
+    ENGINE_QUIT,         /* used by engine_destroy */
+    /* additions */
+    ENGINE_SET_HIST_RANGE /* x[0] = vmin < x[1] = vmax: histogram v range (empties it) */
 };
 
 struct engine_cmd {
@@ -115,6 +182,21 @@ struct engine_view {
     /* the ring: the newest `count` impacts, oldest first at ring[(head + i) % cap] */
     struct engine_impact *ring;
     int cap, count, head;
+    /* additions */
+    double label_tol;        /* the proximity tolerance of the labels */
+    uint64_t attr_generation; /* changes whenever attrs / attr_ready change */
+    uint64_t missed;         /* impacts this view never saw (more than cap per sync) */
+    /* density histogram of this epoch (allocated by engine_view_init):
+     * hist[iy * ENGINE_HIST_W + ix], see the comment at the top */
+    uint32_t *hist;
+    uint64_t hist_generation; /* changes whenever hist changes */
+    double hist_vmin, hist_vmax;
+    uint64_t hist_total;     /* impacts counted in bins */
+    uint64_t hist_outside;   /* impacts of the epoch outside the v range */
+    uint32_t hist_max;       /* largest bin count */
+    /* engine bookkeeping, not for views: impacts published before the
+     * newest one copied (all time), and the clear count seen */
+    uint64_t sync_seq, sync_clears;
 };
 
 struct engine;
@@ -124,13 +206,19 @@ struct engine;
 struct engine *engine_create(const struct engine_config *cfg, const char **err);
 void engine_destroy(struct engine *e);
 
+/* Returns 0 when queued, -1 when the queue is full (ENGINE_QUEUE_CAP), and
+ * (addition) -2 for a value the engine would refuse, which is not queued:
+ * alpha < 0, beta <= 0, 0 < r < 1 violated, sigma outside [0, 1), an ic
+ * with s0 outside [-1, 0], a negative speed, an empty histogram range, any
+ * non-finite number, an unknown kind. */
 int engine_send(struct engine *e, const struct engine_cmd *cmd);
 
 /* Readable (one byte per publication, drained by engine_sync) when new data
  * was published. */
 int engine_wake_fd(const struct engine *e);
 
-/* Allocates v's ring with capacity cap (>= 1) and zeroes the rest. */
+/* Allocates v's ring with capacity cap (>= 1) and zeroes the rest
+ * (addition: also allocates the histogram, zeroed).  engine_view_free frees both. */
 void engine_view_init(struct engine_view *v, int cap);
 void engine_view_free(struct engine_view *v);
 
@@ -141,5 +229,10 @@ int engine_sync(struct engine *e, struct engine_view *v);
 /* Blocks until the engine has applied every command sent so far and
  * published (for tests and for --frames runs). */
 void engine_barrier(struct engine *e);
+
+/* (Addition, for tests.)  hold = 1: after its current chunk the engine
+ * stops advancing and stops taking commands (so the queue can fill);
+ * hold = 0 releases it.  engine_barrier must not be called while held. */
+void engine_test_hold(struct engine *e, int hold);
 
 #endif

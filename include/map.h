@@ -108,7 +108,8 @@ static inline int map_wall_of(double v) { return v > 0 ? 0 : -1; }
 /* Analytic Jacobian of the step pre -> next in coordinates (v, tau), for a
  * step without sticking (MODEL.md, implicit function theorem):
  *     J = [[dv'/dv, dv'/dtau], [dtau'/dv, dtau'/dtau]].
- * Its determinant is r^2 e^{-beta Delta} |v_n| / |v_{n+1}|.  For a step with
+ * Its determinant is r^2 e^{-beta Delta} v_n / v_{n+1} (MODEL.md gives the
+ * magnitude; the sign is negative when the impact changes walls).  For a step with
  * sticking the map is locally constant and J is set to zero; returns -1 then
  * (and for a non-finite result), 0 otherwise. */
 int map_jacobian(const struct model_params *p, double alpha_eff,
