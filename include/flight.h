@@ -40,6 +40,7 @@ struct flight_point {
     double acc;    /* s''(t) */
     double jerk;   /* s'''(t) */
     double E;      /* e^{-beta t} */
+    double sn, cs; /* sin and cos of theta0 + t */
 };
 
 void flight_init(struct flight *f, double alpha, double beta, double gamma,

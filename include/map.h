@@ -80,6 +80,10 @@ struct map_step_info {
     double launch_s;     /* its launch position */
     int steps;           /* finder steps used */
     enum map_status status;
+    /* by-products for map_jacobian (valid when trig_valid): sin and cos of
+     * the launch phase, sin of the arrival phase, e^{-beta Delta} */
+    int trig_valid;
+    double sin_launch, cos_launch, sin_arrival, E_arrival;
 };
 
 /* Impact n -> impact n+1 with effective amplitude alpha_eff (alpha of p is

@@ -84,6 +84,8 @@ void flight_eval(const struct flight *f, double t, struct flight_point *out)
     out->acc = -f->alpha * sn - bcE;
     out->jerk = -f->alpha * cs + f->beta * bcE;
     out->E = E;
+    out->sn = sn;
+    out->cs = cs;
 }
 
 double flight_bound_acc(const struct flight *f, double E_at_t)

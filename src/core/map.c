@@ -60,8 +60,16 @@ static int clear_of(double d, double w, double K, double h)
 
 /* The march of a flight from time t0 (the flight's state there must lie
  * inside the gap).  On MAP_OK: *t_imp, *v_imp, *wall of the first impact. */
+/* Where the march ended: the last evaluated point and the offset from it
+ * to the located impact (for the Jacobian's by-products). */
+struct march_end {
+    struct flight_point pt;
+    double u;
+};
+
 static enum map_status march(const struct flight *f, double t0, double t_max,
-                             double *t_imp, double *v_imp, int *wall, int *steps)
+                             double *t_imp, double *v_imp, int *wall, int *steps,
+                             struct march_end *end)
 {
     struct flight_point pt;
     double t = t0, h = H_FIRST;
@@ -79,11 +87,15 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
         if (hit != -2) {
             /* One Newton correction of the time (d/v, second order small). */
             double d = hit == 0 ? d_up : d_lo;
-            double speed = fabs(v);
+            double speed = fabs(v), dt = 0;
             if (speed > 1e-8 && d > 0) {
-                double dt = d / speed;
+                dt = d / speed;
                 t += dt;
                 v += pt.acc * dt;
+            }
+            if (end) {
+                end->pt = pt;
+                end->u = dt;
             }
             *t_imp = t;
             *v_imp = v;
@@ -134,6 +146,10 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
                 *t_imp = t + u;
                 *v_imp = v + u * (pt.acc + 0.5 * u * pt.jerk);
                 *wall = w_app;
+                if (end) {
+                    end->pt = pt;
+                    end->u = u;
+                }
                 *steps = k + 1;
                 return MAP_OK;
             }
@@ -170,7 +186,7 @@ enum map_status map_find_impact(const struct model_params *p, double alpha_eff,
         return MAP_BAD_INPUT;
     struct flight f;
     flight_init(&f, alpha_eff, p->beta, p->gamma, phase, s0, v0);
-    return march(&f, 0.0, MAP_MAX_FLIGHT, t_impact, v_impact, wall, steps);
+    return march(&f, 0.0, MAP_MAX_FLIGHT, t_impact, v_impact, wall, steps, 0);
 }
 
 /* Does the free acceleration a push a tooth at rest into wall w? */
@@ -217,7 +233,7 @@ static enum map_status fly_from_rest(const struct flight *f, int w, double t_max
     double A = -f->alpha * f->sin0 - f->beta * f->c;            /* s'' at 0 */
     int away = w == 0 ? (A < 0 || (A <= 1e-15 && B < 0)) : (A > 0 || (A >= -1e-15 && B > 0));
     if (!away)
-        return march(f, 0.0, t_max, t_imp, v_imp, wall, steps);
+        return march(f, 0.0, t_max, t_imp, v_imp, wall, steps, 0);
     double u;
     if (fabs(A) > 1e-15) {
         /* accelerating away already: the second-order term leads */
@@ -229,7 +245,7 @@ static enum map_status fly_from_rest(const struct flight *f, int w, double t_max
     u = dmin(u, dmin(0.5, 1.0 / sqrt(M))); /* far wall: M u^2/2 < 1/2 */
     if (u < DEPART_MIN)
         u = DEPART_MIN;
-    return march(f, u, t_max, t_imp, v_imp, wall, steps);
+    return march(f, u, t_max, t_imp, v_imp, wall, steps, 0);
 }
 
 static enum map_status finish(const struct map_state *from, double launch_abs,
@@ -261,11 +277,14 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
         return MAP_BAD_INPUT;
     const double beta = p->beta, gamma = p->gamma, r = p->r;
     int w = pre->s > -0.5 ? 0 : -1;
-    double a = model_free_accel(alpha_eff, beta, gamma, pre->phase);
     double vin = fabs(pre->v);
     /* chatter: slow arrival while pushed in; also when the next bounce
-     * would stay within a few wall tolerances of the wall */
-    int chatter = pushes_into(w, a) &&
+     * would stay within a few wall tolerances of the wall.  |a| is at most
+     * alpha sqrt(1 + beta^2) + |gamma|, so a fast arrival needs no a. */
+    double a_max = fabs(alpha_eff) * sqrt(1.0 + beta * beta) + fabs(gamma);
+    int slow = vin < MAP_CHATTER_V || r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * a_max;
+    double a = slow ? model_free_accel(alpha_eff, beta, gamma, pre->phase) : 0.0;
+    int chatter = slow && pushes_into(w, a) &&
                   (vin < MAP_CHATTER_V || r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * fabs(a));
     struct flight f;
     double t_imp = 0, v_imp = 0;
@@ -314,12 +333,21 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     info->launch_v = vout;
     info->launch_s = w;
     info->status = MAP_OK;
-    st = march(&f, 0.0, MAP_MAX_FLIGHT, &t_imp, &v_imp, &wall, &steps);
+    struct march_end end;
+    st = march(&f, 0.0, MAP_MAX_FLIGHT, &t_imp, &v_imp, &wall, &steps, &end);
     info->steps = steps;
     if (st != MAP_OK) {
         info->status = st;
         return st;
     }
+    /* sin and e^{-beta t} at the impact from the last evaluated point, by
+     * Taylor over the tiny offset u (|u| <~ 1e-7: error ~u^3) */
+    double u = end.u;
+    info->trig_valid = 1;
+    info->sin_launch = f.sin0;
+    info->cos_launch = f.cos0;
+    info->sin_arrival = end.pt.sn + u * (end.pt.cs - 0.5 * u * end.pt.sn);
+    info->E_arrival = end.pt.E * (1.0 - p->beta * u * (1.0 - 0.5 * p->beta * u));
     return finish(pre, pre->phase, t_imp, v_imp, wall, next, info);
 }
 
@@ -349,7 +377,7 @@ enum map_status map_first_impact(const struct model_params *p, double alpha_eff,
     double t_imp, v_imp;
     int wall, steps;
     flight_init(&f, alpha_eff, p->beta, p->gamma, ph, ic->s, ic->v);
-    enum map_status st = march(&f, 0.0, MAP_MAX_FLIGHT, &t_imp, &v_imp, &wall, &steps);
+    enum map_status st = march(&f, 0.0, MAP_MAX_FLIGHT, &t_imp, &v_imp, &wall, &steps, 0);
     info->steps = steps;
     info->status = st;
     if (st != MAP_OK)
@@ -368,10 +396,25 @@ int map_jacobian(const struct model_params *p, double alpha_eff,
     const double al = alpha_eff, be = p->beta, r = p->r;
     const double gob = p->gamma / be;
     double D = info->delta;
-    double em = expm1(-be * D);
-    double E = 1.0 + em, phi1 = -em / be;
-    double s0 = sin(pre->phase), c0 = cos(pre->phase);
-    double s1 = sin(next->phase);
+    double E, phi1, s0, c0, s1;
+    if (info->trig_valid) {
+        E = info->E_arrival;
+        phi1 = (1.0 - E) / be; /* Delta is not short here: no cancellation */
+        s0 = info->sin_launch;
+        c0 = info->cos_launch;
+        s1 = info->sin_arrival;
+        if (be * D < 1e-3) {
+            double em = expm1(-be * D);
+            phi1 = -em / be;
+        }
+    } else {
+        double em = expm1(-be * D);
+        E = 1.0 + em;
+        phi1 = -em / be;
+        s0 = sin(pre->phase);
+        c0 = cos(pre->phase);
+        s1 = sin(next->phase);
+    }
     double w = r * pre->v + al * c0 + gob;
     double v1 = next->v;
     /* implicit function theorem on G(tau'; v, tau) = s(tau') - wall = 0 */
