@@ -44,15 +44,15 @@ enum {
 /* The text describing the common options, for --help screens. */
 #define CLI_COMMON_HELP                                                        \
     "Model options (defaults: the paper's):\n"                                 \
-    "  --alpha A   driving amplitude (1.985), >= 0\n"                           \
+    "  --alpha A   driving amplitude (1.985), 0 .. 1e6\n"                       \
     "  --beta B    damping (0.1), > 0\n"                                       \
-    "  --gamma G   oil-splash torque (0.1)\n"                                  \
+    "  --gamma G   oil-splash torque (0.1), -1e6 .. 1e6\n"                     \
     "  --r R       restitution (0.95), 0 < r < 1\n"                            \
     "  --sigma S   parametric noise level (0), 0 <= sigma < 1\n"               \
     "  --seed N    noise seed (1), 0 .. 2^64-1\n"                              \
     "  --s0 S      initial position (-0.5), -1 <= s0 <= 0\n"                   \
-    "  --v0 V      initial velocity (0.5)\n"                                   \
-    "  --tau0 T    initial phase (1.0)\n"
+    "  --v0 V      initial velocity (0.5), -1e6 .. 1e6\n"                      \
+    "  --tau0 T    initial phase (1.0), -1e9 .. 1e9\n"
 
 struct cli_common {
     struct model_params p;

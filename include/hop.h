@@ -30,8 +30,15 @@
  *     a hop are COMPLETED and enter the mean, its standard error and the
  *     histogram; the residence open at the end of the run is censored and
  *     reported apart (open_label, open_length).
- * Default K = HOP_DEFAULT_CONFIRM = 5 (one period of the 5-impact cycles A
- * and B), default tol = HOP_DEFAULT_TOL.
+ * Default K = HOP_DEFAULT_CONFIRM = 10 (two periods of the 5-impact cycles
+ * A and B, about one e-fold of their contraction, lambda = -0.114 per
+ * impact), default tol = HOP_DEFAULT_TOL = 0.1 (at sigma = 0.005 about 5%
+ * of the impacts of a noisy orbit on A lie farther than 0.1 from A's cycle,
+ * rarely 10 in a row).  Why K = 10: at sigma = 0.01 the lengths of runs of
+ * equal labels have a gap between chance passes (< 8 impacts) and
+ * residences (> 60); any K in the gap gives the same hops.  Above about
+ * sigma = 0.02 the gap closes (noise-sustained chaotic transient): hop
+ * counts there depend on K and tol, time fractions much less.
  * Time fractions: impacts in stays on X / impacts, and transient / impacts;
  * they sum to 1.
  *
@@ -67,7 +74,7 @@
 #define HOP_MAX_ATTR ATTR_MAX
 #define HOP_NONE (-1)               /* proximity label: near no attractor */
 #define HOP_DEFAULT_TOL 0.1         /* in v and in phase (max norm) */
-#define HOP_DEFAULT_CONFIRM 5       /* K: one period of A and B */
+#define HOP_DEFAULT_CONFIRM 10      /* K: two periods of A and B */
 #define HOP_HIST_PER_OCTAVE 2
 #define HOP_HIST_BINS 64            /* up to 2^32 impacts */
 
@@ -178,7 +185,9 @@ struct hop_grid {
     int nv, nphase;                 /* cells per wall: nv x nphase */
     double vmax;                    /* wall 0: v in (0, vmax]; wall -1: v in [-vmax, 0) */
     int max_impacts;                /* classification budget per cell */
-    int8_t *cell;                   /* [wall 0/1][iv][iphase]: label, or HOP_BASIN_UNCERTAIN if unfilled */
+    int8_t *cell;                   /* [wall 0 / wall -1][iv][iphase]: attractor index,
+                                       HOP_BASIN_UNCERTAIN (centre reached none),
+                                       or -6 (not filled yet) */
 };
 
 /* Allocates a grid (all cells unfilled).  nv, nphase in [2, 4096], vmax > 0.

@@ -6,7 +6,9 @@
  * Gram-Schmidt on the 2x2 product, lambda_i = (1/N) sum ln |R_n[i][i]|.
  * In two dimensions this is exact bookkeeping: ln|R00| + ln|R11| =
  * ln|det J_n| at every step, so the sum of exponents tests the Jacobian
- * against the identity lambda1 + lambda2 = 2 ln r - beta <Delta>.
+ * against the identity lambda1 + lambda2 = 2 ln r - beta <Delta>, which holds
+ * over N impacts up to the boundary term (1/N) ln|v_first / v_last| (the
+ * product of |v_n| / |v_{n+1}| telescopes).
  * A step with sticking has J = 0 (the contact forgets the state); such
  * steps are counted and left out of the averages (lambda -> -inf there:
  * a sticking orbit is superstable).

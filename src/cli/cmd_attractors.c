@@ -29,6 +29,9 @@
 
 #define ATTRS_MAX_SAMPLES 10000000LL   /* 1e7 initial conditions */
 #define ATTRS_MAX_IMPACTS 100000000LL  /* 1e8 impacts per sample */
+/* Below this budget no cycle can be detected (cycle_detect needs a history of
+ * 2 qmax = 64 impacts) and the tail exponent is meaningless. */
+#define ATTRS_MIN_IMPACTS 100LL
 #define ATTRS_MAX_V 1e6                /* |vmin|, |vmax| */
 
 enum { OPT_JSON = CLI_OPT_FIRST_FREE, OPT_SAMPLES, OPT_VMIN, OPT_VMAX, OPT_MAX_IMPACTS };
@@ -52,7 +55,7 @@ static void usage(FILE *f)
           "  --samples N       initial conditions (400), 1 .. 1e7\n"
           "  --vmin V          lowest v0 (-3), -1e6 .. 1e6, below --vmax\n"
           "  --vmax V          highest v0 (3), -1e6 .. 1e6, above --vmin\n"
-          "  --max-impacts N   impact budget per sample (20000), 1 .. 1e8\n"
+          "  --max-impacts N   impact budget per sample (20000), 100 .. 1e8\n"
           "  --s0 S            the section (-0.5), -1 <= s0 <= 0\n"
           "  --seed N          seed of the sampled initial conditions (1)\n"
           "  -h, --help        this text\n"
@@ -219,7 +222,8 @@ int cli_attractors_main(int argc, char **argv)
                 return 2;
             break;
         case OPT_MAX_IMPACTS:
-            if (cli_parse_count(cmd, "max-impacts", optarg, 1, ATTRS_MAX_IMPACTS, &n))
+            if (cli_parse_count(cmd, "max-impacts", optarg, ATTRS_MIN_IMPACTS, ATTRS_MAX_IMPACTS,
+                                &n))
                 return 2;
             cfg.max_impacts = (int)n;
             break;

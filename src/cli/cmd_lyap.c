@@ -15,7 +15,9 @@
  *    "mean_flight":..,"sticking":K}
  * or, with --series, CSV `n,lambda1,lambda2` of the running estimates every
  * --every impacts (n counts impacts after the transient; the last impact
- * is always written).  Bad input: exit 2, stdout empty.  An orbit that ends
+ * is always written).  With --transient 0 the first impact (the flight from
+ * the initial condition) has no Jacobian, so N - 1 steps are counted.
+ * Bad input: exit 2, stdout empty.  An orbit that ends
  * early (stuck forever, stalled) exits 1 with a message on stderr.
  */
 #include <math.h>

@@ -1,8 +1,192 @@
-/* cmd_merge.c: placeholder until the subcommand is written. */
+/* cmd_merge.c: `rattle merge TILE...`, joining basin tiles (rattle basin
+ * --tile K/N) into exactly the outputs of a single run. */
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "basin.h"
 #include "cli.h"
+#include "xalloc.h"
+
+static const char *const CMD = "merge";
+
+static void usage(void)
+{
+    printf("usage: rattle merge TILE... [options]\n"
+           "Joins the tile files of one basin grid (rattle basin --tile K/N --out TILE)\n"
+           "into the outputs a single run would have written, byte for byte (the JSON\n"
+           "\"seconds\" is the sum over the tiles).  The tiles must agree on the grid,\n"
+           "the parameters and the attractors, and cover the grid exactly once.\n\n"
+           "  --out F.pgm|F.ppm image, grey per label / one colour per attractor\n"
+           "  --csv FILE|-      per cell: v0,tau0,label,impacts\n"
+           "  --json            summary on stdout (the default when nothing else is asked)\n"
+           "  --box N           basin-entropy box side in cells (5)\n"
+           "  --quiet           accepted for symmetry with rattle basin\n");
+}
+
+/* 0 when a and b are tiles of the same grid and run. */
+static int same_run(const struct basin_map *a, const struct basin_map *b, const char **what)
+{
+    const struct basin_spec *s = &a->spec, *t = &b->spec;
+    if (s->width != t->width || s->height != t->height || s->v0_lo != t->v0_lo ||
+        s->v0_hi != t->v0_hi || s->tau0_lo != t->tau0_lo || s->tau0_hi != t->tau0_hi ||
+        s->s0 != t->s0) {
+        *what = "grid";
+        return -1;
+    }
+    const struct basin_meta *m = &a->meta, *n = &b->meta;
+    if (m->p.alpha != n->p.alpha || m->p.beta != n->p.beta || m->p.gamma != n->p.gamma ||
+        m->p.r != n->p.r || s->max_impacts != t->max_impacts ||
+        m->attr_samples != n->attr_samples || m->attr_seed != n->attr_seed) {
+        *what = "parameters";
+        return -1;
+    }
+    if (m->nattr != n->nattr) {
+        *what = "attractors";
+        return -1;
+    }
+    for (int k = 0; k < m->nattr; k++)
+        if (strcmp(m->attr_label[k], n->attr_label[k]) || strcmp(m->attr_id[k], n->attr_id[k])) {
+            *what = "attractors";
+            return -1;
+        }
+    return 0;
+}
+
+enum { OPT_OUT = CLI_OPT_FIRST_FREE, OPT_CSV, OPT_JSON, OPT_BOX, OPT_QUIET, OPT_HELP };
 
 int cli_merge_main(int argc, char **argv)
 {
-    (void)argc;
-    return cli_bad(argv[0], "not built yet");
+    static const struct option longopts[] = {
+        {"out", required_argument, 0, OPT_OUT},
+        {"csv", required_argument, 0, OPT_CSV},
+        {"json", no_argument, 0, OPT_JSON},
+        {"box", required_argument, 0, OPT_BOX},
+        {"quiet", no_argument, 0, OPT_QUIET},
+        {"help", no_argument, 0, OPT_HELP},
+        {0, 0, 0, 0},
+    };
+    const char *out = 0, *csv = 0;
+    int json = 0;
+    long long box = BASIN_DEFAULT_BOX;
+    /* getopt_long permutes: options may come before or after the tiles,
+     * which are left in argv[optind..] */
+    const char **files = xcalloc((size_t)argc + 1, sizeof *files);
+    int nfiles = 0, opt;
+    while ((opt = getopt_long(argc, argv, ":", longopts, 0)) != -1) {
+        int rc = 0;
+        switch (opt) {
+        case OPT_OUT: out = optarg; break;
+        case OPT_CSV: csv = optarg; break;
+        case OPT_JSON: json = 1; break;
+        case OPT_BOX: rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box); break;
+        case OPT_QUIET: break;
+        case OPT_HELP: usage(); free(files); return 0;
+        default: free(files); return cli_unknown_option(CMD, argc, argv);
+        }
+        if (rc) {
+            free(files);
+            return 2;
+        }
+    }
+    while (optind < argc)
+        files[nfiles++] = argv[optind++];
+    int status = 2;
+    struct basin_map *tiles = 0;
+    int *tk = 0, nread = 0;
+    char err[512];
+    if (nfiles == 0) {
+        cli_bad(CMD, "no tile files given (see rattle merge --help)");
+        goto done;
+    }
+    if (out && basin_image_format(out) < 0) {
+        cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
+        goto done;
+    }
+    if (csv && json && strcmp(csv, "-") == 0) {
+        cli_bad(CMD, "--csv - and --json both want stdout (choose one)");
+        goto done;
+    }
+    if (!out && !csv)
+        json = 1;
+    tiles = xcalloc((size_t)nfiles, sizeof *tiles);
+    tk = xcalloc((size_t)nfiles, sizeof *tk);
+    int n0 = 0;
+    for (int f = 0; f < nfiles; f++) {
+        FILE *fp = fopen(files[f], "r");
+        if (!fp) {
+            cli_bad(CMD, "cannot read '%s': %s", files[f], strerror(errno));
+            goto done;
+        }
+        int k, n;
+        int rc = basin_tile_read(fp, &tiles[f], &k, &n, err, sizeof err);
+        fclose(fp);
+        if (rc != 0) {
+            cli_bad(CMD, "'%s': not a valid tile: %s", files[f], err);
+            goto done;
+        }
+        nread++;
+        tk[f] = k;
+        const char *what;
+        if (f == 0) {
+            n0 = n;
+        } else if (n != n0) {
+            cli_bad(CMD, "'%s' is a tile of %d, '%s' of %d", files[f], n, files[0], n0);
+            goto done;
+        } else if (same_run(&tiles[0], &tiles[f], &what) != 0) {
+            cli_bad(CMD, "'%s' and '%s' differ in their %s", files[0], files[f], what);
+            goto done;
+        }
+        for (int g = 0; g < f; g++)
+            if (tk[g] == k) {
+                cli_bad(CMD, "tile %d/%d given twice ('%s' and '%s')", k, n, files[g], files[f]);
+                goto done;
+            }
+    }
+    for (int k = 1; k <= n0; k++) {
+        int found = 0;
+        for (int f = 0; f < nfiles; f++)
+            found |= tk[f] == k;
+        if (!found) {
+            cli_bad(CMD, "tile %d/%d is missing", k, n0);
+            goto done;
+        }
+    }
+    const struct basin_spec *spec = &tiles[0].spec;
+    if (box > spec->width || box > spec->height) {
+        cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", box,
+                spec->width < spec->height ? spec->width : spec->height);
+        goto done;
+    }
+    struct basin_outputs outs = {.image = out, .csv = csv, .json = json};
+    if (basin_outputs_open(&outs, err, sizeof err) != 0) {
+        cli_bad(CMD, "%s", err);
+        goto done;
+    }
+    struct basin_map map;
+    basin_map_alloc(&map, spec, 0, spec->height);
+    map.meta = tiles[0].meta;
+    map.seconds = 0;
+    size_t W = (size_t)spec->width;
+    for (int f = 0; f < nfiles; f++) {
+        const struct basin_map *t = &tiles[f];
+        memcpy(map.code + (size_t)t->row0 * W, t->code, (size_t)t->rows * W);
+        memcpy(map.impacts + (size_t)t->row0 * W, t->impacts, (size_t)t->rows * W * sizeof *t->impacts);
+        map.seconds += t->seconds;
+    }
+    if (basin_outputs_write(&outs, &map, (int)box, err, sizeof err) != 0) {
+        fprintf(stderr, "rattle %s: %s\n", CMD, err);
+        status = 1;
+    } else {
+        status = 0;
+    }
+    basin_map_free(&map);
+done:
+    for (int f = 0; f < nread; f++)
+        basin_map_free(&tiles[f]);
+    free(tiles);
+    free(tk);
+    free(files);
+    return status;
 }

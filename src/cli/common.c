@@ -54,7 +54,9 @@ int cli_parse_count(const char *cmd, const char *opt, const char *arg, long long
     int ok = arg && *arg && (arg[0] == '-' || arg[0] == '+' || (arg[0] >= '0' && arg[0] <= '9'));
     if (ok) {
         x = strtoll(arg, &end, 10);
-        ok = end != arg && *end == '\0' && errno == 0;
+        ok = end != arg && *end == '\0';
+        if (ok && errno == ERANGE)
+            return cli_bad(cmd, "--%s '%s': out of range (allowed: %lld to %lld)", opt, arg, min, max);
     }
     if (!ok)
         return cli_bad(cmd, "--%s '%s': not a whole number (allowed: %lld to %lld)", opt,
@@ -73,7 +75,9 @@ int cli_parse_u64(const char *cmd, const char *opt, const char *arg, uint64_t *o
     unsigned long long x = 0;
     if (ok) {
         x = strtoull(arg, &end, 10);
-        ok = *end == '\0' && errno == 0;
+        ok = *end == '\0';
+        if (ok && errno == ERANGE)
+            return cli_bad(cmd, "--%s '%s': out of range (allowed: 0 to 18446744073709551615)", opt, arg);
     }
     if (!ok)
         return cli_bad(cmd, "--%s '%s': not a whole number (allowed: 0 to 18446744073709551615)",

@@ -263,7 +263,15 @@ int attr_find(const struct model_params *p, const struct attr_config *cfg,
         snprintf(a->label, sizeof a->label, "chaotic");
         a->count = outcome_chaos;
         chaos_spectrum(p, cfg->s0, chaos_v0, chaos_tau0, cfg->max_impacts, a->lyap);
-        out->chaotic_index = out->n++;
+        if (!(a->lyap[0] > ATTR_CHAOS_LYAP)) {
+            /* the long run settled after all: not a chaotic attractor; its
+             * samples count as unresolved (a larger budget would tell) */
+            out->unresolved += outcome_chaos;
+            outcome_chaos = 0;
+            memset(a, 0, sizeof *a);
+        } else {
+            out->chaotic_index = out->n++;
+        }
     }
     out->samples = cfg->samples;
     for (int k = 0; k < out->n; k++) {

@@ -1,0 +1,1034 @@
+/* engine.c: the live trajectory on its own thread; contract in
+ * include/engine.h.
+ *
+ * Threads and locks (redis bio.c style, STYLE.md habit 11):
+ *   qlock  the command queue, the barrier counters and the engine's wake-up
+ *          flags; the engine thread sleeps on qcond (paused: no timeout;
+ *          paced: until the next impact is due), barrier callers on bcond.
+ *   plock  everything published: status, the shared ring, the histogram,
+ *          the attractor set, the generation.  Held only to copy.
+ *   alock  the attractor worker's request and result; it sleeps on acond.
+ * Lock order: no thread ever holds two of them at once, except that
+ * engine_sync holds only plock; so there is no order to get wrong.
+ *
+ * Hot path: orbit_advance, then the impact is written into the private
+ * staging buffer (label by proximity, histogram bin index precomputed);
+ * publish() moves the staging buffer into the shared ring under plock at
+ * most every ENGINE_PUBLISH_INTERVAL.
+ */
+#include "engine.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <math.h>
+#include <pthread.h>
+#include <signal.h>
+#include <stdatomic.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "lyap.h"
+#include "orbit.h"
+#include "xalloc.h"
+
+#define DEFAULT_RING (1 << 16)
+/* Staging capacity: more than one publication interval flat out (about
+ * 2e6 impacts/s * 2 ms = 4000); when full it is published early. */
+#define STAGE_CAP 16384
+/* The measured impacts/s is recomputed over windows at least this long. */
+#define IPS_WINDOW 0.5
+/* A paced engine that falls more than this far behind (seconds of impacts)
+ * forgets the backlog instead of racing to catch up. */
+#define PACE_MAX_LAG 0.25
+/* A paced engine sleeps at least this long (s), so that at high paced
+ * speeds it runs chunks rather than waking for every impact. */
+#define PACE_MIN_SLEEP 0.001
+/* Histogram bin of an impact outside the v range. */
+#define BIN_OUTSIDE UINT32_MAX
+#define HIST_CELLS (ENGINE_HIST_W * ENGINE_HIST_H)
+
+/* The status part of what is published (copied into engine_view). */
+struct status {
+    struct model_params p;
+    double sigma;
+    uint64_t seed;
+    double s0, v0, tau0;
+    int paused;
+    double speed;
+    uint32_t epoch;
+    uint64_t n, total, stick_count;
+    double ips;
+    double lyap[2];
+    double identity;
+    int status;
+    int current_label;
+};
+
+struct engine {
+    struct engine_config cfg;       /* the current settings (engine thread) */
+    pthread_t thread, attr_thread;
+    int attr_started;
+    int wake_rd, wake_wr;
+
+    /* --- qlock --- */
+    pthread_mutex_t qlock;
+    pthread_cond_t qcond, bcond;
+    struct engine_cmd q[ENGINE_QUEUE_CAP];
+    int qhead, qcount;
+    uint64_t barrier_req, barrier_done;
+    int quit, held, exited;
+    int attr_pending;               /* the worker has a result */
+
+    /* --- alock --- */
+    pthread_mutex_t alock;
+    pthread_cond_t acond;
+    struct model_params areq_p;
+    uint64_t areq_id, adone_id;
+    int aquit;
+    struct attr_set *ares;          /* the newest result (heap: ~40 KB) */
+    uint64_t ares_id;
+    int ares_ok, ares_new;
+    struct attr_set *awork;         /* the worker's scratch */
+
+    /* --- plock: published --- */
+    pthread_mutex_t plock;
+    uint64_t gen;
+    struct status ps;
+    struct engine_impact *pring;
+    int pcap, pcount;               /* the newest pcount impacts end at pseq */
+    uint64_t pseq;                  /* impacts ever published into pring */
+    uint64_t pclears;
+    uint32_t *phist;
+    uint64_t phist_gen, phist_total, phist_outside;
+    uint32_t phist_max;
+    double phist_vmin, phist_vmax;
+    struct attr_set *pattrs;
+    int pattr_ready;
+    uint64_t pattr_gen;
+    int wake_pending;               /* a byte is in the pipe, not yet drained */
+
+    /* --- engine thread only --- */
+    struct orbit o;
+    int alive;                      /* orbit still running (status OK / STUCK) */
+    uint32_t epoch;
+    uint64_t epoch_start;           /* o.n at the epoch's start */
+    uint64_t total;
+    int paused;
+    uint64_t steps_pending;
+    double speed;
+    double pace_t0;                 /* pacing: impacts counted from this time */
+    uint64_t pace_done;
+    double ips, ips_t0;
+    uint64_t ips_n0;
+    double last_pub;
+    struct engine_impact *stage;
+    uint32_t *stage_bin;
+    int nstage;
+    int dirty;                      /* something to publish besides the staging */
+    struct attr_set *attrs;         /* the attractors in use (valid if attr_ok) */
+    int attr_ok;
+    uint64_t attr_want;             /* id of the request for the current params */
+    int last_label;
+    double hist_vmin, hist_vmax, hist_scale;
+};
+
+/* ------------------------------------------------------------------ time */
+
+static double now_mono(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static struct timespec abs_time(double t)
+{
+    struct timespec ts;
+    double s = floor(t);
+    ts.tv_sec = (time_t)s;
+    ts.tv_nsec = (long)((t - s) * 1e9);
+    if (ts.tv_nsec >= 1000000000L) {
+        ts.tv_sec++;
+        ts.tv_nsec -= 1000000000L;
+    }
+    return ts;
+}
+
+/* ---------------------------------------------------------------- config */
+
+void engine_default_config(struct engine_config *cfg)
+{
+    memset(cfg, 0, sizeof *cfg);
+    cfg->p = model_paper_params();
+    cfg->sigma = 0;
+    cfg->seed = 1;
+    cfg->s0 = -0.5;
+    cfg->v0 = 0.5;
+    cfg->tau0 = 1.0;
+    cfg->speed = ENGINE_SPEED_MAX;
+    cfg->paused = 0;
+    cfg->ring_capacity = DEFAULT_RING;
+    cfg->find_attractors = 1;
+    cfg->label_tol = ENGINE_LABEL_TOL;
+    cfg->hist_vmin = ENGINE_HIST_VMIN;
+    cfg->hist_vmax = ENGINE_HIST_VMAX;
+    cfg->attr_samples = ENGINE_ATTR_SAMPLES;
+    cfg->attr_max_impacts = ENGINE_ATTR_MAX_IMPACTS;
+}
+
+static int ic_ok(double s0, double v0, double tau0)
+{
+    return isfinite(s0) && isfinite(v0) && isfinite(tau0) && s0 >= -1 && s0 <= 0;
+}
+
+static int speed_ok(double x) { return isfinite(x) && x >= 0; }
+
+static int range_ok(double lo, double hi) { return isfinite(lo) && isfinite(hi) && lo < hi; }
+
+/* ------------------------------------------------------------ publishing */
+
+static void wake_ui(struct engine *e)
+{
+    char b = 1;
+    ssize_t w;
+    do
+        w = write(e->wake_wr, &b, 1);
+    while (w < 0 && errno == EINTR);
+    /* EAGAIN: the pipe is full, the UI is woken anyway */
+}
+
+static void fill_status(struct engine *e, struct status *s)
+{
+    s->p = e->o.p;
+    s->sigma = e->o.sigma;
+    s->seed = e->cfg.seed;
+    s->s0 = e->cfg.s0;
+    s->v0 = e->cfg.v0;
+    s->tau0 = e->cfg.tau0;
+    s->paused = e->paused;
+    s->speed = e->speed;
+    s->epoch = e->epoch;
+    s->n = e->o.n - e->epoch_start;
+    s->total = e->total;
+    s->stick_count = e->o.stick_count;
+    s->ips = e->paused || !e->alive ? 0 : e->ips;
+    lyap_exponents(&e->o.lyap, s->lyap);
+    double md = lyap_mean_delta(&e->o.lyap);
+    s->identity = isfinite(md) ? 2 * log(e->o.p.r) - e->o.p.beta * md : (double)NAN;
+    s->status = (int)e->o.status;
+    s->current_label = e->last_label;
+}
+
+/* Moves the staging buffer into the shared ring and histogram and
+ * publishes the status; wakes the UI. */
+static void publish(struct engine *e)
+{
+    struct status s;
+    fill_status(e, &s);
+    int k = e->nstage;
+    int first = k > e->pcap ? k - e->pcap : 0;
+    pthread_mutex_lock(&e->plock);
+    /* ring: only the newest pcap of the staged impacts can survive */
+    int slot = (int)((e->pseq + (uint64_t)first) % (uint64_t)e->pcap);
+    for (int i = first; i < k; i++) {
+        e->pring[slot] = e->stage[i];
+        if (++slot == e->pcap)
+            slot = 0;
+    }
+    e->pseq += (uint64_t)k;
+    e->pcount = e->pcount + k > e->pcap ? e->pcap : e->pcount + k;
+    /* histogram: every staged impact counts */
+    if (k) {
+        uint32_t hmax = e->phist_max;
+        uint64_t outside = 0;
+        for (int i = 0; i < k; i++) {
+            uint32_t b = e->stage_bin[i];
+            if (b == BIN_OUTSIDE) {
+                outside++;
+            } else {
+                uint32_t c = ++e->phist[b];
+                if (c > hmax)
+                    hmax = c;
+            }
+        }
+        e->phist_outside += outside;
+        e->phist_total += (uint64_t)k - outside;
+        e->phist_max = hmax;
+        e->phist_gen++;
+    }
+    e->ps = s;
+    e->gen++;
+    int need_wake = !e->wake_pending;
+    e->wake_pending = 1;
+    pthread_mutex_unlock(&e->plock);
+    if (need_wake)
+        wake_ui(e);
+    e->nstage = 0;
+    e->dirty = 0;
+    e->last_pub = now_mono();
+}
+
+/* Empties the shared histogram (a new epoch, a clear, a new range).  The
+ * staging buffer must have been published first. */
+static void reset_hist(struct engine *e)
+{
+    pthread_mutex_lock(&e->plock);
+    memset(e->phist, 0, sizeof e->phist[0] * HIST_CELLS);
+    e->phist_total = e->phist_outside = 0;
+    e->phist_max = 0;
+    e->phist_vmin = e->hist_vmin;
+    e->phist_vmax = e->hist_vmax;
+    e->phist_gen++;
+    pthread_mutex_unlock(&e->plock);
+}
+
+static void publish_attrs(struct engine *e)
+{
+    pthread_mutex_lock(&e->plock);
+    e->pattr_ready = e->attr_ok;
+    if (e->attr_ok)
+        *e->pattrs = *e->attrs;
+    e->pattr_gen++;
+    pthread_mutex_unlock(&e->plock);
+}
+
+/* ------------------------------------------------------ attractor worker */
+
+static void *attr_main(void *arg)
+{
+    struct engine *e = arg;
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, 0);
+    struct attr_config ac = attr_default_config();
+    ac.samples = e->cfg.attr_samples;
+    ac.max_impacts = e->cfg.attr_max_impacts;
+    pthread_mutex_lock(&e->alock);
+    for (;;) {
+        while (!e->aquit && e->areq_id == e->adone_id)
+            pthread_cond_wait(&e->acond, &e->alock);
+        if (e->aquit)
+            break;
+        uint64_t id = e->areq_id;
+        struct model_params p = e->areq_p;
+        pthread_mutex_unlock(&e->alock);
+        int rc = attr_find(&p, &ac, e->awork);
+        pthread_mutex_lock(&e->alock);
+        e->adone_id = id;
+        if (id != e->areq_id)
+            continue; /* stale: the parameters changed meanwhile */
+        struct attr_set *t = e->ares;
+        e->ares = e->awork;
+        e->awork = t;
+        e->ares_id = id;
+        e->ares_ok = rc == 0;
+        e->ares_new = 1;
+        pthread_mutex_unlock(&e->alock);
+        pthread_mutex_lock(&e->qlock);
+        e->attr_pending = 1;
+        pthread_cond_signal(&e->qcond);
+        pthread_mutex_unlock(&e->qlock);
+        pthread_mutex_lock(&e->alock);
+    }
+    pthread_mutex_unlock(&e->alock);
+    return 0;
+}
+
+/* The parameters changed: forget the attractors, ask for new ones. */
+static void request_attrs(struct engine *e)
+{
+    int had = e->attr_ok;
+    e->attr_ok = 0;
+    e->last_label = ENGINE_LABEL_UNKNOWN;
+    if (e->attr_started) {
+        pthread_mutex_lock(&e->alock);
+        e->areq_p = e->o.p;
+        e->attr_want = ++e->areq_id;
+        pthread_cond_signal(&e->acond);
+        pthread_mutex_unlock(&e->alock);
+    }
+    if (had || e->attr_started)
+        publish_attrs(e);
+}
+
+/* Takes the worker's result if it is for the current parameters. */
+static void collect_attrs(struct engine *e)
+{
+    int got = 0;
+    pthread_mutex_lock(&e->alock);
+    if (e->ares_new) {
+        e->ares_new = 0;
+        if (e->ares_id == e->attr_want && e->ares_ok) {
+            struct attr_set *t = e->attrs;
+            e->attrs = e->ares;
+            e->ares = t;
+            got = 1;
+        }
+    }
+    pthread_mutex_unlock(&e->alock);
+    if (got) {
+        e->attr_ok = 1;
+        publish_attrs(e);
+    }
+}
+
+/* ------------------------------------------------------------- the orbit */
+
+/* Restarts pacing and the impacts-per-second window (resume, speed). */
+static void pace_restart(struct engine *e, double t)
+{
+    e->pace_t0 = t;
+    e->pace_done = 0;
+    e->ips_t0 = t;
+    e->ips_n0 = e->total;
+}
+
+static void begin_epoch(struct engine *e)
+{
+    e->epoch++;
+    e->epoch_start = e->o.n;
+    lyap_init(&e->o.lyap);
+    reset_hist(e);
+    e->dirty = 1;
+}
+
+/* Restarts the orbit from the configured initial condition and seed. */
+static void restart(struct engine *e)
+{
+    struct model_params p = e->o.p;
+    double sigma = e->o.sigma;
+    orbit_init(&e->o, &p, sigma, e->cfg.seed, 0, e->cfg.s0, e->cfg.v0, e->cfg.tau0, 1);
+    e->alive = 1;
+    e->last_label = e->attr_ok ? ENGINE_LABEL_NONE : ENGINE_LABEL_UNKNOWN;
+    begin_epoch(e);
+    pace_restart(e, now_mono());
+}
+
+static void apply(struct engine *e, const struct engine_cmd *c)
+{
+    double t = now_mono();
+    switch (c->kind) {
+    case ENGINE_SET_ALPHA:
+        orbit_set_alpha(&e->o, c->x[0]);
+        begin_epoch(e);
+        request_attrs(e);
+        break;
+    case ENGINE_SET_BETA:
+        e->o.p.beta = c->x[0];
+        begin_epoch(e);
+        request_attrs(e);
+        break;
+    case ENGINE_SET_GAMMA:
+        e->o.p.gamma = c->x[0];
+        begin_epoch(e);
+        request_attrs(e);
+        break;
+    case ENGINE_SET_R:
+        e->o.p.r = c->x[0];
+        begin_epoch(e);
+        request_attrs(e);
+        break;
+    case ENGINE_SET_SIGMA:
+        orbit_set_sigma(&e->o, c->x[0]);
+        begin_epoch(e);
+        break;
+    case ENGINE_SET_SEED:
+        e->cfg.seed = c->u;
+        restart(e);
+        break;
+    case ENGINE_SET_IC:
+        e->cfg.s0 = c->x[0];
+        e->cfg.v0 = c->x[1];
+        e->cfg.tau0 = c->x[2];
+        restart(e);
+        break;
+    case ENGINE_PAUSE:
+        e->paused = 1;
+        e->dirty = 1;
+        break;
+    case ENGINE_RESUME:
+        e->paused = 0;
+        e->steps_pending = 0;
+        pace_restart(e, t);
+        e->dirty = 1;
+        break;
+    case ENGINE_TOGGLE_PAUSE:
+        e->paused = !e->paused;
+        e->steps_pending = 0;
+        pace_restart(e, t);
+        e->dirty = 1;
+        break;
+    case ENGINE_STEP:
+        e->paused = 1;
+        e->steps_pending++;
+        e->dirty = 1;
+        break;
+    case ENGINE_RESET:
+        restart(e);
+        break;
+    case ENGINE_CLEAR:
+        pthread_mutex_lock(&e->plock);
+        e->pcount = 0;
+        e->pclears++;
+        pthread_mutex_unlock(&e->plock);
+        reset_hist(e);
+        e->dirty = 1;
+        break;
+    case ENGINE_SET_SPEED:
+        e->speed = c->x[0] > 0 && c->x[0] < ENGINE_SPEED_MIN ? ENGINE_SPEED_MIN : c->x[0];
+        pace_restart(e, t);
+        e->dirty = 1;
+        break;
+    case ENGINE_SET_HIST_RANGE:
+        e->hist_vmin = c->x[0];
+        e->hist_vmax = c->x[1];
+        e->hist_scale = ENGINE_HIST_H / (e->hist_vmax - e->hist_vmin);
+        reset_hist(e);
+        e->dirty = 1;
+        break;
+    case ENGINE_QUIT:
+        break; /* handled when dequeued */
+    }
+}
+
+/* The label of a pre-impact state: the previous label's attractor is tried
+ * first (consecutive impacts are usually on the same one); the result is
+ * that of attr_proximity whenever the cycles are more than 2 tol apart. */
+static int label_of(struct engine *e, const struct map_state *x)
+{
+    if (!e->attr_ok)
+        return ENGINE_LABEL_UNKNOWN;
+    const struct attr_set *s = e->attrs;
+    int k = e->last_label;
+    if (k >= 0 && k < s->n && s->a[k].kind == ATTR_PERIODIC &&
+        cycle_distance(&s->a[k].cyc, x) <= e->cfg.label_tol)
+        return k;
+    return attr_proximity(s, x, e->cfg.label_tol);
+}
+
+/* Runs up to k impacts into the staging buffer; returns how many ran. */
+static int run_impacts(struct engine *e, int k)
+{
+    if (k > STAGE_CAP - e->nstage)
+        k = STAGE_CAP - e->nstage;
+    struct orbit *o = &e->o;
+    int i;
+    for (i = 0; i < k; i++) {
+        struct orbit_impact im;
+        enum map_status st = orbit_advance(o, &im);
+        if (st != MAP_OK && st != MAP_STUCK) {
+            e->alive = 0;
+            e->dirty = 1;
+            break;
+        }
+        struct engine_impact *x = &e->stage[e->nstage];
+        struct map_state ms = {.phase = im.tau_mod, .periods = 0,
+                               .s = (double)im.wall, .v = im.v};
+        int lab = label_of(e, &ms);
+        e->last_label = lab;
+        x->n = o->n - e->epoch_start;
+        x->epoch = e->epoch;
+        x->wall = (int8_t)im.wall;
+        x->stuck = (int8_t)im.stuck;
+        x->label = (int16_t)lab;
+        x->tau_mod = im.tau_mod;
+        x->v = im.v;
+        x->alpha_eff = im.alpha_eff;
+        x->launch_phase = o->info.launch_phase;
+        x->launch_s = o->info.launch_s;
+        x->launch_v = o->info.launch_v;
+        x->delta = im.delta;
+        if (o->lyap.steps) {
+            double inv = 1.0 / (double)o->lyap.steps;
+            x->lyap[0] = o->lyap.sum[0] * inv;
+            x->lyap[1] = o->lyap.sum[1] * inv;
+        } else {
+            x->lyap[0] = x->lyap[1] = (double)NAN;
+        }
+        double fy = (im.v - e->hist_vmin) * e->hist_scale;
+        uint32_t bin = BIN_OUTSIDE;
+        if (fy >= 0 && fy < ENGINE_HIST_H) {
+            int ix = (int)(im.tau_mod * (ENGINE_HIST_W / MODEL_TWO_PI));
+            if (ix >= ENGINE_HIST_W)
+                ix = ENGINE_HIST_W - 1;
+            bin = (uint32_t)((int)fy * ENGINE_HIST_W + ix);
+        }
+        e->stage_bin[e->nstage] = bin;
+        e->nstage++;
+    }
+    e->total += (uint64_t)i;
+    return i;
+}
+
+/* How many impacts to run now (0: sleep); *wake gets the time the next
+ * impact is due when pacing (0 if none is). */
+static int budget(struct engine *e, double t, double *wake)
+{
+    *wake = 0;
+    if (!e->alive)
+        return 0;
+    if (e->steps_pending)
+        return 1;
+    if (e->paused)
+        return 0;
+    if (e->speed <= ENGINE_SPEED_MAX)
+        return ENGINE_CHUNK;
+    double due = (t - e->pace_t0) * e->speed - (double)e->pace_done;
+    if (due > PACE_MAX_LAG * e->speed + ENGINE_CHUNK) {
+        pace_restart(e, t);
+        due = 1;
+    }
+    if (due >= 1)
+        return due > ENGINE_CHUNK ? ENGINE_CHUNK : (int)due;
+    *wake = e->pace_t0 + (double)(e->pace_done + 1) / e->speed;
+    if (*wake < t + PACE_MIN_SLEEP)
+        *wake = t + PACE_MIN_SLEEP; /* let fast paced runs work in chunks */
+    return 0;
+}
+
+static void update_ips(struct engine *e, double t)
+{
+    if (t - e->ips_t0 >= IPS_WINDOW) {
+        e->ips = (double)(e->total - e->ips_n0) / (t - e->ips_t0);
+        e->ips_t0 = t;
+        e->ips_n0 = e->total;
+    }
+}
+
+static void *engine_main(void *arg)
+{
+    struct engine *e = arg;
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, 0);
+    struct engine_cmd local[ENGINE_QUEUE_CAP];
+    e->ips_t0 = now_mono();
+    publish(e);
+    pthread_mutex_lock(&e->qlock);
+    for (;;) {
+        if (e->quit)
+            break;
+        if (e->held) {
+            pthread_cond_wait(&e->qcond, &e->qlock);
+            continue;
+        }
+        /* commands, in order; a step is an ordering point: the commands
+         * after it wait until its impact has run */
+        if ((e->qcount || e->attr_pending) && (e->steps_pending == 0 || !e->alive)) {
+            int n = 0, quit = 0;
+            while (n < e->qcount) {
+                local[n] = e->q[(e->qhead + n) % ENGINE_QUEUE_CAP];
+                if (local[n++].kind == ENGINE_STEP)
+                    break;
+            }
+            e->qhead = (e->qhead + n) % ENGINE_QUEUE_CAP;
+            e->qcount -= n;
+            int attr = e->attr_pending;
+            e->attr_pending = 0;
+            pthread_mutex_unlock(&e->qlock);
+            if (e->nstage)
+                publish(e); /* the old epoch's impacts first */
+            for (int i = 0; i < n && !quit; i++) {
+                if (local[i].kind == ENGINE_QUIT)
+                    quit = 1;
+                else
+                    apply(e, &local[i]);
+            }
+            if (attr)
+                collect_attrs(e);
+            publish(e);
+            pthread_mutex_lock(&e->qlock);
+            if (quit)
+                e->quit = 1;
+            continue;
+        }
+        if (e->barrier_req != e->barrier_done && (e->steps_pending == 0 || !e->alive)) {
+            /* (pending steps are part of the commands a barrier waits for) */
+            uint64_t req = e->barrier_req;
+            pthread_mutex_unlock(&e->qlock);
+            publish(e);
+            pthread_mutex_lock(&e->qlock);
+            e->barrier_done = req;
+            pthread_cond_broadcast(&e->bcond);
+            continue;
+        }
+        double t = now_mono(), wake;
+        int k = budget(e, t, &wake);
+        if (k == 0) {
+            /* publish before sleeping, unless a paced engine will be up
+             * again within the publication interval */
+            int soon = wake > 0 && wake - t < ENGINE_PUBLISH_INTERVAL &&
+                       t - e->last_pub < ENGINE_PUBLISH_INTERVAL;
+            if (e->dirty || (e->nstage && !soon)) {
+                pthread_mutex_unlock(&e->qlock);
+                if (!e->alive || e->paused)
+                    e->ips = 0;
+                publish(e);
+                pthread_mutex_lock(&e->qlock);
+                continue; /* re-check: something may have arrived */
+            }
+            if (wake > 0) {
+                struct timespec ts = abs_time(wake);
+                pthread_cond_timedwait(&e->qcond, &e->qlock, &ts);
+            } else {
+                pthread_cond_wait(&e->qcond, &e->qlock);
+            }
+            continue;
+        }
+        pthread_mutex_unlock(&e->qlock);
+        int ran = run_impacts(e, k);
+        t = now_mono();
+        if (e->speed > ENGINE_SPEED_MAX && !e->steps_pending)
+            e->pace_done += (uint64_t)ran;
+        update_ips(e, t);
+        if (e->steps_pending) {
+            e->steps_pending--;
+            publish(e);
+        } else if (t - e->last_pub >= ENGINE_PUBLISH_INTERVAL ||
+                   e->nstage > STAGE_CAP - ENGINE_CHUNK || !e->alive) {
+            publish(e);
+        }
+        pthread_mutex_lock(&e->qlock);
+    }
+    pthread_mutex_unlock(&e->qlock);
+    publish(e);
+    pthread_mutex_lock(&e->qlock);
+    e->exited = 1;
+    pthread_cond_broadcast(&e->bcond);
+    pthread_mutex_unlock(&e->qlock);
+    return 0;
+}
+
+/* ---------------------------------------------------------------- public */
+
+static int set_nonblock(int fd)
+{
+    int fl = fcntl(fd, F_GETFL);
+    int fd_fl = fcntl(fd, F_GETFD);
+    if (fl < 0 || fd_fl < 0)
+        return -1;
+    if (fcntl(fd, F_SETFL, fl | O_NONBLOCK) < 0 || fcntl(fd, F_SETFD, fd_fl | FD_CLOEXEC) < 0)
+        return -1;
+    return 0;
+}
+
+static void init_sync(struct engine *e)
+{
+    pthread_condattr_t ca;
+    pthread_condattr_init(&ca);
+    pthread_condattr_setclock(&ca, CLOCK_MONOTONIC);
+    pthread_mutex_init(&e->qlock, 0);
+    pthread_cond_init(&e->qcond, &ca);
+    pthread_cond_init(&e->bcond, 0);
+    pthread_mutex_init(&e->alock, 0);
+    pthread_cond_init(&e->acond, 0);
+    pthread_mutex_init(&e->plock, 0);
+    pthread_condattr_destroy(&ca);
+}
+
+static void free_engine(struct engine *e)
+{
+    pthread_mutex_destroy(&e->qlock);
+    pthread_cond_destroy(&e->qcond);
+    pthread_cond_destroy(&e->bcond);
+    pthread_mutex_destroy(&e->alock);
+    pthread_cond_destroy(&e->acond);
+    pthread_mutex_destroy(&e->plock);
+    if (e->wake_rd >= 0)
+        close(e->wake_rd);
+    if (e->wake_wr >= 0)
+        close(e->wake_wr);
+    free(e->pring);
+    free(e->phist);
+    free(e->pattrs);
+    free(e->ares);
+    free(e->awork);
+    free(e->attrs);
+    free(e->stage);
+    free(e->stage_bin);
+    free(e);
+}
+
+struct engine *engine_create(const struct engine_config *cfg, const char **err)
+{
+    const char *why = 0;
+    struct engine_config c = *cfg;
+    if (c.ring_capacity == 0)
+        c.ring_capacity = DEFAULT_RING;
+    if (c.label_tol == 0)
+        c.label_tol = ENGINE_LABEL_TOL;
+    if (c.hist_vmin == 0 && c.hist_vmax == 0) {
+        c.hist_vmin = ENGINE_HIST_VMIN;
+        c.hist_vmax = ENGINE_HIST_VMAX;
+    }
+    if (c.attr_samples == 0)
+        c.attr_samples = ENGINE_ATTR_SAMPLES;
+    if (c.attr_max_impacts == 0)
+        c.attr_max_impacts = ENGINE_ATTR_MAX_IMPACTS;
+    if (model_params_check(&c.p, &why) != 0)
+        ;
+    else if (!(c.sigma >= 0 && c.sigma < 1))
+        why = "sigma must be in [0, 1)";
+    else if (!ic_ok(c.s0, c.v0, c.tau0))
+        why = "the initial condition needs -1 <= s0 <= 0 and finite v0, tau0";
+    else if (!speed_ok(c.speed))
+        why = "speed must be >= 0 (0: flat out)";
+    else if (c.ring_capacity < 1 || c.ring_capacity > (1 << 26))
+        why = "ring_capacity must be in 1 .. 2^26";
+    else if (!(c.label_tol > 0) || !isfinite(c.label_tol))
+        why = "label_tol must be > 0";
+    else if (!range_ok(c.hist_vmin, c.hist_vmax))
+        why = "the histogram range needs hist_vmin < hist_vmax";
+    else if (c.attr_samples < 1 || c.attr_max_impacts < 1)
+        why = "attr_samples and attr_max_impacts must be >= 1";
+    if (why) {
+        if (err)
+            *err = why;
+        return 0;
+    }
+    struct engine *e = xcalloc(1, sizeof *e);
+    e->cfg = c;
+    e->wake_rd = e->wake_wr = -1;
+    init_sync(e);
+    int fds[2];
+    if (pipe(fds) != 0 || (e->wake_rd = fds[0], e->wake_wr = fds[1], 0) ||
+        set_nonblock(fds[0]) != 0 || set_nonblock(fds[1]) != 0) {
+        if (err)
+            *err = "cannot create the wake pipe";
+        free_engine(e);
+        return 0;
+    }
+    e->pcap = c.ring_capacity;
+    e->pring = xcalloc((size_t)e->pcap, sizeof *e->pring);
+    e->phist = xcalloc(HIST_CELLS, sizeof *e->phist);
+    e->pattrs = xcalloc(1, sizeof *e->pattrs);
+    e->ares = xcalloc(1, sizeof *e->ares);
+    e->awork = xcalloc(1, sizeof *e->awork);
+    e->attrs = xcalloc(1, sizeof *e->attrs);
+    e->stage = xcalloc(STAGE_CAP, sizeof *e->stage);
+    e->stage_bin = xcalloc(STAGE_CAP, sizeof *e->stage_bin);
+    orbit_init(&e->o, &c.p, c.sigma, c.seed, 0, c.s0, c.v0, c.tau0, 1);
+    e->alive = 1;
+    e->paused = c.paused;
+    e->speed = c.speed > 0 && c.speed < ENGINE_SPEED_MIN ? ENGINE_SPEED_MIN : c.speed;
+    e->epoch = 0;
+    e->last_label = ENGINE_LABEL_UNKNOWN;
+    e->hist_vmin = e->phist_vmin = c.hist_vmin;
+    e->hist_vmax = e->phist_vmax = c.hist_vmax;
+    e->hist_scale = ENGINE_HIST_H / (c.hist_vmax - c.hist_vmin);
+    pace_restart(e, now_mono());
+
+    /* threads start with every signal blocked (the caller's mask is restored) */
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    if (c.find_attractors) {
+        e->areq_p = c.p;
+        e->attr_want = e->areq_id = 1;
+        e->attr_started = pthread_create(&e->attr_thread, 0, attr_main, e) == 0;
+    }
+    int rc = pthread_create(&e->thread, 0, engine_main, e);
+    pthread_sigmask(SIG_SETMASK, &old, 0);
+    if (rc != 0) {
+        if (e->attr_started) {
+            pthread_mutex_lock(&e->alock);
+            e->aquit = 1;
+            pthread_cond_signal(&e->acond);
+            pthread_mutex_unlock(&e->alock);
+            pthread_join(e->attr_thread, 0);
+        }
+        if (err)
+            *err = "cannot start the engine thread";
+        free_engine(e);
+        return 0;
+    }
+    return e;
+}
+
+void engine_destroy(struct engine *e)
+{
+    if (!e)
+        return;
+    pthread_mutex_lock(&e->qlock);
+    e->quit = 1;
+    e->held = 0;
+    pthread_cond_signal(&e->qcond);
+    pthread_mutex_unlock(&e->qlock);
+    pthread_join(e->thread, 0);
+    if (e->attr_started) {
+        pthread_mutex_lock(&e->alock);
+        e->aquit = 1;
+        pthread_cond_signal(&e->acond);
+        pthread_mutex_unlock(&e->alock);
+        pthread_join(e->attr_thread, 0);
+    }
+    free_engine(e);
+}
+
+static int cmd_valid(const struct engine_cmd *c)
+{
+    double x = c->x[0];
+    switch (c->kind) {
+    case ENGINE_SET_ALPHA: return isfinite(x) && x >= 0;
+    case ENGINE_SET_BETA: return isfinite(x) && x > 0;
+    case ENGINE_SET_GAMMA: return isfinite(x);
+    case ENGINE_SET_R: return isfinite(x) && x > 0 && x < 1;
+    case ENGINE_SET_SIGMA: return isfinite(x) && x >= 0 && x < 1;
+    case ENGINE_SET_IC: return ic_ok(c->x[0], c->x[1], c->x[2]);
+    case ENGINE_SET_SPEED: return speed_ok(x);
+    case ENGINE_SET_HIST_RANGE: return range_ok(c->x[0], c->x[1]);
+    case ENGINE_SET_SEED:
+    case ENGINE_PAUSE:
+    case ENGINE_RESUME:
+    case ENGINE_TOGGLE_PAUSE:
+    case ENGINE_STEP:
+    case ENGINE_RESET:
+    case ENGINE_CLEAR:
+    case ENGINE_QUIT:
+        return 1;
+    }
+    return 0;
+}
+
+int engine_send(struct engine *e, const struct engine_cmd *cmd)
+{
+    if (!cmd_valid(cmd))
+        return -2;
+    pthread_mutex_lock(&e->qlock);
+    if (e->qcount == ENGINE_QUEUE_CAP) {
+        pthread_mutex_unlock(&e->qlock);
+        return -1;
+    }
+    e->q[(e->qhead + e->qcount) % ENGINE_QUEUE_CAP] = *cmd;
+    e->qcount++;
+    pthread_cond_signal(&e->qcond);
+    pthread_mutex_unlock(&e->qlock);
+    return 0;
+}
+
+int engine_wake_fd(const struct engine *e) { return e->wake_rd; }
+
+void engine_view_init(struct engine_view *v, int cap)
+{
+    memset(v, 0, sizeof *v);
+    if (cap < 1)
+        cap = 1;
+    v->ring = xcalloc((size_t)cap, sizeof *v->ring);
+    v->cap = cap;
+    v->hist = xcalloc(HIST_CELLS, sizeof *v->hist);
+    v->current_label = ENGINE_LABEL_UNKNOWN;
+}
+
+void engine_view_free(struct engine_view *v)
+{
+    free(v->ring);
+    free(v->hist);
+    v->ring = 0;
+    v->hist = 0;
+    v->cap = v->count = v->head = 0;
+}
+
+int engine_sync(struct engine *e, struct engine_view *v)
+{
+    /* drain first: a publication after our copy below finds wake_pending
+     * clear and writes a fresh byte, so no wake-up is lost */
+    char buf[64];
+    while (read(e->wake_rd, buf, sizeof buf) > 0)
+        ;
+    pthread_mutex_lock(&e->plock);
+    e->wake_pending = 0;
+    if (v->generation == e->gen) {
+        pthread_mutex_unlock(&e->plock);
+        return 0;
+    }
+    const struct status *s = &e->ps;
+    v->generation = e->gen;
+    v->p = s->p;
+    v->sigma = s->sigma;
+    v->seed = s->seed;
+    v->s0 = s->s0;
+    v->v0 = s->v0;
+    v->tau0 = s->tau0;
+    v->paused = s->paused;
+    v->speed = s->speed;
+    v->epoch = s->epoch;
+    v->n = s->n;
+    v->total = s->total;
+    v->stick_count = s->stick_count;
+    v->ips = s->ips;
+    v->lyap[0] = s->lyap[0];
+    v->lyap[1] = s->lyap[1];
+    v->identity = s->identity;
+    v->status = s->status;
+    v->current_label = s->current_label;
+    v->label_tol = e->cfg.label_tol;
+    if (v->attr_generation != e->pattr_gen) {
+        v->attr_generation = e->pattr_gen;
+        v->attr_ready = e->pattr_ready;
+        if (e->pattr_ready)
+            v->attrs = *e->pattrs;
+    }
+    /* the ring: a clear empties it, then the newest impacts are appended */
+    if (v->sync_clears != e->pclears) {
+        v->sync_clears = e->pclears;
+        v->count = v->head = 0;
+    }
+    uint64_t fresh = e->pseq - v->sync_seq;
+    uint64_t k = fresh;
+    if (k > (uint64_t)e->pcount)
+        k = (uint64_t)e->pcount;
+    if (k > (uint64_t)v->cap)
+        k = (uint64_t)v->cap;
+    if (v->generation != 0)
+        v->missed += fresh - k; /* (not what came before the first sync) */
+    if (k) {
+        int src = (int)((e->pseq - k) % (uint64_t)e->pcap);
+        int dst = (v->head + v->count) % v->cap;
+        for (uint64_t i = 0; i < k; i++) {
+            v->ring[dst] = e->pring[src];
+            if (++src == e->pcap)
+                src = 0;
+            if (++dst == v->cap)
+                dst = 0;
+        }
+        int over = v->count + (int)k - v->cap;
+        if (over > 0) {
+            v->head = (v->head + over) % v->cap;
+            v->count = v->cap;
+        } else {
+            v->count += (int)k;
+        }
+    }
+    v->sync_seq = e->pseq;
+    if (v->hist_generation != e->phist_gen) {
+        v->hist_generation = e->phist_gen;
+        memcpy(v->hist, e->phist, sizeof v->hist[0] * HIST_CELLS);
+        v->hist_vmin = e->phist_vmin;
+        v->hist_vmax = e->phist_vmax;
+        v->hist_total = e->phist_total;
+        v->hist_outside = e->phist_outside;
+        v->hist_max = e->phist_max;
+    }
+    pthread_mutex_unlock(&e->plock);
+    return 1;
+}
+
+void engine_barrier(struct engine *e)
+{
+    pthread_mutex_lock(&e->qlock);
+    uint64_t target = ++e->barrier_req;
+    pthread_cond_signal(&e->qcond);
+    while (e->barrier_done < target && !e->exited)
+        pthread_cond_wait(&e->bcond, &e->qlock);
+    pthread_mutex_unlock(&e->qlock);
+}
+
+void engine_test_hold(struct engine *e, int hold)
+{
+    pthread_mutex_lock(&e->qlock);
+    e->held = hold != 0;
+    pthread_cond_signal(&e->qcond);
+    pthread_mutex_unlock(&e->qlock);
+}

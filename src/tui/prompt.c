@@ -1,0 +1,233 @@
+/* prompt.c: the `:` command line of the explorer (include/tui.h).
+ *
+ * Grammar: one word, then its numbers, separated by blanks:
+ *   alpha A    0 <= A <= 1e6        beta B     0 < B <= 1000
+ *   gamma G    |G| <= 1e6           r R        0 < R < 1
+ *   sigma S    0 <= S < 1           seed N     0 .. 2^64-1
+ *   ic S0 V0 TAU0   -1 <= S0 <= 0   speed X|max   X >= 1 impacts/s
+ *   view NAME  pause  resume  reset  clear  quit
+ * The ranges are the command line's (src/cli/common.c).  Bad input is
+ * reported in one line and nothing is applied.  Words may be shortened to
+ * any unique prefix of at least 1 letter ("a 1.95", "sig 0.01"). */
+#include "tui.h"
+#include "tui_view.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+enum { MAX_WORDS = 6 };
+
+static const char *const verbs[] = {"alpha", "beta",  "gamma", "r",     "sigma",  "seed",
+                                    "ic",    "speed", "view",  "pause", "resume", "reset",
+                                    "clear", "quit"};
+enum { N_VERBS = sizeof verbs / sizeof verbs[0] };
+
+/* Exact match first ("r" is not a prefix of "reset" here), then a unique
+ * prefix.  Returns the index or -1 (-2 when ambiguous). */
+static int find_verb(const char *w)
+{
+    size_t n = strlen(w);
+    for (int i = 0; i < N_VERBS; i++)
+        if (!strcmp(w, verbs[i]))
+            return i;
+    int found = -1;
+    for (int i = 0; i < N_VERBS; i++)
+        if (!strncmp(w, verbs[i], n)) {
+            if (found >= 0)
+                return -2;
+            found = i;
+        }
+    return found;
+}
+
+static int parse_num(const char *s, double *out)
+{
+    char *end = 0;
+    errno = 0;
+    double x = strtod(s, &end);
+    if (end == s || *end != '\0' || !isfinite(x))
+        return -1;
+    *out = x;
+    return 0;
+}
+
+static int parse_u64(const char *s, uint64_t *out)
+{
+    if (!isdigit((unsigned char)s[0]))
+        return -1;
+    char *end = 0;
+    errno = 0;
+    unsigned long long x = strtoull(s, &end, 10);
+    if (*end != '\0' || errno)
+        return -1;
+    *out = (uint64_t)x;
+    return 0;
+}
+
+static int split(char *line, char *words[MAX_WORDS])
+{
+    int n = 0;
+    for (char *p = line; *p;) {
+        while (*p && isspace((unsigned char)*p))
+            p++;
+        if (!*p)
+            break;
+        if (n == MAX_WORDS)
+            return MAX_WORDS + 1;
+        words[n++] = p;
+        while (*p && !isspace((unsigned char)*p))
+            p++;
+        if (*p)
+            *p++ = '\0';
+    }
+    return n;
+}
+
+/* One value with its range; the message names the word and the range. */
+static int value(const char *verb, const char *arg, double lo, double hi, int lo_open,
+                 int hi_open, const char *allowed, double *out, char *err, size_t cap)
+{
+    double x;
+    if (parse_num(arg, &x)) {
+        snprintf(err, cap, ":%s '%s': not a number (allowed: %s)", verb, arg, allowed);
+        return -1;
+    }
+    if ((lo_open ? !(x > lo) : !(x >= lo)) || (hi_open ? !(x < hi) : !(x <= hi))) {
+        snprintf(err, cap, ":%s '%s': out of range (allowed: %s)", verb, arg, allowed);
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap)
+{
+    char buf[UI_PROMPT_MAX + 1];
+    char *w[MAX_WORDS];
+    snprintf(buf, sizeof buf, "%s", line ? line : "");
+    int n = split(buf, w);
+    if (n == 0)
+        return 0; /* empty line: nothing to do */
+    if (n > MAX_WORDS) {
+        snprintf(err, cap, ":%s: too many words", w[0]);
+        return -1;
+    }
+    int v = find_verb(w[0]);
+    if (v == -2) {
+        snprintf(err, cap, ":%s: ambiguous (alpha beta gamma r sigma seed ic speed view ...)", w[0]);
+        return -1;
+    }
+    if (v < 0) {
+        snprintf(err, cap,
+                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed view pause "
+                 "resume reset clear quit)",
+                 w[0]);
+        return -1;
+    }
+    const char *verb = verbs[v];
+    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0};
+    if (n - 1 != nargs[v]) {
+        if (nargs[v] == 0)
+            snprintf(err, cap, ":%s takes no value", verb);
+        else if (nargs[v] == 3)
+            snprintf(err, cap, ":ic needs three numbers: s0 v0 tau0 (e.g. :ic -0.5 0.3 1.0)");
+        else
+            snprintf(err, cap, ":%s needs one value (e.g. :%s %s)", verb, verb,
+                     v == 5 ? "7" : v == 7 ? "max" : v == 8 ? "timeseries" : "1.985");
+        return -1;
+    }
+    struct engine_cmd c = {0};
+    double x = 0;
+    switch (v) {
+    case 0:
+        if (value(verb, w[1], 0, 1e6, 0, 0, "0 <= alpha <= 1e6", &x, err, cap))
+            return -1;
+        c.kind = ENGINE_SET_ALPHA;
+        c.x[0] = x;
+        break;
+    case 1:
+        if (value(verb, w[1], 0, 1e3, 1, 0, "0 < beta <= 1000", &x, err, cap))
+            return -1;
+        c.kind = ENGINE_SET_BETA;
+        c.x[0] = x;
+        break;
+    case 2:
+        if (value(verb, w[1], -1e6, 1e6, 0, 0, "-1e6 <= gamma <= 1e6", &x, err, cap))
+            return -1;
+        c.kind = ENGINE_SET_GAMMA;
+        c.x[0] = x;
+        break;
+    case 3:
+        if (value(verb, w[1], 0, 1, 1, 1, "0 < r < 1", &x, err, cap))
+            return -1;
+        c.kind = ENGINE_SET_R;
+        c.x[0] = x;
+        break;
+    case 4:
+        if (value(verb, w[1], 0, 1, 0, 1, "0 <= sigma < 1", &x, err, cap))
+            return -1;
+        c.kind = ENGINE_SET_SIGMA;
+        c.x[0] = x;
+        break;
+    case 5:
+        if (parse_u64(w[1], &c.u)) {
+            snprintf(err, cap, ":seed '%s': not a whole number (allowed: 0 to 2^64-1)", w[1]);
+            return -1;
+        }
+        c.kind = ENGINE_SET_SEED;
+        break;
+    case 6: {
+        double s0, v0, t0;
+        if (value("ic s0", w[1], -1, 0, 0, 0, "-1 <= s0 <= 0", &s0, err, cap) ||
+            value("ic v0", w[2], -1e6, 1e6, 0, 0, "-1e6 <= v0 <= 1e6", &v0, err, cap) ||
+            value("ic tau0", w[3], -1e9, 1e9, 0, 0, "-1e9 <= tau0 <= 1e9", &t0, err, cap))
+            return -1;
+        c.kind = ENGINE_SET_IC;
+        c.x[0] = s0;
+        c.x[1] = v0;
+        c.x[2] = t0;
+        break;
+    }
+    case 7:
+        c.kind = ENGINE_SET_SPEED;
+        if (!strcmp(w[1], "max") || !strcmp(w[1], "0")) {
+            c.x[0] = ENGINE_SPEED_MAX;
+        } else {
+            if (value(verb, w[1], 1, 1e9, 0, 0, "1 to 1e9 impacts per second, or max", &x, err,
+                      cap))
+                return -1;
+            c.x[0] = x;
+        }
+        break;
+    case 8: {
+        int idx = ui_view_find(w[1]);
+        if (idx < 0) {
+            char names[160] = "";
+            for (int i = 0; i < ui_view_count; i++) {
+                size_t len = strlen(names);
+                snprintf(names + len, sizeof names - len, "%s%s", i ? " " : "",
+                         ui_view_table[i]->name);
+            }
+            snprintf(err, cap, ":view '%s': no such view (%s)", w[1], names);
+            return -1;
+        }
+        st->focus = idx;
+        st->maximised = 1;
+        return 0;
+    }
+    case 9: c.kind = ENGINE_PAUSE; break;
+    case 10: c.kind = ENGINE_RESUME; break;
+    case 11: c.kind = ENGINE_RESET; break;
+    case 12: c.kind = ENGINE_CLEAR; break;
+    case 13: return 1;
+    }
+    if (ui_state_send(st, &c)) {
+        snprintf(err, cap, "too many commands queued; try again");
+        return -1;
+    }
+    return 0;
+}

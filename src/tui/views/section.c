@@ -1,0 +1,125 @@
+/* section.c: the impact section, v_n against tau_n mod 2 pi, density
+ * shaded (the paper's Figs. 7a/b and 8a).
+ *
+ * Data: the impacts of the CURRENT epoch still in the ring (the newest
+ * up to ring capacity), so two parameter values are never mixed; the
+ * header says how many.  The v range follows the data (ui_range_track:
+ * grows at once, shrinks only when the data use under a third of it).
+ * Mouse: a click in the plot starts the trajectory there (v0, tau0 from
+ * the click, s0 unchanged): ENGINE_SET_IC. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "tui_view.h"
+#include "xalloc.h"
+
+struct sec_state {
+    double vr[2];      /* tracked v range */
+    uint32_t epoch;
+    double *xs, *ys;   /* scratch */
+    int scap;
+};
+
+static void *sec_create(void)
+{
+    struct sec_state *s = xcalloc(1, sizeof *s);
+    s->vr[0] = 1;
+    s->vr[1] = -1; /* unset */
+    s->epoch = UINT32_MAX;
+    return s;
+}
+
+static void sec_destroy(void *p)
+{
+    struct sec_state *s = p;
+    if (!s)
+        return;
+    free(s->xs);
+    free(s->ys);
+    free(s);
+}
+
+static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    struct sec_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    int first = ui_epoch_first(ev);
+    int n = ev->count - first;
+    if (s->epoch != ev->epoch) {
+        s->epoch = ev->epoch;
+        s->vr[0] = 1;
+        s->vr[1] = -1;
+    }
+    if (n > s->scap) {
+        s->scap = n;
+        s->xs = xrealloc(s->xs, (size_t)n * sizeof *s->xs);
+        s->ys = xrealloc(s->ys, (size_t)n * sizeof *s->ys);
+    }
+    double lo = INFINITY, hi = -INFINITY;
+    for (int i = 0; i < n; i++) {
+        const struct engine_impact *im = ui_ring_at(ev, first + i);
+        s->xs[i] = im->tau_mod;
+        s->ys[i] = im->v;
+        if (im->v < lo)
+            lo = im->v;
+        if (im->v > hi)
+            hi = im->v;
+    }
+    if (n > 0)
+        ui_range_track(s->vr, lo, hi);
+    double v0 = s->vr[0], v1 = s->vr[1];
+    if (v0 > v1) {
+        v0 = -2;
+        v1 = 2;
+    }
+    struct canvas_axes ax;
+    ui_axes(ctx, c, r, 0, MODEL_TWO_PI, v0, v1, ui_txt(ctx, "τ mod 2π", "tau mod 2pi"),
+            ui_txt(ctx, "v", "v"), &ax);
+    canvas_hline(c, &ax.map, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    ui_density_points(ctx, c, &ax.map, s->xs, s->ys, n);
+    if (n == 0)
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u: no impacts yet", (unsigned)ev->epoch);
+    else if ((uint64_t)n < ev->n)
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, newest %d of %llu", (unsigned)ev->epoch, n,
+                 (unsigned long long)ev->n);
+    else
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %d impacts", (unsigned)ev->epoch, n);
+}
+
+static enum ui_result sec_mouse(struct view_ctx *ctx, const struct ui_mouse *m)
+{
+    const struct canvas_map *mp = &ctx->last_map;
+    const struct canvas_rect *a = &mp->area;
+    if (m->x1 != m->x0 || m->y1 != m->y0)
+        return UI_PASS; /* a drag is not a click */
+    if (a->w <= 0 || a->h <= 0 || m->x0 < a->x || m->x0 >= a->x + a->w || m->y0 < a->y ||
+        m->y0 >= a->y + a->h)
+        return UI_PASS;
+    double fx = (m->x0 - a->x + 0.5) / a->w;
+    double fy = (m->y0 - a->y + 0.5) / a->h;
+    double tau = mp->x0 + fx * (mp->x1 - mp->x0);
+    double v = mp->y1 - fy * (mp->y1 - mp->y0);
+    tau = round(tau * 1e4) / 1e4;
+    v = round(v * 1e4) / 1e4;
+    struct engine_cmd cmd = {.kind = ENGINE_SET_IC};
+    cmd.x[0] = ctx->st->want.s0;
+    cmd.x[1] = v;
+    cmd.x[2] = tau;
+    ui_state_send(ctx->st, &cmd);
+    ui_state_message(ctx->st, 0, "start at s0=%g v0=%g tau0=%g", cmd.x[0], v, tau);
+    return UI_REDRAW;
+}
+
+const struct ui_view_def ui_view_section = {
+    .name = "section",
+    .title = "impact section v_n vs τ_n mod 2π",
+    .title_ascii = "impact section v_n vs tau_n mod 2pi",
+    .key = '2',
+    .help = (const char *const[]){"click     start the trajectory at (v0, tau0)", NULL},
+    .create = sec_create,
+    .destroy = sec_destroy,
+    .draw = sec_draw,
+    .handle_mouse = sec_mouse,
+    .dashboard = 2,
+};
