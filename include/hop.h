@@ -48,14 +48,20 @@
  * the last one open-ended.
  *
  * COST.  hop_feed is O(1) with no allocation; hop_feed_state adds one
- * attr_proximity (attractors x cycle points distance tests).  Feeding the
- * tracker costs a few per cent of one orbit impact (tests/bench/bench_hop.c).
+ * attr_proximity (attractors x cycle points distance tests).  Measured
+ * (tests/bench/bench_hop.c): 11-16% of an orbit impact without the
+ * Lyapunov estimate, 0-12% with it (~40-60 ns against ~400 ns).
  *
  * BASIN GRID.  A lookup table of the basin label (where the noiseless map
  * takes a pre-impact state: attr_classify_state) on a grid over
  * (v, phase) per wall, filled cell by cell from cell centres (each cell
- * costs one classification, ~100-300 impacts; fill it on a worker:
- * hopsweep_grid_fill in hopsweep.h).  A lookup returns the centre's label
+ * costs one classification, ~250 us of CPU at the paper's parameters; fill
+ * it on a worker: hopsweep_grid_fill in hopsweep.h).  The basins are mixed
+ * at scales of 0.01-0.03 even next to the cycle points, so the grid needs
+ * 2 x 256 x 256 cells over |v| <= 2.5 (about 30 CPU-seconds) to be useful:
+ * then 99% of the states of a noisy orbit at sigma 0.005 get a confident
+ * label (81% at 0.01, 25% at 0.02) and 0% / 0% / 0.8% of those are wrong;
+ * at 2 x 128 x 128 only 18-29% are confident.  A lookup returns the centre's label
  * when the 8 neighbours agree; a cell with a disagreeing neighbour is a
  * boundary cell and returns HOP_BASIN_UNCERTAIN, as does a state outside
  * the v range.  The error of a confident lookup comes from basin structure

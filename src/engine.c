@@ -493,19 +493,38 @@ static void apply(struct engine *e, const struct engine_cmd *c)
     }
 }
 
-/* The label of a pre-impact state: the previous label's attractor is tried
- * first (consecutive impacts are usually on the same one); the result is
- * that of attr_proximity whenever the cycles are more than 2 tol apart. */
+/* Is a point of cycle c on x's wall within tol of x in max(|dv|, |dphase|)?
+ * The same test as cycle_distance(c, x) <= tol (cycle.h), written so that
+ * the velocity rejects most points before any phase arithmetic: this runs
+ * for every impact. */
+static int near_cycle(const struct cycle *c, const struct map_state *x, double tol)
+{
+    int upper = x->s > -0.5;
+    for (int k = 0; k < c->q; k++) {
+        const struct map_state *y = &c->pts[k];
+        if ((y->s > -0.5) != upper || !(fabs(y->v - x->v) <= tol))
+            continue;
+        double d = y->phase - x->phase; /* both in [0, 2pi): one fold */
+        if (d > MODEL_TWO_PI / 2)
+            d -= MODEL_TWO_PI;
+        else if (d < -MODEL_TWO_PI / 2)
+            d += MODEL_TWO_PI;
+        if (fabs(d) <= tol)
+            return 1;
+    }
+    return 0;
+}
+
+/* The label of a pre-impact state: attr_proximity(attrs, x, label_tol). */
 static int label_of(struct engine *e, const struct map_state *x)
 {
     if (!e->attr_ok)
         return ENGINE_LABEL_UNKNOWN;
     const struct attr_set *s = e->attrs;
-    int k = e->last_label;
-    if (k >= 0 && k < s->n && s->a[k].kind == ATTR_PERIODIC &&
-        cycle_distance(&s->a[k].cyc, x) <= e->cfg.label_tol)
-        return k;
-    return attr_proximity(s, x, e->cfg.label_tol);
+    for (int k = 0; k < s->n; k++)
+        if (s->a[k].kind == ATTR_PERIODIC && near_cycle(&s->a[k].cyc, x, e->cfg.label_tol))
+            return k;
+    return ENGINE_LABEL_NONE;
 }
 
 /* Runs up to k impacts into the staging buffer; returns how many ran. */

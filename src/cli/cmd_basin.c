@@ -134,7 +134,7 @@ int cli_basin_main(int argc, char **argv)
     struct basin_spec spec = basin_default_spec();
     struct attr_config acfg = attr_default_config();
     const char *out = 0, *csv = 0;
-    int json = 0, quiet = 0, tile_k = 0, tile_n = 0;
+    int json = 0, quiet = 0, tile_k = 0, tile_n = 0, box_given = 0;
     long long box = BASIN_DEFAULT_BOX, threads = 0, x;
     int opt;
     while ((opt = getopt_long(argc, argv, ":", longopts, 0)) != -1) {
@@ -165,7 +165,10 @@ int cli_basin_main(int argc, char **argv)
         case OPT_OUT: out = optarg; break;
         case OPT_CSV: csv = optarg; break;
         case OPT_JSON: json = 1; break;
-        case OPT_BOX: rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box); break;
+        case OPT_BOX:
+            rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box);
+            box_given = 1;
+            break;
         case OPT_TILE: rc = parse_tile(optarg, &tile_k, &tile_n); break;
         case OPT_THREADS: rc = cli_parse_count(CMD, "threads", optarg, 0, 256, &threads); break;
         case OPT_QUIET: quiet = 1; break;
@@ -213,7 +216,8 @@ int cli_basin_main(int argc, char **argv)
             return cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
         if (out && strcmp(out, "-") == 0)
             return cli_bad(CMD, "--out '-': images are written to a file");
-        if (box > spec.width || box > spec.height)
+        /* the default box on a grid smaller than it: entropy null */
+        if (box_given && (box > spec.width || box > spec.height))
             return cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", box,
                            spec.width < spec.height ? spec.width : spec.height);
         if (csv && json && strcmp(csv, "-") == 0)

@@ -68,7 +68,7 @@ int cli_merge_main(int argc, char **argv)
         {0, 0, 0, 0},
     };
     const char *out = 0, *csv = 0;
-    int json = 0;
+    int json = 0, box_given = 0;
     long long box = BASIN_DEFAULT_BOX;
     /* getopt_long permutes: options may come before or after the tiles,
      * which are left in argv[optind..] */
@@ -80,7 +80,10 @@ int cli_merge_main(int argc, char **argv)
         case OPT_OUT: out = optarg; break;
         case OPT_CSV: csv = optarg; break;
         case OPT_JSON: json = 1; break;
-        case OPT_BOX: rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box); break;
+        case OPT_BOX:
+            rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box);
+            box_given = 1;
+            break;
         case OPT_QUIET: break;
         case OPT_HELP: usage(); free(files); return 0;
         default: free(files); return cli_unknown_option(CMD, argc, argv);
@@ -154,7 +157,7 @@ int cli_merge_main(int argc, char **argv)
         }
     }
     const struct basin_spec *spec = &tiles[0].spec;
-    if (box > spec->width || box > spec->height) {
+    if (box_given && (box > spec->width || box > spec->height)) {
         cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", box,
                 spec->width < spec->height ? spec->width : spec->height);
         goto done;

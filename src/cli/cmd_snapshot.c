@@ -189,8 +189,9 @@ int cli_snapshot_main(int argc, char **argv)
     enum canvas_mode mode = uo.ascii ? CANVAS_ASCII : CANVAS_BRAILLE;
     struct ui *u = ui_create(&cfg, &uo, mode, (enum canvas_depth)depth, &ev);
     ui_select(u, view);
-    ui_finish_jobs(u);
     struct canvas *c = canvas_create(w, h, mode);
+    ui_render(u, c, w, h); /* starts background views at their drawn size */
+    ui_finish_jobs(u);
     ui_render(u, c, w, h);
     int rc = canvas_export_path(c, out, (enum canvas_format)fmt);
     if (rc)

@@ -186,7 +186,8 @@ static void run_column(struct bif *b, int i)
     col->status = MAP_OK;
     if (orbit_init(&o, &p, c->sigma, c->seed, (uint64_t)i, s0, v0, tau0, 0) != 0) {
         col->status = MAP_BAD_INPUT;
-        b->carry_ok = 0;
+        if (c->mode != BIF_INDEPENDENT)
+            b->carry_ok = 0;
         return;
     }
     struct orbit_impact im;
@@ -194,7 +195,8 @@ static void run_column(struct bif *b, int i)
         enum map_status st = orbit_advance(&o, &im);
         if (st != MAP_OK && st != MAP_STUCK) {
             col->status = st;
-            b->carry_ok = 0;
+            if (c->mode != BIF_INDEPENDENT)
+                b->carry_ok = 0;
             return;
         }
     }
@@ -228,11 +230,10 @@ static void run_column(struct bif *b, int i)
         col->m = (int)lround(T / MODEL_TWO_PI);
         col->lower = lower;
     }
-    if (col->status == MAP_OK && n > 0) {
-        b->carry = o.st;
-        b->carry_ok = 1;
-    } else {
-        b->carry_ok = 0;
+    if (c->mode != BIF_INDEPENDENT) { /* (only then is the job sequential) */
+        b->carry_ok = col->status == MAP_OK && n > 0;
+        if (b->carry_ok)
+            b->carry = o.st;
     }
     free(hist);
     free(delta);

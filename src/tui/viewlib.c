@@ -46,6 +46,15 @@ void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, doubl
     ax->y_title = y_title;
     ax->fg = ctx->theme->dim;
     canvas_axes_layout(ax);
+    /* canvas_axes_layout drops every x label when a nice tick falls on the
+     * right end (its centred label would stick out): then widen the range
+     * a little so the last nice tick moves inside */
+    if (!(ax->shown & CANVAS_AXES_XLABELS) && ax->map.area.w >= 20 && r.h >= 6) {
+        ax->outer = r;
+        ax->x_min = x0;
+        ax->x_max = x1 + (x1 - x0) * 0.04;
+        canvas_axes_layout(ax);
+    }
     canvas_axes_draw(c, ax);
     ctx->last_map = ax->map;
 }

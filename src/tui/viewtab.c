@@ -11,12 +11,14 @@ extern const struct ui_view_def ui_view_timeseries;
 extern const struct ui_view_def ui_view_section;
 extern const struct ui_view_def ui_view_phase;
 extern const struct ui_view_def ui_view_lyapunov;
+extern const struct ui_view_def ui_view_bifurcation;
 
 const struct ui_view_def *const ui_view_table[] = {
     &ui_view_timeseries,
     &ui_view_section,
     &ui_view_phase,
     &ui_view_lyapunov,
+    &ui_view_bifurcation,
 };
 const int ui_view_count = (int)(sizeof ui_view_table / sizeof ui_view_table[0]);
 

@@ -81,7 +81,8 @@ static double impact_ns(double sigma, int lyapunov, int track, int N)
 
 BENCH(bench_hop_tracking_cost)
 {
-    const int N = 200000, REPS = 5;
+    enum { REPS = 5 };
+    const int N = 200000;
     const double sigmas[2] = {0.005, 0.02};
     paper_set();
     for (int s = 0; s < 2; s++)
@@ -147,21 +148,21 @@ BENCH(bench_hop_robustness)
 BENCH(bench_hop_basin_grid)
 {
     const struct attr_set *set = paper_set();
-    const int NV = 64, NP = 64;
-    const double VMAX = 3.0;
+    const int NV = 128, NP = 128;
+    const double VMAX = 2.5;
     struct hop_grid g;
     hop_grid_init(&g, NV, NP, VMAX, 3000);
     double t0 = bench_now();
     hopsweep_grid_fill(&g, set, 0, 0, 0);
     double t = bench_now() - t0;
     uint64_t cells = hop_grid_cells(&g);
-    bench_report("basin grid 2x64x64 fill, all cores", t, "s", "");
+    bench_report("basin grid 2x128x128 fill, all cores", t, "s", "");
     bench_report("  per cell (wall time / cells)", 1e6 * t / (double)cells, "us",
-                 "a 2x256x256 grid takes 16x this fill");
+                 "a 2x256x256 grid: 4x the cells");
     /* error on the states of noisy orbits from A */
     struct model_params p = model_paper_params();
-    const double sigmas[2] = {0.01, 0.02};
-    for (int s = 0; s < 2; s++) {
+    const double sigmas[3] = {0.005, 0.01, 0.02};
+    for (int s = 0; s < 3; s++) {
         struct map_state x = set->a[0].cyc.pts[0];
         struct orbit o;
         orbit_init(&o, &p, sigmas[s], 3, 0, x.s, x.v, x.phase, 0);

@@ -148,8 +148,6 @@ TEST(job_basin_progressive_peek)
     int rc = basin_job_run(j, 1, &sink);
     uint64_t done, total;
     basin_job_progress(j, &done, &total);
-    fprintf(stderr, "    progressive: rc %d, %llu of %llu cells, levels %d\n", rc,
-            (unsigned long long)done, (unsigned long long)total, basin_job_levels_done(j));
     if (rc == 0) {
         /* the whole grid finished between two reports (a fast machine):
          * nothing to check about partial pictures */

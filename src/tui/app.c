@@ -1,0 +1,406 @@
+/* app.c: the explorer on a terminal (ui_run, include/tui.h).  The only
+ * file besides blit.c that calls curses, and only from this (the UI)
+ * thread.
+ *
+ * FRAME LOOP.  poll() on the keyboard, the engine's wake pipe and a
+ * self-pipe for signals.  A frame is drawn when something changed (engine
+ * data, a key, a resize, a view's background job) and the frame interval
+ * (1/--fps) has passed since the last one; for 0.2 s after a key frames
+ * may come every UI_EAGER_INTERVAL so the answer to a key shows at once.
+ * When nothing changed the timeout is infinite: a paused idle screen
+ * sleeps (no CPU).  While waiting for the next frame the wake pipe is not
+ * polled (the engine publishes far more often than we draw).
+ *
+ * TERMINAL RESTORE.  Normal quit, SIGINT, SIGTERM, SIGHUP: the loop ends,
+ * endwin() runs, then the signal is re-raised with its default action (so
+ * the shell sees the usual status).  Crash signals (SIGSEGV, SIGBUS,
+ * SIGFPE, SIGILL, SIGABRT): the handler writes the terminfo strings that
+ * leave the alternate screen, show the cursor, reset attributes and turn
+ * the mouse off, restores the saved termios with tcsetattr (both
+ * async-signal-safe), then re-raises.  Out of memory: the xalloc fatal
+ * hook calls endwin() before the message is printed.
+ */
+#include <curses.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <langinfo.h>
+#include <locale.h>
+#include <math.h>
+#include <poll.h>
+#include <signal.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/ioctl.h>
+#include <termios.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "engine.h"
+#include "tui.h"
+#include "tui_blit.h"
+#include "xalloc.h"
+
+#define UI_EAGER_TIME 0.2      /* s after a key with faster frames */
+#define UI_EAGER_INTERVAL 0.01 /* s between frames then */
+
+static volatile sig_atomic_t got_signal;
+static volatile sig_atomic_t got_winch;
+static volatile sig_atomic_t curses_on;
+static int sig_pipe[2] = {-1, -1};
+static struct termios saved_tio;
+static int have_tio;
+static char restore_seq[256];
+static size_t restore_len;
+
+static double mono(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void poke(void)
+{
+    if (sig_pipe[1] >= 0) {
+        char b = 1;
+        ssize_t r = write(sig_pipe[1], &b, 1);
+        (void)r;
+    }
+}
+
+static void on_term(int sig)
+{
+    got_signal = sig;
+    poke();
+}
+
+static void on_winch(int sig)
+{
+    (void)sig;
+    got_winch = 1;
+    poke();
+}
+
+/* Async-signal-safe restore: write(2) and tcsetattr(3) only. */
+static void restore_raw(void)
+{
+    if (!curses_on)
+        return;
+    curses_on = 0;
+    if (restore_len) {
+        ssize_t r = write(STDOUT_FILENO, restore_seq, restore_len);
+        (void)r;
+    }
+    if (have_tio)
+        tcsetattr(STDIN_FILENO, TCSANOW, &saved_tio);
+}
+
+static void on_crash(int sig)
+{
+    restore_raw();
+    signal(sig, SIG_DFL);
+    raise(sig);
+}
+
+static void fatal_hook(void)
+{
+    if (curses_on) {
+        endwin();
+        curses_on = 0;
+    }
+}
+
+static void add_cap(const char *name)
+{
+    char *s = tigetstr((char *)(uintptr_t)name);
+    if (!s || s == (char *)-1)
+        return;
+    size_t n = strlen(s);
+    if (restore_len + n < sizeof restore_seq) {
+        memcpy(restore_seq + restore_len, s, n);
+        restore_len += n;
+    }
+}
+
+static void prepare_restore(void)
+{
+    static const char mouse_off[] = "\033[?1006l\033[?1002l\033[?1000l";
+    restore_len = 0;
+    memcpy(restore_seq, mouse_off, sizeof mouse_off - 1);
+    restore_len = sizeof mouse_off - 1;
+    add_cap("sgr0");
+    add_cap("cnorm");
+    add_cap("rmcup");
+    if (restore_len + 2 < sizeof restore_seq) {
+        restore_seq[restore_len++] = '\r';
+        restore_seq[restore_len++] = '\n';
+    }
+}
+
+static void install_signals(void)
+{
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
+    sa.sa_handler = on_term;
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+    sigaction(SIGHUP, &sa, NULL);
+    sa.sa_handler = on_winch;
+    sigaction(SIGWINCH, &sa, NULL); /* before initscr: ncurses keeps ours */
+    sa.sa_handler = on_crash;
+    sa.sa_flags = SA_RESETHAND | SA_NODEFER;
+    static const int crash[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+    for (size_t i = 0; i < sizeof crash / sizeof crash[0]; i++)
+        sigaction(crash[i], &sa, NULL);
+    signal(SIGPIPE, SIG_IGN);
+}
+
+static void send_all(struct engine *e, struct ui_state *st)
+{
+    for (int i = 0; i < st->ncmds; i++) {
+        int r = engine_send(e, &st->cmds[i]);
+        if (r == -1)
+            ui_state_message(st, 1, "engine busy: a command was dropped; try again");
+        else if (r == -2)
+            ui_state_message(st, 1, "the engine refused a value");
+    }
+    st->ncmds = 0;
+}
+
+static int translate(int r, wint_t wc)
+{
+    if (r == OK) {
+        if (wc == '\r' || wc == '\n')
+            return UI_KEY_ENTER;
+        if (wc == 8 || wc == 127)
+            return UI_KEY_BACKSPACE;
+        return (int)wc;
+    }
+    switch (wc) {
+    case KEY_UP: return UI_KEY_UP;
+    case KEY_DOWN: return UI_KEY_DOWN;
+    case KEY_LEFT: return UI_KEY_LEFT;
+    case KEY_RIGHT: return UI_KEY_RIGHT;
+    case KEY_BTAB: return UI_KEY_BTAB;
+    case KEY_ENTER: return UI_KEY_ENTER;
+    case KEY_BACKSPACE: return UI_KEY_BACKSPACE;
+    case KEY_DC: return UI_KEY_BACKSPACE;
+    case KEY_RESIZE: return UI_KEY_RESIZE;
+    case KEY_F(1): return UI_KEY_F1;
+    default: return UI_KEY_NONE;
+    }
+}
+
+static enum canvas_depth pick_depth(const struct ui_options *opt)
+{
+    if (opt->depth >= 0)
+        return opt->depth >= 256 ? CANVAS_DEPTH_256 : opt->depth >= 8 ? CANVAS_DEPTH_8
+                                                                       : CANVAS_DEPTH_NONE;
+    if (getenv("NO_COLOR"))
+        return CANVAS_DEPTH_NONE;
+    if (!has_colors())
+        return CANVAS_DEPTH_NONE;
+    return COLORS >= 256 ? CANVAS_DEPTH_256 : COLORS >= 8 ? CANVAS_DEPTH_8 : CANVAS_DEPTH_NONE;
+}
+
+int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
+{
+    if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+        fprintf(stderr, "rattle: the explorer needs a terminal (for pictures without one: "
+                        "rattle snapshot)\n");
+        return 1;
+    }
+    setlocale(LC_ALL, "");
+    int utf8 = !strcmp(nl_langinfo(CODESET), "UTF-8");
+    enum canvas_mode mode = (opt->ascii || !utf8) ? CANVAS_ASCII : CANVAS_BRAILLE;
+
+    const char *err = 0;
+    struct engine *e = engine_create(cfg, &err);
+    if (!e) {
+        fprintf(stderr, "rattle: %s\n", err ? err : "cannot start the engine");
+        return 2;
+    }
+    struct engine_view ev;
+    engine_view_init(&ev, cfg->ring_capacity > 0 ? cfg->ring_capacity : 1 << 16);
+
+    if (pipe(sig_pipe) == 0) {
+        for (int i = 0; i < 2; i++) {
+            fcntl(sig_pipe[i], F_SETFL, O_NONBLOCK);
+            fcntl(sig_pipe[i], F_SETFD, FD_CLOEXEC);
+        }
+    }
+    have_tio = tcgetattr(STDIN_FILENO, &saved_tio) == 0;
+    install_signals();
+    xalloc_set_fatal_hook(fatal_hook);
+
+    if (!initscr()) {
+        fprintf(stderr, "rattle: cannot initialise the terminal\n");
+        engine_destroy(e);
+        engine_view_free(&ev);
+        return 1;
+    }
+    prepare_restore();
+    curses_on = 1;
+    cbreak();
+    noecho();
+    nonl();
+    keypad(stdscr, TRUE);
+    nodelay(stdscr, TRUE);
+    set_escdelay(25);
+    curs_set(0);
+    leaveok(stdscr, TRUE);
+    enum canvas_depth depth = CANVAS_DEPTH_NONE;
+    if (!getenv("NO_COLOR") && has_colors()) {
+        start_color();
+        use_default_colors();
+    }
+    depth = pick_depth(opt);
+    if (opt->mouse) {
+        mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED, NULL);
+        mouseinterval(0);
+    }
+
+    struct ui *u = ui_create(cfg, opt, mode, depth, &ev);
+    struct ui_state *st = ui_get_state(u);
+    struct ui_blit *blit = ui_blit_create(depth);
+    struct canvas *cur = canvas_create(COLS, LINES, mode);
+
+    int fps = opt->fps > 0 ? opt->fps : 20;
+    double interval = 1.0 / fps;
+    double next_frame = 0, eager_until = 0;
+    int dirty = 1, data = 1, quit = 0;
+    int press_x = -1, press_y = -1;
+    long long frames = 0;
+    int wake = engine_wake_fd(e);
+
+    while (!quit && !got_signal) {
+        double now = mono();
+        int busy = ui_busy(u);
+        int want = dirty || data || busy || opt->frames > 0;
+        int timeout = -1;
+        if (want) {
+            double dt = next_frame - now;
+            timeout = dt <= 0 ? 0 : (int)ceil(dt * 1000);
+        }
+        struct pollfd fds[3] = {
+            {STDIN_FILENO, POLLIN, 0},
+            {sig_pipe[0], POLLIN, 0},
+            {wake, (short)(data ? 0 : POLLIN), 0},
+        };
+        int pr = poll(fds, 3, timeout);
+        if (pr < 0 && errno != EINTR)
+            break;
+        if (pr > 0 && (fds[1].revents & POLLIN)) {
+            char buf[64];
+            while (read(sig_pipe[0], buf, sizeof buf) > 0) {
+            }
+        }
+        if (got_signal)
+            break;
+        if (got_winch) {
+            got_winch = 0;
+            struct winsize ws;
+            if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 && ws.ws_row > 0)
+                resize_term(ws.ws_row, ws.ws_col);
+            clearok(curscr, TRUE);
+            ui_blit_invalidate(blit);
+            dirty = 1;
+            next_frame = 0;
+        }
+        if (pr > 0 && (fds[2].revents & POLLIN))
+            data = 1;
+        if (pr > 0 && (fds[0].revents & (POLLIN | POLLHUP | POLLERR))) {
+            wint_t wc;
+            int r;
+            int got = 0;
+            while ((r = get_wch(&wc)) != ERR) {
+                got = 1;
+                enum ui_result res = UI_PASS;
+                if (r == KEY_CODE_YES && wc == KEY_MOUSE) {
+                    MEVENT me;
+                    if (getmouse(&me) == OK) {
+                        if (me.bstate & BUTTON1_PRESSED) {
+                            press_x = me.x;
+                            press_y = me.y;
+                        } else if (me.bstate & (BUTTON1_RELEASED | BUTTON1_CLICKED)) {
+                            if (press_x < 0 || (me.bstate & BUTTON1_CLICKED)) {
+                                press_x = me.x;
+                                press_y = me.y;
+                            }
+                            res = ui_mouse(u, press_x, press_y, me.x, me.y);
+                            press_x = press_y = -1;
+                        }
+                    }
+                } else {
+                    int key = translate(r, wc);
+                    if (key == UI_KEY_RESIZE) {
+                        ui_blit_invalidate(blit);
+                        clearok(curscr, TRUE);
+                        res = UI_RELAYOUT;
+                    } else if (key != UI_KEY_NONE) {
+                        res = ui_key(u, key);
+                    }
+                }
+                send_all(e, st);
+                if (res == UI_QUIT) {
+                    quit = 1;
+                    break;
+                }
+                if (res >= UI_REDRAW)
+                    dirty = 1;
+            }
+            if (!got && (fds[0].revents & (POLLHUP | POLLERR)))
+                quit = 1; /* the terminal went away */
+            if (got) {
+                now = mono();
+                eager_until = now + UI_EAGER_TIME;
+                next_frame = now;
+            }
+        }
+        if (quit)
+            break;
+        now = mono();
+        busy = ui_busy(u);
+        if (now >= next_frame && (dirty || data || busy || opt->frames > 0)) {
+            int changed = engine_sync(e, &ev);
+            data = 0;
+            if (changed || dirty || busy || opt->frames > 0) {
+                ui_render(u, cur, COLS, LINES);
+                ui_blit_draw(blit, cur);
+                refresh();
+                frames++;
+                if (st->snapshot_request) {
+                    st->snapshot_request = 0;
+                    char name[512];
+                    if (ui_snapshot_files(cur, opt->snapshot_dir, name, sizeof name) == 0)
+                        ui_state_message(st, 0, "snapshot saved: %s", name);
+                    else
+                        ui_state_message(st, 1, "snapshot failed: %s", strerror(errno));
+                    dirty = 1;
+                } else {
+                    dirty = 0;
+                }
+            }
+            next_frame = now + (now < eager_until ? UI_EAGER_INTERVAL : interval);
+            if (opt->frames > 0 && frames >= opt->frames)
+                break;
+        }
+    }
+
+    endwin();
+    curses_on = 0;
+    canvas_free(cur);
+    ui_blit_free(blit);
+    ui_free(u);
+    engine_destroy(e);
+    engine_view_free(&ev);
+    if (got_signal) {
+        int sig = got_signal;
+        signal(sig, SIG_DFL);
+        raise(sig);
+        return 128 + sig;
+    }
+    return 0;
+}

@@ -1,0 +1,106 @@
+/* blit.c: canvas -> curses (include/tui_blit.h).
+ *
+ * Per row, canvas_row_diff gives the span of columns that differ from what
+ * was shown; that span is sent with one mvadd_wchnstr.  Colour pairs are
+ * allocated on first use with alloc_pair (ncurses >= 6.1) and cached in a
+ * (fg, bg) table; if the terminal runs out of pairs the cache is dropped
+ * and alloc_pair recycles the least recently used ones. */
+#include "tui_blit.h"
+
+#include <curses.h>
+#include <stdlib.h>
+#include <string.h>
+#include <wchar.h>
+
+#include "xalloc.h"
+
+enum { NCOL = 257 }; /* -1 .. 255 */
+
+struct ui_blit {
+    enum canvas_depth depth;
+    struct canvas *shown; /* NULL: repaint all */
+    int *pairs;           /* NCOL x NCOL, 0 = not allocated yet */
+    int npairs;
+    cchar_t *row;
+    int rowcap;
+};
+
+struct ui_blit *ui_blit_create(enum canvas_depth depth)
+{
+    struct ui_blit *b = xcalloc(1, sizeof *b);
+    b->depth = depth;
+    b->pairs = xcalloc((size_t)NCOL * NCOL, sizeof *b->pairs);
+    return b;
+}
+
+void ui_blit_free(struct ui_blit *b)
+{
+    if (!b)
+        return;
+    canvas_free(b->shown);
+    free(b->pairs);
+    free(b->row);
+    free(b);
+}
+
+void ui_blit_invalidate(struct ui_blit *b)
+{
+    canvas_free(b->shown);
+    b->shown = NULL;
+}
+
+static int pair_of(struct ui_blit *b, int fg, int bg)
+{
+    if (b->depth == CANVAS_DEPTH_NONE)
+        return 0;
+    fg = canvas_color_at_depth(fg, b->depth);
+    bg = canvas_color_at_depth(bg, b->depth);
+    if (fg < 0 && bg < 0)
+        return 0;
+    int *slot = &b->pairs[(fg + 1) * NCOL + (bg + 1)];
+    if (*slot > 0)
+        return *slot;
+    if (b->npairs >= COLOR_PAIRS - 2) {
+        memset(b->pairs, 0, (size_t)NCOL * NCOL * sizeof *b->pairs);
+        b->npairs = 0;
+    }
+    int p = alloc_pair(fg, bg);
+    if (p < 0)
+        return 0;
+    *slot = p;
+    b->npairs++;
+    return p;
+}
+
+long ui_blit_draw(struct ui_blit *b, const struct canvas *c)
+{
+    int w = canvas_width(c), h = canvas_height(c);
+    if (w > b->rowcap) {
+        b->rowcap = w;
+        b->row = xrealloc(b->row, (size_t)w * sizeof *b->row);
+    }
+    long sent = 0;
+    for (int y = 0; y < h; y++) {
+        int x0 = 0, x1 = w;
+        if (b->shown && !canvas_row_diff(b->shown, c, y, &x0, &x1))
+            continue;
+        if (x1 > w)
+            x1 = w;
+        for (int x = x0; x < x1; x++) {
+            const struct canvas_cell *k = canvas_cell(c, x, y);
+            wchar_t wc[2] = {(wchar_t)k->glyph, 0};
+            attr_t a = (k->attr & CANVAS_ATTR_BOLD) ? A_BOLD : A_NORMAL;
+            int pair = pair_of(b, k->fg, k->bg);
+            setcchar(&b->row[x - x0], wc, a, 0, &pair);
+        }
+        if (x1 > x0) {
+            mvadd_wchnstr(y, x0, b->row, x1 - x0);
+            sent += x1 - x0;
+        }
+    }
+    if (!b->shown)
+        b->shown = canvas_copy(c);
+    else
+        canvas_copy_into(b->shown, c);
+    return sent;
+}
