@@ -84,6 +84,12 @@ int basin_spec_check(const struct basin_spec *s, const char **why);
 double basin_cell_v0(const struct basin_spec *s, int i);
 double basin_cell_tau0(const struct basin_spec *s, int j);
 
+/* The cell holding (v0, tau0): 0 and *i, *j set if it lies in the grid's
+ * ranges (the high ends belong to the last cell), else -1.  tau0 is taken
+ * as given (no reduction mod 2 pi: reduce first for a phase).  For the
+ * cursor and the overlay of a live trajectory. */
+int basin_spec_locate(const struct basin_spec *s, double v0, double tau0, int *i, int *j);
+
 /* Rows of tile k of n (1 <= k <= n <= height): [*row0, *row0 + *rows) with
  * row0 = floor((k-1) height / n).  Returns 0, or -1 if k, n are invalid. */
 int basin_tile_rows(int height, int k, int n, int *row0, int *rows);

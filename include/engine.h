@@ -50,8 +50,15 @@
  * map); seed, ic and reset restart the orbit from the initial condition.
  *
  * LABEL TOLERANCE.  An impact is labelled with attractor k when a point of
- * k's cycle on the same wall is within engine_config.label_tol (default
- * ENGINE_LABEL_TOL = 1e-3) in max(|dv|, |dphase|) (attr_proximity).  The
+ * k's cycle on the same wall is within the tolerance in max(|dv|, |dphase|)
+ * (attr_proximity).  The tolerance is engine_config.label_tol (default
+ * ENGINE_LABEL_TOL = 0.1, hop.h's HOP_DEFAULT_TOL, so that noisy orbits
+ * are labelled by the same rule as `rattle hop`; measured on the engine at
+ * alpha 1.985, sigma 0.005: tolerance 0.1 labels ~100% of the impacts,
+ * 1e-3 only 1.6%; at sigma 0.01: 87% against 0.4%), lowered to ENGINE_TOL_MARGIN times half the smallest
+ * distance between two attractors' cycle points (hop_max_tol) when the
+ * attractors are closer than that, so a label never depends on their
+ * order; engine_view.label_tol is the value in use.  The
  * attractors are found with attr_find at the current alpha, beta, gamma,
  * r, seed 1, ENGINE_ATTR_SAMPLES samples of at most ENGINE_ATTR_MAX_IMPACTS
  * impacts each (attr.h defaults otherwise), on a second worker thread; a
@@ -71,9 +78,16 @@
  * counts in hist[iy * W + ix].  The v range is engine_config.hist_vmin /
  * hist_vmax (default [-2.5, 2.5], which holds the section for alpha in
  * [1.5, 2.5] at the paper's beta, gamma, r); impacts outside it are
- * counted in hist_outside.  ENGINE_SET_HIST_RANGE changes the range (and
+ * counted in hist_outside.  engine_set_hist_range changes the range (and
  * empties the histogram).  engine_sync copies the histogram (W*H*4 bytes)
  * only when its generation changed.
+ *
+ * HOP STATISTICS.  While the attractors are known, every impact's label
+ * feeds a hop tracker (hop.h: tolerance as above, confirmation
+ * engine_config.hop_confirm, default HOP_DEFAULT_CONFIRM = 10 impacts),
+ * restarted at each epoch and when a new attractor set arrives;
+ * engine_view.hop is its hop_summary (with this epoch's Lyapunov estimate),
+ * valid when hop_ready.  It counts the impacts since that restart.
  *
  * THREADS AND SIGNALS.  The engine thread and the attractor worker block
  * every signal; only the UI's thread handles them.  engine_send, engine_sync
@@ -86,6 +100,7 @@
 #include <stdint.h>
 
 #include "attr.h"
+#include "hop.h"
 #include "model.h"
 
 #define ENGINE_CHUNK 64              /* impacts per chunk when flat out */
@@ -95,7 +110,8 @@
 
 /* Additions (see the comment above). */
 #define ENGINE_QUEUE_CAP 256         /* commands waiting at most; then engine_send says -1 */
-#define ENGINE_LABEL_TOL 1e-3        /* default proximity tolerance for labels */
+#define ENGINE_LABEL_TOL 0.1         /* default proximity tolerance for labels (hop.h) */
+#define ENGINE_TOL_MARGIN 0.9        /* tolerance <= this x hop_max_tol of the set */
 #define ENGINE_ATTR_SAMPLES 200      /* attr_find samples on a parameter change */
 #define ENGINE_ATTR_MAX_IMPACTS 5000 /* attr_find budget per sample */
 #define ENGINE_PUBLISH_INTERVAL 0.002 /* s: publish at most this often when flat out */
@@ -119,6 +135,7 @@ struct engine_config {
     double hist_vmin, hist_vmax; /* ENGINE_HIST_VMIN, ENGINE_HIST_VMAX (both 0: default) */
     int attr_samples;    /* ENGINE_ATTR_SAMPLES */
     int attr_max_impacts; /* ENGINE_ATTR_MAX_IMPACTS */
+    int hop_confirm;     /* HOP_DEFAULT_CONFIRM: impacts confirming a stay (hop.h) */
 };
 
 void engine_default_config(struct engine_config *cfg);
@@ -133,9 +150,7 @@ enum engine_cmd_kind {
     ENGINE_RESET,        /* restart from the initial condition, same seed */
     ENGINE_CLEAR,        /* empty the published ring and histograms */
     ENGINE_SET_SPEED,    /* x[0] impacts per second, ENGINE_SPEED_MAX flat out */
-    ENGINE_QUIT,         /* used by engine_destroy */
-    /* additions */
-    ENGINE_SET_HIST_RANGE /* x[0] = vmin < x[1] = vmax: histogram v range (empties it) */
+    ENGINE_QUIT          /* used by engine_destroy */
 };
 
 struct engine_cmd {
@@ -183,7 +198,9 @@ struct engine_view {
     struct engine_impact *ring;
     int cap, count, head;
     /* additions */
-    double label_tol;        /* the proximity tolerance of the labels */
+    double label_tol;        /* the proximity tolerance of the labels in use */
+    int hop_ready;           /* hop is valid (the attractors are known) */
+    struct hop_stats hop;    /* hop statistics of this epoch (see HOP STATISTICS) */
     uint64_t attr_generation; /* changes whenever attrs / attr_ready change */
     uint64_t missed;         /* impacts this view never saw (more than cap per sync) */
     /* density histogram of this epoch (allocated by engine_view_init):
@@ -210,8 +227,16 @@ void engine_destroy(struct engine *e);
  * (addition) -2 for a value the engine would refuse, which is not queued:
  * alpha < 0, beta <= 0, 0 < r < 1 violated, sigma outside [0, 1), an ic
  * with s0 outside [-1, 0], a negative speed, an empty histogram range, any
- * non-finite number, an unknown kind. */
+ * non-finite number, an unknown kind.  (ENGINE_QUIT sent here stops the
+ * thread; engine_destroy is still needed to free the engine.) */
 int engine_send(struct engine *e, const struct engine_cmd *cmd);
+
+/* (Addition.)  Queues a change of the histogram's v range to [vmin, vmax)
+ * (a command like the others, in order; empties the histogram).  Returns
+ * as engine_send: 0, -1 queue full, -2 unless vmin < vmax, both finite.
+ * (A function rather than a new enum value, so that switches over
+ * enum engine_cmd_kind stay exhaustive.) */
+int engine_set_hist_range(struct engine *e, double vmin, double vmax);
 
 /* Readable (one byte per publication, drained by engine_sync) when new data
  * was published. */

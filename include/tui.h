@@ -116,7 +116,10 @@ struct ui_options {
     int threads;          /* for background jobs (0 = one per core) */
     int mouse;            /* enable the mouse (default 1) */
     const char *snapshot_dir; /* where `p` writes (default ".") */
+    double max_rate_kb;   /* terminal output cap, KB/s (0: none; default UI_DEFAULT_RATE_KB) */
 };
+
+#define UI_DEFAULT_RATE_KB 130.0
 
 void ui_options_default(struct ui_options *o);
 

@@ -15,8 +15,9 @@ void ui_blit_free(struct ui_blit *b);
 /* The next ui_blit_draw repaints every cell (after a resize, or when the
  * screen may have been disturbed). */
 void ui_blit_invalidate(struct ui_blit *b);
-/* Copies the changed cells of c to stdscr (no refresh).  Returns the number
- * of cells sent. */
+/* Copies the changed cells of c to stdscr (no refresh).  Returns an
+ * estimate of the bytes curses will write for them (for the bandwidth
+ * cap of the frame loop). */
 long ui_blit_draw(struct ui_blit *b, const struct canvas *c);
 
 #endif

@@ -81,10 +81,14 @@ const char *ui_txt(const struct view_ctx *ctx, const char *utf8, const char *asc
 /* A stable auto range: grows to include [lo, hi] (padded 5%), shrinks only
  * when the data use less than a third of it; r[0] > r[1] means unset. */
 void ui_range_track(double r[2], double lo, double hi);
-/* A density layer over map m from a caller's count grid: draws the counts
- * with the theme ramp (or canvas density shading when there is no colour). */
+/* Density over map m (braille dots): the theme's ramp on a log scale, or
+ * canvas density shading when there is no colour.  From n data points, or
+ * from a grid of counts per braille pixel (pw x ph = 2 w x 4 h of the map
+ * area, row 0 at the top). */
 void ui_density_points(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
                        const double *xs, const double *ys, int n);
+void ui_density_grid(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
+                     const uint32_t *cnt, int pw, int ph);
 /* Legend of the attractor labels (A, B, none) at the top right of area. */
 void ui_label_legend(struct view_ctx *ctx, struct canvas *c, const struct canvas_rect *area);
 

@@ -8,13 +8,17 @@
  *   plock  everything published: status, the shared ring, the histogram,
  *          the attractor set, the generation.  Held only to copy.
  *   alock  the attractor worker's request and result; it sleeps on acond.
- * Lock order: no thread ever holds two of them at once, except that
- * engine_sync holds only plock; so there is no order to get wrong.
+ * No thread ever holds two of these locks at once, so there is no lock
+ * order to get wrong (the attractor worker drops alock before it takes
+ * qlock to wake the engine).
  *
  * Hot path: orbit_advance, then the impact is written into the private
  * staging buffer (label by proximity, histogram bin index precomputed);
  * publish() moves the staging buffer into the shared ring under plock at
- * most every ENGINE_PUBLISH_INTERVAL.
+ * most every ENGINE_PUBLISH_INTERVAL, or sooner when the engine is about
+ * to sleep, after commands and after a step.  Paused, the thread sleeps in
+ * pthread_cond_wait; paced, in pthread_cond_timedwait (CLOCK_MONOTONIC)
+ * until the next impact is due, so a command still wakes it at once.
  */
 #include "engine.h"
 
@@ -29,6 +33,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "hop.h"
 #include "lyap.h"
 #include "orbit.h"
 #include "xalloc.h"
@@ -49,6 +54,15 @@
 #define BIN_OUTSIDE UINT32_MAX
 #define HIST_CELLS (ENGINE_HIST_W * ENGINE_HIST_H)
 
+/* A queued command: a public engine_cmd's kind, or one of the private
+ * kinds below (kept out of enum engine_cmd_kind, see engine.h). */
+struct qcmd {
+    int kind;
+    double x[3];
+    uint64_t u;
+};
+#define CMD_HIST_RANGE 1000 /* x[0] = vmin, x[1] = vmax */
+
 /* The status part of what is published (copied into engine_view). */
 struct status {
     struct model_params p;
@@ -64,6 +78,9 @@ struct status {
     double identity;
     int status;
     int current_label;
+    double label_tol;
+    int hop_ready;
+    struct hop_stats hop;
 };
 
 struct engine {
@@ -75,7 +92,7 @@ struct engine {
     /* --- qlock --- */
     pthread_mutex_t qlock;
     pthread_cond_t qcond, bcond;
-    struct engine_cmd q[ENGINE_QUEUE_CAP];
+    struct qcmd q[ENGINE_QUEUE_CAP];
     int qhead, qcount;
     uint64_t barrier_req, barrier_done;
     int quit, held, exited;
@@ -131,6 +148,8 @@ struct engine {
     int attr_ok;
     uint64_t attr_want;             /* id of the request for the current params */
     int last_label;
+    double tol;                     /* label tolerance in use (see label_tol) */
+    struct hop_tracker hop;         /* this epoch's, while attr_ok */
     double hist_vmin, hist_vmax, hist_scale;
 };
 
@@ -172,6 +191,7 @@ void engine_default_config(struct engine_config *cfg)
     cfg->ring_capacity = DEFAULT_RING;
     cfg->find_attractors = 1;
     cfg->label_tol = ENGINE_LABEL_TOL;
+    cfg->hop_confirm = HOP_DEFAULT_CONFIRM;
     cfg->hist_vmin = ENGINE_HIST_VMIN;
     cfg->hist_vmax = ENGINE_HIST_VMAX;
     cfg->attr_samples = ENGINE_ATTR_SAMPLES;
@@ -219,6 +239,12 @@ static void fill_status(struct engine *e, struct status *s)
     s->identity = isfinite(md) ? 2 * log(e->o.p.r) - e->o.p.beta * md : (double)NAN;
     s->status = (int)e->o.status;
     s->current_label = e->last_label;
+    s->label_tol = e->tol;
+    s->hop_ready = e->attr_ok;
+    if (e->attr_ok)
+        hop_summary(&e->hop, &e->o.lyap, &s->hop);
+    else
+        memset(&s->hop, 0, sizeof s->hop);
 }
 
 /* Moves the staging buffer into the shared ring and histogram and
@@ -336,6 +362,14 @@ static void *attr_main(void *arg)
     return 0;
 }
 
+/* A fresh hop tracker for the current attractors (an epoch, a new set). */
+static void hop_start(struct engine *e)
+{
+    struct hop_rule rule = {.tol = e->tol, .confirm = e->cfg.hop_confirm};
+    int n = e->attrs->n > 0 ? e->attrs->n : 1;
+    hop_init(&e->hop, &rule, n);
+}
+
 /* The parameters changed: forget the attractors, ask for new ones. */
 static void request_attrs(struct engine *e)
 {
@@ -370,6 +404,10 @@ static void collect_attrs(struct engine *e)
     pthread_mutex_unlock(&e->alock);
     if (got) {
         e->attr_ok = 1;
+        /* below half the distance between attractors (hop.h) */
+        double lim = ENGINE_TOL_MARGIN * hop_max_tol(e->attrs);
+        e->tol = e->cfg.label_tol < lim ? e->cfg.label_tol : lim;
+        hop_start(e);
         publish_attrs(e);
     }
 }
@@ -390,6 +428,8 @@ static void begin_epoch(struct engine *e)
     e->epoch++;
     e->epoch_start = e->o.n;
     lyap_init(&e->o.lyap);
+    if (e->attr_ok)
+        hop_start(e);
     reset_hist(e);
     e->dirty = 1;
 }
@@ -406,10 +446,18 @@ static void restart(struct engine *e)
     pace_restart(e, now_mono());
 }
 
-static void apply(struct engine *e, const struct engine_cmd *c)
+static void apply(struct engine *e, const struct qcmd *c)
 {
     double t = now_mono();
-    switch (c->kind) {
+    if (c->kind == CMD_HIST_RANGE) {
+        e->hist_vmin = c->x[0];
+        e->hist_vmax = c->x[1];
+        e->hist_scale = ENGINE_HIST_H / (e->hist_vmax - e->hist_vmin);
+        reset_hist(e);
+        e->dirty = 1;
+        return;
+    }
+    switch ((enum engine_cmd_kind)c->kind) {
     case ENGINE_SET_ALPHA:
         orbit_set_alpha(&e->o, c->x[0]);
         begin_epoch(e);
@@ -481,13 +529,6 @@ static void apply(struct engine *e, const struct engine_cmd *c)
         pace_restart(e, t);
         e->dirty = 1;
         break;
-    case ENGINE_SET_HIST_RANGE:
-        e->hist_vmin = c->x[0];
-        e->hist_vmax = c->x[1];
-        e->hist_scale = ENGINE_HIST_H / (e->hist_vmax - e->hist_vmin);
-        reset_hist(e);
-        e->dirty = 1;
-        break;
     case ENGINE_QUIT:
         break; /* handled when dequeued */
     }
@@ -515,14 +556,14 @@ static int near_cycle(const struct cycle *c, const struct map_state *x, double t
     return 0;
 }
 
-/* The label of a pre-impact state: attr_proximity(attrs, x, label_tol). */
+/* The label of a pre-impact state: attr_proximity(attrs, x, tol). */
 static int label_of(struct engine *e, const struct map_state *x)
 {
     if (!e->attr_ok)
         return ENGINE_LABEL_UNKNOWN;
     const struct attr_set *s = e->attrs;
     for (int k = 0; k < s->n; k++)
-        if (s->a[k].kind == ATTR_PERIODIC && near_cycle(&s->a[k].cyc, x, e->cfg.label_tol))
+        if (s->a[k].kind == ATTR_PERIODIC && near_cycle(&s->a[k].cyc, x, e->tol))
             return k;
     return ENGINE_LABEL_NONE;
 }
@@ -547,6 +588,8 @@ static int run_impacts(struct engine *e, int k)
                                .s = (double)im.wall, .v = im.v};
         int lab = label_of(e, &ms);
         e->last_label = lab;
+        if (e->attr_ok)
+            hop_feed(&e->hop, lab);
         x->n = o->n - e->epoch_start;
         x->epoch = e->epoch;
         x->wall = (int8_t)im.wall;
@@ -622,7 +665,7 @@ static void *engine_main(void *arg)
     sigset_t all;
     sigfillset(&all);
     pthread_sigmask(SIG_SETMASK, &all, 0);
-    struct engine_cmd local[ENGINE_QUEUE_CAP];
+    struct qcmd local[ENGINE_QUEUE_CAP];
     e->ips_t0 = now_mono();
     publish(e);
     pthread_mutex_lock(&e->qlock);
@@ -778,6 +821,8 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
         c.ring_capacity = DEFAULT_RING;
     if (c.label_tol == 0)
         c.label_tol = ENGINE_LABEL_TOL;
+    if (c.hop_confirm == 0)
+        c.hop_confirm = HOP_DEFAULT_CONFIRM;
     if (c.hist_vmin == 0 && c.hist_vmax == 0) {
         c.hist_vmin = ENGINE_HIST_VMIN;
         c.hist_vmax = ENGINE_HIST_VMAX;
@@ -796,8 +841,10 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
         why = "speed must be >= 0 (0: flat out)";
     else if (c.ring_capacity < 1 || c.ring_capacity > (1 << 26))
         why = "ring_capacity must be in 1 .. 2^26";
-    else if (!(c.label_tol > 0) || !isfinite(c.label_tol))
-        why = "label_tol must be > 0";
+    else if (!(c.label_tol > 0 && c.label_tol <= 1))
+        why = "label_tol must be in (0, 1]";
+    else if (c.hop_confirm < 1 || c.hop_confirm > 1000000)
+        why = "hop_confirm must be in 1 .. 1e6";
     else if (!range_ok(c.hist_vmin, c.hist_vmax))
         why = "the histogram range needs hist_vmin < hist_vmax";
     else if (c.attr_samples < 1 || c.attr_max_impacts < 1)
@@ -834,6 +881,7 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
     e->speed = c.speed > 0 && c.speed < ENGINE_SPEED_MIN ? ENGINE_SPEED_MIN : c.speed;
     e->epoch = 0;
     e->last_label = ENGINE_LABEL_UNKNOWN;
+    e->tol = c.label_tol;
     e->hist_vmin = e->phist_vmin = c.hist_vmin;
     e->hist_vmax = e->phist_vmax = c.hist_vmax;
     e->hist_scale = ENGINE_HIST_H / (c.hist_vmax - c.hist_vmin);
@@ -897,7 +945,6 @@ static int cmd_valid(const struct engine_cmd *c)
     case ENGINE_SET_SIGMA: return isfinite(x) && x >= 0 && x < 1;
     case ENGINE_SET_IC: return ic_ok(c->x[0], c->x[1], c->x[2]);
     case ENGINE_SET_SPEED: return speed_ok(x);
-    case ENGINE_SET_HIST_RANGE: return range_ok(c->x[0], c->x[1]);
     case ENGINE_SET_SEED:
     case ENGINE_PAUSE:
     case ENGINE_RESUME:
@@ -911,20 +958,35 @@ static int cmd_valid(const struct engine_cmd *c)
     return 0;
 }
 
-int engine_send(struct engine *e, const struct engine_cmd *cmd)
+static int enqueue(struct engine *e, const struct qcmd *c)
 {
-    if (!cmd_valid(cmd))
-        return -2;
     pthread_mutex_lock(&e->qlock);
     if (e->qcount == ENGINE_QUEUE_CAP) {
         pthread_mutex_unlock(&e->qlock);
         return -1;
     }
-    e->q[(e->qhead + e->qcount) % ENGINE_QUEUE_CAP] = *cmd;
+    e->q[(e->qhead + e->qcount) % ENGINE_QUEUE_CAP] = *c;
     e->qcount++;
     pthread_cond_signal(&e->qcond);
     pthread_mutex_unlock(&e->qlock);
     return 0;
+}
+
+int engine_send(struct engine *e, const struct engine_cmd *cmd)
+{
+    if (!cmd_valid(cmd))
+        return -2;
+    struct qcmd c = {.kind = (int)cmd->kind, .x = {cmd->x[0], cmd->x[1], cmd->x[2]},
+                     .u = cmd->u};
+    return enqueue(e, &c);
+}
+
+int engine_set_hist_range(struct engine *e, double vmin, double vmax)
+{
+    if (!range_ok(vmin, vmax))
+        return -2;
+    struct qcmd c = {.kind = CMD_HIST_RANGE, .x = {vmin, vmax, 0}};
+    return enqueue(e, &c);
 }
 
 int engine_wake_fd(const struct engine *e) { return e->wake_rd; }
@@ -982,7 +1044,9 @@ int engine_sync(struct engine *e, struct engine_view *v)
     v->identity = s->identity;
     v->status = s->status;
     v->current_label = s->current_label;
-    v->label_tol = e->cfg.label_tol;
+    v->label_tol = s->label_tol;
+    v->hop_ready = s->hop_ready;
+    v->hop = s->hop;
     if (v->attr_generation != e->pattr_gen) {
         v->attr_generation = e->pattr_gen;
         v->attr_ready = e->pattr_ready;

@@ -226,15 +226,28 @@ int cli_basin_main(int argc, char **argv)
             json = 1;
     }
 
+    /* Ctrl-C / SIGTERM: held while temporaries exist outside the job (so
+     * no temporary is left by a signal), handled during the job (cancel,
+     * clean up, status 130) */
+    sigset_t stop, oldmask;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    sigprocmask(SIG_BLOCK, &stop, &oldmask);
+
     /* outputs first, so an unwritable path fails before any work */
     char err[512];
+    int status = 0;
     struct basin_outputs outs = {.image = tile_n ? 0 : out, .csv = csv, .json = json};
     struct basin_out tile_o = {0};
     if (tile_n) {
-        if (basin_out_open(&tile_o, out) != 0)
-            return cli_bad(CMD, "cannot write '%s': %s", out, strerror(errno));
+        if (basin_out_open(&tile_o, out) != 0) {
+            status = cli_bad(CMD, "cannot write '%s': %s", out, strerror(errno));
+            goto unmask;
+        }
     } else if (basin_outputs_open(&outs, err, sizeof err) != 0) {
-        return cli_bad(CMD, "%s", err);
+        status = cli_bad(CMD, "%s", err);
+        goto unmask;
     }
 
     double t0 = jobs_now();
@@ -244,20 +257,18 @@ int cli_basin_main(int argc, char **argv)
     acfg.seed = com.seed;
     acfg.max_impacts = spec.max_impacts;
     struct attr_set *set = xcalloc(1, sizeof *set);
-    if (attr_find(&com.p, &acfg, set) != 0) {
-        free(set);
-        basin_out_abort(&tile_o);
-        basin_outputs_abort(&outs);
-        return cli_bad(CMD, "the attractor search failed for these parameters");
-    }
-    struct basin_job *job = basin_job_new(set, &spec, row0, rows, 0, 0);
+    struct basin_job *job = 0;
     struct basin_meta meta;
-    basin_meta_from_set(&meta, set);
+    if (attr_find(&com.p, &acfg, set) == 0) {
+        job = basin_job_new(set, &spec, row0, rows, 0, 0);
+        basin_meta_from_set(&meta, set);
+    }
     free(set);
     if (!job) {
         basin_out_abort(&tile_o);
         basin_outputs_abort(&outs);
-        return cli_bad(CMD, "bad grid");
+        status = cli_bad(CMD, "the attractor search failed for these parameters");
+        goto unmask;
     }
 
     char label[64];
@@ -275,7 +286,9 @@ int cli_basin_main(int argc, char **argv)
     g_job = job;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    sigprocmask(SIG_SETMASK, &oldmask, 0); /* a signal held so far cancels now */
     int rc = basin_job_run(job, (int)threads, &sink);
+    sigprocmask(SIG_BLOCK, &stop, 0);
     sigaction(SIGINT, &old_int, 0);
     sigaction(SIGTERM, &old_term, 0);
     g_job = 0;
@@ -285,7 +298,8 @@ int cli_basin_main(int argc, char **argv)
         basin_out_abort(&tile_o);
         basin_outputs_abort(&outs);
         fprintf(stderr, "rattle %s: interrupted; no output written\n", CMD);
-        return 130;
+        status = 130;
+        goto unmask;
     }
     struct basin_map map;
     basin_job_map(job, &map);
@@ -293,7 +307,6 @@ int cli_basin_main(int argc, char **argv)
     map.meta = meta;
     map.seconds = jobs_now() - t0;
 
-    int status = 0;
     if (tile_n) {
         if (basin_tile_write(tile_o.f, &map, tile_k, tile_n) != 0 || basin_out_commit(&tile_o) != 0) {
             fprintf(stderr, "rattle %s: cannot write '%s': %s\n", CMD, out, strerror(errno));
@@ -305,5 +318,8 @@ int cli_basin_main(int argc, char **argv)
         status = 1;
     }
     basin_map_free(&map);
+unmask:
+    /* a signal that came while writing acts now, on whole files */
+    sigprocmask(SIG_SETMASK, &oldmask, 0);
     return status;
 }

@@ -20,6 +20,7 @@ enum {
     OPT_SPEED,
     OPT_PAUSED,
     OPT_SNAPDIR,
+    OPT_MAX_RATE,
     OPT_HELP
 };
 
@@ -41,6 +42,8 @@ static void usage(FILE *f)
             "  --threads N     worker threads for background views (0 = one per core)\n"
             "  --no-mouse      do not capture the mouse\n"
             "  --snapshot-dir D  where p writes rattle-snap-N.{txt,ans,svg} (default .)\n"
+            "  --max-rate KB   cap on terminal output, KB/s (default 130; 0 = none): frames\n"
+            "                  are delayed when the picture changes faster than that\n"
             "  --help          this text\n" CLI_COMMON_HELP "\n");
     int n = ui_help_count();
     for (int i = 0; i < n; i++)
@@ -62,6 +65,7 @@ int cli_explore_main(int argc, char **argv)
         {"speed", required_argument, 0, OPT_SPEED},
         {"paused", no_argument, 0, OPT_PAUSED},
         {"snapshot-dir", required_argument, 0, OPT_SNAPDIR},
+        {"max-rate", required_argument, 0, OPT_MAX_RATE},
         {"help", no_argument, 0, OPT_HELP},
         {0, 0, 0, 0},
     };
@@ -139,6 +143,12 @@ int cli_explore_main(int argc, char **argv)
             break;
         case OPT_SNAPDIR:
             uo.snapshot_dir = optarg;
+            break;
+        case OPT_MAX_RATE:
+            if (cli_parse_double(cmd, "max-rate", optarg, 0, 1e6, 0, 0,
+                                 "0 (no cap) to 1e6 KB/s", &d))
+                return 2;
+            uo.max_rate_kb = d;
             break;
         case OPT_HELP:
             usage(stdout);

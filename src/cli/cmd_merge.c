@@ -1,6 +1,7 @@
 /* cmd_merge.c: `rattle merge TILE...`, joining basin tiles (rattle basin
  * --tile K/N) into exactly the outputs of a single run. */
 #include <errno.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -162,8 +163,16 @@ int cli_merge_main(int argc, char **argv)
                 spec->width < spec->height ? spec->width : spec->height);
         goto done;
     }
+    /* Ctrl-C / SIGTERM are held while the temporaries exist: they act
+     * once the files are whole (or removed) */
+    sigset_t stop, oldmask;
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    sigprocmask(SIG_BLOCK, &stop, &oldmask);
     struct basin_outputs outs = {.image = out, .csv = csv, .json = json};
     if (basin_outputs_open(&outs, err, sizeof err) != 0) {
+        sigprocmask(SIG_SETMASK, &oldmask, 0);
         cli_bad(CMD, "%s", err);
         goto done;
     }
@@ -185,6 +194,7 @@ int cli_merge_main(int argc, char **argv)
         status = 0;
     }
     basin_map_free(&map);
+    sigprocmask(SIG_SETMASK, &oldmask, 0);
 done:
     for (int f = 0; f < nread; f++)
         basin_map_free(&tiles[f]);

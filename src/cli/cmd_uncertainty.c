@@ -213,26 +213,32 @@ int cli_uncertainty_main(int argc, char **argv)
     if (!json && !csv)
         csv = "-";
 
+    sigset_t stop, oldmask; /* as in cmd_basin.c */
+    sigemptyset(&stop);
+    sigaddset(&stop, SIGINT);
+    sigaddset(&stop, SIGTERM);
+    sigprocmask(SIG_BLOCK, &stop, &oldmask);
+    int status = 0;
     struct basin_out csv_o = {0};
-    if (csv && basin_out_open(&csv_o, csv) != 0)
-        return cli_bad(CMD, "cannot write '%s': %s", csv, strerror(errno));
+    if (csv && basin_out_open(&csv_o, csv) != 0) {
+        status = cli_bad(CMD, "cannot write '%s': %s", csv, strerror(errno));
+        goto unmask;
+    }
 
     acfg.s0 = com.s0;
     acfg.vmin = ucfg.v0_lo;
     acfg.vmax = ucfg.v0_hi;
     acfg.seed = com.seed;
     struct attr_set *set = xcalloc(1, sizeof *set);
-    if (attr_find(&com.p, &acfg, set) != 0) {
-        free(set);
-        basin_out_abort(&csv_o);
-        return cli_bad(CMD, "the attractor search failed for these parameters");
-    }
     struct basin_attr_ctx actx = {.set = set, .s0 = com.s0, .max_impacts = acfg.max_impacts};
-    struct unc_job *job = unc_job_new(&ucfg, basin_attr_classify, &actx);
+    struct unc_job *job = 0;
+    if (attr_find(&com.p, &acfg, set) == 0)
+        job = unc_job_new(&ucfg, basin_attr_classify, &actx);
     if (!job) {
         free(set);
         basin_out_abort(&csv_o);
-        return cli_bad(CMD, "bad configuration");
+        status = cli_bad(CMD, "the attractor search failed for these parameters");
+        goto unmask;
     }
     struct jobs_cli_progress prog;
     jobs_cli_progress_init(&prog, "uncertainty", quiet);
@@ -244,7 +250,9 @@ int cli_uncertainty_main(int argc, char **argv)
     g_job = job;
     sigaction(SIGINT, &sa, &old_int);
     sigaction(SIGTERM, &sa, &old_term);
+    sigprocmask(SIG_SETMASK, &oldmask, 0);
     int rc = unc_job_run(job, (int)threads, &sink);
+    sigprocmask(SIG_BLOCK, &stop, 0);
     sigaction(SIGINT, &old_int, 0);
     sigaction(SIGTERM, &old_term, 0);
     g_job = 0;
@@ -254,7 +262,8 @@ int cli_uncertainty_main(int argc, char **argv)
         free(set);
         basin_out_abort(&csv_o);
         fprintf(stderr, "rattle %s: interrupted; no output written\n", CMD);
-        return 130;
+        status = 130;
+        goto unmask;
     }
     struct unc_result res;
     unc_job_result(job, &res);
@@ -265,7 +274,6 @@ int cli_uncertainty_main(int argc, char **argv)
                 CMD, res.fit.skipped, res.eps_count);
     if (res.fit.points < 2)
         fprintf(stderr, "rattle %s: fewer than 2 eps values with f > 0: no exponent\n", CMD);
-    int status = 0;
     if (csv) {
         if (write_csv(csv_o.f, &res) != 0 || basin_out_commit(&csv_o) != 0) {
             fprintf(stderr, "rattle %s: cannot write '%s': %s\n", CMD, csv, strerror(errno));
@@ -278,5 +286,7 @@ int cli_uncertainty_main(int argc, char **argv)
         if (fflush(stdout) != 0)
             status = 1;
     }
+unmask:
+    sigprocmask(SIG_SETMASK, &oldmask, 0);
     return status;
 }

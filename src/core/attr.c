@@ -37,9 +37,25 @@ static int same_cycle(const struct cycle *a, const struct cycle *b, double tol)
 
 int attr_proximity(const struct attr_set *set, const struct map_state *x, double tol)
 {
-    for (int i = 0; i < set->n; i++)
-        if (set->a[i].kind == ATTR_PERIODIC && cycle_distance(&set->a[i].cyc, x) <= tol)
-            return i;
+    /* the same test as cycle_distance(...) <= tol, written for speed: it
+     * runs at every impact of every classification.  Phases are both in
+     * [0, 2 pi), so one wrap brings their difference into (-pi, pi]. */
+    int upper = x->s > -0.5;
+    for (int i = 0; i < set->n; i++) {
+        const struct attractor *a = &set->a[i];
+        if (a->kind != ATTR_PERIODIC)
+            continue;
+        for (int k = 0; k < a->cyc.q; k++) {
+            const struct map_state *c = &a->cyc.pts[k];
+            if ((c->s > -0.5) != upper || !(fabs(c->v - x->v) <= tol))
+                continue;
+            double d = fabs(c->phase - x->phase);
+            if (d > 0.5 * MODEL_TWO_PI)
+                d = MODEL_TWO_PI - d;
+            if (d <= tol)
+                return i;
+        }
+    }
     return -1;
 }
 
@@ -59,8 +75,8 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
     const struct attr_config *cfg = &set->cfg;
     int qmax = cfg->qmax < CYCLE_MAX_Q ? cfg->qmax : CYCLE_MAX_Q;
     int H = 2 * qmax;              /* history window for detection */
-    struct map_state hist[2 * CYCLE_MAX_Q];
-    int nh = 0;
+    struct map_state hist[2 * CYCLE_MAX_Q], ring[2 * CYCLE_MAX_Q];
+    int nring = 0;
     struct map_state cur = *x0, nx;
     struct map_step_info info;
     int candidate = -1, run = 0;   /* known attractor being confirmed */
@@ -83,14 +99,14 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
             candidate = k;
             run = k >= 0;
         }
-        /* history ring, kept in time order by shifting (H is small) */
-        if (nh == H) {
-            memmove(hist, hist + 1, sizeof hist[0] * (size_t)(H - 1));
-            nh--;
-        }
-        hist[nh++] = cur;
-        if (nh == H && n % DETECT_EVERY == 0 && candidate < 0) {
-            int q = cycle_detect(hist, nh, qmax, cfg->detect_tol);
+        /* history ring of the last H states; put in time order only when
+         * a detection is due */
+        ring[nring % H] = cur;
+        nring++;
+        if (nring >= H && n % DETECT_EVERY == 0 && candidate < 0) {
+            for (int i = 0; i < H; i++)
+                hist[i] = ring[(nring + i) % H];
+            int q = cycle_detect(hist, H, qmax, cfg->detect_tol);
             if (q > 0) {
                 struct cycle c;
                 if (cycle_refine(p, &cur, q, &c) == 0 && c.stable) {

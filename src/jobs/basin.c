@@ -51,6 +51,18 @@ double basin_cell_tau0(const struct basin_spec *s, int j)
     return s->tau0_lo + ((double)j + 0.5) * (s->tau0_hi - s->tau0_lo) / (double)s->height;
 }
 
+int basin_spec_locate(const struct basin_spec *s, double v0, double tau0, int *i, int *j)
+{
+    if (!(v0 >= s->v0_lo && v0 <= s->v0_hi && tau0 >= s->tau0_lo && tau0 <= s->tau0_hi))
+        return -1;
+    double x = (v0 - s->v0_lo) / (s->v0_hi - s->v0_lo) * s->width;
+    double y = (tau0 - s->tau0_lo) / (s->tau0_hi - s->tau0_lo) * s->height;
+    int a = (int)x, b = (int)y;
+    *i = a < s->width ? a : s->width - 1;
+    *j = b < s->height ? b : s->height - 1;
+    return 0;
+}
+
 int basin_tile_rows(int height, int k, int n, int *row0, int *rows)
 {
     if (height < 1 || n < 1 || n > height || k < 1 || k > n)

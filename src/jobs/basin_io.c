@@ -298,7 +298,8 @@ int basin_out_open(struct basin_out *o, const char *path)
     const char *slash = strrchr(path, '/');
     size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
     const char *base = slash ? slash + 1 : path;
-    if (!*base) {
+    struct stat st;
+    if (!*base || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
         errno = EISDIR;
         return -1;
     }

@@ -11,6 +11,13 @@
  * sleeps (no CPU).  While waiting for the next frame the wake pipe is not
  * polled (the engine publishes far more often than we draw).
  *
+ * BANDWIDTH.  Only changed cells are sent (blit.c).  When the picture
+ * changes wholesale every frame (a noisy orbit flat out) that can still
+ * exceed what an SSH link should carry, so the loop also keeps a token
+ * bucket of bytes (--max-rate, default UI_DEFAULT_RATE_KB KB/s, burst
+ * UI_RATE_BURST s): a frame that overspends delays the next one.  Key
+ * presses are answered at once regardless.
+ *
  * TERMINAL RESTORE.  Normal quit, SIGINT, SIGTERM, SIGHUP: the loop ends,
  * endwin() runs, then the signal is re-raised with its default action (so
  * the shell sees the usual status).  Crash signals (SIGSEGV, SIGBUS,
@@ -43,6 +50,7 @@
 
 #define UI_EAGER_TIME 0.2      /* s after a key with faster frames */
 #define UI_EAGER_INTERVAL 0.01 /* s between frames then */
+#define UI_RATE_BURST 0.5      /* s of the byte budget that may be spent at once */
 
 static volatile sig_atomic_t got_signal;
 static volatile sig_atomic_t got_winch;
@@ -274,6 +282,9 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     int press_x = -1, press_y = -1;
     long long frames = 0;
     int wake = engine_wake_fd(e);
+    /* bandwidth cap: a token bucket of bytes (estimated by the blitter) */
+    double rate = opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0;
+    double bucket = rate * UI_RATE_BURST, bucket_t = mono();
 
     while (!quit && !got_signal) {
         double now = mono();
@@ -368,9 +379,16 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
             data = 0;
             if (changed || dirty || busy || opt->frames > 0) {
                 ui_render(u, cur, COLS, LINES);
-                ui_blit_draw(blit, cur);
+                long bytes = ui_blit_draw(blit, cur);
                 refresh();
                 frames++;
+                if (rate > 0) {
+                    bucket += (now - bucket_t) * rate;
+                    if (bucket > rate * UI_RATE_BURST)
+                        bucket = rate * UI_RATE_BURST;
+                    bucket_t = now;
+                    bucket -= (double)bytes;
+                }
                 if (st->snapshot_request) {
                     st->snapshot_request = 0;
                     char name[512];
@@ -384,6 +402,8 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
                 }
             }
             next_frame = now + (now < eager_until ? UI_EAGER_INTERVAL : interval);
+            if (rate > 0 && bucket < 0 && now >= eager_until) /* over the byte budget: wait */
+                next_frame = fmax(next_frame, now - bucket / rate);
             if (opt->frames > 0 && frames >= opt->frames)
                 break;
         }

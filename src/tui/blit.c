@@ -16,6 +16,13 @@
 
 enum { NCOL = 257 }; /* -1 .. 255 */
 
+/* Byte estimate of what curses will write: a cursor move per span and an
+ * SGR sequence (e.g. ESC [ 0 ; 1 ; 38 ; 5 ; 203 m) per change of colour or
+ * attribute, plus the UTF-8 bytes of the glyphs.  curses may do better (it
+ * skips cells the terminal already shows), never much worse. */
+#define BLIT_MOVE_BYTES 8
+#define BLIT_SGR_BYTES 14
+
 struct ui_blit {
     enum canvas_depth depth;
     struct canvas *shown; /* NULL: repaint all */
@@ -79,28 +86,34 @@ long ui_blit_draw(struct ui_blit *b, const struct canvas *c)
         b->rowcap = w;
         b->row = xrealloc(b->row, (size_t)w * sizeof *b->row);
     }
-    long sent = 0;
+    long bytes = 0;
     for (int y = 0; y < h; y++) {
         int x0 = 0, x1 = w;
         if (b->shown && !canvas_row_diff(b->shown, c, y, &x0, &x1))
             continue;
         if (x1 > w)
             x1 = w;
+        int last_pair = -1;
+        attr_t last_a = A_NORMAL;
+        bytes += BLIT_MOVE_BYTES;
         for (int x = x0; x < x1; x++) {
             const struct canvas_cell *k = canvas_cell(c, x, y);
             wchar_t wc[2] = {(wchar_t)k->glyph, 0};
             attr_t a = (k->attr & CANVAS_ATTR_BOLD) ? A_BOLD : A_NORMAL;
             int pair = pair_of(b, k->fg, k->bg);
             setcchar(&b->row[x - x0], wc, a, 0, &pair);
+            bytes += k->glyph < 0x80 ? 1 : k->glyph < 0x800 ? 2 : 3;
+            if (pair != last_pair || a != last_a)
+                bytes += BLIT_SGR_BYTES;
+            last_pair = pair;
+            last_a = a;
         }
-        if (x1 > x0) {
+        if (x1 > x0)
             mvadd_wchnstr(y, x0, b->row, x1 - x0);
-            sent += x1 - x0;
-        }
     }
     if (!b->shown)
         b->shown = canvas_copy(c);
     else
         canvas_copy_into(b->shown, c);
-    return sent;
+    return bytes;
 }

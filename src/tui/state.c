@@ -15,6 +15,7 @@ void ui_options_default(struct ui_options *o)
     o->depth = -1;
     o->mouse = 1;
     o->snapshot_dir = ".";
+    o->max_rate_kb = UI_DEFAULT_RATE_KB;
 }
 
 /* Rounds a nudged value to 1e-9 so repeated steps do not accumulate binary
@@ -47,6 +48,7 @@ void ui_want_apply(struct ui_want *w, const struct engine_cmd *cmd)
     case ENGINE_RESET:
     case ENGINE_CLEAR:
     case ENGINE_QUIT:
+    default: /* commands that change nothing the UI tracks */
         break;
     }
 }

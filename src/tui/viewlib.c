@@ -88,33 +88,29 @@ void ui_range_track(double r[2], double lo, double hi)
     }
 }
 
-void ui_density_points(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
-                       const double *xs, const double *ys, int n)
+void ui_density_grid(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
+                     const uint32_t *cnt, int pw, int ph)
 {
     struct canvas_plot *p = canvas_plot_create(m, CANVAS_PLOT_DOTS);
+    int qw, qh;
+    canvas_plot_size(p, &qw, &qh);
+    if (qw != pw || qh != ph || pw <= 0 || ph <= 0) {
+        canvas_plot_free(p);
+        return;
+    }
     if (ctx->depth == CANVAS_DEPTH_NONE) {
-        for (int i = 0; i < n; i++)
-            canvas_plot_count(p, xs[i], ys[i]);
+        for (int py = 0; py < ph; py++)
+            for (int px = 0; px < pw; px++)
+                if (cnt[(size_t)py * (size_t)pw + (size_t)px])
+                    canvas_plot_count_pixel(p, px, py, cnt[(size_t)py * (size_t)pw + (size_t)px]);
         canvas_plot_render_density(p, c, CANVAS_RAMP_GREY, CANVAS_DENSITY_LOG);
         canvas_plot_free(p);
         return;
     }
-    int pw, ph;
-    canvas_plot_size(p, &pw, &ph);
-    if (pw <= 0 || ph <= 0) {
-        canvas_plot_free(p);
-        return;
-    }
-    uint32_t *cnt = xcalloc((size_t)pw * (size_t)ph, sizeof *cnt);
     uint32_t max = 0;
-    for (int i = 0; i < n; i++) {
-        int px, py;
-        if (!canvas_plot_pixel_of(p, xs[i], ys[i], &px, &py))
-            continue;
-        uint32_t k = ++cnt[(size_t)py * (size_t)pw + (size_t)px];
-        if (k > max)
-            max = k;
-    }
+    for (size_t i = 0; i < (size_t)pw * (size_t)ph; i++)
+        if (cnt[i] > max)
+            max = cnt[i];
     if (max > 0) {
         /* log level of each pixel; every pixel is drawn, then each cell's
          * densest pixel once more, so the cell (whose dots share one colour)
@@ -143,8 +139,28 @@ void ui_density_points(struct view_ctx *ctx, struct canvas *c, const struct canv
             }
         canvas_plot_render(p, c);
     }
-    free(cnt);
     canvas_plot_free(p);
+}
+
+void ui_density_points(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
+                       const double *xs, const double *ys, int n)
+{
+    struct canvas_plot *p = canvas_plot_create(m, CANVAS_PLOT_DOTS);
+    int pw, ph;
+    canvas_plot_size(p, &pw, &ph);
+    if (pw <= 0 || ph <= 0) {
+        canvas_plot_free(p);
+        return;
+    }
+    uint32_t *cnt = xcalloc((size_t)pw * (size_t)ph, sizeof *cnt);
+    for (int i = 0; i < n; i++) {
+        int px, py;
+        if (canvas_plot_pixel_of(p, xs[i], ys[i], &px, &py))
+            cnt[(size_t)py * (size_t)pw + (size_t)px]++;
+    }
+    canvas_plot_free(p);
+    ui_density_grid(ctx, c, m, cnt, pw, ph);
+    free(cnt);
 }
 
 void ui_label_legend(struct view_ctx *ctx, struct canvas *c, const struct canvas_rect *area)

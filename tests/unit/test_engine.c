@@ -534,7 +534,8 @@ TEST(engine_refuses_bad_values_and_config)
     CHECK_INT(send_cmd(e, ENGINE_SET_GAMMA, (double)NAN, 0, 0, 0), -2);
     CHECK_INT(send_cmd(e, ENGINE_SET_IC, 0.1, 0, 0, 0), -2);
     CHECK_INT(send_cmd(e, ENGINE_SET_SPEED, -3, 0, 0, 0), -2);
-    CHECK_INT(send_cmd(e, ENGINE_SET_HIST_RANGE, 1, 1, 0, 0), -2);
+    CHECK_INT(engine_set_hist_range(e, 1, 1), -2);
+    CHECK_INT(engine_set_hist_range(e, 0, (double)INFINITY), -2);
     CHECK_INT(send_cmd(e, (enum engine_cmd_kind)999, 0, 0, 0, 0), -2);
     CHECK_INT(send_cmd(e, ENGINE_SET_SPEED, 0.2, 0, 0, 0), 0);
     engine_barrier(e);
@@ -635,7 +636,7 @@ TEST(engine_histogram_lyapunov_and_identity)
     CHECK_NEAR(v.lyap[0] + v.lyap[1], v.identity, 1e-2);
     CHECK(v.lyap[0] < 0); /* on a stable cycle at alpha 1.985 */
     /* a narrower range counts impacts outside it; clear empties all */
-    CHECK_INT(send_cmd(e, ENGINE_SET_HIST_RANGE, -0.1, 0.1, 0, 0), 0);
+    CHECK_INT(engine_set_hist_range(e, -0.1, 0.1), 0);
     send0(e, ENGINE_STEP);
     engine_barrier(e);
     engine_sync(e, &v);
@@ -700,6 +701,13 @@ TEST(engine_labels_from_the_attractor_worker)
     CHECK(lab > 0);
     CHECK_INT(bad, 0);
     CHECK(v.current_label == 0 || v.current_label == 1);
+    /* the hop tracker runs on the same labels */
+    CHECK(v.hop_ready);
+    CHECK_INT(v.hop.nattr, 2);
+    CHECK(v.hop.impacts > 0 && v.hop.impacts <= v.n);
+    CHECK(v.hop.rule.tol == v.label_tol);
+    double fsum = v.hop.transient_fraction + v.hop.time_fraction[0] + v.hop.time_fraction[1];
+    CHECK_NEAR(fsum, 1.0, 1e-9);
     /* a quick change of alpha and back: the stale set is dropped, the
      * labels end up those of alpha 1.985 again */
     send_cmd(e, ENGINE_SET_ALPHA, 1.95, 0, 0, 0);
@@ -733,6 +741,41 @@ TEST(engine_paced_speed_runs)
     engine_barrier(e);
     engine_sync(e, &v);
     CHECK(v.paused && v.speed == 2);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
+
+static int hopped(const struct engine_view *v, void *arg)
+{
+    (void)arg;
+    return v->hop_ready && v->hop.hops >= 2;
+}
+
+TEST(engine_hop_statistics_with_noise)
+{
+    /* at sigma 0.02 the orbit hops between A and B within some 1e4 impacts */
+    struct engine_config c;
+    engine_default_config(&c);
+    c.sigma = 0.02;
+    c.attr_samples = 30;
+    c.ring_capacity = 256;
+    struct engine *e = start(&c);
+    if (!e)
+        return;
+    struct engine_view v;
+    engine_view_init(&v, 256);
+    CHECK(wait_for(e, &v, hopped, 0));
+    CHECK(v.hop.residences[0] + v.hop.residences[1] >= 1);
+    /* a new epoch restarts the tracker */
+    send_cmd(e, ENGINE_SET_SIGMA, 0.021, 0, 0, 0);
+    for (int i = 0; i < 50; i++)
+        send0(e, ENGINE_STEP);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK(v.hop_ready);
+    CHECK_INT(v.hop.hops, 0);
+    CHECK_INT(v.n, 50);
+    CHECK_INT(v.hop.impacts, 50);
     engine_view_free(&v);
     engine_destroy(e);
 }

@@ -73,6 +73,19 @@ TEST(job_basin_spec_and_tiles)
     CHECK_NEAR(basin_cell_v0(&s, 0), -3 + 0.005, 1e-15);
     CHECK_NEAR(basin_cell_v0(&s, 599), 3 - 0.005, 1e-14);
     CHECK_NEAR(basin_cell_tau0(&s, 0), MODEL_TWO_PI / 1200, 1e-15);
+    /* locating a point: every cell centre is in its own cell */
+    int li, lj;
+    for (int i = 0; i < 600; i += 37)
+        for (int jj = 0; jj < 600; jj += 41) {
+            CHECK_INT(basin_spec_locate(&s, basin_cell_v0(&s, i), basin_cell_tau0(&s, jj), &li, &lj), 0);
+            CHECK_INT(li, i);
+            CHECK_INT(lj, jj);
+        }
+    CHECK_INT(basin_spec_locate(&s, 3, MODEL_TWO_PI, &li, &lj), 0);
+    CHECK_INT(li, 599);
+    CHECK_INT(lj, 599);
+    CHECK_INT(basin_spec_locate(&s, -3.0001, 1, &li, &lj), -1);
+    CHECK_INT(basin_spec_locate(&s, 0, (double)NAN, &li, &lj), -1);
     /* tiles: bad K/N, then exact cover */
     int r0, nr;
     CHECK_INT(basin_tile_rows(600, 3, 2, &r0, &nr), -1);

@@ -1,9 +1,11 @@
 /* section.c: the impact section, v_n against tau_n mod 2 pi, density
  * shaded (the paper's Figs. 7a/b and 8a).
  *
- * Data: the impacts of the CURRENT epoch still in the ring (the newest
- * up to ring capacity), so two parameter values are never mixed; the
- * header says how many.  The v range follows the data (ui_range_track:
+ * Data: the CURRENT epoch only, so two parameter values are never mixed:
+ * its impacts in the ring while they are all there, then the engine's
+ * density histogram of the whole epoch (ENGINE_HIST_W x ENGINE_HIST_H
+ * bins), which converges instead of flickering at full speed; the header
+ * says which.  The v range follows the data (ui_range_track:
  * grows at once, shrinks only when the data use under a third of it).
  * Mouse: a click in the plot starts the trajectory there (v0, tau0 from
  * the click, s0 unchanged): ENGINE_SET_IC. */
@@ -19,6 +21,8 @@ struct sec_state {
     uint32_t epoch;
     double *xs, *ys;   /* scratch */
     int scap;
+    uint32_t *grid;    /* pixel counts from the histogram */
+    size_t gcap;
 };
 
 static void *sec_create(void)
@@ -37,7 +41,60 @@ static void sec_destroy(void *p)
         return;
     free(s->xs);
     free(s->ys);
+    free(s->grid);
     free(s);
+}
+
+/* Bins of the engine's epoch histogram -> braille pixels of the map: each
+ * pixel sums the bins whose centres fall inside it (when pixels are coarser
+ * than bins) or takes the bin holding its centre (when finer). */
+static void bin_span(double lo, double hi, double b0, double bw, int nb, int *i0, int *i1)
+{
+    /* bins with centre b0 + (i + 0.5) bw in [lo, hi) */
+    int a = (int)ceil((lo - b0) / bw - 0.5), b = (int)ceil((hi - b0) / bw - 0.5);
+    if (a >= b) {
+        a = (int)floor((0.5 * (lo + hi) - b0) / bw);
+        b = a + 1;
+    }
+    if (a < 0)
+        a = 0;
+    if (b > nb)
+        b = nb;
+    *i0 = a;
+    *i1 = b;
+}
+
+static void hist_density(struct view_ctx *ctx, struct sec_state *s, struct canvas *c,
+                         const struct canvas_map *m)
+{
+    const struct engine_view *ev = ctx->ev;
+    int pw = 2 * m->area.w, ph = 4 * m->area.h;
+    if (pw <= 0 || ph <= 0)
+        return;
+    size_t need = (size_t)pw * (size_t)ph;
+    if (need > s->gcap) {
+        s->gcap = need;
+        s->grid = xrealloc(s->grid, need * sizeof *s->grid);
+    }
+    double bw = MODEL_TWO_PI / ENGINE_HIST_W;
+    double bh = (ev->hist_vmax - ev->hist_vmin) / ENGINE_HIST_H;
+    double dx = (m->x1 - m->x0) / pw, dy = (m->y1 - m->y0) / ph;
+    for (int py = 0; py < ph; py++) {
+        double vhi = m->y1 - py * dy, vlo = vhi - dy;
+        int r0, r1;
+        bin_span(vlo, vhi, ev->hist_vmin, bh, ENGINE_HIST_H, &r0, &r1);
+        for (int px = 0; px < pw; px++) {
+            double tlo = m->x0 + px * dx;
+            int c0, c1;
+            bin_span(tlo, tlo + dx, 0, bw, ENGINE_HIST_W, &c0, &c1);
+            uint32_t sum = 0;
+            for (int r = r0; r < r1; r++)
+                for (int q = c0; q < c1; q++)
+                    sum += ev->hist[r * ENGINE_HIST_W + q];
+            s->grid[(size_t)py * (size_t)pw + (size_t)px] = sum;
+        }
+    }
+    ui_density_grid(ctx, c, m, s->grid, pw, ph);
 }
 
 static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
@@ -77,8 +134,15 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     ui_axes(ctx, c, r, 0, MODEL_TWO_PI, v0, v1, ui_txt(ctx, "τ mod 2π", "tau mod 2pi"),
             ui_txt(ctx, "v", "v"), &ax);
     canvas_hline(c, &ax.map, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
-    ui_density_points(ctx, c, &ax.map, s->xs, s->ys, n);
-    if (n == 0)
+    int from_hist = ev->hist && ev->hist_total > (uint64_t)n;
+    if (from_hist)
+        hist_density(ctx, s, c, &ax.map);
+    else
+        ui_density_points(ctx, c, &ax.map, s->xs, s->ys, n);
+    if (from_hist)
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %llu impacts (binned)", (unsigned)ev->epoch,
+                 (unsigned long long)(ev->hist_total + ev->hist_outside));
+    else if (n == 0)
         snprintf(ctx->note, sizeof ctx->note, "epoch %u: no impacts yet", (unsigned)ev->epoch);
     else if ((uint64_t)n < ev->n)
         snprintf(ctx->note, sizeof ctx->note, "epoch %u, newest %d of %llu", (unsigned)ev->epoch, n,

@@ -1,0 +1,49 @@
+#!/bin/sh
+# make screenshots: regenerates screenshots/ from the real program with
+# `rattle snapshot` (headless, deterministic for the seed): every view at
+# the paper's parameters and a full dashboard, each as .txt and .svg.
+#
+#   dashboard            200x60, alpha 1.985, sigma 0 (on attractor A)
+#   timeseries-*         Fig. 6: time series from A at sigma 0.005, 0.01, 0.035
+#   section-*            Figs. 7a/b, 8a: impact sections (A at sigma 0.005 and
+#                        0.035; the chaotic attractor at alpha 1.95)
+#   phase-A, phase-B     Fig. 3a/b: phase portraits of A and B
+#   lyapunov-*           Figs. 3c, 7d: exponents of A, and at sigma 0.035
+#   bifurcation          Fig. 2
+#   dashboard-light-ascii  the projector theme and the ASCII fallback
+cd "$(dirname "$0")/.." || exit 2
+R=./rattle
+OUT=screenshots
+mkdir -p "$OUT"
+status=0
+shot() { # name view size impacts [options]
+    name=$1 view=$2 size=$3 n=$4
+    shift 4
+    for ext in txt svg; do
+        if ! $R snapshot "$view" --size "$size" --impacts "$n" --out "$OUT/$name.$ext" "$@"; then
+            echo "screenshots: $name.$ext failed" >&2
+            status=1
+        fi
+    done
+    echo "  $OUT/$name.{txt,svg}"
+}
+echo "regenerating $OUT/"
+# B is reached from this initial condition (on the section s0 -0.5)
+B_IC="--s0 -0.5 --v0 -0.3 --tau0 0.5"
+shot dashboard dashboard 200x60 20000
+shot dashboard-160x48 dashboard 160x48 20000 --sigma 0.01
+shot timeseries-sigma0.005 timeseries 120x30 20000 --sigma 0.005
+shot timeseries-sigma0.010 timeseries 120x30 20000 --sigma 0.01
+shot timeseries-sigma0.035 timeseries 120x30 20000 --sigma 0.035
+shot section-A-sigma0.005 section 100x36 50000 --sigma 0.005
+shot section-A-sigma0.035 section 100x36 50000 --sigma 0.035
+shot section-chaotic-alpha1.95 section 100x36 50000 --alpha 1.95
+shot phase-A phase 100x36 5000
+shot phase-B phase 100x36 5000 $B_IC
+shot lyapunov-A lyapunov 100x30 20000
+shot lyapunov-sigma0.035 lyapunov 100x30 20000 --sigma 0.035
+shot bifurcation bifurcation 160x48 1000
+shot dashboard-light dashboard 160x48 20000 --theme light --sigma 0.01
+$R snapshot dashboard --size 120x40 --impacts 20000 --ascii --out "$OUT/dashboard-ascii.txt" || status=1
+echo "  $OUT/dashboard-ascii.txt"
+exit $status
