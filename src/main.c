@@ -32,7 +32,8 @@ static void usage(FILE *f)
             "usage: rattle [explorer options]     start the explorer (see rattle explore --help)\n"
             "       rattle COMMAND [options]      run a headless command\n"
             "       rattle COMMAND --help         options of a command\n"
-            "       rattle --version\n\ncommands:\n",
+            "       rattle --version\n\n"
+            "The explorer's options and every key: rattle explore --help.\n\ncommands:\n",
             RATTLE_VERSION);
     for (size_t i = 0; i < sizeof commands / sizeof commands[0]; i++)
         fprintf(f, "  %-12s %s\n", commands[i].name, commands[i].summary);

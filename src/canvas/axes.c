@@ -191,6 +191,7 @@ static int choose_xticks(struct canvas_axes *ax)
         int got = canvas_ticks(ax->x_min, ax->x_max, n, t, CANVAS_MAX_TICKS, &s);
         int ok = got > 0;
         long prev_end = left - 1;
+        int kept = 0;
         for (int i = 0; i < got && ok; i++) {
             char lab[LABEL_MAX];
             int col, len = canvas_tick_label(t[i], s, lab, sizeof lab);
@@ -199,10 +200,18 @@ static int choose_xticks(struct canvas_axes *ax)
                 break;
             }
             long start = col - len / 2;
+            /* a label that would stick out past either end is dropped if it
+             * belongs to the first or last tick (a nice tick at the very end
+             * of the range); elsewhere it means too many ticks */
+            if ((start < left || start + len > right) && (i == 0 || i == got - 1))
+                continue;
             if (start < left || start + len > right || start <= prev_end)
                 ok = 0;
             prev_end = start + len;
+            t[kept++] = t[i];
         }
+        got = kept;
+        ok = ok && got > 0;
         if (ok) {
             ax->nx = got;
             memcpy(ax->xticks, t, (size_t)got * sizeof t[0]);
