@@ -76,6 +76,9 @@ int cli_parse_double(const char *cmd, const char *opt, const char *arg, double l
                      double *out);
 int cli_parse_count(const char *cmd, const char *opt, const char *arg, long long min,
                     long long max, long long *out);
+/* "LO:HI" with finite LO < HI and |LO|, |HI| <= lim (exit-2 message as above). */
+int cli_parse_range(const char *cmd, const char *opt, const char *arg, double lim,
+                    double *lo, double *hi);
 int cli_parse_u64(const char *cmd, const char *opt, const char *arg, uint64_t *out);
 
 /* Prints "rattle CMD: MESSAGE" on stderr; returns 2 (for `return cli_bad(...)`). */

@@ -28,6 +28,7 @@ enum {
     OPT_THEME,
     OPT_DEPTH,
     OPT_THREADS,
+    OPT_KEYS,
     OPT_HELP
 };
 
@@ -51,8 +52,30 @@ static void usage(FILE *f)
             "  --theme T       dark (default) or light\n"
             "  --depth D       colours: 256 (default), 8 or none\n"
             "  --threads N     worker threads for background views (0 = one per core)\n"
+            "  --keys KEYS     keys pressed before the picture, as typed; <Up> <Down>\n"
+            "                  <Left> <Right> <Enter> <Esc> <Tab> <lt> name special keys,\n"
+            "                  e.g. 'x---<Enter>' (engine commands have no effect here)\n"
             "  --help          this text\n" CLI_COMMON_HELP,
             SNAP_MAX_DIM, SNAP_MAX_DIM, SNAP_DEFAULT_IMPACTS);
+}
+
+/* The next key of a --keys string: a character, or <Name> for a special key
+ * (an unknown <...> is the character '<'). */
+static int next_key(const char **p)
+{
+    static const struct { const char *name; int key; } names[] = {
+        {"<Up>", UI_KEY_UP},     {"<Down>", UI_KEY_DOWN}, {"<Left>", UI_KEY_LEFT},
+        {"<Right>", UI_KEY_RIGHT}, {"<Enter>", UI_KEY_ENTER}, {"<Esc>", UI_KEY_ESC},
+        {"<Tab>", UI_KEY_TAB},   {"<lt>", '<'},
+    };
+    for (size_t i = 0; i < sizeof names / sizeof names[0]; i++) {
+        size_t n = strlen(names[i].name);
+        if (!strncmp(*p, names[i].name, n)) {
+            *p += n;
+            return names[i].key;
+        }
+    }
+    return (unsigned char)*(*p)++;
 }
 
 static int parse_size(const char *cmd, const char *arg, int *w, int *h)
@@ -85,6 +108,7 @@ int cli_snapshot_main(int argc, char **argv)
         {"theme", required_argument, 0, OPT_THEME},
         {"depth", required_argument, 0, OPT_DEPTH},
         {"threads", required_argument, 0, OPT_THREADS},
+        {"keys", required_argument, 0, OPT_KEYS},
         {"help", no_argument, 0, OPT_HELP},
         {0, 0, 0, 0},
     };
@@ -93,7 +117,7 @@ int cli_snapshot_main(int argc, char **argv)
     struct ui_options uo;
     ui_options_default(&uo);
     int w = 120, h = 40;
-    const char *out = 0, *view = 0;
+    const char *out = 0, *view = 0, *keys = 0;
     long long impacts = SNAP_DEFAULT_IMPACTS;
     int depth = 256;
     int opt;
@@ -149,6 +173,9 @@ int cli_snapshot_main(int argc, char **argv)
                 return 2;
             uo.threads = (int)x;
             break;
+        case OPT_KEYS:
+            keys = optarg;
+            break;
         case OPT_HELP:
             usage(stdout);
             return 0;
@@ -191,6 +218,12 @@ int cli_snapshot_main(int argc, char **argv)
     ui_select(u, view);
     struct canvas *c = canvas_create(w, h, mode);
     ui_render(u, c, w, h); /* starts background views at their drawn size */
+    for (const char *k = keys; k && *k;) { /* --keys: each one as the explorer gets it */
+        int key = next_key(&k);
+        ui_key(u, key);
+        ui_get_state(u)->ncmds = 0; /* no engine to send them to */
+        ui_render(u, c, w, h);
+    }
     ui_finish_jobs(u);
     ui_render(u, c, w, h);
     int rc = canvas_export_path(c, out, (enum canvas_format)fmt);

@@ -47,31 +47,6 @@ static void usage(void)
            "  --r (0.95); --sigma must be 0.\n");
 }
 
-/* "LO:HI" with finite LO < HI and |LO|, |HI| <= lim. */
-static int parse_range(const char *opt, const char *arg, double lim, double *lo, double *hi)
-{
-    const char *colon = arg ? strchr(arg, ':') : 0;
-    char *end;
-    if (!colon)
-        return cli_bad(CMD, "--%s '%s': not a range (allowed: LO:HI with LO < HI)", opt,
-                       arg ? arg : "");
-    errno = 0;
-    double a = strtod(arg, &end);
-    int ok = end != arg && end == colon;
-    double b = ok ? strtod(colon + 1, &end) : 0;
-    ok = ok && end != colon + 1 && *end == '\0';
-    if (!ok)
-        return cli_bad(CMD, "--%s '%s': not a range of two numbers (allowed: LO:HI with LO < HI)",
-                       opt, arg);
-    if (!isfinite(a) || !isfinite(b) || fabs(a) > lim || fabs(b) > lim)
-        return cli_bad(CMD, "--%s '%s': out of range (allowed: |LO|, |HI| <= %g)", opt, arg, lim);
-    if (!(a < b))
-        return cli_bad(CMD, "--%s '%s': empty or inverted range (allowed: LO:HI with LO < HI)",
-                       opt, arg);
-    *lo = a;
-    *hi = b;
-    return 0;
-}
 
 static struct unc_job *volatile g_job;
 
@@ -149,8 +124,8 @@ int cli_uncertainty_main(int argc, char **argv)
     while ((opt = getopt_long(argc, argv, ":", longopts, 0)) != -1) {
         int rc = 0;
         switch (opt) {
-        case CLI_OPT_V0: rc = parse_range("v0", optarg, 1e6, &ucfg.v0_lo, &ucfg.v0_hi); break;
-        case CLI_OPT_TAU0: rc = parse_range("tau0", optarg, 1e9, &ucfg.tau0_lo, &ucfg.tau0_hi); break;
+        case CLI_OPT_V0: rc = cli_parse_range(CMD, "v0", optarg, 1e6, &ucfg.v0_lo, &ucfg.v0_hi); break;
+        case CLI_OPT_TAU0: rc = cli_parse_range(CMD, "tau0", optarg, 1e9, &ucfg.tau0_lo, &ucfg.tau0_hi); break;
         case OPT_SAMPLES:
             rc = cli_parse_count(CMD, "samples", optarg, 1, UNC_MAX_SAMPLES, &x);
             ucfg.samples = (int)x;

@@ -86,6 +86,32 @@ int cli_parse_u64(const char *cmd, const char *opt, const char *arg, uint64_t *o
     return 0;
 }
 
+/* "LO:HI" with finite LO < HI and |LO|, |HI| <= lim. */
+int cli_parse_range(const char *cmd, const char *opt, const char *arg, double lim, double *lo, double *hi)
+{
+    const char *colon = arg ? strchr(arg, ':') : 0;
+    char *end;
+    if (!colon)
+        return cli_bad(cmd, "--%s '%s': not a range (allowed: LO:HI with LO < HI)", opt,
+                       arg ? arg : "");
+    errno = 0;
+    double a = strtod(arg, &end);
+    int ok = end != arg && end == colon;
+    double b = ok ? strtod(colon + 1, &end) : 0;
+    ok = ok && end != colon + 1 && *end == '\0';
+    if (!ok)
+        return cli_bad(cmd, "--%s '%s': not a range of two numbers (allowed: LO:HI with LO < HI)",
+                       opt, arg);
+    if (!isfinite(a) || !isfinite(b) || fabs(a) > lim || fabs(b) > lim)
+        return cli_bad(cmd, "--%s '%s': out of range (allowed: |LO|, |HI| <= %g)", opt, arg, lim);
+    if (!(a < b))
+        return cli_bad(cmd, "--%s '%s': empty or inverted range (allowed: LO:HI with LO < HI)",
+                       opt, arg);
+    *lo = a;
+    *hi = b;
+    return 0;
+}
+
 int cli_common_option(const char *cmd, struct cli_common *c, int opt, const char *arg)
 {
     int rc;
