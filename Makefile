@@ -6,6 +6,7 @@
 #   make test       build and run every test (plain, ASan+UBSan, TSan, CLI, TUI)
 #   make bench      benchmarks (figures, not tests)
 #   make screenshots regenerate screenshots/ from the real program
+#   make readme     regenerate the README section "Reproducing the paper"
 #   make clean
 
 CC      ?= cc
@@ -36,7 +37,7 @@ TSAN_DIR := build/tsan
 
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
-.PHONY: all run test bench screenshots clean deps unit asan tsan
+.PHONY: all run test bench screenshots readme clean deps unit asan tsan
 all: ./rattle
 
 # --- prerequisites: fail early with a message a person can act on ---------
@@ -105,6 +106,10 @@ bench: ./rattle build/bench
 
 screenshots: ./rattle
 	@sh tests/screenshots.sh
+
+# the README section "Reproducing the paper", from the program's own output
+readme: ./rattle
+	@sh tests/readme_paper.sh
 
 clean:
 	rm -rf build rattle

@@ -89,6 +89,48 @@
  * engine_view.hop is its hop_summary (with this epoch's Lyapunov estimate),
  * valid when hop_ready.  It counts the impacts since that restart.
  *
+ * ---- Additions of issue 5 (basin labels, residence, sigma ramp;
+ * ---- compatible: nothing above was changed) ----
+ *
+ * BASIN LABEL PER IMPACT.  Once the attractors of the current parameters
+ * are known, a third thread (the grid worker, niced to the lowest priority
+ * so the trajectory and the UI keep their cores) fills a hop_grid (hop.h)
+ * of the impact section: engine_config.basin_grid cells per side and wall
+ * (default ENGINE_BASIN_GRID = 256, so 2 x 256 x 256 cells over |v| <=
+ * ENGINE_BASIN_VMAX, about 30 CPU-seconds at the paper's parameters, on
+ * basin_threads workers, default 1), with hopsweep_grid_fill.  A parameter
+ * change (alpha, beta, gamma, r) cancels it; sigma, seed, ic and reset do
+ * not (the basins are those of the noiseless map).  Until the grid is
+ * complete every impact carries basin = ENGINE_BASIN_UNKNOWN; then
+ * hop_grid_lookup of its pre-impact state: an attractor index, or
+ * ENGINE_BASIN_UNCERTAIN (= HOP_BASIN_UNCERTAIN: a boundary cell, outside
+ * the v range, a centre that reached no attractor).  engine_view.basin_state
+ * and basin_done / basin_total show the fill.  basin_grid = -1: no grid.
+ *
+ * RESIDENCE PER IMPACT.  engine_impact.residence is the hop tracker's
+ * CURRENT classification just after the impact was fed: the attractor of
+ * the open stay (hop.h), HOP_NONE (-1) for transient, ENGINE_LABEL_UNKNOWN
+ * before the attractors are known.  It is not revised later: a stay is
+ * confirmed K impacts after it began, and ends at its last labelled impact
+ * up to K impacts before the tracker notices, so the first and last K
+ * impacts of a residence show as the previous classification.
+ *
+ * SIGMA RAMP.  ENGINE_SET_RAMP with x[0] = rate > 0 (sigma per impact,
+ * at most ENGINE_RAMP_RATE_MAX) and x[1] = ceiling (0: ENGINE_RAMP_CEILING)
+ * starts ONE new epoch (the ramp epoch) and from then on the flight that
+ * ends at impact k of the ramp (k = 1, 2, ...) has sigma = min(ceiling,
+ * sigma0 + rate k), sigma0 the sigma in force at the start: no epoch per
+ * increment, deterministic per impact (not per second).  At the ceiling
+ * the ramp ends and sigma stays there.  x[0] = 0 stops it (sigma stays
+ * where it is, same epoch); any command that starts an epoch (a manual
+ * sigma, alpha ..., seed, ic, reset) stops it too.  Each impact carries
+ * the sigma of its flight (engine_impact.sigma); engine_view.ramp_* show
+ * the ramp.  A start with sigma0 >= ceiling does nothing.
+ *
+ * HOP TRACKING OFF.  engine_config.hop_off = 1 feeds no hop tracker and
+ * looks up no basin (for the benchmark of their cost; residence is then
+ * ENGINE_LABEL_UNKNOWN and basin ENGINE_BASIN_UNKNOWN).
+ *
  * THREADS AND SIGNALS.  The engine thread and the attractor worker block
  * every signal; only the UI's thread handles them.  engine_send, engine_sync
  * and engine_barrier may be called from any thread (each view struct by one
@@ -121,6 +163,16 @@
 #define ENGINE_HIST_VMAX 2.5
 #define ENGINE_SPEED_MIN 1.0         /* paced speeds below this are raised to it */
 
+/* Additions of issue 5 (see BASIN LABEL PER IMPACT, SIGMA RAMP). */
+#define ENGINE_BASIN_GRID 256        /* basin grid cells per side and wall */
+#define ENGINE_BASIN_VMAX 2.5        /* grid covers |v| <= this */
+#define ENGINE_BASIN_MAX_IMPACTS 3000 /* classification budget per grid cell */
+#define ENGINE_BASIN_UNKNOWN (-10)   /* no grid (yet): basin label unknown */
+#define ENGINE_BASIN_UNCERTAIN HOP_BASIN_UNCERTAIN /* the grid cannot tell */
+#define ENGINE_RAMP_RATE 1e-8        /* default ramp rate, sigma per impact */
+#define ENGINE_RAMP_RATE_MAX 1e-3    /* largest accepted ramp rate */
+#define ENGINE_RAMP_CEILING 0.04     /* default ramp ceiling */
+
 struct engine_config {
     struct model_params p;
     double sigma;
@@ -136,6 +188,10 @@ struct engine_config {
     int attr_samples;    /* ENGINE_ATTR_SAMPLES */
     int attr_max_impacts; /* ENGINE_ATTR_MAX_IMPACTS */
     int hop_confirm;     /* HOP_DEFAULT_CONFIRM: impacts confirming a stay (hop.h) */
+    /* additions of issue 5 (zero means the default) */
+    int basin_grid;      /* ENGINE_BASIN_GRID cells per side and wall; -1: no grid */
+    int basin_threads;   /* workers filling the grid (default 1) */
+    int hop_off;         /* 1: no hop tracking, no basin labels (benchmarks) */
 };
 
 void engine_default_config(struct engine_config *cfg);
@@ -150,7 +206,8 @@ enum engine_cmd_kind {
     ENGINE_RESET,        /* restart from the initial condition, same seed */
     ENGINE_CLEAR,        /* empty the published ring and histograms */
     ENGINE_SET_SPEED,    /* x[0] impacts per second, ENGINE_SPEED_MAX flat out */
-    ENGINE_QUIT          /* used by engine_destroy */
+    ENGINE_QUIT,         /* used by engine_destroy */
+    ENGINE_SET_RAMP      /* (addition) x[0] rate per impact (0: stop), x[1] ceiling (0: default) */
 };
 
 struct engine_cmd {
@@ -171,6 +228,10 @@ struct engine_impact {
     double launch_phase, launch_s, launch_v; /* the flight that ended here */
     double delta;        /* its duration */
     double lyap[2];      /* running Lyapunov estimates after this impact */
+    /* additions of issue 5 */
+    int16_t basin;       /* basin label: attractor index, ENGINE_BASIN_UNCERTAIN or _UNKNOWN */
+    int8_t residence;    /* tracker's classification now: attractor, HOP_NONE, _LABEL_UNKNOWN */
+    double sigma;        /* sigma of the flight that ended here (the ramp's, if any) */
 };
 
 /* The UI's copy (owned and allocated by the caller via engine_view_init). */
@@ -214,6 +275,17 @@ struct engine_view {
     /* engine bookkeeping, not for views: impacts published before the
      * newest one copied (all time), and the clear count seen */
     uint64_t sync_seq, sync_clears;
+    /* additions of issue 5 */
+    int ramp_active;         /* a sigma ramp is running */
+    double ramp_rate, ramp_ceiling, ramp_sigma0; /* of the last ramp started */
+    uint32_t ramp_epoch;     /* epoch of the last ramp (0: none yet) */
+    uint64_t ramp_starts;    /* ramp start commands applied so far (also those that did nothing) */
+    int basin_state;         /* 0 no grid, 1 filling, 2 ready (labels valid) */
+    uint64_t basin_done, basin_total; /* grid cells filled / all */
+    int basin_grid;          /* cells per side and wall of the grid in use */
+    /* the tracker's completed-residence histograms (hop.h "HISTOGRAM"),
+     * [attractor][log bin], valid when hop_ready */
+    uint64_t hop_hist[HOP_MAX_ATTR][HOP_HIST_BINS];
 };
 
 struct engine;

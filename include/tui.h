@@ -166,6 +166,14 @@ struct ui_state {
     /* engine commands produced by the last key (sent by the loop) */
     struct engine_cmd cmds[UI_CMDQ];
     int ncmds;
+    /* presets, tour and sigma ramp (issue 5: tui_presets.h) */
+    int caption;          /* the message is a preset caption: the next key clears it */
+    int preset_fig, preset_panel; /* last preset applied (0: none) */
+    int tour;             /* tour steps taken */
+    int fig_prefix;       /* `g` pressed: a digit picks a figure */
+    int ramp_on;          /* a ramp was started and not yet seen to end */
+    uint64_t ramp_sent;   /* ramp starts sent to the engine */
+    double ramp_rate, ramp_ceiling; /* for the next ramp (0: the engine's defaults) */
 };
 
 /* A state from the engine configuration (ascii: labels without Greek). */

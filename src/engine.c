@@ -8,6 +8,8 @@
  *   plock  everything published: status, the shared ring, the histogram,
  *          the attractor set, the generation.  Held only to copy.
  *   alock  the attractor worker's request and result; it sleeps on acond.
+ *   glock  the basin-grid worker's request and result; it sleeps on gcond
+ *          (addition of issue 5; the fill progress is in atomics).
  * No thread ever holds two of these locks at once, so there is no lock
  * order to get wrong (the attractor worker drops alock before it takes
  * qlock to wake the engine).
@@ -27,6 +29,8 @@
 #include <math.h>
 #include <pthread.h>
 #include <signal.h>
+#include <sys/resource.h>
+#include <sys/syscall.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,6 +38,7 @@
 #include <unistd.h>
 
 #include "hop.h"
+#include "hopsweep.h"
 #include "lyap.h"
 #include "orbit.h"
 #include "xalloc.h"
@@ -81,6 +86,14 @@ struct status {
     double label_tol;
     int hop_ready;
     struct hop_stats hop;
+    int ramp_active;
+    double ramp_rate, ramp_ceiling, ramp_sigma0;
+    uint32_t ramp_epoch;
+    uint64_t ramp_starts;
+    int basin_state;
+    uint64_t basin_done, basin_total;
+    int basin_grid;
+    uint64_t hop_hist[HOP_MAX_ATTR][HOP_HIST_BINS];
 };
 
 struct engine {
@@ -108,6 +121,21 @@ struct engine {
     uint64_t ares_id;
     int ares_ok, ares_new;
     struct attr_set *awork;         /* the worker's scratch */
+
+    /* --- glock: the basin-grid worker (addition of issue 5) --- */
+    pthread_t grid_thread;
+    int grid_started;
+    pthread_mutex_t glock;
+    pthread_cond_t gcond;
+    struct attr_set *greq;          /* the attractors of the newest request */
+    uint64_t greq_id, gdone_id;
+    int gquit;
+    struct hop_grid gres;           /* a finished grid, handed to the engine */
+    uint64_t gres_id;
+    int gres_new;
+    atomic_int gcancel;             /* cancels the running fill */
+    atomic_ullong gprog_done, gprog_total;
+    int grid_pending;               /* (qlock) the worker has a result */
 
     /* --- plock: published --- */
     pthread_mutex_t plock;
@@ -150,6 +178,15 @@ struct engine {
     int last_label;
     double tol;                     /* label tolerance in use (see label_tol) */
     struct hop_tracker hop;         /* this epoch's, while attr_ok */
+    /* basin grid and ramp (engine thread only; additions of issue 5) */
+    struct hop_grid grid;           /* valid when grid_ok */
+    int grid_ok;
+    uint64_t grid_want;             /* id of the request for the current attractors */
+    int ramp_on;
+    double ramp_rate, ramp_ceiling, ramp_sigma0;
+    uint64_t ramp_n0;               /* o.n at the ramp's start */
+    uint32_t ramp_epoch;
+    uint64_t ramp_starts;
     double hist_vmin, hist_vmax, hist_scale;
 };
 
@@ -245,6 +282,23 @@ static void fill_status(struct engine *e, struct status *s)
         hop_summary(&e->hop, &e->o.lyap, &s->hop);
     else
         memset(&s->hop, 0, sizeof s->hop);
+    for (int k = 0; k < HOP_MAX_ATTR; k++)
+        if (e->attr_ok && k < e->hop.nattr)
+            memcpy(s->hop_hist[k], e->hop.a[k].hist, sizeof s->hop_hist[k]);
+        else
+            memset(s->hop_hist[k], 0, sizeof s->hop_hist[k]);
+    s->ramp_active = e->ramp_on;
+    s->ramp_rate = e->ramp_rate;
+    s->ramp_ceiling = e->ramp_ceiling;
+    s->ramp_sigma0 = e->ramp_sigma0;
+    s->ramp_epoch = e->ramp_epoch;
+    s->ramp_starts = e->ramp_starts;
+    s->basin_grid = e->cfg.basin_grid > 0 ? e->cfg.basin_grid : 0;
+    s->basin_done = atomic_load(&e->gprog_done);
+    s->basin_total = atomic_load(&e->gprog_total);
+    s->basin_state = e->grid_ok ? 2 : (e->cfg.basin_grid > 0 && e->attr_ok && !e->cfg.hop_off) ? 1 : 0;
+    if (s->basin_state == 2)
+        s->basin_done = s->basin_total = hop_grid_cells(&e->grid);
 }
 
 /* Moves the staging buffer into the shared ring and histogram and
@@ -362,6 +416,119 @@ static void *attr_main(void *arg)
     return 0;
 }
 
+/* ------------------------------------------------------ basin-grid worker */
+
+static void grid_report(void *ctx, uint64_t done, uint64_t total)
+{
+    struct engine *e = ctx;
+    atomic_store(&e->gprog_done, done);
+    atomic_store(&e->gprog_total, total);
+}
+
+/* Fills the basin grid of the newest request's attractors (hop.h, "BASIN
+ * GRID"), at the lowest scheduling priority: a background nicety that
+ * must not slow the trajectory (the nice value is per thread on Linux and
+ * inherited by the fill's workers). */
+static void *grid_main(void *arg)
+{
+    struct engine *e = arg;
+    sigset_t all;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, 0);
+    setpriority(PRIO_PROCESS, (id_t)syscall(SYS_gettid), 19);
+    struct attr_set *set = xcalloc(1, sizeof *set);
+    int n = e->cfg.basin_grid;
+    pthread_mutex_lock(&e->glock);
+    for (;;) {
+        while (!e->gquit && e->greq_id == e->gdone_id)
+            pthread_cond_wait(&e->gcond, &e->glock);
+        if (e->gquit)
+            break;
+        uint64_t id = e->greq_id;
+        *set = *e->greq;
+        atomic_store(&e->gcancel, 0);
+        pthread_mutex_unlock(&e->glock);
+        struct hop_grid g;
+        int rc = -1;
+        atomic_store(&e->gprog_done, 0);
+        atomic_store(&e->gprog_total, 2 * (uint64_t)n * (uint64_t)n);
+        if (hop_grid_init(&g, n, n, ENGINE_BASIN_VMAX, ENGINE_BASIN_MAX_IMPACTS) == 0) {
+            struct job_sink sink = {grid_report, e};
+            rc = hopsweep_grid_fill(&g, set, e->cfg.basin_threads, &sink, &e->gcancel);
+        }
+        pthread_mutex_lock(&e->glock);
+        e->gdone_id = id;
+        if (rc != 0 || id != e->greq_id) {
+            if (rc == 0 || g.cell)
+                hop_grid_free(&g);
+            continue; /* cancelled or stale */
+        }
+        if (e->gres_new)
+            hop_grid_free(&e->gres);
+        e->gres = g;
+        e->gres_id = id;
+        e->gres_new = 1;
+        pthread_mutex_unlock(&e->glock);
+        pthread_mutex_lock(&e->qlock);
+        e->grid_pending = 1;
+        pthread_cond_signal(&e->qcond);
+        pthread_mutex_unlock(&e->qlock);
+        pthread_mutex_lock(&e->glock);
+    }
+    pthread_mutex_unlock(&e->glock);
+    free(set);
+    return 0;
+}
+
+/* Forgets the grid and cancels any fill (parameters changed); with
+ * want = 1 asks for a grid of the current attractors. */
+static void request_grid(struct engine *e, int want)
+{
+    if (e->grid_ok) {
+        hop_grid_free(&e->grid);
+        e->grid_ok = 0;
+    }
+    if (!e->grid_started)
+        return;
+    pthread_mutex_lock(&e->glock);
+    atomic_store(&e->gcancel, 1);
+    if (want) {
+        *e->greq = *e->attrs;
+        e->grid_want = ++e->greq_id;
+        atomic_store(&e->gprog_done, 0);
+        atomic_store(&e->gprog_total, 0);
+        pthread_cond_signal(&e->gcond);
+    } else {
+        e->grid_want = 0;
+    }
+    pthread_mutex_unlock(&e->glock);
+}
+
+/* Takes the worker's grid if it is for the current attractors. */
+static void collect_grid(struct engine *e)
+{
+    struct hop_grid g = {0};
+    int got = 0;
+    pthread_mutex_lock(&e->glock);
+    if (e->gres_new) {
+        e->gres_new = 0;
+        g = e->gres;
+        memset(&e->gres, 0, sizeof e->gres);
+        got = e->gres_id == e->grid_want && e->grid_want != 0;
+    }
+    pthread_mutex_unlock(&e->glock);
+    if (!got) {
+        if (g.cell)
+            hop_grid_free(&g);
+        return;
+    }
+    if (e->grid_ok)
+        hop_grid_free(&e->grid);
+    e->grid = g;
+    e->grid_ok = 1;
+    e->dirty = 1;
+}
+
 /* A fresh hop tracker for the current attractors (an epoch, a new set). */
 static void hop_start(struct engine *e)
 {
@@ -375,6 +542,7 @@ static void request_attrs(struct engine *e)
 {
     int had = e->attr_ok;
     e->attr_ok = 0;
+    request_grid(e, 0);
     e->last_label = ENGINE_LABEL_UNKNOWN;
     if (e->attr_started) {
         pthread_mutex_lock(&e->alock);
@@ -409,6 +577,8 @@ static void collect_attrs(struct engine *e)
         e->tol = e->cfg.label_tol < lim ? e->cfg.label_tol : lim;
         hop_start(e);
         publish_attrs(e);
+        if (e->cfg.basin_grid > 0 && !e->cfg.hop_off)
+            request_grid(e, 1);
     }
 }
 
@@ -425,6 +595,7 @@ static void pace_restart(struct engine *e, double t)
 
 static void begin_epoch(struct engine *e)
 {
+    e->ramp_on = 0; /* a new epoch ends any ramp (the ramp's own start re-arms it) */
     e->epoch++;
     e->epoch_start = e->o.n;
     lyap_init(&e->o.lyap);
@@ -531,6 +702,27 @@ static void apply(struct engine *e, const struct qcmd *c)
         break;
     case ENGINE_QUIT:
         break; /* handled when dequeued */
+    case ENGINE_SET_RAMP:
+        if (!(c->x[0] > 0)) {
+            e->ramp_on = 0; /* stop: sigma stays, same epoch */
+            e->dirty = 1;
+            break;
+        }
+        {
+            double ceil_ = c->x[1] > 0 ? c->x[1] : ENGINE_RAMP_CEILING;
+            e->ramp_starts++; /* counted even when it does nothing (the UI matches them) */
+            e->dirty = 1;
+            if (!(e->o.sigma < ceil_))
+                break;
+            begin_epoch(e);
+            e->ramp_on = 1;
+            e->ramp_rate = c->x[0];
+            e->ramp_ceiling = ceil_;
+            e->ramp_sigma0 = e->o.sigma;
+            e->ramp_n0 = e->o.n;
+            e->ramp_epoch = e->epoch;
+        }
+        break;
     }
 }
 
@@ -577,6 +769,18 @@ static int run_impacts(struct engine *e, int k)
     int i;
     for (i = 0; i < k; i++) {
         struct orbit_impact im;
+        if (e->ramp_on) {
+            /* impact k of the ramp: sigma0 + rate k, computed afresh (no
+             * accumulated rounding), capped at the ceiling */
+            double sg = e->ramp_sigma0 + e->ramp_rate * (double)(o->n + 1 - e->ramp_n0);
+            if (sg >= e->ramp_ceiling) {
+                sg = e->ramp_ceiling;
+                e->ramp_on = 0;
+                e->dirty = 1;
+            }
+            orbit_set_sigma(o, sg);
+        }
+        double sigma_now = o->sigma;
         enum map_status st = orbit_advance(o, &im);
         if (st != MAP_OK && st != MAP_STUCK) {
             e->alive = 0;
@@ -588,8 +792,13 @@ static int run_impacts(struct engine *e, int k)
                                .s = (double)im.wall, .v = im.v};
         int lab = label_of(e, &ms);
         e->last_label = lab;
-        if (e->attr_ok)
+        int res = ENGINE_LABEL_UNKNOWN, basin = ENGINE_BASIN_UNKNOWN;
+        if (e->attr_ok && !e->cfg.hop_off) {
             hop_feed(&e->hop, lab);
+            res = e->hop.stay;
+            if (e->grid_ok)
+                basin = hop_grid_lookup(&e->grid, &ms);
+        }
         x->n = o->n - e->epoch_start;
         x->epoch = e->epoch;
         x->wall = (int8_t)im.wall;
@@ -602,6 +811,9 @@ static int run_impacts(struct engine *e, int k)
         x->launch_s = o->info.launch_s;
         x->launch_v = o->info.launch_v;
         x->delta = im.delta;
+        x->basin = (int16_t)basin;
+        x->residence = (int8_t)res;
+        x->sigma = sigma_now;
         if (o->lyap.steps) {
             double inv = 1.0 / (double)o->lyap.steps;
             x->lyap[0] = o->lyap.sum[0] * inv;
@@ -678,7 +890,8 @@ static void *engine_main(void *arg)
         }
         /* commands, in order; a step is an ordering point: the commands
          * after it wait until its impact has run */
-        if ((e->qcount || e->attr_pending) && (e->steps_pending == 0 || !e->alive)) {
+        if ((e->qcount || e->attr_pending || e->grid_pending) &&
+            (e->steps_pending == 0 || !e->alive)) {
             int n = 0, quit = 0;
             while (n < e->qcount) {
                 local[n] = e->q[(e->qhead + n) % ENGINE_QUEUE_CAP];
@@ -689,6 +902,8 @@ static void *engine_main(void *arg)
             e->qcount -= n;
             int attr = e->attr_pending;
             e->attr_pending = 0;
+            int grid = e->grid_pending;
+            e->grid_pending = 0;
             pthread_mutex_unlock(&e->qlock);
             if (e->nstage)
                 publish(e); /* the old epoch's impacts first */
@@ -700,6 +915,8 @@ static void *engine_main(void *arg)
             }
             if (attr)
                 collect_attrs(e);
+            if (grid)
+                collect_grid(e);
             publish(e);
             pthread_mutex_lock(&e->qlock);
             if (quit)
@@ -787,6 +1004,8 @@ static void init_sync(struct engine *e)
     pthread_mutex_init(&e->alock, 0);
     pthread_cond_init(&e->acond, 0);
     pthread_mutex_init(&e->plock, 0);
+    pthread_mutex_init(&e->glock, 0);
+    pthread_cond_init(&e->gcond, 0);
     pthread_condattr_destroy(&ca);
 }
 
@@ -798,6 +1017,13 @@ static void free_engine(struct engine *e)
     pthread_mutex_destroy(&e->alock);
     pthread_cond_destroy(&e->acond);
     pthread_mutex_destroy(&e->plock);
+    pthread_mutex_destroy(&e->glock);
+    pthread_cond_destroy(&e->gcond);
+    if (e->grid_ok)
+        hop_grid_free(&e->grid);
+    if (e->gres.cell)
+        hop_grid_free(&e->gres);
+    free(e->greq);
     if (e->wake_rd >= 0)
         close(e->wake_rd);
     if (e->wake_wr >= 0)
@@ -831,6 +1057,10 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
         c.attr_samples = ENGINE_ATTR_SAMPLES;
     if (c.attr_max_impacts == 0)
         c.attr_max_impacts = ENGINE_ATTR_MAX_IMPACTS;
+    if (c.basin_grid == 0)
+        c.basin_grid = ENGINE_BASIN_GRID;
+    if (c.basin_threads == 0)
+        c.basin_threads = 1;
     if (model_params_check(&c.p, &why) != 0)
         ;
     else if (!(c.sigma >= 0 && c.sigma < 1))
@@ -849,6 +1079,10 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
         why = "the histogram range needs hist_vmin < hist_vmax";
     else if (c.attr_samples < 1 || c.attr_max_impacts < 1)
         why = "attr_samples and attr_max_impacts must be >= 1";
+    else if (c.basin_grid != -1 && (c.basin_grid < 2 || c.basin_grid > 4096))
+        why = "basin_grid must be in 2 .. 4096 (or -1: no grid)";
+    else if (c.basin_threads < 0 || c.basin_threads > 1024)
+        why = "basin_threads must be in 0 .. 1024";
     if (why) {
         if (err)
             *err = why;
@@ -875,6 +1109,7 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
     e->attrs = xcalloc(1, sizeof *e->attrs);
     e->stage = xcalloc(STAGE_CAP, sizeof *e->stage);
     e->stage_bin = xcalloc(STAGE_CAP, sizeof *e->stage_bin);
+    e->greq = xcalloc(1, sizeof *e->greq);
     orbit_init(&e->o, &c.p, c.sigma, c.seed, 0, c.s0, c.v0, c.tau0, 1);
     e->alive = 1;
     e->paused = c.paused;
@@ -896,9 +1131,19 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
         e->attr_want = e->areq_id = 1;
         e->attr_started = pthread_create(&e->attr_thread, 0, attr_main, e) == 0;
     }
+    if (c.find_attractors && c.basin_grid > 0 && !c.hop_off)
+        e->grid_started = pthread_create(&e->grid_thread, 0, grid_main, e) == 0;
     int rc = pthread_create(&e->thread, 0, engine_main, e);
     pthread_sigmask(SIG_SETMASK, &old, 0);
     if (rc != 0) {
+        if (e->grid_started) {
+            pthread_mutex_lock(&e->glock);
+            e->gquit = 1;
+            atomic_store(&e->gcancel, 1);
+            pthread_cond_signal(&e->gcond);
+            pthread_mutex_unlock(&e->glock);
+            pthread_join(e->grid_thread, 0);
+        }
         if (e->attr_started) {
             pthread_mutex_lock(&e->alock);
             e->aquit = 1;
@@ -924,6 +1169,14 @@ void engine_destroy(struct engine *e)
     pthread_cond_signal(&e->qcond);
     pthread_mutex_unlock(&e->qlock);
     pthread_join(e->thread, 0);
+    if (e->grid_started) {
+        pthread_mutex_lock(&e->glock);
+        e->gquit = 1;
+        atomic_store(&e->gcancel, 1);
+        pthread_cond_signal(&e->gcond);
+        pthread_mutex_unlock(&e->glock);
+        pthread_join(e->grid_thread, 0);
+    }
     if (e->attr_started) {
         pthread_mutex_lock(&e->alock);
         e->aquit = 1;
@@ -945,6 +1198,9 @@ static int cmd_valid(const struct engine_cmd *c)
     case ENGINE_SET_SIGMA: return isfinite(x) && x >= 0 && x < 1;
     case ENGINE_SET_IC: return ic_ok(c->x[0], c->x[1], c->x[2]);
     case ENGINE_SET_SPEED: return speed_ok(x);
+    case ENGINE_SET_RAMP:
+        return isfinite(x) && x >= 0 && x <= ENGINE_RAMP_RATE_MAX && isfinite(c->x[1]) &&
+               c->x[1] >= 0 && c->x[1] < 1;
     case ENGINE_SET_SEED:
     case ENGINE_PAUSE:
     case ENGINE_RESUME:
@@ -1047,6 +1303,17 @@ int engine_sync(struct engine *e, struct engine_view *v)
     v->label_tol = s->label_tol;
     v->hop_ready = s->hop_ready;
     v->hop = s->hop;
+    v->ramp_active = s->ramp_active;
+    v->ramp_rate = s->ramp_rate;
+    v->ramp_ceiling = s->ramp_ceiling;
+    v->ramp_sigma0 = s->ramp_sigma0;
+    v->ramp_epoch = s->ramp_epoch;
+    v->ramp_starts = s->ramp_starts;
+    v->basin_state = s->basin_state;
+    v->basin_done = s->basin_done;
+    v->basin_total = s->basin_total;
+    v->basin_grid = s->basin_grid;
+    memcpy(v->hop_hist, s->hop_hist, sizeof v->hop_hist);
     if (v->attr_generation != e->pattr_gen) {
         v->attr_generation = e->pattr_gen;
         v->attr_ready = e->pattr_ready;

@@ -4,12 +4,18 @@
 # the paper's parameters and a full dashboard, each as .txt and .svg.
 #
 #   dashboard            200x60, alpha 1.985, sigma 0 (on attractor A)
-#   timeseries-*         Fig. 6: time series from A at sigma 0.005, 0.01, 0.035
+#   timeseries-*         Fig. 6: time series from A at sigma 0.005, 0.008, 0.01, 0.035
 #   section-*            Figs. 7a/b, 8a: impact sections (A at sigma 0.005 and
 #                        0.035; the chaotic attractor at alpha 1.95)
 #   phase-A, phase-B     Fig. 3a/b: phase portraits of A and B
 #   lyapunov-*           Figs. 3c, 7d: exponents of A, and at sigma 0.035
 #   bifurcation          Fig. 2
+#   basins, basins-zoom  Fig. 4a/b: basins of A and B on s0 = -0.5, and the box at the
+#                        edge of a smooth band of B (cursor at v0 0.8, tau0 3.2; x, 8 x -, Enter)
+#   basins-sigma0.02     the overlay: section crossings of a noisy orbit, in A (yellow) and B (white)
+#   uncertainty          Fig. 5: f(eps) with error bars, the fit and the exponent
+#   hop, onset           issue 5: hop statistics at sigma 0.01; hop rate and
+#                        residence against sigma around 0.01
 #   dashboard-light-ascii  the projector theme and the ASCII fallback
 cd "$(dirname "$0")/.." || exit 2
 R=./rattle
@@ -33,6 +39,7 @@ B_IC="--s0 -0.5 --v0 -0.3 --tau0 0.5"
 shot dashboard dashboard 200x60 20000
 shot dashboard-160x48 dashboard 160x48 20000 --sigma 0.01
 shot timeseries-sigma0.005 timeseries 120x30 20000 --sigma 0.005
+shot timeseries-sigma0.008 timeseries 120x30 20000 --sigma 0.008
 shot timeseries-sigma0.010 timeseries 120x30 20000 --sigma 0.01
 shot timeseries-sigma0.035 timeseries 120x30 20000 --sigma 0.035
 shot section-A-sigma0.005 section 100x36 50000 --sigma 0.005
@@ -43,6 +50,12 @@ shot phase-B phase 100x36 5000 $B_IC
 shot lyapunov-A lyapunov 100x30 20000
 shot lyapunov-sigma0.035 lyapunov 100x30 20000 --sigma 0.035
 shot bifurcation bifurcation 160x48 1000
+shot basins basins 160x48 20000
+shot basins-zoom basins 160x48 20000 --v0 0.8 --tau0 3.2 --keys 'x--------<Enter>'
+shot basins-sigma0.02 basins 160x48 50000 --sigma 0.02
+shot uncertainty uncertainty 120x36 2000
+shot hop hop 120x36 50000 --sigma 0.01
+shot onset onset 120x36 2000 --sigma 0.01
 shot dashboard-light dashboard 160x48 20000 --theme light --sigma 0.01
 $R snapshot dashboard --size 120x40 --impacts 20000 --ascii --out "$OUT/dashboard-ascii.txt" || status=1
 echo "  $OUT/dashboard-ascii.txt"

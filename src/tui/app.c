@@ -45,6 +45,7 @@
 
 #include "engine.h"
 #include "tui.h"
+#include "tui_presets.h"
 #include "tui_blit.h"
 #include "xalloc.h"
 
@@ -197,7 +198,8 @@ static int translate(int r, wint_t wc)
     case KEY_DC: return UI_KEY_BACKSPACE;
     case KEY_RESIZE: return UI_KEY_RESIZE;
     case KEY_F(1): return UI_KEY_F1;
-    default: return UI_KEY_NONE;
+    default: /* F2..F12: the figure presets (tui_presets.h) */
+        return wc >= KEY_F(2) && wc <= KEY_F(12) ? UI_KEY_FN((int)(wc - KEY_F0)) : UI_KEY_NONE;
     }
 }
 

@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "attr.h"
+#include "hop.h"
 #include "orbit.h"
 
 int ui_feed_run(const struct engine_config *cfg, uint64_t impacts, struct engine_view *v,
@@ -43,6 +44,16 @@ int ui_feed_run(const struct engine_config *cfg, uint64_t impacts, struct engine
     v->count = 0;
     v->head = 0;
     int label = v->attr_ready ? ENGINE_LABEL_NONE : ENGINE_LABEL_UNKNOWN;
+    /* hop tracker as the engine's (engine.h "HOP STATISTICS"; no basin grid) */
+    struct hop_tracker hop;
+    if (v->attr_ready) {
+        double lim = ENGINE_TOL_MARGIN * hop_max_tol(&v->attrs);
+        if (tol > lim)
+            tol = lim;
+        struct hop_rule rule = {.tol = tol,
+                                .confirm = cfg->hop_confirm > 0 ? cfg->hop_confirm : HOP_DEFAULT_CONFIRM};
+        hop_init(&hop, &rule, v->attrs.n > 0 ? v->attrs.n : 1);
+    }
     uint64_t n;
     for (n = 0; n < impacts; n++) {
         struct orbit_impact im;
@@ -72,6 +83,13 @@ int ui_feed_run(const struct engine_config *cfg, uint64_t impacts, struct engine
         x->launch_s = o.info.launch_s;
         x->launch_v = o.info.launch_v;
         x->delta = im.delta;
+        x->basin = ENGINE_BASIN_UNKNOWN;
+        x->sigma = cfg->sigma;
+        x->residence = ENGINE_LABEL_UNKNOWN;
+        if (v->attr_ready) {
+            hop_feed(&hop, label);
+            x->residence = (int8_t)hop.stay;
+        }
         if (o.lyap.steps) {
             double inv = 1.0 / (double)o.lyap.steps;
             x->lyap[0] = o.lyap.sum[0] * inv;
@@ -116,5 +134,11 @@ int ui_feed_run(const struct engine_config *cfg, uint64_t impacts, struct engine
     v->status = (int)o.status;
     v->current_label = v->count > 0 ? label : ENGINE_LABEL_UNKNOWN;
     v->label_tol = tol;
+    v->hop_ready = v->attr_ready;
+    if (v->attr_ready) {
+        hop_summary(&hop, &o.lyap, &v->hop);
+        for (int k = 0; k < HOP_MAX_ATTR && k < hop.nattr; k++)
+            memcpy(v->hop_hist[k], hop.a[k].hist, sizeof v->hop_hist[k]);
+    }
     return 0;
 }

@@ -27,11 +27,19 @@ static const char *const global_help[] = {
     "  z           maximise the focused view / back to the dashboard",
     "  p           snapshot of the screen: rattle-snap-N.txt, .ans and .svg",
     "  ? F1        this help (any key closes it)",
+    "  F2-F8       the paper's Figs. 2-8 (presets with a caption); again: the next panel",
+    "              (Fig. 3: A / B; Fig. 6: sigma 0.005 0.008 0.010 0.035; Fig. 7: 0.005 / 0.035)",
+    "  g 2-8       the same, for terminals without function keys",
+    "  t           tour: every panel of Figs. 2-8 in order, one per press",
+    "  S           sigma ramp: slow rise per impact to a ceiling / stop (one epoch)",
+    "              :ramp RATE [CEIL] (default 1e-8 per impact up to 0.04)  :ramp off",
     "  Esc         cancel the prompt, dismiss a message",
     "  q           quit",
     "Mouse:",
     "  click in the impact section: start the trajectory there (v0, tau0; s0 stays)",
     "  drag a box in the bifurcation diagram: zoom into it",
+    "  click in the basin map: start the trajectory there; drag a box: zoom into it",
+    "  (the basin map 6 takes the arrows for its cursor and Enter to start there)",
 };
 enum { N_GLOBAL = sizeof global_help / sizeof global_help[0] };
 

@@ -10,6 +10,7 @@
  * reported in one line and nothing is applied.  Words may be shortened to
  * any unique prefix of at least 1 letter ("a 1.95", "sig 0.01"). */
 #include "tui.h"
+#include "tui_presets.h"
 #include "tui_view.h"
 
 #include <ctype.h>
@@ -116,6 +117,8 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
         snprintf(err, cap, ":%s: too many words", w[0]);
         return -1;
     }
+    if (!strcmp(w[0], "ramp")) /* sigma ramp (issue 5, tui_presets.h) */
+        return ui_presets_prompt_ramp(st, w + 1, n - 1, err, cap);
     int v = find_verb(w[0]);
     if (v == -2) {
         snprintf(err, cap, ":%s: ambiguous (alpha beta gamma r sigma seed ic speed view ...)", w[0]);

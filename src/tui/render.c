@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "tui.h"
+#include "tui_presets.h"
 #include "tui_view.h"
 #include "xalloc.h"
 
@@ -324,6 +325,9 @@ static int pane_visible(const struct ui *u, int view)
 enum ui_result ui_key(struct ui *u, int key)
 {
     struct ui_state *st = &u->st;
+    enum ui_result pr = ui_presets_key(st, u->ev, key); /* presets, tour, ramp (issue 5) */
+    if (pr != UI_PASS)
+        return pr;
     if (!st->prompt_active && !st->help) {
         for (int i = 0; i < u->nviews; i++)
             if (key == ui_view_table[i]->key) {

@@ -13,7 +13,7 @@
 #include <stdio.h>
 #include <string.h>
 
-enum { N_FIELDS = 16, FIELD_MAX = 64 };
+enum { N_FIELDS = 20, FIELD_MAX = 64 };
 
 struct field {
     char text[FIELD_MAX];
@@ -131,6 +131,9 @@ int ui_status_format(const struct engine_view *ev, const struct ui_state *st, in
     add(f, &n, 5, ascii ? "gamma=%s" : "γ=%s", g);
     add(f, &n, 5, "r=%s", r);
     add(f, &n, 0, ascii ? "sigma=%s" : "σ=%s", s);
+    if (ev->ramp_active) /* the sigma ramp (issue 5, engine.h "SIGMA RAMP") */
+        add(f, &n, 0, ascii ? "RAMP->%g(+%.2g/impact)" : "RAMP→%g(+%.2g/impact)", ev->ramp_ceiling,
+            ev->ramp_rate);
     add(f, &n, 4, "seed=%llu", (unsigned long long)ev->seed);
     add(f, &n, 0, "n=%llu", (unsigned long long)ev->n);
     add(f, &n, 3, "%s/s", ips);

@@ -12,6 +12,10 @@ extern const struct ui_view_def ui_view_section;
 extern const struct ui_view_def ui_view_phase;
 extern const struct ui_view_def ui_view_lyapunov;
 extern const struct ui_view_def ui_view_bifurcation;
+extern const struct ui_view_def ui_view_basins;      /* 6 (issue 4) */
+extern const struct ui_view_def ui_view_uncertainty; /* 7 (issue 4) */
+extern const struct ui_view_def ui_view_hop;   /* 8 (issue 5) */
+extern const struct ui_view_def ui_view_onset; /* 9 (issue 5) */
 
 const struct ui_view_def *const ui_view_table[] = {
     &ui_view_timeseries,
@@ -19,6 +23,10 @@ const struct ui_view_def *const ui_view_table[] = {
     &ui_view_phase,
     &ui_view_lyapunov,
     &ui_view_bifurcation,
+    &ui_view_basins,
+    &ui_view_uncertainty,
+    &ui_view_hop,
+    &ui_view_onset,
 };
 const int ui_view_count = (int)(sizeof ui_view_table / sizeof ui_view_table[0]);
 

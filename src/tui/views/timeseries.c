@@ -1,5 +1,12 @@
 /* timeseries.c: tau_n mod 2 pi against n (the paper's Fig. 6), each point
- * coloured by its label (attractor A, B, ..., none).
+ * coloured by its RESIDENCE (issue 5): A, B, ... while the hop tracker
+ * counts the orbit in a stay on that attractor, grey ("none") while it
+ * counts it as transient.  The colour is engine_impact.residence, the
+ * tracker's classification AT that impact: a stay is confirmed only K
+ * impacts after it began (and its end is noticed K impacts late), so the
+ * first K impacts of each residence are drawn in the previous colour;
+ * nothing is recoloured afterwards.  Before the attractors (and so the
+ * tracker) are known, the proximity label colours the point instead.
  *
  * Window: the newest `window` impacts (w / W halve / double it).  The
  * x axis is n of the current epoch; impacts of earlier epochs sit to the
@@ -78,7 +85,8 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             }
             prev_epoch = im->epoch;
         }
-        int col = im->epoch == ev->epoch ? ui_label_color(ctx->theme, im->label, chaotic)
+        int lab = im->residence != ENGINE_LABEL_UNKNOWN ? im->residence : im->label;
+        int col = im->epoch == ev->epoch ? ui_label_color(ctx->theme, lab, chaotic)
                                           : ctx->theme->dim;
         canvas_plot_point(p, x, im->tau_mod, col);
     }
@@ -99,7 +107,8 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                         CANVAS_COLOR_DEFAULT, 0);
         }
     }
-    snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u", s->window, (unsigned)ev->epoch);
+    snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, colour: residence", s->window,
+             (unsigned)ev->epoch);
 }
 
 static enum ui_result ts_key(struct view_ctx *ctx, int key)

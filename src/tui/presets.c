@@ -1,0 +1,279 @@
+/* presets.c: the paper's figures as presets, the tour and the sigma ramp
+ * key (include/tui_presets.h).  Pure: commands are queued on the state. */
+#include "tui_presets.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "tui_view.h"
+
+/* The paper's scenario (shared/MODEL.md): A and B coexist at alpha 1.985;
+ * the chaotic attractor exists at 1.95, before the crisis near 1.96. */
+#define FIG_ALPHA 1.985
+#define FIG_ALPHA_CHAOS 1.95
+/* Initial conditions on the section s0 = -0.5: the default one settles on
+ * A, this one on B (as tests/screenshots.sh uses). */
+static const double IC_A[3] = {-0.5, 0.5, 1.0};
+static const double IC_B[3] = {-0.5, -0.3, 0.5};
+
+struct panel {
+    double alpha, sigma;
+    const double *ic;
+    const char *view;       /* view name in the table */
+    const char *caption;
+};
+
+struct figure {
+    int fig;
+    int npanels;
+    struct panel p[4];
+};
+
+static const struct figure figures[] = {
+    {2, 1, {{FIG_ALPHA, 0, IC_A, "bifurcation",
+             "Fig. 2: tau mod 2pi vs alpha, sigma 0: chaotic bands, periodic windows; the crisis "
+             "near alpha 1.96 ends the chaotic band (dashed: alpha now)"}}},
+    {3, 2, {{FIG_ALPHA, 0, IC_A, "phase",
+             "Fig. 3a: phase portrait (s, v) of A at alpha 1.985, 5 impacts per period; "
+             "l1 = l2 < 0 in the status line (again: B)"},
+            {FIG_ALPHA, 0, IC_B, "phase",
+             "Fig. 3b: phase portrait (s, v) of B, the other period-1 motion; "
+             "l1 = l2 < 0 in the status line (again: A)"}}},
+    {4, 1, {{FIG_ALPHA, 0, IC_A, "basins",
+             "Fig. 4: basins of A and B on s0 = -0.5, intertwined at every scale; "
+             "zoom into a box for the magnified view"}}},
+    {5, 1, {{FIG_ALPHA, 0, IC_A, "uncertainty",
+             "Fig. 5: uncertain fraction f(eps) vs eps, log-log: the slope, the uncertainty "
+             "exponent, is near 0 (fractal boundary)"}}},
+    {6, 4, {{FIG_ALPHA, 0.005, IC_A, "timeseries",
+             "Fig. 6a: tau_n from A at sigma 0.005: the orbit stays on A (colour: residence; "
+             "again: 0.008)"},
+            {FIG_ALPHA, 0.008, IC_A, "timeseries",
+             "Fig. 6b: sigma 0.008: first hops between A and B (again: 0.010)"},
+            {FIG_ALPHA, 0.010, IC_A, "timeseries",
+             "Fig. 6c: sigma 0.010: clear alternation of A and B, shorter residences (again: 0.035)"},
+            {FIG_ALPHA, 0.035, IC_A, "timeseries",
+             "Fig. 6d: sigma 0.035: looks chaotic, a noise-sustained chaotic transient "
+             "(again: 0.005)"}}},
+    {7, 2, {{FIG_ALPHA, 0.005, IC_A, "section",
+             "Fig. 7a: impact section (tau, v) of A at sigma 0.005: five small clouds; "
+             "l1 < 0 in the status line (again: 0.035)"},
+            {FIG_ALPHA, 0.035, IC_A, "section",
+             "Fig. 7b: sigma 0.035: the clouds merge into a chaotic-looking set; l1 > 0 "
+             "(again: 0.005)"}}},
+    {8, 1, {{FIG_ALPHA_CHAOS, 0, IC_A, "section",
+             "Fig. 8: the chaotic attractor at alpha 1.95, sigma 0, before the crisis; "
+             "l1 > 0 in the status line"}}},
+};
+enum { N_FIGURES = sizeof figures / sizeof figures[0] };
+
+static const struct figure *figure_of(int fig)
+{
+    for (int i = 0; i < N_FIGURES; i++)
+        if (figures[i].fig == fig)
+            return &figures[i];
+    return NULL;
+}
+
+int ui_preset_panels(int fig)
+{
+    const struct figure *f = figure_of(fig);
+    return f ? f->npanels : 0;
+}
+
+const char *ui_preset_caption(int fig, int panel)
+{
+    const struct figure *f = figure_of(fig);
+    if (!f || panel < 0)
+        return NULL;
+    return f->p[panel % f->npanels].caption;
+}
+
+static void send_x(struct ui_state *st, enum engine_cmd_kind k, double x0, double x1, double x2)
+{
+    struct engine_cmd c = {.kind = k, .x = {x0, x1, x2}};
+    ui_state_send(st, &c);
+}
+
+static void caption(struct ui_state *st, const char *text)
+{
+    ui_state_message(st, 0, "%s", text);
+    st->caption = 1;
+}
+
+int ui_preset_apply(struct ui_state *st, int fig, int panel)
+{
+    const struct figure *f = figure_of(fig);
+    if (!f)
+        return -1;
+    panel %= f->npanels;
+    if (panel < 0)
+        panel += f->npanels;
+    const struct panel *p = &f->p[panel];
+    if (st->ramp_on) {
+        send_x(st, ENGINE_SET_RAMP, 0, 0, 0);
+        st->ramp_on = 0;
+    }
+    send_x(st, ENGINE_SET_ALPHA, p->alpha, 0, 0);
+    send_x(st, ENGINE_SET_SIGMA, p->sigma, 0, 0);
+    send_x(st, ENGINE_SET_IC, p->ic[0], p->ic[1], p->ic[2]); /* restarts there */
+    send_x(st, ENGINE_CLEAR, 0, 0, 0);
+    send_x(st, ENGINE_RESUME, 0, 0, 0);
+    st->preset_fig = fig;
+    st->preset_panel = panel;
+    int v = ui_view_find(p->view);
+    if (v >= 0) {
+        st->focus = v;
+        st->maximised = 1;
+        caption(st, p->caption);
+    } else {
+        char t[UI_MESSAGE_MAX];
+        snprintf(t, sizeof t, "Fig. %d: this build has no '%s' view (parameters set)", fig, p->view);
+        caption(st, t);
+    }
+    return 0;
+}
+
+/* The tour: every panel of every figure, in order. */
+static void tour_step(struct ui_state *st)
+{
+    int total = 0;
+    for (int i = 0; i < N_FIGURES; i++)
+        total += figures[i].npanels;
+    int k = st->tour % total, i = 0;
+    while (k >= figures[i].npanels) {
+        k -= figures[i].npanels;
+        i++;
+    }
+    ui_preset_apply(st, figures[i].fig, k);
+    char t[UI_MESSAGE_MAX + 16];
+    snprintf(t, sizeof t, "tour %d/%d  %s", st->tour % total + 1, total, st->message);
+    ui_state_message(st, 0, "%.*s", UI_MESSAGE_MAX - 1, t);
+    st->caption = 1;
+    st->tour++;
+}
+
+static void figure_key(struct ui_state *st, int fig)
+{
+    int panel = st->preset_fig == fig ? st->preset_panel + 1 : 0;
+    ui_preset_apply(st, fig, panel);
+}
+
+static void ramp_start(struct ui_state *st, const struct engine_view *ev)
+{
+    double rate = st->ramp_rate > 0 ? st->ramp_rate : ENGINE_RAMP_RATE;
+    double ceil_ = st->ramp_ceiling > 0 ? st->ramp_ceiling : ENGINE_RAMP_CEILING;
+    send_x(st, ENGINE_SET_RAMP, rate, ceil_, 0);
+    st->ramp_on = 1;
+    st->ramp_sent++;
+    double from = ev ? ev->sigma : st->want.sigma;
+    if (from >= ceil_)
+        ui_state_message(st, 1, "sigma ramp: sigma %.4g is already at the ceiling %.4g (:ramp RATE CEIL)",
+                         from, ceil_);
+    else
+        ui_state_message(st, 0, "sigma ramp: +%.3g per impact from %.4g up to %.4g (S again: stop)",
+                         rate, from, ceil_);
+}
+
+static void ramp_stop(struct ui_state *st, const struct engine_view *ev)
+{
+    send_x(st, ENGINE_SET_RAMP, 0, 0, 0);
+    st->ramp_on = 0;
+    if (ev)
+        ui_state_message(st, 0, "sigma ramp stopped at sigma %.4g", ev->sigma);
+    else
+        ui_state_message(st, 0, "sigma ramp stopped");
+}
+
+enum ui_result ui_presets_key(struct ui_state *st, const struct engine_view *ev, int key)
+{
+    if (st->prompt_active || st->help)
+        return UI_PASS;
+    /* the engine has seen every ramp start and none runs: the ramp ended
+     * (ceiling, a manual sigma, a new epoch) */
+    if (st->ramp_on && ev && ev->ramp_starts >= st->ramp_sent && !ev->ramp_active)
+        st->ramp_on = 0;
+    /* sigma nudges during or after a ramp start from the ramp's sigma */
+    if ((key == '+' || key == '=' || key == '-') && ev && ev->ramp_starts > 0 &&
+        ev->ramp_epoch == ev->epoch)
+        st->want.sigma = ev->sigma;
+    if (st->caption) {
+        st->caption = 0;
+        st->message[0] = '\0';
+    }
+    if (st->fig_prefix) {
+        st->fig_prefix = 0;
+        if (key >= '0' + UI_PRESET_FIRST && key <= '0' + UI_PRESET_LAST) {
+            figure_key(st, key - '0');
+            return UI_RELAYOUT;
+        }
+        if (key == UI_KEY_ESC)
+            return UI_REDRAW;
+        ui_state_message(st, 1, "g: a figure number %d..%d", UI_PRESET_FIRST, UI_PRESET_LAST);
+        return UI_REDRAW;
+    }
+    if (key >= UI_KEY_FN(UI_PRESET_FIRST) && key <= UI_KEY_FN(UI_PRESET_LAST)) {
+        figure_key(st, key - UI_KEY_FN_BASE);
+        return UI_RELAYOUT;
+    }
+    switch (key) {
+    case UI_FIG_PREFIX:
+        st->fig_prefix = 1;
+        ui_state_message(st, 0, "figure: 2..8 (Esc: cancel)");
+        return UI_REDRAW;
+    case UI_TOUR_KEY:
+        tour_step(st);
+        return UI_RELAYOUT;
+    case UI_RAMP_KEY:
+        if (st->ramp_on || (ev && ev->ramp_active))
+            ramp_stop(st, ev);
+        else
+            ramp_start(st, ev);
+        return UI_REDRAW;
+    default:
+        return UI_PASS;
+    }
+}
+
+static int num(const char *s, double *out)
+{
+    char *end;
+    double x = strtod(s, &end);
+    if (end == s || *end || !isfinite(x))
+        return -1;
+    *out = x;
+    return 0;
+}
+
+int ui_presets_prompt_ramp(struct ui_state *st, char **args, int nargs, char *err, size_t cap)
+{
+    if (nargs == 1 && !strcmp(args[0], "off")) {
+        struct engine_cmd c = {.kind = ENGINE_SET_RAMP};
+        ui_state_send(st, &c);
+        st->ramp_on = 0;
+        return 0;
+    }
+    if (nargs > 2) {
+        snprintf(err, cap, ":ramp takes RATE [CEILING] or off");
+        return -1;
+    }
+    double rate = st->ramp_rate > 0 ? st->ramp_rate : ENGINE_RAMP_RATE;
+    double ceil_ = st->ramp_ceiling > 0 ? st->ramp_ceiling : ENGINE_RAMP_CEILING;
+    if (nargs >= 1 && (num(args[0], &rate) || !(rate > 0 && rate <= ENGINE_RAMP_RATE_MAX))) {
+        snprintf(err, cap, ":ramp '%s': rate per impact in (0, %g]", args[0], ENGINE_RAMP_RATE_MAX);
+        return -1;
+    }
+    if (nargs == 2 && (num(args[1], &ceil_) || !(ceil_ > 0 && ceil_ < 1))) {
+        snprintf(err, cap, ":ramp '%s': ceiling in (0, 1)", args[1]);
+        return -1;
+    }
+    st->ramp_rate = rate;
+    st->ramp_ceiling = ceil_;
+    struct engine_cmd c = {.kind = ENGINE_SET_RAMP, .x = {rate, ceil_, 0}};
+    ui_state_send(st, &c);
+    st->ramp_on = 1;
+    st->ramp_sent++;
+    return 0;
+}

@@ -1,0 +1,170 @@
+#!/bin/sh
+# Issue 5 in the explorer: the hop view (8), the onset view (9), the sigma
+# ramp (S), the figure presets (F2..F8, g + digit) and the tour (t), in a
+# detached tmux on a private socket.  Every wait polls the pane until a
+# deadline; no fixed sleep is an assertion.  Run from the repository root.
+cd "$(dirname "$0")/../.." || exit 2
+SUITE=tui-hop-views
+. tests/cli/lib.sh
+
+if ! command -v tmux >/dev/null 2>&1; then
+    echo "tmux is not installed: sudo apt-get install tmux"
+    fail "tmux available"
+    finish
+    exit 1
+fi
+
+SOCK="rattle-hop-$$"
+tm() { tmux -L "$SOCK" "$@"; }
+trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
+ENVS="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
+
+start() {
+    tm new-session -d -s "$1" -x "$2" -y "$3" \
+        "env $ENVS sh -c 'trap \"\" INT; $4; echo EXIT=\$?; exec env PS1=\"\$ \" sh'"
+}
+cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
+wait_for() { # NAME PATTERN [SECONDS]
+    _end=$(($(date +%s) + ${3:-15}))
+    while :; do
+        cap "$1" | LC_ALL=C grep -q -e "$2" && return 0
+        [ "$(date +%s)" -ge "$_end" ] && return 1
+        sleep 0.2
+    done
+}
+keys() { tm send-keys -t "$@"; }
+sigma_of() { cap "$1" | grep -o 'σ=[0-9.e-]*' | tail -n 1 | cut -d= -f2; }
+
+# threads 1: the onset sweep shares the machine politely
+start main 160 48 "$RATTLE --threads 1"
+check "explorer starts" wait_for main 'n=[0-9]'
+
+# ---- hop view ----------------------------------------------------------------
+keys main 8 z
+check "8 shows the hop view" wait_for main 'basin hopping: residences and hops'
+check "hop view shows the counters" sh -c "
+    end=\$((\$(date +%s) + 30))
+    while [ \$(date +%s) -lt \$end ]; do
+        s=\$(tmux -L $SOCK capture-pane -p -t main)
+        echo \"\$s\" | grep -q 'hop rate' && echo \"\$s\" | grep -q 'mean residence' &&
+            echo \"\$s\" | grep -q 'transient' && exit 0
+        sleep 0.2; done; exit 1"
+check "no hops without noise: rate shown as a 95% bound" wait_for main 'hops 0 .*95%' 30
+keys main ':sigma 0.02' Enter
+check ":sigma 0.02 gives hops > 0" wait_for main 'hops [1-9]' 40
+check "hop view shows the attractor strip" wait_for main 'on: '
+
+# ---- onset view ----------------------------------------------------------------
+keys main 9
+check "9 shows the onset view" wait_for main 'hop onset'
+check "onset view: the onset marker or the safe-noise sentence" sh -c "
+    end=\$((\$(date +%s) + 90))
+    while [ \$(date +%s) -lt \$end ]; do
+        s=\$(tmux -L $SOCK capture-pane -p -t main)
+        echo \"\$s\" | grep -q 'onset *│' && exit 0
+        echo \"\$s\" | grep -q 'no hop below σ = .* in .* impacts; rate < .* per impact, 95%' && exit 0
+        sleep 0.3; done; exit 1"
+check "onset view states the safe-noise sentence" wait_for main 'no hop below σ = .* impacts; rate < .* per impact, 95%' 90
+
+# ---- sigma ramp -------------------------------------------------------------
+keys main ':sigma 0.001' Enter
+check "sigma set to 0.001" wait_for main 'σ=0.001 '
+keys main S
+check "S shows the ramp in the status line" wait_for main 'RAMP→0.04'
+a=$(sigma_of main)
+check "sigma rises during the ramp" sh -c "
+    a='$a'; end=\$((\$(date +%s) + 20))
+    while [ \$(date +%s) -lt \$end ]; do
+        b=\$(tmux -L $SOCK capture-pane -p -t main | grep -o 'σ=[0-9.e-]*' | tail -n 1 | cut -d= -f2)
+        [ -n \"\$b\" ] && awk -v a=\"\$a\" -v b=\"\$b\" 'BEGIN{exit !(b > a)}' && exit 0
+        sleep 0.2; done; exit 1"
+keys main S
+check "a second S stops the ramp" sh -c "
+    end=\$((\$(date +%s) + 10))
+    while [ \$(date +%s) -lt \$end ]; do
+        tmux -L $SOCK capture-pane -p -t main | grep -q 'RAMP→' || exit 0
+        sleep 0.2; done; exit 1"
+check "... and says so" wait_for main 'sigma ramp stopped'
+keys main S
+check "S again starts a new ramp" wait_for main 'RAMP→0.04'
+keys main '+'
+check "a manual sigma change stops the ramp" sh -c "
+    end=\$((\$(date +%s) + 10))
+    while [ \$(date +%s) -lt \$end ]; do
+        tmux -L $SOCK capture-pane -p -t main | grep -q 'RAMP→' || exit 0
+        sleep 0.2; done; exit 1"
+keys main ':ramp 5e-7 0.03' Enter
+check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0.03(+5e-07'
+keys main ':ramp off' Enter
+
+# ---- presets -------------------------------------------------------------------
+keys main F8
+check "F8: alpha 1.95 in the status line" wait_for main 'α=1.95 '
+check "F8: its caption" wait_for main 'Fig. 8: the chaotic attractor'
+check "F8: sigma 0" wait_for main 'σ=0 '
+keys main c
+check "the caption goes at the next key" sh -c "
+    end=\$((\$(date +%s) + 10))
+    while [ \$(date +%s) -lt \$end ]; do
+        tmux -L $SOCK capture-pane -p -t main | grep -q 'Fig. 8:' || exit 0
+        sleep 0.2; done; exit 1"
+keys main F2
+check "F2: the bifurcation diagram and its caption" wait_for main 'Fig. 2: tau mod 2pi vs alpha'
+check "F2: alpha 1.985" wait_for main 'α=1.985 '
+keys main F3
+check "F3: phase portrait of A" wait_for main 'Fig. 3a'
+keys main F3
+check "F3 again: B" wait_for main 'Fig. 3b'
+keys main g 6
+check "g 6: Fig. 6a at sigma 0.005" sh -c "tmux -L $SOCK capture-pane -p -t main >/dev/null;
+    end=\$((\$(date +%s) + 10))
+    while [ \$(date +%s) -lt \$end ]; do
+        s=\$(tmux -L $SOCK capture-pane -p -t main)
+        echo \"\$s\" | grep -q 'σ=0.005 ' && echo \"\$s\" | grep -q 'Fig. 6a' && exit 0
+        sleep 0.2; done; exit 1"
+keys main g 6
+check "g 6 again: sigma 0.008" wait_for main 'σ=0.008 '
+keys main F6
+check "F6 again: sigma 0.01" wait_for main 'σ=0.01 '
+keys main F6
+check "F6 again: sigma 0.035" wait_for main 'σ=0.035 '
+keys main F7
+check "F7: Fig. 7a, sigma 0.005, impact section" sh -c "
+    end=\$((\$(date +%s) + 10))
+    while [ \$(date +%s) -lt \$end ]; do
+        s=\$(tmux -L $SOCK capture-pane -p -t main)
+        echo \"\$s\" | grep -q 'σ=0.005 ' && echo \"\$s\" | grep -q 'Fig. 7a' &&
+            echo \"\$s\" | grep -q 'impact section' && exit 0
+        sleep 0.2; done; exit 1"
+keys main F4
+check "F4: Fig. 4 caption" wait_for main 'Fig. 4'
+keys main F5
+check "F5: Fig. 5 caption" wait_for main 'Fig. 5'
+
+# ---- tour ----------------------------------------------------------------------
+keys main t
+check "t: tour step 1 is Fig. 2" wait_for main 'tour 1/12  Fig. 2'
+keys main t
+check "t: tour step 2 is Fig. 3a" wait_for main 'tour 2/12  Fig. 3a'
+keys main t t t t t t t t t t
+check "t x12: tour step 12 is Fig. 8 with alpha 1.95" sh -c "
+    end=\$((\$(date +%s) + 10))
+    while [ \$(date +%s) -lt \$end ]; do
+        s=\$(tmux -L $SOCK capture-pane -p -t main)
+        echo \"\$s\" | grep -q 'tour 12/12  Fig. 8' && echo \"\$s\" | grep -q 'α=1.95 ' && exit 0
+        sleep 0.2; done; exit 1"
+keys main '?'
+check "help lists the preset keys" wait_for main 'F2-F8'
+keys main Escape q
+check "quits with status 0" wait_for main 'EXIT=0'
+
+# ---- help text and snapshots ------------------------------------------------------
+check "explore --help lists the tour and ramp keys" sh -c "$RATTLE explore --help 2>&1 | grep -q 'tour:' && $RATTLE explore --help 2>&1 | grep -q 'sigma ramp'"
+check "snapshot of the hop view has its counters" sh -c "
+    $RATTLE snapshot hop --size 100x30 --impacts 20000 --sigma 0.01 --out $TMPD/hop.txt &&
+    grep -q 'mean residence' $TMPD/hop.txt && grep -q 'hops [1-9]' $TMPD/hop.txt"
+check "snapshot of the onset view has the sentence" sh -c "
+    $RATTLE snapshot onset --size 100x30 --impacts 2000 --sigma 0.01 --threads 2 --out $TMPD/on.txt &&
+    grep -q 'no hop below σ = .* per impact, 95%' $TMPD/on.txt"
+
+finish

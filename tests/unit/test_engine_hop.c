@@ -1,0 +1,238 @@
+/* test_engine_hop.c: the engine's additions of issue 5 (engine.h "BASIN
+ * LABEL PER IMPACT", "RESIDENCE PER IMPACT", "SIGMA RAMP").  Every case
+ * name contains "engine" (they also run under ThreadSanitizer).  No timing
+ * assertions: waits are for conditions with generous timeouts, and what is
+ * checked is fixed per impact (the ramp is per impact, not per second). */
+#include <math.h>
+#include <poll.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "attr.h"
+#include "engine.h"
+#include "testlib.h"
+
+#define WAIT_TIMEOUT 120.0
+
+static double now_s(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_MONOTONIC, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static int send_cmd(struct engine *e, enum engine_cmd_kind k, double x0, double x1)
+{
+    struct engine_cmd c = {.kind = k, .x = {x0, x1, 0}};
+    return engine_send(e, &c);
+}
+
+static int wait_for(struct engine *e, struct engine_view *v,
+                    int (*pred)(const struct engine_view *, void *), void *arg)
+{
+    double t0 = now_s();
+    for (;;) {
+        engine_sync(e, v);
+        if (pred(v, arg))
+            return 1;
+        if (now_s() - t0 > WAIT_TIMEOUT)
+            return 0;
+        struct pollfd pf = {.fd = engine_wake_fd(e), .events = POLLIN};
+        poll(&pf, 1, 20);
+    }
+}
+
+static int n_at_least(const struct engine_view *v, void *arg)
+{
+    return v->n >= *(const uint64_t *)arg;
+}
+
+static int grid_ready(const struct engine_view *v, void *arg)
+{
+    (void)arg;
+    return v->basin_state == 2;
+}
+
+static const struct engine_impact *at(const struct engine_view *v, int i)
+{
+    return &v->ring[(v->head + i) % v->cap];
+}
+
+/* Runs the engine flat out until its epoch has n impacts, then pauses. */
+static int run_until(struct engine *e, struct engine_view *v, uint64_t n)
+{
+    engine_barrier(e); /* the commands sent before are applied (and their epoch) */
+    engine_sync(e, v);
+    send_cmd(e, ENGINE_RESUME, 0, 0);
+    int ok = wait_for(e, v, n_at_least, &n);
+    send_cmd(e, ENGINE_PAUSE, 0, 0);
+    engine_barrier(e);
+    engine_sync(e, v);
+    return ok;
+}
+
+TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    c.find_attractors = 0;
+    c.paused = 1;
+    c.sigma = 0.001;
+    c.ring_capacity = 1 << 15;
+    const double rate = 2e-6, ceil_ = 0.5;
+    struct engine *e = engine_create(&c, 0);
+    CHECK(e != 0);
+    if (!e)
+        return;
+    struct engine_view v;
+    engine_view_init(&v, 1 << 15);
+    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, -1, 0), -2);   /* bad rate */
+    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 1e-6, 1.5), -2); /* bad ceiling */
+    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, rate, ceil_), 0);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK(v.ramp_active);
+    CHECK_INT(v.ramp_starts, 1);
+    uint32_t ramp_epoch = v.epoch;
+    CHECK_INT(v.ramp_epoch, ramp_epoch);
+    CHECK(run_until(e, &v, 5000));
+    CHECK(v.ramp_active);
+    CHECK_INT(v.epoch, ramp_epoch); /* one epoch for the whole ramp */
+    int first = -1, checked = 0, bad = 0;
+    double prev = 0;
+    for (int i = 0; i < v.count; i++) {
+        const struct engine_impact *im = at(&v, i);
+        if (im->epoch != ramp_epoch)
+            continue;
+        if (first < 0)
+            first = i;
+        double want = 0.001 + rate * (double)im->n;
+        if (im->sigma != want || !(im->sigma > prev) ||
+            !(fabs(im->alpha_eff / v.p.alpha - 1) <= im->sigma * (1 + 1e-12)))
+            bad++;
+        prev = im->sigma;
+        checked++;
+    }
+    CHECK_MSG(checked >= 5000, "%d ramp impacts in the ring", checked);
+    CHECK_INT(bad, 0);
+    CHECK_NEAR(v.sigma, 0.001 + rate * (double)v.n, 1e-15);
+    /* a manual sigma stops it and starts a new epoch */
+    CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.002, 0), 0);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK(!v.ramp_active);
+    CHECK_INT(v.epoch, ramp_epoch + 1);
+    CHECK_NEAR(v.sigma, 0.002, 0);
+    CHECK(run_until(e, &v, 200));
+    CHECK_NEAR(at(&v, v.count - 1)->sigma, 0.002, 0);
+    CHECK_NEAR(v.sigma, 0.002, 0);
+    /* a ramp to a ceiling ends there and stays */
+    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 1e-4, 0.01), 0);
+    CHECK(run_until(e, &v, 1000)); /* 80 impacts reach 0.01 */
+    CHECK(!v.ramp_active);
+    CHECK_NEAR(v.sigma, 0.01, 0);
+    CHECK_NEAR(at(&v, v.count - 1)->sigma, 0.01, 0);
+    CHECK_INT(v.ramp_starts, 2);
+    /* a second press (rate 0) stops it where it is, same epoch */
+    CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.001, 0), 0);
+    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 1e-6, 0), 0);
+    CHECK(run_until(e, &v, 300));
+    uint32_t ep = v.epoch;
+    double s_stop = v.sigma;
+    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 0, 0), 0);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK(!v.ramp_active);
+    CHECK_INT(v.epoch, ep);
+    CHECK_NEAR(v.sigma, s_stop, 0);
+    CHECK(s_stop > 0.001);
+    CHECK(run_until(e, &v, 600));
+    CHECK_NEAR(at(&v, v.count - 1)->sigma, s_stop, 0);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
+
+TEST(engine_basin_labels_agree_with_classification)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    c.paused = 1;
+    c.sigma = 0.005;
+    c.basin_grid = 48;   /* coarse, to keep the test short; confident cells only */
+    c.basin_threads = 2;
+    c.ring_capacity = 1 << 14;
+    struct engine *e = engine_create(&c, 0);
+    CHECK(e != 0);
+    if (!e)
+        return;
+    struct engine_view v;
+    engine_view_init(&v, 1 << 14);
+    CHECK(wait_for(e, &v, grid_ready, 0));
+    CHECK(v.attr_ready);
+    CHECK_INT(v.basin_grid, 48);
+    CHECK(v.basin_done == v.basin_total && v.basin_total == 2 * 48 * 48);
+    /* a fresh epoch after the grid is in: every impact has a grid label */
+    CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.01, 0), 0);
+    CHECK(run_until(e, &v, 3000));
+    int confident = 0, agree = 0, uncertain = 0, unknown = 0, checked = 0, res_bad = 0;
+    for (int i = 0; i < v.count; i++) {
+        const struct engine_impact *im = at(&v, i);
+        if (im->epoch != v.epoch)
+            continue;
+        if (!(im->residence == -1 || (im->residence >= 0 && im->residence < v.attrs.n)))
+            res_bad++;
+        if (im->basin == ENGINE_BASIN_UNKNOWN) {
+            unknown++;
+            continue;
+        }
+        if (im->basin == ENGINE_BASIN_UNCERTAIN) {
+            uncertain++;
+            continue;
+        }
+        confident++;
+        if (confident % 4 || checked >= 150)
+            continue; /* a sample */
+        struct map_state x = {.phase = im->tau_mod, .periods = 0, .s = (double)im->wall,
+                              .v = im->v};
+        int lab = attr_classify_state(&v.attrs, &x, ENGINE_BASIN_MAX_IMPACTS, 0, 0, 0);
+        checked++;
+        if (lab == im->basin)
+            agree++;
+    }
+    CHECK_INT(unknown, 0);
+    CHECK_INT(res_bad, 0);
+    CHECK_MSG(checked >= 20, "only %d confident labels sampled (%d confident, %d uncertain)",
+              checked, confident, uncertain);
+    CHECK_MSG(agree >= checked * 0.95, "%d of %d confident basin labels agree", agree, checked);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
+
+TEST(engine_hop_off_and_no_grid_leave_labels_unknown)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    c.paused = 1;
+    c.hop_off = 1;
+    c.sigma = 0.01;
+    struct engine *e = engine_create(&c, 0);
+    CHECK(e != 0);
+    if (!e)
+        return;
+    struct engine_view v;
+    engine_view_init(&v, 4096);
+    CHECK(run_until(e, &v, 2000));
+    int bad = 0;
+    for (int i = 0; i < v.count; i++)
+        if (at(&v, i)->basin != ENGINE_BASIN_UNKNOWN || at(&v, i)->residence != ENGINE_LABEL_UNKNOWN)
+            bad++;
+    CHECK_INT(bad, 0);
+    CHECK_INT(v.basin_state, 0);
+    engine_view_free(&v);
+    engine_destroy(e);
+    c.hop_off = 0;
+    c.basin_grid = 1; /* out of range */
+    const char *err = 0;
+    CHECK(engine_create(&c, &err) == 0 && err != 0);
+}
