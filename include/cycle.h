@@ -14,6 +14,10 @@
  * Lyapunov exponents of the cycle are ln|mu_i| / q per impact (for a
  * complex pair both equal ln|det|/(2q)).
  *
+ * Minimal period: a refined cycle whose points repeat with a divisor d of q
+ * is refined again with q = d, so a cycle is always reported with its
+ * least period (detection alone may match after two turns first).
+ *
  * Canonical form: the points are listed in orbit order starting from the
  * impact with the smallest phase, so a cycle has one representation.
  */
@@ -25,6 +29,7 @@
 
 #define CYCLE_MAX_Q 64
 #define CYCLE_NEWTON_TOL 1e-11
+#define CYCLE_SAME_TOL 1e-8   /* refined points this close are the same point */
 
 struct cycle {
     int q;                      /* impacts per period */

@@ -29,8 +29,9 @@ static void usage(FILE *f)
     fprintf(f,
             "usage: rattle [options]   (or: rattle explore [options])\n\n"
             "The live explorer: an engine thread iterates the impact map while the screen\n"
-            "shows the time series, impact section, phase portrait, Lyapunov exponents and\n"
-            "bifurcation diagram.  Starts on the paper's parameters.\n\n"
+            "shows the time series, impact section, phase portrait, Lyapunov exponents,\n"
+            "bifurcation diagram, basins, uncertainty exponent, hop statistics and hop\n"
+            "onset (views 1-9).  Starts on the paper's parameters.\n\n"
             "Options:\n"
             "  --ascii         ASCII only (also automatic when the locale is not UTF-8)\n"
             "  --theme T       dark (default) or light (projectors)\n"

@@ -129,6 +129,19 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
             return -1;
         cur = nx;
     }
+    /* minimal period: detection may report a multiple of it (a focus with
+     * multipliers near -|mu| matches after two turns before one), so a
+     * refined cycle that repeats with a divisor d of q is refined again as
+     * the d-impact cycle */
+    for (int d = 1; d < q; d++) {
+        if (q % d)
+            continue;
+        int repeats = 1;
+        for (int k = 0; k < q && repeats; k++)
+            repeats = state_dist(&pts[k], &pts[(k + d) % q]) < CYCLE_SAME_TOL;
+        if (repeats)
+            return cycle_refine(p, &pts[0], d, out);
+    }
     for (int k = 0; k < q; k++)
         c.pts[k] = pts[(start + k) % q];
     double tr = P[0][0] + P[1][1], det = P[0][0] * P[1][1] - P[0][1] * P[1][0];

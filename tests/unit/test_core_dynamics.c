@@ -367,3 +367,45 @@ TEST(labels_of_cycle_points)
     struct map_state far = {.phase = 0.1, .s = 0, .v = 2.9};
     CHECK_INT(attr_proximity(&s, &far, 1e-3), -1);
 }
+
+TEST(cycle_reported_with_its_least_period)
+{
+    /* refining A as a 10-impact cycle (two turns) must give back q = 5 */
+    struct model_params p = model_paper_params();
+    struct attr_config cfg = attr_default_config();
+    cfg.samples = 40;
+    struct attr_set s;
+    attr_find(&p, &cfg, &s);
+    CHECK(s.n >= 1);
+    if (s.n < 1)
+        return;
+    struct cycle c;
+    CHECK(cycle_refine(&p, &s.a[0].cyc.pts[0], 10, &c) == 0);
+    CHECK_INT(c.q, 5);
+    CHECK_INT(c.m, 1);
+    CHECK(cycle_distance(&s.a[0].cyc, &c.pts[0]) < 1e-9);
+}
+
+TEST(attractors_do_not_depend_on_a_narrow_sampling_range)
+{
+    /* sampling only v0 in [0.2, 1.4] must still find A and B with q = 5 and
+     * the same labels as over [-3, 3] */
+    struct model_params p = model_paper_params();
+    struct attr_config wide = attr_default_config(), narrow = attr_default_config();
+    wide.samples = 100;
+    narrow.samples = 100;
+    narrow.vmin = 0.2;
+    narrow.vmax = 1.4;
+    struct attr_set a, b;
+    attr_find(&p, &wide, &a);
+    attr_find(&p, &narrow, &b);
+    CHECK_INT(a.n, 2);
+    CHECK_INT(b.n, 2);
+    if (a.n != 2 || b.n != 2)
+        return;
+    for (int i = 0; i < 2; i++) {
+        CHECK_INT(b.a[i].cyc.q, 5);
+        CHECK(strcmp(a.a[i].label, b.a[i].label) == 0);
+        CHECK(cycle_distance(&a.a[i].cyc, &b.a[i].cyc.pts[0]) < 1e-8);
+    }
+}

@@ -13,6 +13,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "attr.h"
 #include "basin.h"
 #include "canvas.h"
 #include "engine.h"
@@ -490,6 +491,49 @@ TEST(tui_basins_view_draws)
             high += canvas_cell(c, x, y)->glyph > 127;
     CHECK_INT(high, 0);
     CHECK(count_glyph(c, '#') > 20 && count_glyph(c, '=') > 20);
+    canvas_free(c);
+    ui_free(u);
+    engine_view_free(&ev);
+}
+
+/* Drawing while the job's workers write (for ThreadSanitizer: the name
+ * contains "job").  A hand-made view copy with a small attractor search, a
+ * small pane, frames drawn while the job runs, then a zoom (the running job
+ * cancelled and joined) and the end. */
+TEST(tui_basins_view_job_draws_while_running)
+{
+    struct engine_config cfg;
+    engine_default_config(&cfg);
+    struct engine_view ev;
+    engine_view_init(&ev, 16);
+    ev.p = cfg.p;
+    ev.s0 = -0.5;
+    ev.v0 = 0.5;
+    ev.tau0 = 1;
+    struct attr_config ac = attr_default_config();
+    ac.samples = 40;
+    ac.max_impacts = 3000;
+    CHECK_INT(attr_find(&ev.p, &ac, &ev.attrs), 0);
+    ev.attr_ready = 1;
+    ev.attr_generation = 1;
+    struct ui_options uo;
+    ui_options_default(&uo);
+    uo.threads = 2;
+    struct ui *u = ui_create(&cfg, &uo, CANVAS_BRAILLE, CANVAS_DEPTH_256, &ev);
+    ui_select(u, "basins");
+    struct canvas *c = canvas_create(70, 16, CANVAS_BRAILLE);
+    int frames = 0;
+    ui_render(u, c, 70, 16);
+    ui_key(u, 'x');
+    ui_key(u, UI_KEY_ENTER); /* zoom while the first job runs */
+    do {
+        ui_render(u, c, 70, 16);
+        frames++;
+    } while (ui_busy(u) && frames < 1000000);
+    CHECK(screen_has(c, "100%"));
+    CHECK(screen_has(c, "zoom 1"));
+    if (test_case_failures())
+        canvas_export(c, stdout, CANVAS_FMT_TXT);
     canvas_free(c);
     ui_free(u);
     engine_view_free(&ev);

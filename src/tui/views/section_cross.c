@@ -67,7 +67,7 @@ static double refine(const struct cross_ctx *x, struct gpt a, struct gpt b)
             hi = t;
         if (hi - lo <= 4 * ulp * fmax(1.0, fabs(t)))
             return 0.5 * (lo + hi);
-        double tn = q.v != 0 ? t - q.g / q.v : NAN;
+        double tn = q.v != 0 ? t - q.g / q.v : (double)NAN;
         double step = fabs(tn - t);
         if (!(tn > lo && tn < hi) || !(step <= 0.5 * dold)) {
             /* Newton left the bracket or does not converge fast: bisect */
