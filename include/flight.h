@@ -22,6 +22,8 @@
 #ifndef RATTLE_FLIGHT_H
 #define RATTLE_FLIGHT_H
 
+#include <math.h>
+
 /* Below this flight time the cancellation-free form is used. */
 #define FLIGHT_SHORT_T 0.0625
 
@@ -31,6 +33,7 @@ struct flight {
     double s0, v0;
     double c;      /* v0 - alpha cos theta0 - gamma/beta */
     double gob;    /* gamma / beta */
+    double cob;    /* c / beta (so that the long form needs no division) */
 };
 
 /* One point of a flight, t after launch. */
@@ -49,8 +52,52 @@ void flight_init(struct flight *f, double alpha, double beta, double gamma,
 /* Evaluates the flight at t >= 0 (t < 0 is treated as 0). */
 void flight_eval(const struct flight *f, double t, struct flight_point *out);
 
+/* g2(x) = (e^{-x} - 1 + x)/x^2 for x >= 0, without cancellation. */
+double flight_g2(double x);
+
+/* The short form alone (0 < t < FLIGHT_SHORT_T): all fields of *out. */
+void flight_eval_short(const struct flight *f, double t, struct flight_point *out);
+
+/* flight_eval itself, inline for the impact finder's march (flight_eval
+ * calls it: one definition of the formulas).  sin and cos of one argument:
+ * compilers fuse them into one sincos call. */
+static inline void flight_eval_inline(const struct flight *f, double t,
+                                      struct flight_point *out)
+{
+    double sn, cs, E;
+    if (!(t > 0)) {
+        /* the launch point itself */
+        out->ds = 0;
+        out->v = f->v0;
+        sn = f->sin0;
+        cs = f->cos0;
+        E = 1.0;
+    } else if (t < FLIGHT_SHORT_T) {
+        flight_eval_short(f, t, out);
+        return;
+    } else {
+        /* no cancellation here: the plain formulas, one sincos, one expm1 */
+        double th = f->theta0 + t;
+        sn = sin(th);
+        cs = cos(th);
+        double em = expm1(-f->beta * t); /* e^{-beta t} - 1 */
+        E = 1.0 + em;
+        out->ds = f->alpha * (sn - f->sin0) + f->gob * t - f->cob * em;
+        out->v = f->alpha * cs + f->gob + f->c * E;
+    }
+    double bcE = f->beta * f->c * E;
+    out->acc = -f->alpha * sn - bcE;
+    out->jerk = -f->alpha * cs + f->beta * bcE;
+    out->E = E;
+    out->sn = sn;
+    out->cs = cs;
+}
+
 /* Upper bounds, valid for every time >= t, on |s''| and |s'''| and
- * |s''''|: alpha + beta^k |c| e^{-beta t}, k = 1, 2, 3. */
+ * |s''''|: |alpha| + beta^k |c| e^{-beta t}, k = 1, 2, 3.  In general the
+ * k-th derivative (k >= 2) is s^(k)(t) = alpha trig_k(theta0 + t)
+ * + (-beta)^(k-1) c e^{-beta t}, trig_k one of -sin, -cos, sin, cos in
+ * turn, so |s^(k)| <= |alpha| + beta^(k-1) |c| e^{-beta t} later on. */
 double flight_bound_acc(const struct flight *f, double E_at_t);
 double flight_bound_jerk(const struct flight *f, double E_at_t);
 double flight_bound_snap(const struct flight *f, double E_at_t);

@@ -8,23 +8,47 @@
  * arbitrary initial condition (s0, v0, tau0) inside the gap instead.
  *
  * THE FINDER AND ITS NO-MISS GUARANTEE.  The flight is marched in steps that
- * are certified never to reach a wall.  At a point t of the flight with
- * distance d to a wall, velocity v towards it and exact acceleration A, the
- * jerk is bounded for all later times by J = alpha + beta^2 |c| e^{-beta t}
- * (flight.h), so over a trial interval [t, t+h] the acceleration satisfies
- *     A - J h <= s'' <= A + J h   (also clamped to |s''| <= alpha + beta|c|E).
- * With K the upper bound for the wall s = 0 (lower bound for s = -1), the
- * comparison parabola d - v u - K u^2/2 bounds the true distance from below
- * on the whole interval, so no crossing can occur before its first root u*:
- * the step taken is min(h, u*) for both walls.  Since every step ends
- * strictly inside the gap, the first crossing is never jumped over: not a
- * grazing one, not one of two close crossings, not one right after a start
- * on the wall.  The march ends at an impact when a wall is within
- * MAP_WALL_TOL and the velocity points into it.  Because the comparison
- * parabola is tangent to the true path to second order, approaching
- * steps converge cubically (a few steps per flight), and an interval on
- * which the bound shows no root is certified whole, so free stretches of
- * flight are crossed in one step (the trial h doubles after each).
+ * are certified never to reach a wall.  At a point t of the flight the
+ * derivatives s', s'', s''', s'''' = v, A, B, C are exact (flight.h), and
+ * |s'''''| <= S = |alpha| + beta^4 |c| e^{-beta t} and |s''| <= M = |alpha|
+ * + beta |c| e^{-beta t} for all later times (flight.h), so by Taylor's
+ * theorem with remainder, for u in a trial interval [0, h]
+ *     s(t+u) = s(t) + v u + Q(u) u^2/2,
+ *     Q(u) = A + B u/3 + C u^2/12 + R u^3/60,  |R| <= S,  and |Q| <= M;
+ * hence Klo <= Q(u) <= Kup on [0, h] with
+ *     Kup = min(M, A + sup q + S h^3/60),  Klo = max(-M, A + inf q - S h^3/60),
+ * q(u) = B u/3 + C u^2/12 and sup/inf its exact extremes on [0, h] (the
+ * ends, or the vertex when it lies inside).  With K = Kup for the wall s = 0
+ * (-Klo for s = -1) and d the distance to the wall less a rounding margin,
+ * the comparison parabola d - v u - K u^2/2 bounds the true distance from
+ * below on the whole interval, so no crossing can occur before its first
+ * root u*: the step taken is min(h, u*) for both walls.  Since every step
+ * ends strictly inside the gap, the first crossing is never jumped over:
+ * not a grazing one, not one of two close crossings, not one right after a
+ * start on the wall.  The march ends at an impact when a wall is within
+ * MAP_WALL_TOL and the velocity points into it (located by one Newton
+ * correction), or when the two comparison parabolas (from Kup and Klo)
+ * bracket the crossing within 2e-15, or by the end game below.  An
+ * interval on which the bounds show no root is certified whole, so free
+ * stretches of flight are crossed in one step (the trial h doubles after
+ * each); as the remainder term is of fifth order, approaching steps
+ * converge fast.
+ *   End game (transversal approach).  When a shortened step u* <= 3/16
+ * ends short of a wall w approached at speed V > 0 with exact acceleration
+ * a towards it, the approach speed on [0, he], he = (4/3) u*, is at least
+ * vmin = V + min(0, he (a - J he/2)) (J = |alpha| + beta^2 |c| e^{-beta t}
+ * bounds |s'''| for all later times); if vmin > 0 the distance to w
+ * decreases strictly on [0, he], so it has at most one zero there, and the
+ * far wall is certified clear on [0, he] if its distance exceeds
+ * |v| he + M he^2/2.  Then that zero, if it lies in [0, he], is the first
+ * crossing; it is located by Newton's method (with its second-order
+ * correction) on the exact flight, evaluated from the point t by the
+ * addition formulas with sin, cos, exp of the offset from their series
+ * (truncation below 1e-20 relative), and accepted only once the error
+ * bound of the last update (below C dl^3, C = J/(6 vmin) + (M/vmin)^2/2,
+ * dl = D/V the Newton correction) is below 1e-18 and the zero lies in
+ * [0, he].  Otherwise the march steps on.  Grazing approaches (vmin <= 0)
+ * are thus always left to the certified steps.
  *
  * CHATTER AND STICKING.  An impact arriving with |v| < MAP_CHATTER_V, or
  * whose next bounce would rise less than MAP_CHATTER_HEIGHT off the wall

@@ -134,6 +134,7 @@ struct engine {
     uint64_t gres_id;
     int gres_new;
     atomic_int gcancel;             /* cancels the running fill */
+    atomic_int gpause;              /* mirrors `paused`: the fill waits while set */
     atomic_ullong gprog_done, gprog_total;
     int grid_pending;               /* (qlock) the worker has a result */
 
@@ -418,11 +419,25 @@ static void *attr_main(void *arg)
 
 /* ------------------------------------------------------ basin-grid worker */
 
+/* The engine's pause also pauses the basin-grid fill, so a paused explorer
+ * costs no CPU (DESIGN.md): the pool calls this after each batch (at most
+ * every 50 ms, serialised), and while paused it holds the fill there,
+ * checking every 100 ms; cancel (a parameter change, destroy) still ends it. */
 static void grid_report(void *ctx, uint64_t done, uint64_t total)
 {
     struct engine *e = ctx;
     atomic_store(&e->gprog_done, done);
     atomic_store(&e->gprog_total, total);
+    while (atomic_load(&e->gpause) && !atomic_load(&e->gcancel)) {
+        struct timespec ts = {0, 100 * 1000 * 1000};
+        nanosleep(&ts, 0);
+    }
+}
+
+static void set_paused(struct engine *e, int paused)
+{
+    e->paused = paused;
+    atomic_store(&e->gpause, paused);
 }
 
 /* Fills the basin grid of the newest request's attractors (hop.h, "BASIN
@@ -664,23 +679,23 @@ static void apply(struct engine *e, const struct qcmd *c)
         restart(e);
         break;
     case ENGINE_PAUSE:
-        e->paused = 1;
+        set_paused(e, 1);
         e->dirty = 1;
         break;
     case ENGINE_RESUME:
-        e->paused = 0;
+        set_paused(e, 0);
         e->steps_pending = 0;
         pace_restart(e, t);
         e->dirty = 1;
         break;
     case ENGINE_TOGGLE_PAUSE:
-        e->paused = !e->paused;
+        set_paused(e, !e->paused);
         e->steps_pending = 0;
         pace_restart(e, t);
         e->dirty = 1;
         break;
     case ENGINE_STEP:
-        e->paused = 1;
+        set_paused(e, 1);
         e->steps_pending++;
         e->dirty = 1;
         break;
@@ -1113,6 +1128,7 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
     orbit_init(&e->o, &c.p, c.sigma, c.seed, 0, c.s0, c.v0, c.tau0, 1);
     e->alive = 1;
     e->paused = c.paused;
+    atomic_init(&e->gpause, c.paused);
     e->speed = c.speed > 0 && c.speed < ENGINE_SPEED_MIN ? ENGINE_SPEED_MIN : c.speed;
     e->epoch = 0;
     e->last_label = ENGINE_LABEL_UNKNOWN;

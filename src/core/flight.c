@@ -16,6 +16,7 @@ void flight_init(struct flight *f, double alpha, double beta, double gamma,
     f->v0 = v0;
     f->gob = gamma / beta;
     f->c = v0 - alpha * f->cos0 - f->gob;
+    f->cob = f->c / beta;
 }
 
 /* t - sin t for |t| <= 1/16 by its Taylor series t^3/3! - t^5/5! + ...;
@@ -31,7 +32,7 @@ static double t_minus_sin(double t)
  * (x = beta t with t < 1/16; for beta up to ~10 still x < 1, where 20 terms
  * reach double precision).  Falls back to the closed form for larger x,
  * where it does not cancel. */
-static double g2(double x)
+double flight_g2(double x)
 {
     if (x > 1.0)
         return (expm1(-x) + x) / (x * x);
@@ -45,41 +46,23 @@ static double g2(double x)
     return sum;
 }
 
-void flight_eval(const struct flight *f, double t, struct flight_point *out)
+void flight_eval_short(const struct flight *f, double t, struct flight_point *out)
 {
-    double sn, cs, E;
-    if (!(t > 0)) {
-        /* the launch point itself */
-        out->ds = 0;
-        out->v = f->v0;
-        sn = f->sin0;
-        cs = f->cos0;
-        E = 1.0;
-    } else if (t < FLIGHT_SHORT_T) {
-        double em = expm1(-f->beta * t); /* e^{-beta t} - 1, in (-1, 0] */
-        double phi1 = -em / f->beta;     /* (1 - e^{-beta t}) / beta */
-        E = 1.0 + em;
-        double st = sin(t);
-        double sh = sin(0.5 * t);
-        double sh2 = 2.0 * sh * sh;  /* 1 - cos t */
-        double q = t * t * g2(f->beta * t);
-        out->ds = f->v0 * phi1
-                + f->alpha * (f->cos0 * (f->beta * q - t_minus_sin(t)) - f->sin0 * sh2)
-                + f->gamma * q;
-        out->v = f->v0 * E + f->alpha * (f->cos0 * (-sh2 - em) - f->sin0 * st)
-               + f->gamma * phi1;
-        /* sin and cos of theta0 + t by the addition formulas */
-        sn = f->sin0 * (1.0 - sh2) + f->cos0 * st;
-        cs = f->cos0 * (1.0 - sh2) - f->sin0 * st;
-    } else {
-        /* no cancellation here: the plain formulas, one sincos, one expm1 */
-        sincos(f->theta0 + t, &sn, &cs);
-        double em = expm1(-f->beta * t);
-        E = 1.0 + em;
-        double phi1 = -em / f->beta;
-        out->ds = f->alpha * (sn - f->sin0) + f->gob * t + f->c * phi1;
-        out->v = f->alpha * cs + f->gob + f->c * E;
-    }
+    double em = expm1(-f->beta * t); /* e^{-beta t} - 1, in (-1, 0] */
+    double phi1 = -em / f->beta;     /* (1 - e^{-beta t}) / beta */
+    double E = 1.0 + em;
+    double st = sin(t);
+    double sh = sin(0.5 * t);
+    double sh2 = 2.0 * sh * sh;  /* 1 - cos t */
+    double q = t * t * flight_g2(f->beta * t);
+    out->ds = f->v0 * phi1
+            + f->alpha * (f->cos0 * (f->beta * q - t_minus_sin(t)) - f->sin0 * sh2)
+            + f->gamma * q;
+    out->v = f->v0 * E + f->alpha * (f->cos0 * (-sh2 - em) - f->sin0 * st)
+           + f->gamma * phi1;
+    /* sin and cos of theta0 + t by the addition formulas */
+    double sn = f->sin0 * (1.0 - sh2) + f->cos0 * st;
+    double cs = f->cos0 * (1.0 - sh2) - f->sin0 * st;
     double bcE = f->beta * f->c * E;
     out->acc = -f->alpha * sn - bcE;
     out->jerk = -f->alpha * cs + f->beta * bcE;
@@ -88,17 +71,22 @@ void flight_eval(const struct flight *f, double t, struct flight_point *out)
     out->cs = cs;
 }
 
+void flight_eval(const struct flight *f, double t, struct flight_point *out)
+{
+    flight_eval_inline(f, t, out);
+}
+
 double flight_bound_acc(const struct flight *f, double E_at_t)
 {
-    return f->alpha + f->beta * fabs(f->c) * E_at_t;
+    return fabs(f->alpha) + f->beta * fabs(f->c) * E_at_t;
 }
 
 double flight_bound_jerk(const struct flight *f, double E_at_t)
 {
-    return f->alpha + f->beta * f->beta * fabs(f->c) * E_at_t;
+    return fabs(f->alpha) + f->beta * f->beta * fabs(f->c) * E_at_t;
 }
 
 double flight_bound_snap(const struct flight *f, double E_at_t)
 {
-    return f->alpha + f->beta * f->beta * f->beta * fabs(f->c) * E_at_t;
+    return fabs(f->alpha) + f->beta * f->beta * f->beta * fabs(f->c) * E_at_t;
 }

@@ -16,8 +16,9 @@ static inline double dmax(double a, double b) { return a > b ? a : b; }
  * never carry the computed path across a wall unseen. */
 #define MARCH_MARGIN 8e-15
 /* First trial interval of a flight, and the largest one.  Any value is
- * safe; these only set the speed (the trial doubles after a clean step). */
-#define H_FIRST 0.5
+ * safe; these only set the speed (the trial doubles after a clean step, and
+ * is twice the last step after a shortened one). */
+#define H_FIRST 1.25
 #define H_MAX 4.0
 /* A release whose fourth-order departure step would be shorter than this is
  * a (measure-zero) tangential release: the march proceeds from it anyway. */
@@ -34,7 +35,7 @@ double map_tau(const struct map_state *st)
  * w: approach speed, K: bound on the approach acceleration) reaches zero;
  * HUGE_VAL if it never does.  Written in the two forms that avoid
  * cancellation. */
-static double first_root(double d, double w, double K)
+static inline double first_root(double d, double w, double K)
 {
     double disc = w * w + 2.0 * K * d;
     if (K > 0) {
@@ -49,7 +50,7 @@ static double first_root(double d, double w, double K)
 /* Does the comparison distance d - w u - K u^2/2 (d >= 0) stay positive for
  * all u in [0, h]?  If K >= 0 it is concave: check u = h; else it is
  * convex: check also its vertex u = w/|K| when that lies inside. */
-static int clear_of(double d, double w, double K, double h)
+static inline int clear_of(double d, double w, double K, double h)
 {
     if (!(d - h * (w + 0.5 * K * h) > 0))
         return 0;
@@ -58,24 +59,205 @@ static int clear_of(double d, double w, double K, double h)
     return 1;
 }
 
-/* The march of a flight from time t0 (the flight's state there must lie
- * inside the gap).  On MAP_OK: *t_imp, *v_imp, *wall of the first impact. */
-/* Where the march ended: the last evaluated point and the offset from it
- * to the located impact (for the Jacobian's by-products). */
-struct march_end {
-    struct flight_point pt;
-    double u;
+/* sup over u in [0, h] of q(u) = b u + c u^2 (h > 0): at an end, or at
+ * the vertex -b/(2c) of a concave q when that lies inside. */
+static inline double sup_q(double b, double c, double h)
+{
+    double m = dmax(h * (b + c * h), 0.0);
+    if (c < 0 && b > 0 && b < -2.0 * c * h)
+        m = b * b / (-4.0 * c);
+    return m;
+}
+
+/* Series for small arguments (Estrin's scheme: the march is latency-bound):
+ * for |u| <= LOCAL_U, sin u with u - sin u, and 1 - cos u (to u^13 and u^14:
+ * truncation below 1e-20 relative); for 0 <= x <= LOCAL_X, g2(x) = (e^{-x}
+ * - 1 + x)/x^2 (to x^8: below 1e-20 relative). */
+#define LOCAL_U 0.25
+#define LOCAL_X 0.03125
+static inline double sin_small(double u, double *u_minus_sin)
+{
+    double z = u * u, z2 = z * z;
+    double p = (-1.0 / 6 + z * (1.0 / 120)) +
+               z2 * ((-1.0 / 5040 + z * (1.0 / 362880)) +
+                     z2 * (-1.0 / 39916800 + z * (1.0 / 6227020800.0)));
+    double r = (u * z) * p;
+    *u_minus_sin = -r;
+    return u + r;
+}
+static inline double one_minus_cos_small(double u)
+{
+    double z = u * u, z2 = z * z, z4 = z2 * z2;
+    double p = (0.5 + z * (-1.0 / 24)) + z2 * (1.0 / 720 + z * (-1.0 / 40320)) +
+               z4 * ((1.0 / 3628800 + z * (-1.0 / 479001600)) + z2 * (1.0 / 87178291200.0));
+    return z * p;
+}
+static inline double g2_small(double x)
+{
+    double x2 = x * x, x4 = x2 * x2;
+    return (0.5 - x * (1.0 / 6)) + x2 * (1.0 / 24 - x * (1.0 / 120)) +
+           x4 * ((1.0 / 720 - x * (1.0 / 5040)) + x2 * (1.0 / 40320 - x * (1.0 / 362880)) +
+                 x4 * (1.0 / 3628800));
+}
+
+/* The flight u after an evaluated point pt (0 <= u <= LOCAL_U): the
+ * cancellation-free short form of flight.h, written from the state at pt
+ * (the flight from there is the flight from a launch at phase theta0 + t
+ * with velocity v(t)), with sin, cos and g2 of the offset from their series
+ * (g2 from flight_g2 when beta u may exceed LOCAL_X): as accurate as
+ * flight_eval, and with full relative precision for short offsets.
+ * incr = ds(t+u) - ds(t). */
+struct near_point {
+    double incr, v, sn, cs, E;
+};
+static inline void near_eval(const struct flight *f, const struct flight_point *pt, double u,
+                             int g2_series, struct near_point *o)
+{
+    double tms, su = sin_small(u, &tms), cm = one_minus_cos_small(u);
+    double x = f->beta * u;
+    double q = u * u * (g2_series ? g2_small(x) : flight_g2(x));
+    double phi1 = u - f->beta * q;  /* (1 - e^{-beta u}) / beta */
+    double em = -f->beta * phi1;    /* e^{-beta u} - 1 */
+    o->incr = pt->v * phi1 + f->alpha * (pt->cs * (f->beta * q - tms) - pt->sn * cm) +
+              f->gamma * q;
+    o->v = pt->v * (1.0 + em) + f->alpha * (pt->cs * (-cm - em) - pt->sn * su) +
+           f->gamma * phi1;
+    o->sn = pt->sn + (pt->cs * su - pt->sn * cm);
+    o->cs = pt->cs - (pt->sn * su + pt->cs * cm);
+    o->E = pt->E + pt->E * em;
+}
+
+/* The local data of one march point (see march). */
+struct local {
+    double dd_up, dd_lo; /* distances to the walls less the march margin */
+    double v, A;         /* s' and s'' */
+    double qb, qc;       /* s''' / 3 and s'''' / 12 */
+    double S60;          /* bound on |s'''''| for all later times, / 60 */
+    double M;            /* bound on |s''| for all later times */
 };
 
+/* Bounds Klo <= Q(u) <= Kup for all u in [0, h] (see march). */
+static inline void k_bounds(const struct local *L, double h, double *Kup, double *Klo)
+{
+    double r = L->S60 * h * h * h;
+    *Kup = dmin(L->A + sup_q(L->qb, L->qc, h) + r, L->M);
+    *Klo = dmax(L->A - sup_q(-L->qb, -L->qc, h) - r, -L->M);
+}
+
+/* The certified step for the trial interval h: h itself if both comparison
+ * distances stay positive on [0, h] (returns 1), else the first root of the
+ * parabola of each failing wall (below h up to rounding; HUGE_VAL for a
+ * clear wall), the step the smaller (returns 0). */
+static inline int cert_step(const struct local *L, double h, double Kup, double Klo,
+                            double *step, double *r_up, double *r_lo)
+{
+    int cu = clear_of(L->dd_up, L->v, Kup, h), cl = clear_of(L->dd_lo, -L->v, -Klo, h);
+    if (cu && cl) {
+        *step = h;
+        return 1;
+    }
+    *r_up = cu ? HUGE_VAL : first_root(L->dd_up, L->v, Kup);
+    *r_lo = cl ? HUGE_VAL : first_root(L->dd_lo, -L->v, -Klo);
+    *step = dmin(h, dmin(*r_up, *r_lo));
+    return 0;
+}
+
+/* The end of a transversal approach to wall w, located without another
+ * evaluation of the flight (see map.h).  From the point pt the wall is
+ * approached at speed V > 0 with exact acceleration a towards it; on
+ * [0, he] (he <= LOCAL_U) the approach speed stays above
+ * vmin = V + min(0, he (a - J he / 2)) (J: the bound on |s'''|), so if
+ * vmin > 0 the distance decreases strictly there and has at most one zero;
+ * the far wall stays clear on [0, he] if its distance less |v| he + M he^2/2
+ * is positive.  Newton's method on the exact flight (near_eval) from the
+ * certified step then converges to that zero (error after an update du
+ * below C du^2, C = M / (2 vmin)); it is accepted if it lies in [0, he].
+ * Returns 1 with *u_out and *np (the flight at the impact), 0 if a
+ * condition fails (the march then steps on). */
+/* Newton's method with its second-order correction on the exact flight
+ * (near_eval) for the zero of the distance d - sg incr(u) to a wall
+ * (sg = +1 for s = 0, -1 for s = -1), from u: the update is dl (1 - a dl /
+ * (2 V)), dl = D/V, with V, a the approach speed and acceleration at u; its
+ * error is about C |dl|^3 (C = J/(6 vmin) + (M/vmin)^2/2 with vmin a lower
+ * bound of the approach speed), and the iteration stops once that is below
+ * 1e-17 of the flight time t + u.  Returns 1 with *u_io, *np (the flight
+ * there, corrected to second order in the last update) if it converged to
+ * a zero in [lo, hi] (within LOCAL_U of pt), else 0. */
+static int polish(const struct flight *f, const struct flight_point *pt, double sg, double d,
+                  double t, double C, double lo, double hi, int g2_series, double *u_io,
+                  struct near_point *np)
+{
+    double u = *u_io;
+    for (int i = 0; i < 4; i++) {
+        near_eval(f, pt, u, g2_series, np);
+        double Vu = sg * np->v, au = sg * (-f->alpha * np->sn - f->beta * f->c * np->E);
+        double dl = (d - sg * np->incr) / Vu;
+        double du = dl * (1.0 - 0.5 * au * dl / Vu);
+        u += du;
+        if (C * fabs(dl * dl * dl) <= 1e-17 * (t + fabs(u))) {
+            if (!(u >= lo && u <= hi && fabs(u) <= LOCAL_U))
+                return 0;
+            double jerk = -f->alpha * np->cs + f->beta * f->beta * f->c * np->E;
+            np->v += du * (sg * au + 0.5 * du * jerk);
+            np->sn += du * (np->cs - 0.5 * du * np->sn);
+            np->E *= 1.0 - f->beta * du * (1.0 - 0.5 * f->beta * du);
+            *u_io = u;
+            return 1;
+        }
+    }
+    return 0;
+}
+
+/* The end game of a transversal approach to wall w (map.h): from the point
+ * pt (time t) after a shortened step `step`, with J the bound on |s'''|.
+ * Returns 1 with *u_out (offset of the impact) and *np, 0 if a condition
+ * fails (the march then steps on). */
+static int endgame(const struct flight *f, const struct flight_point *pt, const struct local *L,
+                   int w, double d, double t, double step, double J, int g2_series,
+                   double *u_out, struct near_point *np)
+{
+    double sg = w == 0 ? 1.0 : -1.0;
+    double V = sg * L->v, a = sg * L->A;
+    double he = step * (4.0 / 3) + 1e-300;
+    double vmin = V + dmin(0.0, he * (a - 0.5 * J * he));
+    double d_far = w == 0 ? L->dd_lo : L->dd_up;
+    if (!(vmin > 0) || !(d_far - he * (fabs(L->v) + 0.5 * L->M * he) > 0))
+        return 0;
+    double rv = L->M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
+    /* start from the root of the Taylor estimate Q ~ A + qb u + qc u^2 at
+     * the step (not a bound: only a better first guess than the step) */
+    double u = first_root(d, V, sg * (L->A + step * (L->qb + step * L->qc)));
+    if (!(u <= he))
+        u = step;
+    if (!polish(f, pt, sg, d, t, C, 0.0, he, g2_series, &u, np))
+        return 0;
+    *u_out = u;
+    return 1;
+}
+
+/* Where the march ended: sin of the phase and e^{-beta t} at the impact
+ * (for the Jacobian's by-products). */
+struct march_end {
+    double sn, E;
+};
+
+/* The march of a flight from time t0 (the flight's state there must lie
+ * inside the gap).  On MAP_OK: *t_imp, *v_imp, *wall of the first impact. */
 static enum map_status march(const struct flight *f, double t0, double t_max,
                              double *t_imp, double *v_imp, int *wall, int *steps,
                              struct march_end *end)
 {
     struct flight_point pt;
+    struct near_point np;
     double t = t0, h = H_FIRST;
     const double far0 = -f->s0, far1 = f->s0 + 1.0; /* launch distances to 0 and -1 */
-    flight_eval(f, t, &pt);
-    for (int k = 0; k < MAP_MAX_STEPS; k++) {
+    /* derivative bounds (flight.h): |s^(k)| <= |alpha| + beta^(k-1) |c| E */
+    const double al = fabs(f->alpha), b3 = f->beta * f->beta * f->beta;
+    const double b1a = f->beta * fabs(f->c), b2a = f->beta * b1a, b4a = b3 * b1a;
+    const int exp_series = f->beta * LOCAL_U <= LOCAL_X; /* g2 by its series */
+    int k;
+    flight_eval_inline(f, t, &pt);
+    for (k = 0; k < MAP_MAX_STEPS; k++) {
         /* distances to the walls; exact for the launch wall (far = 0) */
         double d_up = far0 - pt.ds, d_lo = far1 + pt.ds;
         double v = pt.v;
@@ -85,73 +267,74 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
         else if (d_lo <= MAP_WALL_TOL && v <= 0)
             hit = -1;
         if (hit != -2) {
-            /* One Newton correction of the time (d/v, second order small). */
-            double d = hit == 0 ? d_up : d_lo;
-            double speed = fabs(v), dt = 0;
-            if (speed > 1e-8 && d > 0) {
+            /* The crossing within MAP_WALL_TOL of here, polished on the
+             * exact flight (d may be slightly negative: a rounded step
+             * onto the wall); a slower arrival keeps this point. */
+            double d = hit == 0 ? d_up : d_lo, speed = fabs(v), dt = 0;
+            np = (struct near_point){0, v, pt.sn, pt.cs, pt.E};
+            if (speed > 1e-8) {
+                double M = al + b1a * pt.E, J = al + b2a * pt.E;
+                double vmin = speed - 2.0 * M * MAP_WALL_TOL / speed; /* on |u| <= 2 tol/speed */
+                double rv = M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
+                double lim = 2.0 * MAP_WALL_TOL / speed;
                 dt = d / speed;
-                t += dt;
-                v += pt.acc * dt;
+                if (!(vmin > 0 && polish(f, &pt, hit == 0 ? 1.0 : -1.0, d, t, C, -lim, lim,
+                                         exp_series, &dt, &np))) {
+                    dt = d > 0 ? d / speed : 0;
+                    np = (struct near_point){0, v + pt.acc * dt, pt.sn, pt.cs, pt.E};
+                    if (dt > 0)
+                        near_eval(f, &pt, dt, exp_series, &np);
+                }
             }
-            if (end) {
-                end->pt = pt;
-                end->u = dt;
-            }
-            *t_imp = t;
-            *v_imp = v;
+            *t_imp = t + dt;
             *wall = hit;
             *steps = k;
-            return MAP_OK;
+            goto located;
         }
-        /* Certified step (see map.h): over [t, t+h]
-         *   s'' <= Kup = A + max(0,B) h/3 + S h^2/12   (and <= M)
-         *   s'' >= Klo = A + min(0,B) h/3 - S h^2/12   (and >= -M)
-         * in the sense of the comparison parabola, because
-         * s(t+u) = s + v u + u^2/2 (A + B u/3 + R u^2/12) with |R| <= S
-         * (B = s''' exact at t, S >= |s''''|).  An interval is accepted
-         * whole when both comparison distances stay positive on it (a
-         * test without square roots); otherwise the step is the first
-         * root of the offending parabola, which is below h. */
-        double M = flight_bound_acc(f, pt.E);
-        double S = flight_bound_snap(f, pt.E);
-        double Bp = dmax(pt.jerk, 0.0), Bm = dmin(pt.jerk, 0.0);
-        double dd_up = dmax(d_up - MARCH_MARGIN, 0.0), dd_lo = dmax(d_lo - MARCH_MARGIN, 0.0);
-        /* guess: not much past the linear arrival time at an approached wall */
-        if (v > 0)
-            h = dmin(h, 1.25 * dd_up / v + 1e-300);
-        else if (v < 0)
-            h = dmin(h, 1.25 * dd_lo / -v + 1e-300);
-        double q = S * h * h / 12.0;
-        double Kup = dmin(pt.acc + Bp * h / 3.0 + q, M);
-        double Klo = dmax(pt.acc + Bm * h / 3.0 - q, -M);
-        double step;
-        if (clear_of(dd_up, v, Kup, h) && clear_of(dd_lo, -v, -Klo, h)) {
-            step = h;
+        /* Certified step (see map.h). */
+        struct local L;
+        L.dd_up = dmax(d_up - MARCH_MARGIN, 0.0);
+        L.dd_lo = dmax(d_lo - MARCH_MARGIN, 0.0);
+        L.v = v;
+        L.A = pt.acc;
+        L.qb = pt.jerk * (1.0 / 3);
+        L.qc = (f->alpha * pt.sn - b3 * f->c * pt.E) * (1.0 / 12);
+        L.S60 = (al + b4a * pt.E) * (1.0 / 60);
+        L.M = al + b1a * pt.E;
+        double Kup, Klo, step, r_up = HUGE_VAL, r_lo = HUGE_VAL;
+        k_bounds(&L, h, &Kup, &Klo);
+        int whole = cert_step(&L, h, Kup, Klo, &step, &r_up, &r_lo);
+        if (whole) {
             h = dmin(2.0 * h, H_MAX);
         } else {
-            double r_up = first_root(dd_up, v, Kup), r_lo = first_root(dd_lo, -v, -Klo);
-            step = dmin(h, dmin(r_up, r_lo));
-            /* Certified bracket: no crossing before `step`; if the opposite
-             * bound (the latest possible arrival) also lands within the
-             * interval and within BRACKET_TOL of the earliest (both from the
-             * true distance, without the march margin), the impact is
-             * located without another evaluation: a crossing lies in
-             * [early, late] (up to the rounding of d, ~1e-15/|v| in time),
-             * none before `step`. */
             int w_app = r_up <= r_lo ? 0 : -1;
-            double early = w_app == 0 ? first_root(d_up, v, Kup) : first_root(d_lo, -v, -Klo);
-            double late = w_app == 0 ? first_root(d_up, v, Klo) : first_root(d_lo, -v, -Kup);
-            if (step < h && late <= h && late - early <= BRACKET_TOL) {
-                double u = 0.5 * (early + late);
-                *t_imp = t + u;
-                *v_imp = v + u * (pt.acc + 0.5 * u * pt.jerk);
-                *wall = w_app;
-                if (end) {
-                    end->pt = pt;
-                    end->u = u;
+            if (step <= 0.75 * LOCAL_U) {
+                double u;
+                if (endgame(f, &pt, &L, w_app, w_app == 0 ? d_up : d_lo, t, step, al + b2a * pt.E,
+                            exp_series, &u, &np)) {
+                    *t_imp = t + u;
+                    *wall = w_app;
+                    *steps = k + 1;
+                    goto located;
                 }
-                *steps = k + 1;
-                return MAP_OK;
+            }
+            if (step < 1e-4) {
+                /* Certified bracket: no crossing before `step`; if the
+                 * opposite bound (the latest possible arrival) also lands
+                 * within the interval and within BRACKET_TOL of the earliest
+                 * (both from the true distance, without the march margin),
+                 * a crossing lies in [early, late] (up to the rounding of d,
+                 * ~1e-15/|v| in time), none before `step`. */
+                double early = w_app == 0 ? first_root(d_up, v, Kup) : first_root(d_lo, -v, -Klo);
+                double late = w_app == 0 ? first_root(d_up, v, Klo) : first_root(d_lo, -v, -Kup);
+                if (step < h && late <= h && late - early <= BRACKET_TOL) {
+                    double u = 0.5 * (early + late);
+                    near_eval(f, &pt, u, exp_series, &np);
+                    *t_imp = t + u;
+                    *wall = w_app;
+                    *steps = k + 1;
+                    goto located;
+                }
             }
             h = dmax(2.0 * step, 1e-300);
         }
@@ -166,10 +349,17 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
             *steps = k;
             return MAP_STALLED;
         }
-        flight_eval(f, t, &pt);
+        flight_eval_inline(f, t, &pt);
     }
     *steps = MAP_MAX_STEPS;
     return MAP_STALLED;
+located:
+    *v_imp = np.v;
+    if (end) {
+        end->sn = np.sn;
+        end->E = np.E;
+    }
+    return MAP_OK;
 }
 
 enum map_status map_find_impact(const struct model_params *p, double alpha_eff,
@@ -340,14 +530,11 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
         info->status = st;
         return st;
     }
-    /* sin and e^{-beta t} at the impact from the last evaluated point, by
-     * Taylor over the tiny offset u (|u| <~ 1e-7: error ~u^3) */
-    double u = end.u;
     info->trig_valid = 1;
     info->sin_launch = f.sin0;
     info->cos_launch = f.cos0;
-    info->sin_arrival = end.pt.sn + u * (end.pt.cs - 0.5 * u * end.pt.sn);
-    info->E_arrival = end.pt.E * (1.0 - p->beta * u * (1.0 - 0.5 * p->beta * u));
+    info->sin_arrival = end.sn;
+    info->E_arrival = end.E;
     return finish(pre, pre->phase, t_imp, v_imp, wall, next, info);
 }
 

@@ -157,7 +157,8 @@ TEST(engine_basin_labels_agree_with_classification)
 {
     struct engine_config c;
     engine_default_config(&c);
-    c.paused = 1;
+    c.paused = 0;        /* a paused engine also pauses the grid fill */
+    c.speed = 50;
     c.sigma = 0.005;
     c.basin_grid = 48;   /* coarse, to keep the test short; confident cells only */
     c.basin_threads = 2;
@@ -235,4 +236,41 @@ TEST(engine_hop_off_and_no_grid_leave_labels_unknown)
     c.basin_grid = 1; /* out of range */
     const char *err = 0;
     CHECK(engine_create(&c, &err) == 0 && err != 0);
+}
+
+TEST(engine_pause_also_holds_the_basin_grid_fill)
+{
+    /* a paused explorer must cost no CPU: the background grid waits too */
+    struct engine_config c;
+    engine_default_config(&c);
+    c.paused = 1;
+    c.basin_grid = 64;
+    c.basin_threads = 1;
+    struct engine *e = engine_create(&c, 0);
+    CHECK(e != 0);
+    if (!e)
+        return;
+    struct engine_view v;
+    engine_view_init(&v, 1024);
+    /* wait for the attractors (found whatever the pause), then give a batch
+     * in flight time to finish */
+    for (int i = 0; i < 400 && !v.attr_ready; i++) {
+        struct timespec ts = {0, 10 * 1000 * 1000};
+        nanosleep(&ts, 0);
+        engine_sync(e, &v);
+    }
+    CHECK(v.attr_ready);
+    struct timespec ts = {0, 300 * 1000 * 1000};
+    nanosleep(&ts, 0);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    uint64_t before = v.basin_done;
+    nanosleep(&ts, 0);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK_MSG(v.basin_done == before, "grid advanced while paused: %llu -> %llu",
+              (unsigned long long)before, (unsigned long long)v.basin_done);
+    CHECK(v.basin_done < v.basin_total);
+    engine_view_free(&v);
+    engine_destroy(e);
 }
