@@ -30,6 +30,7 @@
 #define CYCLE_MAX_Q 64
 #define CYCLE_NEWTON_TOL 1e-11
 #define CYCLE_SAME_TOL 1e-8   /* refined points this close are the same point */
+#define CYCLE_DIVISOR_SLACK 10.0 /* see cycle_detect: a divisor of q within 10 tol */
 
 struct cycle {
     int q;                      /* impacts per period */
@@ -46,7 +47,9 @@ struct cycle {
 
 /* Looks for a cycle among the last states of a trajectory: hist[0..n-1] in
  * time order (the most recent last).  Returns q (1..qmax, with 2q <= n) for
- * the smallest q that repeats to within tol, or 0. */
+ * the smallest q that repeats to within tol, reduced to a divisor d of q
+ * that repeats to within CYCLE_DIVISOR_SLACK tol (a focus converging with
+ * multipliers near -|mu| matches two turns before one), or 0. */
 int cycle_detect(const struct map_state *hist, int n, int qmax, double tol);
 
 /* Refines the cycle of period q through the pre-impact state x0 (noiseless,

@@ -30,8 +30,23 @@ int cycle_detect(const struct map_state *hist, int n, int qmax, double tol)
         for (int i = n - q; i < n && ok; i++)
             if (!(state_dist(&hist[i], &hist[i - q]) <= tol))
                 ok = 0;
-        if (ok)
-            return q;
+        if (!ok)
+            continue;
+        /* A focus whose multiplier per turn is near -|mu| repeats more
+         * closely after two turns than after one (|mu^2 - 1| < |mu - 1|),
+         * so q may be a multiple of the least period: a divisor d of q that
+         * repeats within CYCLE_DIVISOR_SLACK * tol is the period. */
+        for (int d = 1; d < q; d++) {
+            if (q % d)
+                continue;
+            int rep = 1;
+            for (int i = n - q; i < n && rep; i++)
+                if (!(state_dist(&hist[i], &hist[i - d]) <= CYCLE_DIVISOR_SLACK * tol))
+                    rep = 0;
+            if (rep)
+                return d;
+        }
+        return q;
     }
     return 0;
 }
