@@ -174,6 +174,7 @@ TEST(engine_basin_labels_agree_with_classification)
     CHECK_INT(v.basin_grid, 48);
     CHECK(v.basin_done == v.basin_total && v.basin_total == 2 * 48 * 48);
     /* a fresh epoch after the grid is in: every impact has a grid label */
+    CHECK_INT(send_cmd(e, ENGINE_SET_SPEED, ENGINE_SPEED_MAX, 0), 0);
     CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.01, 0), 0);
     CHECK(run_until(e, &v, 3000));
     int confident = 0, agree = 0, uncertain = 0, unknown = 0, checked = 0, res_bad = 0;
@@ -192,8 +193,8 @@ TEST(engine_basin_labels_agree_with_classification)
             continue;
         }
         confident++;
-        if (confident % 4 || checked >= 150)
-            continue; /* a sample */
+        if (checked >= 150)
+            continue; /* enough: classification is the slow part */
         struct map_state x = {.phase = im->tau_mod, .periods = 0, .s = (double)im->wall,
                               .v = im->v};
         int lab = attr_classify_state(&v.attrs, &x, ENGINE_BASIN_MAX_IMPACTS, 0, 0, 0);
