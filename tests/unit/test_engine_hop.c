@@ -176,6 +176,10 @@ TEST(engine_basin_labels_agree_with_classification)
     /* a fresh epoch after the grid is in: every impact has a grid label */
     CHECK_INT(send_cmd(e, ENGINE_SET_SPEED, ENGINE_SPEED_MAX, 0), 0);
     CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.01, 0), 0);
+    /* and a restart from a fixed initial condition, so the impacts sampled
+     * do not depend on how far the orbit ran while the grid was filled */
+    struct engine_cmd ic = {.kind = ENGINE_SET_IC, .x = {-0.5, 0.3, 2.0}};
+    CHECK_INT(engine_send(e, &ic), 0);
     CHECK(run_until(e, &v, 3000));
     int confident = 0, agree = 0, uncertain = 0, unknown = 0, checked = 0, res_bad = 0;
     for (int i = 0; i < v.count; i++) {
