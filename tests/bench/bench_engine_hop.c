@@ -32,7 +32,7 @@ static double cpu_now(void)
 }
 
 /* Impacts per process CPU-second, flat out, for one set-up. */
-static double run(int hop_off, int grid)
+static double run(int hop_off, int grid, double *wall_rate)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -40,7 +40,8 @@ static double run(int hop_off, int grid)
     c.hop_off = hop_off;
     c.basin_grid = grid > 0 ? grid : -1;
     c.basin_threads = 2;
-    c.paused = 1;
+    c.paused = 0;     /* a paused engine holds the grid fill: crawl instead */
+    c.speed = 1;
     struct engine *e = engine_create(&c, 0);
     struct engine_view v;
     engine_view_init(&v, 1 << 16);
@@ -53,7 +54,7 @@ static double run(int hop_off, int grid)
             break;
         nanosleep(&frame, 0);
     }
-    struct engine_cmd go = {.kind = ENGINE_RESUME};
+    struct engine_cmd go = {.kind = ENGINE_SET_SPEED, .x = {ENGINE_SPEED_MAX, 0, 0}};
     engine_send(e, &go);
     engine_barrier(e);
     engine_sync(e, &v);
@@ -65,6 +66,7 @@ static double run(int hop_off, int grid)
     }
     double cpu = cpu_now() - c0;
     uint64_t n = v.total - n0;
+    *wall_rate = (double)n / (bench_now() - s0);
     engine_view_free(&v);
     engine_destroy(e);
     return (double)n / cpu;
@@ -72,11 +74,11 @@ static double run(int hop_off, int grid)
 
 BENCH(engine_hop_cost)
 {
-    double off[ROUNDS], hop[ROUNDS], both[ROUNDS];
+    double off[ROUNDS], hop[ROUNDS], both[ROUNDS], woff[ROUNDS], whop[ROUNDS], wboth[ROUNDS];
     for (int k = 0; k < ROUNDS; k++) {
-        off[k] = run(1, 0);
-        hop[k] = run(0, 0);
-        both[k] = run(0, GRID);
+        off[k] = run(1, 0, &woff[k]);
+        hop[k] = run(0, 0, &whop[k]);
+        both[k] = run(0, GRID, &wboth[k]);
     }
     double a = bench_median(off, ROUNDS), b = bench_median(hop, ROUNDS),
            c = bench_median(both, ROUNDS);
@@ -86,4 +88,11 @@ BENCH(engine_hop_cost)
     bench_report("engine, hop tracking (impacts per CPU-s)", b, "/s", note);
     snprintf(note, sizeof note, "cost %.1f%% (target <= 20%%)", 100 * (1 - c / a));
     bench_report("engine, hop tracking + basin labels (per CPU-s)", c, "/s", note);
+    double wa = bench_median(woff, ROUNDS), wb = bench_median(whop, ROUNDS),
+           wc = bench_median(wboth, ROUNDS);
+    bench_report("engine, no hop tracking (impacts per wall s)", wa, "/s", "");
+    snprintf(note, sizeof note, "cost %.1f%%", 100 * (1 - wb / wa));
+    bench_report("engine, hop tracking (impacts per wall s)", wb, "/s", note);
+    snprintf(note, sizeof note, "cost %.1f%%", 100 * (1 - wc / wa));
+    bench_report("engine, hop + basin labels (impacts per wall s)", wc, "/s", note);
 }
