@@ -18,6 +18,7 @@
 #ifndef RATTLE_JOBS_H
 #define RATTLE_JOBS_H
 
+#include <pthread.h>
 #include <stdatomic.h>
 #include <stdint.h>
 
@@ -33,6 +34,11 @@ int jobs_default_threads(void);
 
 int jobs_parallel_for(uint64_t count, int threads, job_item_fn item, void *ctx,
                       const struct job_sink *sink, atomic_int *cancel);
+
+/* Starts a background thread (pthread_create) with every signal blocked in
+ * it, as the workers are: only the caller's thread handles signals.
+ * Returns pthread_create's result (0 on success). */
+int jobs_spawn_quiet(pthread_t *thread, void *(*fn)(void *), void *arg);
 
 /* Monotonic clock in seconds, for progress estimates and timings. */
 double jobs_now(void);

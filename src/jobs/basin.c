@@ -227,11 +227,7 @@ int basin_job_start(struct basin_job *J, int threads, const struct job_sink *sin
     J->sink = sink;
     atomic_store(&J->t_start, jobs_now());
     /* the launcher thread (worker 0 of the pool) takes no signals */
-    sigset_t all, old;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, &old);
-    int rc = pthread_create(&J->thread, 0, basin_thread, J);
-    pthread_sigmask(SIG_SETMASK, &old, 0);
+    int rc = jobs_spawn_quiet(&J->thread, basin_thread, J);
     if (rc != 0)
         return -1;
     J->has_thread = 1;

@@ -232,7 +232,9 @@ int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, siz
     t->nattr = (int)x;
     for (int q = 0; q < t->nattr; q++) {
         NEXT("attractor");
-        snprintf(t->attr_label[q], sizeof t->attr_label[0], "%s", a);
+        /* a label longer than the field is cut (labels are "A", "chaotic"...) */
+        snprintf(t->attr_label[q], sizeof t->attr_label[0], "%.*s",
+                 (int)sizeof t->attr_label[0] - 1, a);
         const char *id = strstr(buf + strlen("attractor "), " ");
         snprintf(t->attr_id[q], sizeof t->attr_id[0], "%s", id ? id + 1 : "");
     }

@@ -275,11 +275,8 @@ int bif_start(struct bif *b, int threads)
     b->threads = threads;
     atomic_store(&b->cancel, 0);
     atomic_store(&b->running, 1);
-    sigset_t all, old;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, &old);
-    int rc = pthread_create(&b->thread, 0, bif_thread, b);
-    pthread_sigmask(SIG_SETMASK, &old, 0);
+    /* the launcher thread (worker 0 of the pool) takes no signals */
+    int rc = jobs_spawn_quiet(&b->thread, bif_thread, b);
     if (rc != 0) {
         atomic_store(&b->running, 0);
         return -1;

@@ -119,6 +119,16 @@ int jobs_parallel_for(uint64_t count, int threads, job_item_fn item, void *ctx,
     return all_done ? 0 : -1;
 }
 
+int jobs_spawn_quiet(pthread_t *thread, void *(*fn)(void *), void *arg)
+{
+    sigset_t all, old;
+    sigfillset(&all);
+    pthread_sigmask(SIG_SETMASK, &all, &old);
+    int rc = pthread_create(thread, 0, fn, arg);
+    pthread_sigmask(SIG_SETMASK, &old, 0);
+    return rc;
+}
+
 void jobs_cli_progress_init(struct jobs_cli_progress *p, const char *label, int quiet)
 {
     p->label = label;

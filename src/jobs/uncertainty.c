@@ -203,11 +203,8 @@ int unc_job_start(struct unc_job *J, int threads, const struct job_sink *sink)
     J->threads = threads;
     J->sink = sink;
     atomic_store(&J->t_start, jobs_now());
-    sigset_t all, old;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, &old);
-    int rc = pthread_create(&J->thread, 0, unc_thread, J);
-    pthread_sigmask(SIG_SETMASK, &old, 0);
+    /* the launcher thread (worker 0 of the pool) takes no signals */
+    int rc = jobs_spawn_quiet(&J->thread, unc_thread, J);
     if (rc != 0)
         return -1;
     J->has_thread = 1;
