@@ -77,6 +77,7 @@
 #define MAP_WALL_TOL  1e-13   /* an impact: a wall within this distance */
 #define MAP_CHATTER_V 1e-6    /* below this arrival speed chatter is accumulated */
 #define MAP_CHATTER_HEIGHT (100 * MAP_WALL_TOL) /* ... or below this bounce height */
+#define MAP_CHATTER_SAFETY 4.0 /* accumulate if alpha R t_acc * this < |a| (see above) */
 #define MAP_MAX_STEPS 20000   /* hard bound on finder steps per flight */
 #define MAP_MAX_FLIGHT 1.0e4  /* hard bound on one flight's duration */
 

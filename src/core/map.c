@@ -271,6 +271,8 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
              * exact flight (d may be slightly negative: a rounded step
              * onto the wall); a slower arrival keeps this point. */
             double d = hit == 0 ? d_up : d_lo, speed = fabs(v), dt = 0;
+            double sg = hit == 0 ? 1.0 : -1.0;
+            int done = 0;
             np = (struct near_point){0, v, pt.sn, pt.cs, pt.E};
             if (speed > 1e-8) {
                 double M = al + b1a * pt.E, J = al + b2a * pt.E;
@@ -278,13 +280,31 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
                 double rv = M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
                 double lim = 2.0 * MAP_WALL_TOL / speed;
                 dt = d / speed;
-                if (!(vmin > 0 && polish(f, &pt, hit == 0 ? 1.0 : -1.0, d, t, C, -lim, lim,
-                                         exp_series, &dt, &np))) {
-                    dt = d > 0 ? d / speed : 0;
-                    np = (struct near_point){0, v + pt.acc * dt, pt.sn, pt.cs, pt.E};
-                    if (dt > 0)
-                        near_eval(f, &pt, dt, exp_series, &np);
+                done = vmin > 0 && polish(f, &pt, sg, d, t, C, -lim, lim, exp_series, &dt, &np) &&
+                       sg * np.v >= 0;
+            }
+            if (!done && d > 0) {
+                /* the parabola d - speed u - ap u^2/2 with the exact
+                 * acceleration ap towards the wall: if it turns before
+                 * reaching the wall (speed^2 < 2 |ap| d, a touch within the
+                 * tolerance) the contact is its apex, with speed 0; else
+                 * its root, with the speed it has there (never the
+                 * extrapolation d / speed, whose velocity may point away) */
+                double ap = sg * pt.acc, disc = speed * speed + 2.0 * ap * d;
+                if (disc <= 0) {
+                    dt = ap < 0 ? speed / -ap : 0;
+                    near_eval(f, &pt, dt, exp_series, &np);
+                    np.v = 0;
+                } else {
+                    double sq = sqrt(disc);
+                    dt = 2.0 * d / (speed + sq);
+                    near_eval(f, &pt, dt, exp_series, &np);
+                    if (!(sg * np.v >= 0))
+                        np.v = sg * sq;
                 }
+            } else if (!done) {
+                dt = 0;
+                np = (struct near_point){0, v, pt.sn, pt.cs, pt.E};
             }
             *t_imp = t + dt;
             *wall = hit;
@@ -354,6 +374,10 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
     *steps = MAP_MAX_STEPS;
     return MAP_STALLED;
 located:
+    /* an arrival never points away from its wall: a velocity of the wrong
+     * sign can only be the rounding of a touch (speed ~0), reported as 0 */
+    if (*wall == 0 ? np.v < 0 : np.v > 0)
+        np.v = 0;
     *v_imp = np.v;
     if (end) {
         end->sn = np.sn;
@@ -382,6 +406,15 @@ enum map_status map_find_impact(const struct model_params *p, double alpha_eff,
 /* Does the free acceleration a push a tooth at rest into wall w? */
 static int pushes_into(int w, double a) { return w == 0 ? a > 0 : a < 0; }
 
+/* A contact that would end less than this before a whole period after it
+ * began is taken as ending at once: the phase lies on the release point up
+ * to the rounding of a(tau) (see release_phase). */
+#define RELEASE_SLACK 1e-9
+/* The release phase is moved on by at most this many ulps until the
+ * acceleration of a tooth at rest there, as the flight formulas compute
+ * it, no longer points into the wall (see settle_release). */
+#define RELEASE_NUDGES 64
+
 /* Release from contact at wall w, from phase th (absolute, may exceed 2 pi):
  * the first th_rel >= th where a(tau) stops pushing into the wall.
  * a = gamma + alpha R cos(tau + phi), R = sqrt(1 + beta^2), phi = atan2(1, beta).
@@ -406,34 +439,68 @@ static int release_phase(double alpha, double beta, double gamma, int w, double 
      * wall -1: it rises through kappa at tau + phi = -psi. */
     double target = (w == 0 ? psi : -psi) - phi;
     double ahead = model_reduce_phase(target - th, 0);
+    if (ahead > MODEL_TWO_PI - RELEASE_SLACK)
+        ahead = 0; /* th is the release point, up to rounding */
     *th_rel = th + ahead;
     return 0;
 }
 
-/* A flight that starts from rest at wall w at the phase th (a release):
- * the first step is certified by the fourth-order bound
- *   s(u) = A u^2/2 + B u^3/6 + R4,  |R4| <= J4 u^4/24,
- * whose cubic term points away from the wall; any u <= |B|/J4 keeps the
- * tooth off that wall (up to the rounding level of A, which is ~0 there). */
+/* The acceleration s''(0) of a tooth at rest at the launch of flight f
+ * (v0 = 0): the free acceleration, written as the flight formulas write it. */
+static double rest_accel(const struct flight *f)
+{
+    return -f->alpha * f->sin0 - f->beta * f->c;
+}
+
+/* The computed release phase is exact only to a few ulps of tau, and a(tau)
+ * is off zero by about its slope times that: on the early side the tooth
+ * would still be pressed in at its launch.  The release is moved on ulp by
+ * ulp (at most RELEASE_NUDGES, ~1e-13 in tau) until the launch acceleration
+ * no longer points into the wall; *f is the flight from rest there. */
+static double settle_release(const struct model_params *p, double alpha, int w, double th,
+                             struct flight *f)
+{
+    for (int i = 0;; i++) {
+        flight_init(f, alpha, p->beta, p->gamma, th, w, 0.0);
+        if (!pushes_into(w, rest_accel(f)) || i == RELEASE_NUDGES)
+            return th;
+        th = nextafter(th, HUGE_VAL);
+    }
+}
+
+/* Rounding level of the free acceleration, in ulps of its largest terms
+ * |alpha| (1 + beta) + |gamma|: below it, its sign at a release is noise. */
+#define REST_ACC_ULPS 16.0
+
+/* A flight that starts from rest at wall w (a release, or a touch that
+ * leaves at once).  The first step is certified by the fourth-order bound
+ *   s(u) = A u^2/2 + B u^3/6 + R4,  |R4| <= J4 u^4/24:
+ * if A points away from the wall by more than its rounding level, the
+ * second-order term leads (u = 2|A|/J3); at a release A is 0 up to rounding
+ * and the cubic term, pointing away, leads (u = |B|/J4 keeps B u^3/6 above
+ * the remainder).  Either way the march starts strictly after the launch,
+ * inside the gap, so it cannot report the launch point itself as an impact
+ * (a zero-length flight).  A tangential release (B ~ 0 too, measure zero)
+ * starts from DEPART_MIN. */
 static enum map_status fly_from_rest(const struct flight *f, int w, double t_max,
                                      double *t_imp, double *v_imp, int *wall,
                                      int *steps)
 {
-    double B = -f->alpha * f->cos0 + f->beta * f->beta * f->c; /* s''' at 0 */
-    double A = -f->alpha * f->sin0 - f->beta * f->c;            /* s'' at 0 */
-    int away = w == 0 ? (A < 0 || (A <= 1e-15 && B < 0)) : (A > 0 || (A >= -1e-15 && B > 0));
-    if (!away)
-        return march(f, 0.0, t_max, t_imp, v_imp, wall, steps, 0);
+    double sg = w == 0 ? 1.0 : -1.0; /* into the wall */
+    double B = -f->alpha * f->cos0 + f->beta * f->beta * f->c; /* third derivative at 0 */
+    double A = rest_accel(f);
+    double atol = REST_ACC_ULPS * 2.220446049250313e-16 *
+                  (fabs(f->alpha) * (1.0 + f->beta) + fabs(f->gamma));
     double u;
-    if (fabs(A) > 1e-15) {
-        /* accelerating away already: the second-order term leads */
+    if (sg * A < -atol)
         u = 2.0 * fabs(A) / flight_bound_jerk(f, 1.0);
-    } else {
+    else if (sg * B < 0)
         u = fabs(B) / flight_bound_snap(f, 1.0);
-    }
+    else
+        u = DEPART_MIN;
     double M = flight_bound_acc(f, 1.0);
     u = dmin(u, dmin(0.5, 1.0 / sqrt(M))); /* far wall: M u^2/2 < 1/2 */
-    if (u < DEPART_MIN)
+    if (!(u >= DEPART_MIN))
         u = DEPART_MIN;
     return march(f, u, t_max, t_imp, v_imp, wall, steps, 0);
 }
@@ -468,27 +535,34 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     const double beta = p->beta, gamma = p->gamma, r = p->r;
     int w = pre->s > -0.5 ? 0 : -1;
     double vin = fabs(pre->v);
-    /* chatter: slow arrival while pushed in; also when the next bounce
-     * would stay within a few wall tolerances of the wall.  |a| is at most
+    /* chatter candidates: a slow arrival, or one whose next bounce would
+     * stay within a few wall tolerances of the wall.  |a| is at most
      * alpha sqrt(1 + beta^2) + |gamma|, so a fast arrival needs no a. */
-    double a_max = fabs(alpha_eff) * sqrt(1.0 + beta * beta) + fabs(gamma);
-    int slow = vin < MAP_CHATTER_V || r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * a_max;
-    double a = slow ? model_free_accel(alpha_eff, beta, gamma, pre->phase) : 0.0;
-    int chatter = slow && pushes_into(w, a) &&
-                  (vin < MAP_CHATTER_V || r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * fabs(a));
+    double aR = fabs(alpha_eff) * sqrt(1.0 + beta * beta);
+    double a_max = aR + fabs(gamma);
+    int slow = pre->v == 0 || vin < MAP_CHATTER_V ||
+               r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * a_max;
+    int chatter = 0, forever = 0;
+    double th_rel = 0, t_acc = 0;
+    if (slow) {
+        double a = model_free_accel(alpha_eff, beta, gamma, pre->phase);
+        if (pushes_into(w, a)) {
+            /* the accumulation decision (map.h): the bounces sum to t_acc;
+             * they are accumulated when a changes by less than half over
+             * twice that time, so they converge before the tooth can
+             * leave; else they are flown one by one */
+            forever = release_phase(alpha_eff, beta, gamma, w, pre->phase, &th_rel) != 0;
+            t_acc = 2.0 * r * vin / (fabs(a) * (1.0 - r));
+            chatter = pre->v == 0 || MAP_CHATTER_SAFETY * aR * t_acc < fabs(a);
+        }
+    }
     struct flight f;
     double t_imp = 0, v_imp = 0;
     int wall = 0, steps = 0;
     enum map_status st;
     if (chatter || pre->v == 0) {
-        double th_stick = pre->phase;
-        if (chatter)
-            th_stick += 2.0 * r * vin / (fabs(a) * (1.0 - r));
-        double th_rel;
-        if (pushes_into(w, a)) {
-            /* first sign change after the impact; the contact starts at the
-             * accumulation point unless a turns before it */
-            if (release_phase(alpha_eff, beta, gamma, w, pre->phase, &th_rel) != 0) {
+        if (chatter) {
+            if (forever) {
                 next->phase = pre->phase;
                 next->periods = pre->periods;
                 next->s = w;
@@ -497,15 +571,19 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
                 info->delta = HUGE_VAL;
                 return MAP_STUCK_FOREVER;
             }
+            /* in contact from the accumulation point to the release */
+            double th_stick = pre->phase + t_acc;
+            th_rel = settle_release(p, alpha_eff, w, th_rel, &f);
             if (th_rel < th_stick)
-                th_stick = th_rel;
+                th_stick = th_rel; /* at rest (t_acc = 0), up to rounding */
             info->stick_time = th_rel - th_stick;
             info->status = MAP_STUCK;
         } else {
-            th_rel = pre->phase; /* at rest but pulled away: leaves at once */
+            /* at rest but not pressed in (a touch): leaves at once */
+            th_rel = pre->phase;
+            flight_init(&f, alpha_eff, beta, gamma, th_rel, w, 0.0);
             info->status = MAP_OK;
         }
-        flight_init(&f, alpha_eff, beta, gamma, th_rel, w, 0.0);
         info->launch_phase = th_rel;
         info->launch_v = 0;
         info->launch_s = w;
