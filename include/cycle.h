@@ -7,12 +7,27 @@
  *
  * Refinement: Newton's method on the q-impact return map,
  *     F(v, tau) = (v_q - v, tau_q - tau - 2 pi m) = 0,
- * with the analytic Jacobian (product of the q step Jacobians minus I),
- * stopping at |F| < CYCLE_NEWTON_TOL; the wall sequence must stay the same.
+ * with the analytic Jacobian (product of the q step Jacobians minus I).
+ * It stops on the residual, not on the step: at the rounding floor of the
+ * return map (|F| <= CYCLE_FLOOR_ULPS ulps of max(|v|, 2 pi (m + 1))), or
+ * once |F| < CYCLE_NEWTON_TOL and an iteration no longer halves it, or
+ * after CYCLE_NEWTON_MAX iterations; the best iterate is kept and accepted
+ * if |F| < CYCLE_NEWTON_TOL.  The sequence of walls and of sticking steps
+ * must stay the same.  Accuracy: the points repeat under the map to its
+ * rounding level (~1e-15 at the paper's parameters); their distance to the
+ * exact cycle is that divided by the distance of the multipliers from 1.
  * Floquet multipliers: eigenvalues of the product Jacobian (complex pairs
  * reported as such); the cycle is stable when both have modulus < 1.  The
  * Lyapunov exponents of the cycle are ln|mu_i| / q per impact (for a
  * complex pair both equal ln|det|/(2q)).
+ *
+ * Sticking cycles: a step with a sticking phase ends at the release, which
+ * depends on the arrival state only through which contact it is, so its
+ * Jacobian is 0 (map.h) and so is the product: a cycle through a sticking
+ * phase is an ordinary periodic orbit with both Floquet multipliers 0
+ * (superstable: Lyapunov exponents -inf, reported as -HUGE_VAL).  Newton
+ * then converges in one step (x -> its q-th image).  `sticking` counts
+ * those steps per period.
  *
  * Minimal period: a refined cycle whose points repeat with a divisor d of q
  * is refined again with q = d, so a cycle is always reported with its
@@ -28,7 +43,9 @@
 #include "model.h"
 
 #define CYCLE_MAX_Q 64
-#define CYCLE_NEWTON_TOL 1e-11
+#define CYCLE_NEWTON_TOL 1e-11  /* a residual below this is accepted */
+#define CYCLE_NEWTON_MAX 40     /* Newton iterations at most */
+#define CYCLE_FLOOR_ULPS 4.0    /* the residual's rounding floor, in ulps (see above) */
 #define CYCLE_SAME_TOL 1e-8   /* refined points this close are the same point */
 #define CYCLE_DIVISOR_SLACK 10.0 /* see cycle_detect: a divisor of q within 10 tol */
 
@@ -43,6 +60,8 @@ struct cycle {
     int stable;                 /* |mu_i| < 1 for both */
     int newton_iters;
     double residual;            /* |F| at the refined point */
+    int sticking;               /* steps with a sticking phase per period (0: none);
+                                   then mu = 0, 0 and lyap = -HUGE_VAL */
 };
 
 /* Looks for a cycle among the last states of a trajectory: hist[0..n-1] in
@@ -54,13 +73,17 @@ int cycle_detect(const struct map_state *hist, int n, int qmax, double tol);
 
 /* Refines the cycle of period q through the pre-impact state x0 (noiseless,
  * alpha of p) and fills *out.  Returns 0, or -1 when Newton fails (no
- * convergence in 30 iterations, a sticking step, a change of wall sequence). */
+ * convergence, a change of the sequence of walls or of sticking steps). */
 int cycle_refine(const struct model_params *p, const struct map_state *x0, int q,
                  struct cycle *out);
 
 /* Distance of a state to the nearest point of the cycle on the same wall:
  * max(|dv|, |dphase| mod 2pi); INFINITY if no point is on that wall. */
 double cycle_distance(const struct cycle *c, const struct map_state *x);
+
+/* Distance of two states: max(|dv|, |dphase| mod 2pi), INFINITY on
+ * different walls. */
+double cycle_state_distance(const struct map_state *a, const struct map_state *b);
 
 /* Index of that nearest point (or -1). */
 int cycle_nearest(const struct cycle *c, const struct map_state *x);

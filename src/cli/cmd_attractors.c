@@ -10,11 +10,13 @@
  * JSON (one line):
  *   {"params":{...},"samples":N,"attractors":[{"label":"A","kind":"periodic",
  *    "period_impacts":5,"period_forcing":1,"impacts":[{"tau":..,"v":..,
- *    "wall":-1},...],"floquet":[{"re":..,"im":..},..],"lyapunov":[l1,l2],
- *    "basin_fraction":..,"basin_fraction_err":..},...],
+ *    "wall":-1},...],"floquet":[{"re":..,"im":..},..],"sticking":false,
+ *    "lyapunov":[l1,l2],"basin_fraction":..,"basin_fraction_err":..},...],
  *    "unresolved_fraction":..,"unresolved_fraction_err":..}
  * A chaotic attractor has "kind":"chaotic", "label":"chaotic", null periods
- * and empty "impacts" and "floquet".  unresolved_fraction counts the
+ * and empty "impacts" and "floquet".  "sticking" is true for a periodic
+ * orbit through a sticking phase (cycle.h): its multipliers are 0 and its
+ * exponents -inf, written null.  unresolved_fraction counts the
  * samples that reached neither a periodic nor a chaotic verdict within
  * --max-impacts (and those whose orbit failed).
  *
@@ -94,10 +96,10 @@ static void json_attractor(FILE *o, const struct attractor *a)
             cli_json_double(o, c->mu_im[i]);
             fputc('}', o);
         }
-        fputc(']', o);
+        fprintf(o, "],\"sticking\":%s", c->sticking ? "true" : "false");
     } else {
         fputs(",\"kind\":\"chaotic\",\"period_impacts\":null,\"period_forcing\":null"
-              ",\"impacts\":[],\"floquet\":[]",
+              ",\"impacts\":[],\"floquet\":[],\"sticking\":false",
               o);
     }
     fputs(",\"lyapunov\":[", o);
@@ -153,6 +155,10 @@ static void print_text(const struct cli_common *c, const struct attr_set *s)
                 printf("%s (%.6f, %.6f, %d)", k ? "," : "", cy->pts[k].phase, cy->pts[k].v,
                        cy->pts[k].s > -0.5 ? 0 : -1);
             printf("\n");
+            if (cy->sticking)
+                printf("    sticking: %d contact phase%s per period (multipliers 0: the contact "
+                       "forgets the arrival; exponents -inf)\n",
+                       cy->sticking, cy->sticking == 1 ? "" : "s");
         } else {
             printf("%-8s %-9s %3s %3s  %-19s %-13.6g %-13.6g %s\n", a->label, "chaotic", "-",
                    "-", basin, a->lyap[0], a->lyap[1], "-");

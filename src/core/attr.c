@@ -10,6 +10,8 @@
 
 /* How often (in impacts) a running classification looks for a new cycle. */
 #define DETECT_EVERY 16
+/* States after the last releases remembered to close a sticking cycle. */
+#define STICK_MEMO 8
 
 struct attr_config attr_default_config(void)
 {
@@ -67,6 +69,18 @@ int attr_by_label(const struct attr_set *set, const char *label)
     return -1;
 }
 
+/* A refined cycle c: the index of the known attractor it is, or
+ * ATTR_NEW_CYCLE (with *found = c). */
+static int known_or_new(const struct attr_set *set, const struct cycle *c, struct cycle *found)
+{
+    for (int i = 0; i < set->n; i++)
+        if (set->a[i].kind == ATTR_PERIODIC && same_cycle(&set->a[i].cyc, c, 1e-6))
+            return i;
+    if (found)
+        *found = *c;
+    return ATTR_NEW_CYCLE;
+}
+
 int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
                         int max_impacts, int *impacts, struct cycle *found,
                         double *lyap1)
@@ -80,6 +94,8 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
     struct map_state cur = *x0, nx;
     struct map_step_info info;
     int candidate = -1, run = 0;   /* known attractor being confirmed */
+    struct map_state stick[STICK_MEMO]; /* states after recent releases */
+    int stick_n[STICK_MEMO], nstick = 0;
     struct lyap ly;
     lyap_init(&ly);
     int tail_start = max_impacts - ATTR_LYAP_TAIL;
@@ -110,18 +126,9 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
             if (q > 0) {
                 struct cycle c;
                 if (cycle_refine(p, &cur, q, &c) == 0 && c.stable) {
-                    for (int i = 0; i < set->n; i++)
-                        if (set->a[i].kind == ATTR_PERIODIC &&
-                            same_cycle(&set->a[i].cyc, &c, 1e-6)) {
-                            if (impacts)
-                                *impacts = n;
-                            return i;
-                        }
-                    if (found)
-                        *found = c;
                     if (impacts)
                         *impacts = n;
-                    return ATTR_NEW_CYCLE;
+                    return known_or_new(set, &c, found);
                 }
             }
         }
@@ -130,6 +137,28 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
             if (impacts)
                 *impacts = n;
             return ATTR_FAILED;
+        }
+        if (st == MAP_STUCK && candidate < 0) {
+            /* the state after a release depends only on the release: the
+             * same state after an earlier release closes a sticking cycle
+             * of the impacts in between (any q <= CYCLE_MAX_Q, whatever
+             * qmax), found at once */
+            int q = 0;
+            for (int i = 0; i < nstick && !q; i++)
+                if (cycle_state_distance(&stick[i], &nx) <= cfg->detect_tol &&
+                    n + 1 - stick_n[i] <= CYCLE_MAX_Q)
+                    q = n + 1 - stick_n[i];
+            struct cycle c;
+            if (q > 0 && cycle_refine(p, &nx, q, &c) == 0 && c.stable) {
+                int r = known_or_new(set, &c, found);
+                if (impacts)
+                    *impacts = n + 1;
+                return r;
+            }
+            stick[nstick % STICK_MEMO] = nx;
+            stick_n[nstick % STICK_MEMO] = n + 1;
+            if (nstick < STICK_MEMO)
+                nstick++;
         }
         if (n >= tail_start) {
             double J[2][2];

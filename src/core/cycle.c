@@ -2,6 +2,7 @@
  * orbits; method in include/cycle.h. */
 #include "cycle.h"
 
+#include <float.h>
 #include <math.h>
 #include <string.h>
 
@@ -52,29 +53,44 @@ int cycle_detect(const struct map_state *hist, int n, int qmax, double tol)
 }
 
 /* q steps from x, product Jacobian P (left-multiplied) and end state;
- * walls[] gets the wall sequence.  0 or -1. */
+ * walls[] gets the wall sequence, *stuck the number of steps with a
+ * sticking phase (their Jacobian is 0: the contact forgets the arrival
+ * state, map.h).  0 or -1. */
 static int return_map(const struct model_params *p, const struct map_state *x, int q,
-                      struct map_state *end, double P[2][2], int *walls)
+                      struct map_state *end, double P[2][2], int *walls, int *stuck)
 {
     struct map_state cur = *x, nx;
     struct map_step_info info;
     P[0][0] = 1; P[0][1] = 0; P[1][0] = 0; P[1][1] = 1;
+    *stuck = 0;
     for (int k = 0; k < q; k++) {
-        if (map_step(p, p->alpha, &cur, &nx, &info) != MAP_OK)
+        enum map_status st = map_step(p, p->alpha, &cur, &nx, &info);
+        if (st != MAP_OK && st != MAP_STUCK)
             return -1;
-        double J[2][2];
-        if (map_jacobian(p, p->alpha, &cur, &nx, &info, J) != 0)
+        double J[2][2] = {{0, 0}, {0, 0}};
+        if (st == MAP_STUCK)
+            ++*stuck;
+        else if (map_jacobian(p, p->alpha, &cur, &nx, &info, J) != 0)
             return -1;
         double R[2][2];
         for (int i = 0; i < 2; i++)
             for (int j = 0; j < 2; j++)
                 R[i][j] = J[i][0] * P[0][j] + J[i][1] * P[1][j];
         memcpy(P, R, sizeof R);
-        walls[k] = nx.s > -0.5 ? 0 : -1;
+        walls[k] = (nx.s > -0.5 ? 0 : -1) * 2 - (st == MAP_STUCK);
         cur = nx;
     }
     *end = cur;
     return 0;
+}
+
+/* The residual F of the return map at x: |F| in the max norm. */
+static double residual(const struct map_state *x, const struct map_state *end, int m,
+                       double *F0, double *F1)
+{
+    *F0 = end->v - x->v;
+    *F1 = map_tau(end) - map_tau(x) - MODEL_TWO_PI * m;
+    return fmax(fabs(*F0), fabs(*F1));
 }
 
 int cycle_refine(const struct model_params *p, const struct map_state *x0, int q,
@@ -85,29 +101,43 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
     struct map_state x = *x0, end;
     x.periods = 0;
     double P[2][2];
-    int walls0[CYCLE_MAX_Q], walls[CYCLE_MAX_Q];
-    if (return_map(p, &x, q, &end, P, walls0) != 0)
+    int walls0[CYCLE_MAX_Q], walls[CYCLE_MAX_Q], stuck = 0;
+    if (return_map(p, &x, q, &end, P, walls0, &stuck) != 0)
         return -1;
     int m = (int)lround((map_tau(&end) - map_tau(&x)) / MODEL_TWO_PI);
     if (m < 1)
         return -1;
-    double res = HUGE_VAL;
-    int it;
-    for (it = 0; it < 30; it++) {
-        if (return_map(p, &x, q, &end, P, walls) != 0)
-            return -1;
-        if (memcmp(walls, walls0, sizeof(int) * (size_t)q) != 0)
-            return -1;
-        double F0 = end.v - x.v;
-        double F1 = map_tau(&end) - map_tau(&x) - MODEL_TWO_PI * m;
-        res = fmax(fabs(F0), fabs(F1));
-        if (res < CYCLE_NEWTON_TOL)
+    /* Newton on the residual: iterate until it reaches the rounding floor
+     * of the return map (CYCLE_FLOOR_ULPS ulps of the larger of |v| and
+     * 2 pi m) or stops decreasing; keep the best iterate. */
+    struct map_state best = x;
+    double best_res = HUGE_VAL, bestP[2][2] = {{0, 0}, {0, 0}};
+    int it, best_stuck = 0;
+    for (it = 0; it < CYCLE_NEWTON_MAX; it++) {
+        if (return_map(p, &x, q, &end, P, walls, &stuck) != 0 ||
+            memcmp(walls, walls0, sizeof(int) * (size_t)q) != 0)
+            break;
+        double F0, F1, res = residual(&x, &end, m, &F0, &F1);
+        if (res < best_res) {
+            int stalled = res > 0.5 * best_res && best_res < CYCLE_NEWTON_TOL;
+            best = x;
+            best_res = res;
+            best_stuck = stuck;
+            memcpy(bestP, P, sizeof P);
+            if (stalled)
+                break;
+        } else if (best_res < CYCLE_NEWTON_TOL) {
+            break; /* no progress at the rounding level */
+        }
+        double floor_ = CYCLE_FLOOR_ULPS * DBL_EPSILON *
+                        fmax(fmax(fabs(x.v), fabs(end.v)), MODEL_TWO_PI * (m + 1));
+        if (best_res <= floor_)
             break;
         /* (P - I) dx = -F, in coordinates (v, tau) */
         double a = P[0][0] - 1, b = P[0][1], c = P[1][0], d = P[1][1] - 1;
         double det = a * d - b * c;
         if (!(fabs(det) > 1e-300))
-            return -1;
+            break;
         double dv = (-F0 * d + F1 * b) / det;
         double dt = (-F1 * a + F0 * c) / det;
         /* damp wild steps: Newton must stay in the basin of one branch */
@@ -117,20 +147,22 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
             dt *= 0.1 / scale;
         }
         x.v += dv;
-        long long k;
-        x.phase = model_reduce_phase(x.phase + dt, &k);
+        x.phase = model_reduce_phase(x.phase + dt, 0);
         x.periods = 0;
         if ((x.s == 0 && !(x.v > 0)) || (x.s == -1 && !(x.v < 0)))
-            return -1;
+            break;
     }
-    if (!(res < CYCLE_NEWTON_TOL))
+    if (!(best_res < CYCLE_NEWTON_TOL))
         return -1;
-    /* the points, P at the refined point (from the last return_map) */
+    x = best;
+    memcpy(P, bestP, sizeof P);
+    /* the points, P at the refined point */
     struct cycle c = {0};
     c.q = q;
     c.m = m;
     c.newton_iters = it;
-    c.residual = res;
+    c.residual = best_res;
+    c.sticking = best_stuck;
     struct map_state cur = x, nx;
     struct map_step_info info;
     int start = 0;
@@ -140,7 +172,8 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
         pts[k].periods = 0;
         if (pts[k].phase < pts[start].phase)
             start = k;
-        if (map_step(p, p->alpha, &cur, &nx, &info) != MAP_OK)
+        enum map_status st = map_step(p, p->alpha, &cur, &nx, &info);
+        if (st != MAP_OK && st != MAP_STUCK)
             return -1;
         cur = nx;
     }
@@ -190,9 +223,21 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
         c.lyap[0] = c.lyap[1] = 0.5 * log(fabs(det)) / q;
         c.stable = det < 1;
     }
+    if (c.sticking) {
+        /* P is exactly 0: both multipliers 0, superstable */
+        c.mu_re[0] = c.mu_re[1] = c.mu_im[0] = c.mu_im[1] = 0;
+        c.complex_pair = 0;
+        c.lyap[0] = c.lyap[1] = -HUGE_VAL;
+        c.stable = 1;
+    }
     c.mean_delta = MODEL_TWO_PI * m / q;
     *out = c;
     return 0;
+}
+
+double cycle_state_distance(const struct map_state *a, const struct map_state *b)
+{
+    return state_dist(a, b);
 }
 
 int cycle_nearest(const struct cycle *c, const struct map_state *x)
