@@ -12,6 +12,20 @@
  * A step with sticking has J = 0 (the contact forgets the state); such
  * steps are counted and left out of the averages (lambda -> -inf there:
  * a sticking orbit is superstable).
+ *
+ * The identity with sticking.  Left-out steps break the telescoping
+ * product: over the counted steps C the sum of ln(|v_n| / |v_{n+1}|) is
+ * ln|v_first / v_last| plus, for every stretch of left-out steps, the log
+ * of the speed at which the orbit resumes over the speed at which it left
+ * (ln |v_resume| / |v_break|: an arrival at ~1e-6 that sticks, a release
+ * flown to an arrival at ~1, adds ~ln 1e6).  So over the counted steps
+ *     lambda1 + lambda2 = 2 ln r - beta <Delta>_C + S / N_C
+ *                         + (1/N_C) ln |v_first / v_last|,
+ * S the sum of those logs (lyap_sticking_term gives S / N_C), and
+ * lyap_identity(l, r, beta) = 2 ln r - beta <Delta>_C + S / N_C agrees with
+ * the sum up to the boundary term, with or without sticking.  S needs the
+ * velocities: steps added with lyap_add_step (lyap_add knows none, and its
+ * steps add nothing to S).
  */
 #ifndef RATTLE_LYAP_H
 #define RATTLE_LYAP_H
@@ -24,12 +38,23 @@ struct lyap {
     double sum_delta;   /* accumulated flight time of the counted steps */
     uint64_t steps;     /* counted steps */
     uint64_t singular;  /* steps left out (sticking, non-finite) */
+    double stick_sum;   /* S above: sum of ln |v_resume / v_break| over left-out stretches */
+    double v_break;     /* |v_{n+1}| of the last counted step (0: none, or unknown) */
+    int gap;            /* a step was left out since that step */
 };
 
 void lyap_init(struct lyap *l);
 /* Adds one step with Jacobian J (ok = 0 from map_jacobian) and flight time
  * delta; a step with ok != 0 only increments `singular`. */
 void lyap_add(struct lyap *l, const double J[2][2], int ok, double delta);
+/* lyap_add, with the arrival speeds before and after the step (v_n and
+ * v_{n+1}), which the identity with sticking needs. */
+void lyap_add_step(struct lyap *l, const double J[2][2], int ok, double delta, double v_in,
+                   double v_out);
+/* S / N_C (0 without left-out steps; NaN before the first counted step). */
+double lyap_sticking_term(const struct lyap *l);
+/* 2 ln r - beta <Delta>_C + S / N_C (NaN before the first counted step). */
+double lyap_identity(const struct lyap *l, double r, double beta);
 /* Current estimates; NaN before the first counted step. */
 void lyap_exponents(const struct lyap *l, double out[2]);
 /* Mean flight time of the counted steps (NaN if none). */

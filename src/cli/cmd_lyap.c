@@ -5,14 +5,17 @@
  * after --transient impacts the accumulator is restarted (lyap_init), so
  * the spectrum, the mean flight time <Delta> and the sticking count cover
  * only the --impacts impacts that follow.  The identity value is
- * 2 ln r - beta <Delta> (MODEL.md).  It equals lambda1 + lambda2 up to the
- * boundary term (1/N) ln |v_first / v_last| of the telescoping product
- * prod |v_n| / |v_{n+1}| (and up to sticking steps, which are left out of
- * both), so the two agree to O(1/N).
+ * 2 ln r - beta <Delta> + S/N (MODEL.md, and lyap.h for S): steps with a
+ * sticking phase have a zero Jacobian and are left out of the exponents and
+ * of <Delta>, and they break the telescoping product prod |v_n| / |v_{n+1}|;
+ * S/N, the "sticking_term", is the sum over them of ln |v_resume / v_break|
+ * divided by the counted steps (0 without sticking).  So the identity value
+ * equals lambda1 + lambda2 up to the boundary term (1/N) ln |v_first / v_last|,
+ * with or without sticking: the two agree to O(1/N).
  *
  * Output: a "key value" table (text), or one JSON line
  *   {"params":{...},"impacts":N,"lyapunov":[l1,l2],"sum":..,"identity":..,
- *    "mean_flight":..,"sticking":K}
+ *    "sticking_term":..,"mean_flight":..,"sticking":K}
  * or, with --series, CSV `n,lambda1,lambda2` of the running estimates every
  * --every impacts (n counts impacts after the transient; the last impact
  * is always written).  With --transient 0 the first impact (the flight from
@@ -36,9 +39,11 @@ static void usage(FILE *f)
           "\n"
           "Lyapunov exponents per impact of one trajectory (analytic Jacobian, QR),\n"
           "after a transient: lambda1, lambda2, their sum, the identity value\n"
-          "2 ln r - beta <Delta> (<Delta>: mean flight time), the mean flight time and\n"
-          "the number of steps with a sticking phase.  With noise (--sigma) each flight\n"
-          "has its own alpha.  The sum and the identity agree up to the boundary term\n"
+          "2 ln r - beta <Delta> + sticking term (<Delta>: mean flight time), the mean\n"
+          "flight time and the number of steps with a sticking phase.  Those steps have\n"
+          "a zero Jacobian and are left out; the sticking term (their ln|v_after/v_before|\n"
+          "over N) restores the identity.  With noise (--sigma) each flight has its own\n"
+          "alpha.  The sum and the identity agree up to the boundary term\n"
           "(1/N) ln|v_first / v_last|.\n"
           "\n"
           "Options:\n"
@@ -159,7 +164,8 @@ int cli_lyap_main(int argc, char **argv)
     lyap_exponents(&o.lyap, l);
     double mean = lyap_mean_delta(&o.lyap);
     double sum = l[0] + l[1];
-    double identity = 2.0 * log(c.p.r) - c.p.beta * mean;
+    double stick_term = lyap_sticking_term(&o.lyap);
+    double identity = lyap_identity(&o.lyap, c.p.r, c.p.beta);
     unsigned long long sticking = (unsigned long long)(o.stick_count - stick0);
     if (json) {
         fputc('{', stdout);
@@ -172,6 +178,8 @@ int cli_lyap_main(int argc, char **argv)
         cli_json_double(stdout, sum);
         fputs(",\"identity\":", stdout);
         cli_json_double(stdout, identity);
+        fputs(",\"sticking_term\":", stdout);
+        cli_json_double(stdout, stick_term);
         fputs(",\"mean_flight\":", stdout);
         cli_json_double(stdout, mean);
         printf(",\"sticking\":%llu}\n", sticking);
@@ -180,9 +188,15 @@ int cli_lyap_main(int argc, char **argv)
         printf("lambda1      %.12g\n", l[0]);
         printf("lambda2      %.12g\n", l[1]);
         printf("sum          %.12g\n", sum);
-        printf("identity     %.12g   (2 ln r - beta <Delta>)\n", identity);
+        printf("identity     %.12g   (2 ln r - beta <Delta> + sticking term)\n", identity);
+        printf("sticking_term %.12g  (sum over sticking steps of ln|v_after / v_before|, / N)\n",
+               stick_term);
         printf("mean_flight  %.12g\n", mean);
         printf("sticking     %llu\n", sticking);
+        if (sticking)
+            printf("note         the %llu sticking steps have a zero Jacobian (the contact forgets "
+                   "the arrival): they are left out of lambda1, lambda2 and <Delta>\n",
+                   sticking);
     }
     if (fflush(stdout) != 0 || ferror(stdout)) {
         fprintf(stderr, "rattle %s: write error on stdout\n", cmd);

@@ -41,7 +41,7 @@ enum map_status orbit_advance(struct orbit *o, struct orbit_impact *out)
         if (o->lyapunov && (st == MAP_OK || st == MAP_STUCK)) {
             double J[2][2];
             int ok = map_jacobian(&o->p, alpha_eff, &o->st, &next, &o->info, J);
-            lyap_add(&o->lyap, J, ok, o->info.delta);
+            lyap_add_step(&o->lyap, J, ok, o->info.delta, o->st.v, next.v);
         }
     }
     o->status = st;
