@@ -3,7 +3,7 @@
  *
  * STATES.  A map state is the tooth just BEFORE an impact: phase tau mod 2pi,
  * whole periods elapsed, wall s (exactly 0 or -1) and the arrival velocity v
- * (v > 0 at s = 0, v < 0 at s = -1).  map_step applies Newton's reset
+ * (v > 0 at s = 0, v < 0 at s = -1; 0 after a touch, see below).  map_step applies Newton's reset
  * v -> -r v and flies to the next impact.  map_first_impact starts from an
  * arbitrary initial condition (s0, v0, tau0) inside the gap instead.
  *
@@ -50,18 +50,49 @@
  * [0, he].  Otherwise the march steps on.  Grazing approaches (vmin <= 0)
  * are thus always left to the certified steps.
  *
- * CHATTER AND STICKING.  An impact arriving with |v| < MAP_CHATTER_V, or
- * whose next bounce would rise less than MAP_CHATTER_HEIGHT off the wall
+ * CHATTER AND STICKING (the sticking rule, the release, the chatter
+ * decision, and their accuracy).
+ *   Candidates.  An impact arriving with |v| < MAP_CHATTER_V, or whose
+ * next bounce would rise less than MAP_CHATTER_HEIGHT off the wall
  * (r^2 v^2 / 2|a| < MAP_CHATTER_HEIGHT, too close to the wall tolerance to
- * resolve), while the free acceleration a(tau) pushes into the wall starts
- * an accumulating
- * sequence whose remaining impacts sum to t_acc = 2 r |v| / (|a| (1 - r));
- * the map skips them and puts the tooth in contact at tau + t_acc, where it
- * stays (s = wall, v = 0) until a(tau) changes sign (solved in closed form);
- * the flight from the release is started with a step certified by the
- * fourth-order bound.  The step reports it (MAP_STUCK).  If a(tau) never
- * changes sign (gamma > alpha sqrt(1 + beta^2)) the tooth stays forever
- * (MAP_STUCK_FOREVER).
+ * resolve), while the free acceleration a(tau) pushes into the wall, may
+ * start an accumulating sequence: bounces of speeds r|v|, r^2|v|, ... whose
+ * flights (2 r^k |v| / |a| each, for a constant a) sum to
+ * t_acc = 2 r |v| / (|a| (1 - r)).
+ *   The chatter decision.  The sequence is accumulated only if it
+ * converges before the tooth can leave: a must change by less than half
+ * over twice t_acc, MAP_CHATTER_SAFETY alpha R t_acc < |a| (|a'| <=
+ * alpha R, R = sqrt(1 + beta^2)); then a keeps pushing in, with at least
+ * half its strength, until well after the accumulation point, and the
+ * release below is the first sign change after the impact.  Otherwise
+ * (a slow arrival just before a turns) the bounce is flown like any other
+ * flight, by the finder, and the decision is taken again at its end.  A
+ * speed threshold alone is never enough.
+ *   The sticking rule.  An accumulated sequence puts the tooth in contact
+ * (s = wall, v = 0) from tau + t_acc until a(tau) stops pushing into the
+ * wall: at s = 0 while a > 0, at s = -1 while a < 0 (MODEL.md); a state at
+ * rest on a wall (v = 0) pressed in is in contact at once.  The step
+ * reports it (MAP_STUCK) with the contact time; the accumulation point
+ * itself is an estimate (first order in |a'| t_acc / |a|, <= 1/2 by the
+ * decision) and affects only stick_time, never the state after the
+ * release.  If a(tau) never changes sign (gamma > alpha sqrt(1 + beta^2))
+ * the tooth stays forever (MAP_STUCK_FOREVER).
+ *   The release.  a = gamma + alpha R cos(tau + phi), phi = atan2(1, beta),
+ * so the release phase is solved in closed form (acos); it is exact to a
+ * few ulps of tau, where a is its slope times that off zero.  It is then
+ * moved on ulp by ulp (at most 64) to the first phase at which the
+ * acceleration of a tooth at rest, as the flight formulas compute it, no
+ * longer points into the wall: the release is at most ~1e-13 late, never
+ * early.  The flight from rest starts with a step certified by the
+ * fourth-order bound (a(tau) is 0 there up to rounding, and the cubic term
+ * points away), so it can never end on the release point itself: every
+ * release is followed by a real flight.  A step through a sticking phase
+ * forgets its arrival state: its Jacobian is 0 (map_jacobian).
+ *   Touches.  A wall within MAP_WALL_TOL reached by a path that turns
+ * before it (v^2 < 2 |a| d, a grazing within the tolerance) is a contact at
+ * the apex with v = 0 (then the tooth, pulled away, leaves at once); the
+ * contact time is never extrapolated as d / v.  So every arrival velocity
+ * points into its wall or is 0: v >= 0 at s = 0, v <= 0 at s = -1.
  *
  * WORK BOUND.  A flight takes at most MAP_MAX_STEPS steps and at most
  * MAP_MAX_FLIGHT time units; past either the step fails with MAP_STALLED, so
@@ -75,9 +106,9 @@
 #include "model.h"
 
 #define MAP_WALL_TOL  1e-13   /* an impact: a wall within this distance */
-#define MAP_CHATTER_V 1e-6    /* below this arrival speed chatter is accumulated */
-#define MAP_CHATTER_HEIGHT (100 * MAP_WALL_TOL) /* ... or below this bounce height */
-#define MAP_CHATTER_SAFETY 4.0 /* accumulate if alpha R t_acc * this < |a| (see above) */
+#define MAP_CHATTER_V 1e-6    /* chatter candidates: arrivals slower than this, */
+#define MAP_CHATTER_HEIGHT (100 * MAP_WALL_TOL) /* ... or bouncing lower than this */
+#define MAP_CHATTER_SAFETY 4.0 /* accumulated if this * alpha R t_acc < |a| (see above) */
 #define MAP_MAX_STEPS 20000   /* hard bound on finder steps per flight */
 #define MAP_MAX_FLIGHT 1.0e4  /* hard bound on one flight's duration */
 
@@ -139,8 +170,9 @@ static inline int map_wall_of(double v) { return v > 0 ? 0 : -1; }
  *     J = [[dv'/dv, dv'/dtau], [dtau'/dv, dtau'/dtau]].
  * Its determinant is r^2 e^{-beta Delta} v_n / v_{n+1} (MODEL.md gives the
  * magnitude; the sign is negative when the impact changes walls).  For a step with
- * sticking the map is locally constant and J is set to zero; returns -1 then
- * (and for a non-finite result), 0 otherwise. */
+ * sticking the map is locally constant and J is set to zero (that is its
+ * true derivative: cycle.h uses it so); returns -1 then (and for a touch,
+ * v = 0, or a non-finite result), 0 otherwise. */
 int map_jacobian(const struct model_params *p, double alpha_eff,
                  const struct map_state *pre, const struct map_state *next,
                  const struct map_step_info *info, double J[2][2]);
