@@ -231,7 +231,7 @@ run "$R" lyap --alpha 1.985 --json
 cp "$T/out" "$T/lp.json"
 check "lyap --json at 1.985: status 0, parses" sh -c "[ $ST -eq 0 ]" && json_ok "$T/lp.json"
 check "lyap --json: keys in the documented order" \
-    grep -Eq '^\{"params":\{.*\},"impacts":100000,"lyapunov":\[[^]]*\],"sum":[^,]*,"identity":[^,]*,"mean_flight":[^,]*,"sticking":[0-9]+\}$' \
+    grep -Eq '^\{"params":\{.*\},"impacts":100000,"lyapunov":\[[^]]*\],"sum":[^,]*,"identity":[^,]*,"sticking_term":[^,]*,"mean_flight":[^,]*,"sticking":[0-9]+\}$' \
     "$T/lp.json"
 set -- $(jlyap "$T/lp.json")
 s=$(jnum sum "$T/lp.json")
@@ -289,6 +289,43 @@ check "lyap with noise: JSON parses, sigma in params" \
 run "$R" lyap --alpha 0 --impacts 1000 --json
 check "lyap: stuck forever -> status 1, one stderr line, no JSON" \
     sh -c '[ '"$ST"' -eq 1 ] && [ "$(wc -l <"$2")" -eq 1 ] && [ ! -s "$1" ]' sh "$T/out" "$T/err"
+
+# --- sticking, release, grazing ---------------------------------------------------
+# A sticking orbit is a periodic attractor (multipliers 0); a release is
+# always followed by a real flight; no arrival points away from its wall.
+STK="--alpha 2.5 --beta 0.5 --gamma 0.3 --r 0.5"
+for set in "$STK" "--alpha 3 --beta 0.5 --gamma 0.3 --r 0.5"; do
+    run "$R" orbit $set --impacts 3000
+    check "orbit $set: status 0, tau strictly increasing, no v = 0 row, sticking phases" \
+        awk -F, -v st="$ST" 'NR > 1 { if (NR > 2 && $2 <= p) bad = 1; if ($4 == 0) bad = 1
+            p = $2; s += $7 } END { exit bad || st != 0 || s < 50 }' "$T/out"
+    run "$R" attractors $set --samples 100 --json
+    cp "$T/out" "$T/stk.json"
+    check "attractors $set --json: one periodic attractor A, \"sticking\":true, multipliers 0, no unresolved" \
+        sh -c 'grep -q "^{.*\"attractors\":\[{\"label\":\"A\",\"kind\":\"periodic\",.*\"floquet\":\[{\"re\":0,\"im\":0},{\"re\":0,\"im\":0}\],\"sticking\":true,\"lyapunov\":\[null,null\],\"basin_fraction\":1,[^]]*\],\"unresolved_fraction\":0," "$1"' \
+        sh "$T/stk.json"
+    check "attractors $set --json parses" json_ok "$T/stk.json"
+done
+run "$R" attractors --samples 100 --json
+check "attractors at the paper's parameters: \"sticking\":false on A and B" \
+    sh -c '[ "$(grep -o "\"sticking\":false" "$1" | wc -l)" -eq 2 ]' sh "$T/out"
+run "$R" orbit --v0 2.8899999999999997 --tau0 0.24085543677521745 --impacts 3000
+check "orbit: a release at the paper's parameters does not freeze the orbit" \
+    awk -F, -v st="$ST" 'NR > 2 { if ($2 <= p) bad = 1 } NR > 1 { p = $2 } END { exit bad || st != 0 || NR != 3001 }' "$T/out"
+run "$R" orbit --s0 -0.5 --v0 1.3344549762402445 --tau0 1 --impacts 50
+check "orbit: a grazing within the tolerance is a touch: v >= 0 at s = 0, v <= 0 at s = -1, tau increasing" \
+    awk -F, 'NR > 1 { if (($5 == 0 && $4 < 0) || ($5 == -1 && $4 > 0)) bad = 1
+        if (NR > 2 && $2 <= p) bad = 1; p = $2 } END { exit bad }' "$T/out"
+N=200000
+run "$R" lyap $STK --json --impacts $N
+s=$(jnum sum "$T/out"); id=$(jnum identity "$T/out"); k=$(jnum sticking "$T/out")
+st=$(jnum sticking_term "$T/out")
+check "lyap $STK: with $k sticking steps the sum matches the identity with its sticking term ($s, $id, term $st)" \
+    awk -v s="$s" -v i="$id" -v k="$k" -v t="$st" -v n=$N 'BEGIN { d = s - i; if (d < 0) d = -d
+        exit !(k > 1000 && t > 0.1 && d < 20 / n) }'
+run "$R" lyap $STK --impacts 5000
+check "lyap $STK (text): says the sticking steps are left out" \
+    sh -c 'grep -q "^sticking_term " "$1" && grep -q "^note .*left out" "$1"' sh "$T/out"
 
 # --- under ASan + UBSan ---------------------------------------------------------
 A=$ASAN_RATTLE
