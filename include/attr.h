@@ -9,6 +9,10 @@
  * Newton, cycle.h: kept if stable), or the impact budget runs out; then it
  * is "chaotic" if the largest Lyapunov exponent over the last
  * ATTR_LYAP_TAIL impacts exceeds ATTR_CHAOS_LYAP, else "unresolved".
+ * A sticking cycle (cycle.h) is closed as soon as the state after a
+ * release repeats the state after an earlier one (within detect_tol): the
+ * impacts in between are the period, up to CYCLE_MAX_Q whatever qmax is;
+ * a longer one is "unresolved" at once (periodic, but too long to hold).
  * Basin fractions are counts / samples with the binomial standard error
  * sqrt(f (1 - f) / samples).
  *

@@ -42,7 +42,7 @@
 #include "map.h"
 #include "model.h"
 
-#define CYCLE_MAX_Q 64
+#define CYCLE_MAX_Q 256         /* longest cycle held (sticking cycles count every chatter impact) */
 #define CYCLE_NEWTON_TOL 1e-11  /* a residual below this is accepted */
 #define CYCLE_NEWTON_MAX 40     /* Newton iterations at most */
 #define CYCLE_FLOOR_ULPS 4.0    /* the residual's rounding floor, in ulps (see above) */

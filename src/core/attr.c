@@ -145,9 +145,17 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
              * qmax), found at once */
             int q = 0;
             for (int i = 0; i < nstick && !q; i++)
-                if (cycle_state_distance(&stick[i], &nx) <= cfg->detect_tol &&
-                    n + 1 - stick_n[i] <= CYCLE_MAX_Q)
+                if (cycle_state_distance(&stick[i], &nx) <= cfg->detect_tol)
                     q = n + 1 - stick_n[i];
+            if (q > CYCLE_MAX_Q) {
+                /* periodic, but longer than a cycle can hold: no verdict
+                 * (never "chaotic": its exponents are -inf) */
+                if (impacts)
+                    *impacts = n + 1;
+                if (lyap1)
+                    *lyap1 = -HUGE_VAL;
+                return ATTR_UNRESOLVED;
+            }
             struct cycle c;
             if (q > 0 && cycle_refine(p, &nx, q, &c) == 0 && c.stable) {
                 int r = known_or_new(set, &c, found);

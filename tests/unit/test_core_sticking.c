@@ -613,3 +613,11 @@ TEST(cycle_points_repeat_to_a_few_ulps)
     }
     CHECK(checked >= 2);
 }
+
+TEST(sticking_attractor_found_with_71_impacts_per_period)
+{
+    /* a long chatter (r = 0.85): 71 impacts per period, more than any
+     * detection window; it was reported "chaotic" (lambda1 +0.017) */
+    struct model_params p = {.alpha = 4, .beta = 0.3, .gamma = 2.4, .r = 0.85};
+    check_sticking_attractor(&p);
+}
