@@ -306,6 +306,12 @@ for set in "$STK" "--alpha 3 --beta 0.5 --gamma 0.3 --r 0.5"; do
         sh "$T/stk.json"
     check "attractors $set --json parses" json_ok "$T/stk.json"
 done
+run "$R" basin $STK --width 20 --height 20 --quiet --json
+check "basin $STK: every cell on the sticking attractor A (no unresolved cell)" \
+    sh -c '[ '"$ST"' -eq 0 ] && grep -q "\"fractions\":{\"A\":1,\"unresolved\":0}" "$1"' sh "$T/out"
+run "$R" snapshot dashboard --out "$T/dash.txt" $STK --impacts 3000 --ascii
+check "snapshot dashboard $STK: the explorer labels the orbit A" \
+    sh -c '[ '"$ST"' -eq 0 ] && grep -q "label=A" "$1"' sh "$T/dash.txt"
 run "$R" attractors --samples 100 --json
 check "attractors at the paper's parameters: \"sticking\":false on A and B" \
     sh -c '[ "$(grep -o "\"sticking\":false" "$1" | wc -l)" -eq 2 ]' sh "$T/out"

@@ -1,0 +1,60 @@
+/* ab_core.c: the impact map of two revisions in one process (see
+ * ab_core.sh): alternating batches of map_step (+ map_jacobian) on the
+ * chaotic attractor (alpha 1.95) and on A (alpha 1.985); medians of
+ * ns/impact per revision and of the paired ratios new/old.  Alternating
+ * short batches makes the ratio robust to a shared, noisy machine. */
+#include <stdio.h>
+#include <stdlib.h>
+#include <time.h>
+#include "map.h"
+enum map_status old_map_step(const struct model_params *p, double alpha_eff,
+                             const struct map_state *pre, struct map_state *next,
+                             struct map_step_info *info);
+int old_map_jacobian(const struct model_params *p, double alpha_eff,
+                     const struct map_state *pre, const struct map_state *next,
+                     const struct map_step_info *info, double J[2][2]);
+enum map_status old_map_first_impact(const struct model_params *p, double alpha_eff,
+                                 const struct map_state *ic, struct map_state *next,
+                                 struct map_step_info *info);
+static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
+static int cmp(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return x < y ? -1 : x > y; }
+static double med(double *x, int n) { qsort(x, n, sizeof *x, cmp); return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]); }
+volatile double sink;
+static double batch(int old, double alpha, int jac, struct map_state *st, int n)
+{
+    struct model_params p = {alpha, 0.1, 0.1, 0.95};
+    struct map_state nx; struct map_step_info info; double J[2][2], acc = 0;
+    double t0 = now();
+    for (int i = 0; i < n; i++) {
+        if (old) { old_map_step(&p, alpha, st, &nx, &info); if (jac) { old_map_jacobian(&p, alpha, st, &nx, &info, J); acc += J[0][0]; } }
+        else { map_step(&p, alpha, st, &nx, &info); if (jac) { map_jacobian(&p, alpha, st, &nx, &info, J); acc += J[0][0]; } }
+        *st = nx;
+    }
+    sink = acc + st->v;
+    return (now() - t0) / n * 1e9;
+}
+int main(int argc, char **argv)
+{
+    int B = argc > 1 ? atoi(argv[1]) : 101, N = argc > 2 ? atoi(argv[2]) : 20000;
+    double alphas[2] = {1.95, 1.985};
+    for (int a = 0; a < 2; a++)
+        for (int jac = 0; jac < 2; jac++) {
+            struct model_params p = {alphas[a], 0.1, 0.1, 0.95};
+            struct map_state ic = {.phase = alphas[a] > 1.96 ? 2.0 : 1.0, .s = -0.5, .v = alphas[a] > 1.96 ? 0.3 : 0.5}, s0, so, sn;
+            struct map_step_info info;
+            map_first_impact(&p, alphas[a], &ic, &s0, &info);
+            so = sn = s0;
+            batch(0, alphas[a], jac, &sn, 10000); batch(1, alphas[a], jac, &so, 10000);
+            double *o = malloc(B * sizeof *o), *n = malloc(B * sizeof *n), *r = malloc(B * sizeof *r);
+            for (int b = 0; b < B; b++) {
+                if (b % 2) { o[b] = batch(1, alphas[a], jac, &so, N); n[b] = batch(0, alphas[a], jac, &sn, N); }
+                else { n[b] = batch(0, alphas[a], jac, &sn, N); o[b] = batch(1, alphas[a], jac, &so, N); }
+                r[b] = n[b] / o[b];
+            }
+            double mo = med(o, B), mn = med(n, B), mr = med(r, B);
+            printf("alpha %.3f %-13s old %7.1f ns/impact  new %7.1f ns/impact  median ratio new/old %.4f  (%d paired batches of %d impacts)\n",
+                   alphas[a], jac ? "with Jacobian" : "map only", mo, mn, mr, B, N);
+            free(o); free(n); free(r);
+        }
+    return 0;
+}
