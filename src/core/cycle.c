@@ -53,9 +53,10 @@ int cycle_detect(const struct map_state *hist, int n, int qmax, double tol)
 }
 
 /* q steps from x, product Jacobian P (left-multiplied) and end state;
- * walls[] gets the wall sequence, *stuck the number of steps with a
- * sticking phase (their Jacobian is 0: the contact forgets the arrival
- * state, map.h).  0 or -1. */
+ * walls[] gets the sequence of walls, as 2 wall - 1 for a step that sticks
+ * and 2 wall otherwise, *stuck the number of steps with a sticking phase
+ * (their Jacobian is 0: the contact forgets the arrival state, map.h).
+ * 0 or -1. */
 static int return_map(const struct model_params *p, const struct map_state *x, int q,
                       struct map_state *end, double P[2][2], int *walls, int *stuck)
 {
