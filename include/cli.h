@@ -110,6 +110,8 @@ int cli_merge_main(int argc, char **argv);
 int cli_hop_main(int argc, char **argv);
 int cli_bifurcation_main(int argc, char **argv);
 int cli_continue_main(int argc, char **argv);
+int cli_saddle_main(int argc, char **argv);
+int cli_crisis_main(int argc, char **argv);
 int cli_explore_main(int argc, char **argv); /* the ncurses explorer (no subcommand) */
 
 #endif

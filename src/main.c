@@ -24,6 +24,8 @@ static const struct command commands[] = {
     {"hop", cli_hop_main, "basin-hopping statistics against sigma"},
     {"bifurcation", cli_bifurcation_main, "bifurcation diagram: tau mod 2pi against alpha"},
     {"continue", cli_continue_main, "continuation of a periodic orbit: folds, doublings, grazing"},
+    {"saddle", cli_saddle_main, "chaotic saddle: escape rate, exponents, Kantz-Grassberger dimension"},
+    {"crisis", cli_crisis_main, "crisis parameter: the fold of an orbit and the lifetime law"},
 };
 
 static void usage(FILE *f)

@@ -49,7 +49,7 @@ double cont_param_get(const struct model_params *p, enum cont_param k)
     case CONT_GAMMA: return p->gamma;
     case CONT_R: return p->r;
     }
-    return NAN;
+    return ((double)NAN);
 }
 
 void cont_param_set(struct model_params *p, enum cont_param k, double value)
@@ -504,7 +504,7 @@ static double test_pd(const struct cont_point *pt)
 static double test_ns(const struct cont_point *pt)
 {
     if (!pt->orb.complex_pair)
-        return NAN;
+        return ((double)NAN);
     const double(*M)[2] = pt->orb.M;
     return M[0][0] * M[1][1] - M[0][1] * M[1][0] - 1;
 }
