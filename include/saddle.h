@@ -125,6 +125,26 @@ struct saddle_power {
 int saddle_power_fit(const double *a, const double *tau, const double *err, int n, double lo,
                      double hi, struct saddle_power *out);
 
+/* LAMINAR PHASES (saddle_laminar_run).  Below a fold at which an orbit is
+ * born on a chaotic attractor (type-I intermittency, Pomeau & Manneville
+ * 1980), the attractor lingers near the ghost of the orbit for laminar
+ * phases whose mean length diverges as (alpha_c - alpha)^(-1/2).  A laminar
+ * phase is a maximal run of impacts within radius of the ghost's points (on
+ * the same wall); runs shorter than min_len (chance passes) and the runs cut
+ * by the ends of the record are not counted. */
+struct saddle_laminar {
+    long long impacts;      /* impacts examined (after the transient) */
+    long long phases;       /* laminar phases counted */
+    double sum, sum2;       /* sum of their lengths, and of the squares */
+    int failed;             /* the map stalled or stuck forever */
+};
+
+/* One trajectory from (s0, v0, tau0): transient impacts skipped, then
+ * impacts examined.  Returns 0, or -1 for bad input. */
+int saddle_laminar_run(const struct model_params *p, const struct saddle_target *ghost,
+                       double radius, int min_len, double s0, double v0, double tau0,
+                       long long transient, long long impacts, struct saddle_laminar *out);
+
 /* Information dimension of a point set in the plane by box counting:
  * the slope of sum p ln p against ln eps over the box sizes eps[0..ne-1]
  * (a least-squares line); coordinates (v, phase).  *err gets the standard

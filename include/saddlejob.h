@@ -44,4 +44,13 @@ void saddle_job_free(struct saddle_job *j);
 void saddle_job_exponents(const struct saddle_job *j, double lambda[2], long long *impacts,
                           double *mean_delta);
 
+/* Laminar phases of `runs` trajectories from initial conditions drawn as
+ * above (stream i of seed), each saddle_laminar_run(transient, impacts);
+ * results by run index in out[0 .. runs-1].  Returns 0, -1 if cancelled. */
+int saddle_job_laminar(const struct model_params *p, const struct saddle_target *ghost,
+                       double radius, int min_len, int runs, uint64_t seed, double s0,
+                       double vmin, double vmax, long long transient, long long impacts,
+                       int threads, const struct job_sink *sink, atomic_int *cancel,
+                       struct saddle_laminar *out);
+
 #endif

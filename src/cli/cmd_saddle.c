@@ -22,7 +22,8 @@
 enum {
     OPT_SAMPLES = CLI_OPT_FIRST_FREE, OPT_MAX_IMPACTS, OPT_FAR, OPT_CAPTURE, OPT_EDGE, OPT_T0,
     OPT_POINTS, OPT_THREADS, OPT_QUIET, OPT_JSON, OPT_VMIN, OPT_VMAX, OPT_FROM, OPT_TO,
-    OPT_EPS_MIN, OPT_EPS_MAX, OPT_EPS_COUNT
+    OPT_EPS_MIN, OPT_EPS_MAX, OPT_EPS_COUNT, OPT_LAM_RADIUS, OPT_LAM_RUNS, OPT_LAM_IMPACTS,
+    OPT_LAM_MIN
 };
 
 struct sad_opts {
@@ -38,6 +39,8 @@ struct sad_opts {
     double to;                   /* crisis: continue down to here */
     double eps_min, eps_max;
     long long eps_count;
+    double lam_radius;           /* crisis: laminar phases near the ghost */
+    long long lam_runs, lam_impacts, lam_min;
 };
 
 static void usage_saddle(FILE *f)
@@ -140,6 +143,10 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
         {"eps-min", required_argument, 0, OPT_EPS_MIN},
         {"eps-max", required_argument, 0, OPT_EPS_MAX},
         {"eps-count", required_argument, 0, OPT_EPS_COUNT},
+        {"lam-radius", required_argument, 0, OPT_LAM_RADIUS},
+        {"lam-runs", required_argument, 0, OPT_LAM_RUNS},
+        {"lam-impacts", required_argument, 0, OPT_LAM_IMPACTS},
+        {"lam-min", required_argument, 0, OPT_LAM_MIN},
         {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0},
     };
@@ -157,6 +164,10 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
     o->eps_min = 3e-5;
     o->eps_max = 3e-3;
     o->eps_count = 7;
+    o->lam_radius = 0.02;
+    o->lam_runs = 8;
+    o->lam_impacts = 500000;
+    o->lam_min = 25;
     long long n;
     int opt;
     while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
@@ -167,7 +178,8 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
             continue;
         /* options of the other command are refused */
         int crisis_only = opt == OPT_FROM || opt == OPT_TO || opt == OPT_EPS_MIN ||
-                          opt == OPT_EPS_MAX || opt == OPT_EPS_COUNT;
+                          opt == OPT_EPS_MAX || opt == OPT_EPS_COUNT || opt == OPT_LAM_RADIUS ||
+                          opt == OPT_LAM_RUNS || opt == OPT_LAM_IMPACTS || opt == OPT_LAM_MIN;
         if ((crisis_only && !crisis) || (opt == OPT_POINTS && crisis))
             return cli_bad(cmd, "unknown option '%s' (see rattle %s --help)", argv[optind - 1],
                            cmd);
@@ -244,6 +256,23 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
             break;
         case OPT_EPS_COUNT:
             if (cli_parse_count(cmd, "eps-count", optarg, 3, MAX_OFFSETS, &o->eps_count))
+                return 2;
+            break;
+        case OPT_LAM_RADIUS:
+            if (cli_parse_double(cmd, "lam-radius", optarg, 1e-6, 1, 0, 0, "1e-6 <= R <= 1",
+                                 &o->lam_radius))
+                return 2;
+            break;
+        case OPT_LAM_RUNS:
+            if (cli_parse_count(cmd, "lam-runs", optarg, 1, 100000, &o->lam_runs))
+                return 2;
+            break;
+        case OPT_LAM_IMPACTS:
+            if (cli_parse_count(cmd, "lam-impacts", optarg, 1000, 1000000000, &o->lam_impacts))
+                return 2;
+            break;
+        case OPT_LAM_MIN:
+            if (cli_parse_count(cmd, "lam-min", optarg, 1, 1000000, &o->lam_min))
                 return 2;
             break;
         default:
@@ -522,6 +551,49 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
     }
     struct saddle_power pk;
     int kfit_ok = kok && saddle_power_fit(al, ik, ikerr, ne, lo, hi, &pk) == 0;
+    /* laminar phases below the fold, near the ghost of the orbit there */
+    double la[MAX_OFFSETS], lm[MAX_OFFSETS], lerr[MAX_OFFSETS];
+    long long lph[MAX_OFFSETS];
+    struct saddle_target ghost;
+    ghost.q = r.ev[fe].orb.q;
+    memcpy(ghost.pts, r.ev[fe].orb.pts, sizeof ghost.pts);
+    struct saddle_laminar *lr = calloc((size_t)o->lam_runs, sizeof *lr);
+    int lam_ok = lr != 0;
+    for (int e = 0; e < ne && lam_ok; e++) {
+        double eps = o->eps_min * pow(o->eps_max / o->eps_min, (double)e / (ne - 1));
+        la[e] = af - eps;
+        struct model_params p = o->c.p;
+        p.alpha = la[e];
+        struct jobs_cli_progress prog;
+        char label[48];
+        snprintf(label, sizeof label, "laminar %d/%d", e + 1, ne);
+        jobs_cli_progress_init(&prog, label, o->quiet);
+        struct job_sink sink = {jobs_cli_progress_report, &prog};
+        int rc = saddle_job_laminar(&p, &ghost, o->lam_radius, (int)o->lam_min, (int)o->lam_runs,
+                                    o->c.seed, o->c.s0, o->vmin, o->vmax, 1000, o->lam_impacts,
+                                    (int)o->threads, &sink, 0, lr);
+        jobs_cli_progress_done(&prog);
+        if (rc != 0) {
+            lam_ok = 0;
+            break;
+        }
+        double S = 0, S2 = 0;
+        long long P = 0;
+        for (int i = 0; i < o->lam_runs; i++) {
+            S += lr[i].sum;
+            S2 += lr[i].sum2;
+            P += lr[i].phases;
+        }
+        lph[e] = P;
+        lm[e] = P ? S / (double)P : (double)NAN;
+        lerr[e] = P > 1 ? sqrt(fmax(S2 / (double)P - lm[e] * lm[e], 0) / (double)P) : (double)NAN;
+        if (!(P > 1))
+            lam_ok = 0;
+    }
+    free(lr);
+    struct saddle_power pl;
+    int lfit_ok = lam_ok && saddle_power_fit(la, lm, lerr, ne, af - o->eps_min * (1 - 1e-3),
+                                             af + 10 * o->eps_max, &pl) == 0;
     if (o->json) {
         printf("{");
         cli_json_params(stdout, &o->c);
@@ -560,6 +632,32 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
             printf(",\"chi2\":");
             cli_json_double(stdout, pf.chi2);
             printf(",\"dof\":%d}", pf.n - 3);
+        } else {
+            printf("null");
+        }
+        printf(",\"laminar\":[");
+        for (int e = 0; e < ne && lam_ok; e++) {
+            printf("%s{\"alpha\":", e ? "," : "");
+            cli_json_double(stdout, la[e]);
+            printf(",\"mean\":");
+            cli_json_double(stdout, lm[e]);
+            printf(",\"mean_err\":");
+            cli_json_double(stdout, lerr[e]);
+            printf(",\"phases\":%lld}", lph[e]);
+        }
+        printf("],\"laminar_fit\":");
+        if (lfit_ok) {
+            printf("{\"alpha_c\":");
+            cli_json_double(stdout, pl.ac);
+            printf(",\"alpha_c_err\":");
+            cli_json_double(stdout, pl.ac_err);
+            printf(",\"exponent\":");
+            cli_json_double(stdout, pl.g);
+            printf(",\"exponent_err\":");
+            cli_json_double(stdout, pl.g_err);
+            printf(",\"chi2\":");
+            cli_json_double(stdout, pl.chi2);
+            printf(",\"dof\":%d}", pl.n - 3);
         } else {
             printf("null");
         }
@@ -605,6 +703,22 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
         if (fit_ok)
             printf("agreement          alpha_c(lifetimes) - alpha_c(fold) = %.3g (%.2f sigma)\n",
                    pf.ac - af, fabs(pf.ac - af) / fmax(pf.ac_err, afb));
+        printf("# laminar phases below the fold: %lld runs of %lld impacts, within %g of the "
+               "orbit at the fold, at least %lld impacts long\n",
+               o->lam_runs, o->lam_impacts, o->lam_radius, o->lam_min);
+        printf("%-18s %-14s %-22s %s\n", "alpha", "fold-alpha", "<L>", "phases");
+        for (int e = 0; e < ne && lam_ok; e++)
+            printf("%-18.12f %-14.6g %10.2f +- %-8.2f %lld\n", la[e], af - la[e], lm[e], lerr[e],
+                   lph[e]);
+        if (lfit_ok) {
+            printf("laminar law        <L> = %.4g (alpha_c - alpha)^(-%.4f +- %.4f), alpha_c = "
+                   "%.9f +- %.2g (chi2 %.3g, %d dof)\n",
+                   exp(pl.lnC), pl.g, pl.g_err, pl.ac, pl.ac_err, pl.chi2, pl.n - 3);
+            printf("agreement          alpha_c(laminar) - alpha_c(fold) = %.3g (%.2f sigma)\n",
+                   pl.ac - af, fabs(pl.ac - af) / fmax(pl.ac_err, afb));
+        } else {
+            printf("laminar law        fit failed\n");
+        }
     }
     cont_result_free(&r);
     return fit_ok ? 0 : 1;

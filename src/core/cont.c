@@ -12,6 +12,7 @@
 
 #define CORR_MAX_ITERS 15      /* Newton iterations of one corrector */
 #define CORR_MAX_DY 0.3        /* a wilder update means the corrector has lost the branch */
+#define CORR_MAX_REL 0.5       /* ... and so does a correction above this fraction of the step */
 #define SOLVE_MAX_ITERS 40     /* Newton at fixed parameters */
 #define GRAZE_TOL 1e-4         /* a boundary point this close to a tangency is a grazing */
 #define GAP_SAMPLE_DT 0.02     /* sampling step of a flight for its turning points */
@@ -453,6 +454,14 @@ static enum eval_rc correct(struct seg *s, const double y0[3], const double t0[3
             return EV_NUMERIC;
         for (int i = 0; i < 3; i++)
             y[i] += dy[i];
+        /* the correction of a step h is O(h^2) on a smooth branch: a larger
+         * one is a jump to another solution (past a grazing on the same wall
+         * the map's first impact moves discontinuously) */
+        double dist = 0;
+        for (int i = 0; i < 3; i++)
+            dist = fmax(dist, fabs(y[i] - y0[i] - h * t0[i]));
+        if (dist > CORR_MAX_REL * h + 1e-12)
+            return EV_NUMERIC;
         if (sz < 1e-15 * (1 + fabs(y[1])) && res < LOOSE_TOL) {
             *res_out = res;
             return EV_OK; /* stagnated at rounding level */
@@ -864,7 +873,9 @@ static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                 rc = EV_NUMERIC;
         }
         if (rc != EV_OK) {
-            if (rc == EV_MAP) {
+            /* a map event (walls changed, sticking) or any failure next to a
+             * tangency: the smooth branch may end here */
+            if (rc == EV_MAP || fmin(cur.orb.min_v, cur.orb.min_gap) < GRAZE_TOL) {
                 struct cont_point b;
                 double br;
                 enum map_status why;

@@ -308,6 +308,56 @@ int saddle_power_fit(const double *a, const double *tau, const double *err, int 
     return 0;
 }
 
+int saddle_laminar_run(const struct model_params *p, const struct saddle_target *ghost,
+                       double radius, int min_len, double s0, double v0, double tau0,
+                       long long transient, long long impacts, struct saddle_laminar *out)
+{
+    memset(out, 0, sizeof *out);
+    if (!p || !ghost || !(radius > 0) || transient < 0 || impacts < 1 ||
+        model_params_check(p, 0) != 0 || !(s0 >= -1 && s0 <= 0) || !isfinite(v0) ||
+        !isfinite(tau0))
+        return -1;
+    struct map_state ic, cur, nx;
+    ic.s = s0;
+    ic.v = v0;
+    ic.phase = model_reduce_phase(tau0, 0);
+    ic.periods = 0;
+    struct map_step_info info;
+    enum map_status st = map_first_impact(p, p->alpha, &ic, &cur, &info);
+    if (st != MAP_OK && st != MAP_STUCK) {
+        out->failed = 1;
+        return 0;
+    }
+    long long run = 0;
+    int open = 0; /* the current run started inside the record */
+    for (long long n = 0; n < transient + impacts; n++) {
+        cur.periods = 0;
+        if (n >= transient) {
+            int which;
+            out->impacts++;
+            if (target_distance(ghost, 1, &cur, &which) <= radius) {
+                if (run == 0)
+                    open = n > transient;
+                run++;
+            } else {
+                if (run >= min_len && open) {
+                    out->phases++;
+                    out->sum += (double)run;
+                    out->sum2 += (double)run * (double)run;
+                }
+                run = 0;
+            }
+        }
+        st = map_step(p, p->alpha, &cur, &nx, &info);
+        if (st != MAP_OK && st != MAP_STUCK) {
+            out->failed = 1;
+            break;
+        }
+        cur = nx;
+    }
+    return 0;
+}
+
 static int cmp_u64(const void *a, const void *b)
 {
     unsigned long long x = *(const unsigned long long *)a, y = *(const unsigned long long *)b;

@@ -93,3 +93,38 @@ void saddle_job_exponents(const struct saddle_job *j, double lambda[2], long lon
     if (mean_delta)
         *mean_delta = w ? sd / (double)w : ((double)NAN);
 }
+
+struct lctx {
+    const struct model_params *p;
+    const struct saddle_target *ghost;
+    double radius;
+    int min_len;
+    uint64_t seed;
+    double s0, vmin, vmax;
+    long long transient, impacts;
+    struct saddle_laminar *out;
+};
+
+static void litem(void *vctx, uint64_t i, int worker)
+{
+    struct lctx *c = vctx;
+    struct rng g;
+    rng_seed(&g, c->seed, i);
+    double v0 = c->vmin + (c->vmax - c->vmin) * rng_uniform(&g);
+    double tau0 = MODEL_TWO_PI * rng_uniform(&g);
+    if (saddle_laminar_run(c->p, c->ghost, c->radius, c->min_len, c->s0, v0, tau0, c->transient,
+                           c->impacts, &c->out[i]) != 0)
+        c->out[i].failed = 1;
+}
+
+int saddle_job_laminar(const struct model_params *p, const struct saddle_target *ghost,
+                       double radius, int min_len, int runs, uint64_t seed, double s0,
+                       double vmin, double vmax, long long transient, long long impacts,
+                       int threads, const struct job_sink *sink, atomic_int *cancel,
+                       struct saddle_laminar *out)
+{
+    if (runs < 1)
+        return -1;
+    struct lctx c = {p, ghost, radius, min_len, seed, s0, vmin, vmax, transient, impacts, out};
+    return jobs_parallel_for((uint64_t)runs, threads, litem, &c, sink, cancel);
+}
