@@ -147,7 +147,10 @@ int saddle_laminar_run(const struct model_params *p, const struct saddle_target 
 
 /* Information dimension of a point set in the plane by box counting:
  * the slope of sum p ln p against ln eps over the box sizes eps[0..ne-1]
- * (a least-squares line); coordinates (v, phase).  *err gets the standard
+ * (a least-squares line; the entropy with the Miller-Madow correction
+ * (boxes - 1)/(2n) of its sampling bias, still low where boxes are nearly
+ * as many as points, so use sizes with many points per box); coordinates
+ * (v, phase): the edges of the boxes sit on multiples of eps.  *err gets the standard
  * error of the slope.  NaN if fewer than two sizes or points. */
 double saddle_info_dimension(const struct map_state *pts, int n, const double *eps, int ne,
                              double *err);

@@ -17,7 +17,7 @@
 #include "saddlejob.h"
 
 #define MAX_OFFSETS 32
-#define BOX_SIZES 6   /* box sizes of the information dimension, eps = 0.1 / 2^k */
+#define BOX_SIZES 5   /* box sizes of the information dimension, eps = 0.2 / 2^k */
 
 enum {
     OPT_SAMPLES = CLI_OPT_FIRST_FREE, OPT_MAX_IMPACTS, OPT_FAR, OPT_CAPTURE, OPT_EDGE, OPT_T0,
@@ -376,7 +376,7 @@ static int saddle_main(const char *cmd, const struct sad_opts *o)
             all[k++] = j.pts[(size_t)i * per_run + (size_t)m];
     double eps[BOX_SIZES], derr = (double)NAN;
     for (int b = 0; b < BOX_SIZES; b++)
-        eps[b] = 0.1 / (double)(1 << b);
+        eps[b] = 0.2 / (double)(1 << b);
     double Dbox = np > 1 ? saddle_info_dimension(all, (int)np, eps, BOX_SIZES, &derr) : (double)NAN;
     if (o->points) {
         FILE *f = fopen(o->points, "w");
@@ -449,7 +449,7 @@ static int saddle_main(const char *cmd, const struct sad_opts *o)
         printf("Kantz-Grassberger  d_u = 1 - kappa/lambda1 = %.4f, d_s = (lambda1 - kappa)/|lambda2| "
                "= %.4f, D1 = %.4f\n",
                du, ds, D1);
-        printf("box counting       D1 = %.3f +- %.3f (%lld points, eps 0.1 .. %.4g)\n", Dbox, derr,
+        printf("box counting       D1 = %.3f +- %.3f (%lld points, eps 0.2 .. %.4g)\n", Dbox, derr,
                np, eps[BOX_SIZES - 1]);
     }
     free(all);

@@ -380,14 +380,18 @@ double saddle_info_dimension(const struct map_state *pts, int n, const double *e
         }
         qsort(keys, (size_t)n, sizeof *keys, cmp_u64);
         double S = 0;
+        int boxes = 0;
         for (int i = 0; i < n;) {
             int j = i;
             while (j < n && keys[j] == keys[i])
                 j++;
             double pr = (double)(j - i) / n;
             S += pr * log(pr);
+            boxes++;
             i = j;
         }
+        /* Miller-Madow: the plug-in entropy is low by (boxes - 1)/(2n) */
+        S -= (boxes - 1) / (2.0 * n);
         x[k] = log(eps[k]);
         y[k] = S;
     }
