@@ -34,7 +34,9 @@
  * CRISIS LAW (saddle_power_fit).  tau = C (a - a_c)^(-g): for each trial a_c
  * below every a, weighted least squares of ln tau on ln(a - a_c); a_c
  * minimises chi^2 (golden section), its error where chi^2 rises by 1
- * (profile), g and its error from the linear fit at the best a_c.
+ * (profile), g and its error from the linear fit at the best a_c; both
+ * errors are widened by sqrt(chi^2 / (n - 3)) when that exceeds 1 (the
+ * law is then only approximate over the range fitted).
  *
  * All functions are pure (no globals, no I/O, no threads).
  */

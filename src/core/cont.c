@@ -15,6 +15,8 @@
 #define CORR_MAX_REL 0.5       /* ... and so does a correction above this fraction of the step */
 #define SOLVE_MAX_ITERS 40     /* Newton at fixed parameters */
 #define GRAZE_TOL 1e-4         /* a boundary point this close to a tangency is a grazing */
+#define TANGENCY_DONE 1e-10    /* ... and is approached until this close (or no nearer point converges) */
+#define MAX_APPROACH 100       /* bound on those approach steps */
 #define GAP_SAMPLE_DT 0.02     /* sampling step of a flight for its turning points */
 #define BISECT_MAX 200         /* bisection steps of one event location */
 #define BISECT_H_TOL 1e-9      /* ... and the arclength bracket a fold needs (see locate_sign) */
@@ -569,7 +571,8 @@ static int locate_sign(struct seg *s, const struct cont_point *a, double h1,
  * valid) and h1 (the corrector fails there with a map event).  *out gets
  * the last valid point; *why the status of the map at the failing end. */
 static int locate_end(struct seg *s, const struct cont_point *a, double h1, int segment,
-                      struct cont_point *out, double *bracket, enum map_status *why)
+                      struct cont_point *out, double *bracket, enum map_status *why,
+                      double *h_valid)
 {
     double y0[3], t0[3];
     point_y(a, y0);
@@ -593,6 +596,7 @@ static int locate_end(struct seg *s, const struct cont_point *a, double h1, int 
     }
     *out = plo;
     *bracket = fabs(hi - lo) * fmax(fabs(t0[2]), 1e-300);
+    *h_valid = lo;
     return 0;
 }
 
@@ -852,7 +856,7 @@ static void run_segment(struct cont_result *r, const struct cont_config *cfg,
     }
     push_point(r, &cur);
     double h = cfg->step;
-    int count = 1;
+    int count = 1, approach = 0;
     for (;;) {
         if (count >= cfg->max_points) {
             sg->stop = CONT_STOP_MAX_POINTS;
@@ -879,8 +883,34 @@ static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                 struct cont_point b;
                 double br;
                 enum map_status why;
-                locate_end(&s, &cur, h, segment, &b, &br, &why);
-                if (fmin(b.orb.min_v, b.orb.min_gap) < GRAZE_TOL) {
+                double hv;
+                locate_end(&s, &cur, h, segment, &b, &br, &why, &hv);
+                double g = fmin(b.orb.min_v, b.orb.min_gap);
+                if (g < GRAZE_TOL && g > TANGENCY_DONE && hv > 1e-12 && approach < MAX_APPROACH) {
+                    /* not yet at the tangency: the corrector gave up where the
+                     * branch bends sharply next to it; step on from there */
+                    push_point(r, &b);
+                    count++;
+                    cur = b;
+                    h = fmax(cfg->step_min, hv);
+                    approach++;
+                    continue;
+                }
+                if (g < GRAZE_TOL) {
+                    /* an impact velocity that has not reached 0 when the map
+                     * stops resolving it (chatter thresholds, map.h): the
+                     * tangency lies about g / |dg/dlambda| further on, from
+                     * the last two points; the bracket says so */
+                    for (int i = r->n - 1; b.orb.min_v <= b.orb.min_gap && i >= sg->first &&
+                                           i >= r->n - 8;
+                         i--) {
+                        const struct cont_point *pp = &r->pts[i];
+                        double gp = pp->orb.min_v;
+                        if (gp > 1.5 * g && pp->param != b.param) {
+                            br = fmax(br, fabs(g * (b.param - pp->param) / (g - gp)));
+                            break;
+                        }
+                    }
                     enum cont_event_type type;
                     char detail[112];
                     classify_end(&b, why, &type, detail, sizeof detail);

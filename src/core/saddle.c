@@ -304,6 +304,13 @@ int saddle_power_fit(const double *a, const double *tau, const double *err, int 
         e[side] = fabs(0.5 * (lo2 + hi2) - ac);
     }
     out->ac_err = fmax(e[0], e[1]);
+    /* a poor fit (chi^2 above its degrees of freedom) widens both errors by
+     * the scale factor sqrt(chi^2 / dof) */
+    if (n > 3 && cmin > n - 3) {
+        double sf = sqrt(cmin / (n - 3));
+        out->ac_err *= sf;
+        out->g_err *= sf;
+    }
     pchi2(&f, ac, &c0, &c1, &v1); /* leave the fit at the minimum */
     return 0;
 }
