@@ -902,7 +902,7 @@ static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                      * tangency lies about g / |dg/dlambda| further on, from
                      * the last two points; the bracket says so */
                     for (int i = r->n - 1; b.orb.min_v <= b.orb.min_gap && i >= sg->first &&
-                                           i >= r->n - 8;
+                                           i >= r->n - 200;
                          i--) {
                         const struct cont_point *pp = &r->pts[i];
                         double gp = pp->orb.min_v;
