@@ -444,6 +444,40 @@ TEST(cont_constructed_grazing)
     }
 }
 
+/* The same closed-form family continued in gamma: its impact velocity is
+ * v = 2 pi gamma / (1 + r), so the impact becomes tangential exactly at
+ * gamma = 0; on the branch with tau near pi/2 the free acceleration there,
+ * -alpha sin tau + ..., pulls the tooth away from the wall s = 0: a grazing
+ * of the velocity kind, not sticking.  Continuation must stop there. */
+TEST(cont_constructed_low_velocity_grazing)
+{
+    struct model_params p = model_paper_params();
+    p.alpha = 0.2;
+    struct map_state x = {0};
+    x.s = 0;
+    x.v = MODEL_TWO_PI * p.gamma / (1 + p.r);
+    x.phase = closed_tau(&p, 0);
+    struct cont_orbit o;
+    CHECK(cont_orbit_solve(&p, &x, 1, &o) == 0);
+    struct cont_config cfg = cont_default_config(CONT_GAMMA, -0.05);
+    cfg.switch_branches = 0;
+    struct cont_result r;
+    CHECK(cont_run(&o, &cfg, &r) == 0);
+    CHECK_INT(r.seg[0].stop, CONT_STOP_GRAZING);
+    const struct cont_event *e = r.nev ? &r.ev[r.nev - 1] : 0;
+    CHECK(e != 0);
+    if (e) {
+        CHECK_INT(e->type, CONT_EV_GRAZING);
+        CHECK(e->orb.min_v <= e->orb.min_gap);
+        /* located at gamma = 0 within its bracket, and the bracket is small */
+        CHECK_MSG(fabs(e->param) <= e->bracket + 1e-12 && e->bracket < 1e-7,
+                  "grazing at gamma %.3g +- %.2g, closed form 0", e->param, e->bracket);
+        /* the closed form's velocity at the located gamma */
+        CHECK_NEAR(e->orb.min_v, MODEL_TWO_PI * e->param / (1 + p.r), 1e-10);
+    }
+    cont_result_free(&r);
+}
+
 TEST(cont_param_names_round_trip)
 {
     for (int k = 0; k < 4; k++) {
