@@ -86,7 +86,7 @@ static void usage_crisis(FILE *f)
     fputs("usage: rattle crisis [options]\n"
           "\n"
           "Locates the crisis at which the birth of a periodic orbit destroys a chaotic\n"
-          "attractor, by two methods:\n"
+          "attractor, by three methods:\n"
           "  fold       the orbit --from (an attractor at the model parameters) is\n"
           "             continued down to --to (rattle continue); its first fold is\n"
           "             where it is born (bracket 1e-11);\n"
@@ -95,19 +95,27 @@ static void usage_crisis(FILE *f)
           "             of --samples initial conditions (as in rattle saddle, the\n"
           "             targets the continued orbit at that alpha) is fitted by\n"
           "             <T> = C (alpha - alpha_c)^(-g) with alpha_c free (chi^2 profile\n"
-          "             error); 1/kappa is printed beside <T>.\n"
-          "The crisis is located when the two alpha_c agree within their errors.\n"
-          "Only --param alpha is supported.\n"
+          "             error); 1/kappa is printed beside <T>;\n"
+          "  laminar    at alpha_fold - eps, the mean length <L> of the laminar phases of\n"
+          "             the chaotic attractor near the ghost of the orbit (type-I\n"
+          "             intermittency) is fitted by <L> = C (alpha_c - alpha)^(-g).\n"
+          "A fit whose chi^2 exceeds its degrees of freedom has its errors widened by\n"
+          "sqrt(chi^2/dof).  The defaults take a few minutes on two cores.\n"
+          "The crisis is located when the alpha_c agree within their errors.\n"
           "\n"
           "Options:\n"
           "  --from A|B..      the orbit (A)\n"
           "  --to X            continue down to this alpha (1.9)\n"
-          "  --eps-min E       smallest offset (3e-5), 1e-9 .. 1\n"
-          "  --eps-max E       largest offset (3e-3), 1e-9 .. 1, above --eps-min\n"
-          "  --eps-count N     offsets (7), 3 .. 32\n"
+          "  --eps-min E       smallest offset (1e-8), 1e-9 .. 1\n"
+          "  --eps-max E       largest offset (1e-4), 1e-9 .. 1, above --eps-min\n"
+          "  --eps-count N     offsets (5), 3 .. 32\n"
           "  --samples N       initial conditions per offset (2000), 1 .. 1e7\n"
           "  --max-impacts N   budget per run (200000), 100 .. 1e8\n"
           "  --far R --capture R --edge N --t0 N --vmin V --vmax V  as in rattle saddle\n"
+          "  --lam-radius R    laminar phases: within R of the orbit at the fold (0.02)\n"
+          "  --lam-runs N      laminar phases: trajectories per offset (16), 1 .. 1e5\n"
+          "  --lam-impacts N   laminar phases: impacts per trajectory (1e6), 1000 .. 1e9\n"
+          "  --lam-min N       laminar phases: shortest counted (25 impacts), 1 .. 1e6\n"
           "  --threads N       worker threads (0 = one per core)\n"
           "  --quiet           no progress on stderr\n"
           "  --json            one JSON object instead of the text report\n"
@@ -161,12 +169,12 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
     o->vmax = 3;
     strcpy(o->from, "A");
     o->to = 1.9;
-    o->eps_min = 3e-5;
-    o->eps_max = 3e-3;
-    o->eps_count = 7;
+    o->eps_min = 1e-8;
+    o->eps_max = 1e-4;
+    o->eps_count = 5;
     o->lam_radius = 0.02;
-    o->lam_runs = 8;
-    o->lam_impacts = 500000;
+    o->lam_runs = 16;
+    o->lam_impacts = 1000000;
     o->lam_min = 25;
     long long n;
     int opt;

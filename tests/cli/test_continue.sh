@@ -123,4 +123,21 @@ fi
 run "$R" saddle --alpha 1.95 --samples 10 --quiet --max-impacts 1000
 check "saddle without a periodic attractor: exit 1" [ "$ST" -eq 1 ]
 
+# --- crisis (a small run: the shape, and the fold the same as continue's) ----
+run "$R" crisis --quiet --samples 20 --eps-count 3 --eps-min 1e-6 --eps-max 1e-4 \
+    --lam-runs 2 --lam-impacts 20000 --json
+check "crisis --json exits 0" [ "$ST" -eq 0 ]
+if [ "$HAVE_PY" -eq 1 ]; then
+    check "crisis: fold = continue's fold, offsets on both sides of it" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+f = d["fold"]["alpha"]
+assert abs(f - float(sys.argv[2])) < 1e-11, (f, sys.argv[2])
+assert all(x["alpha"] > f for x in d["lifetimes"]) and len(d["lifetimes"]) == 3
+assert all(x["alpha"] < f for x in d["laminar"]) and len(d["laminar"]) == 3
+assert all(x["mean"] > 0 for x in d["lifetimes"] + d["laminar"])
+assert d["fit"] is not None and d["laminar_fit"] is not None
+' "$T/out" "$fold"
+fi
+
 finish
