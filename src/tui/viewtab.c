@@ -16,6 +16,7 @@ extern const struct ui_view_def ui_view_basins;      /* 6 (issue 4) */
 extern const struct ui_view_def ui_view_uncertainty; /* 7 (issue 4) */
 extern const struct ui_view_def ui_view_hop;   /* 8 (issue 5) */
 extern const struct ui_view_def ui_view_onset; /* 9 (issue 5) */
+extern const struct ui_view_def ui_view_branches; /* 0: continued branches */
 
 const struct ui_view_def *const ui_view_table[] = {
     &ui_view_timeseries,
@@ -27,6 +28,7 @@ const struct ui_view_def *const ui_view_table[] = {
     &ui_view_uncertainty,
     &ui_view_hop,
     &ui_view_onset,
+    &ui_view_branches,
 };
 const int ui_view_count = (int)(sizeof ui_view_table / sizeof ui_view_table[0]);
 

@@ -140,4 +140,12 @@ assert d["fit"] is not None and d["laminar_fit"] is not None
 ' "$T/out" "$fold"
 fi
 
+# --- the explorer's branches view, headless ----------------------------------
+run "$R" snapshot branches --out "$T/br.txt" --size 100x30 --impacts 100
+check "snapshot branches exits 0" [ "$ST" -eq 0 ]
+check "branches view: title, A and B in the legend" sh -c \
+    "grep -q 'continued branches' '$T/br.txt' && grep -q -- '─ A' '$T/br.txt' && grep -q -- '─ B' '$T/br.txt'"
+check "branches view: the two folds and a period doubling are marked" sh -c \
+    "[ \$(grep -o 'F' '$T/br.txt' | wc -l) -ge 3 ] && grep -q 'PD' '$T/br.txt'"
+
 finish
