@@ -20,9 +20,15 @@
  * by a tangent predictor y0 + h t0 (t0 the unit null vector of DF at y0,
  * oriented along the previous tangent) and Newton's method on the bordered
  * system F(y) = 0, t0 . (y - y0) = h, so folds are passed without change
- * of coordinates and stable and unstable parts are followed alike.  The
- * step h adapts: halved after a failed corrector, grown by 1.5 after an
- * easy one, within [step_min, step_max].
+ * of coordinates and stable and unstable parts are followed alike.  A
+ * corrector fails when Newton does not reach CONT_NEWTON_TOL in 15
+ * iterations, when the map's wall sequence changes or a step sticks, or
+ * when the corrected point lies farther than h/2 from the predictor (a
+ * jump to another solution: past a grazing on the launch wall the first
+ * impact moves discontinuously but the walls stay the same), or when the
+ * new tangent turns by more than 60 degrees.  The step h adapts: halved
+ * after a failed corrector, grown by 1.5 after a good one, within
+ * [step_min, step_max].
  *
  * EVENTS, each located by bisection along the arclength between the last
  * two branch points until the parameter is bracketed within
@@ -52,8 +58,15 @@
  *                    to chatter and stick on the orbit (MAP_STUCK).
  * Grazing and sticking are the end of smooth continuation: the point where
  * the branch's predicate (corrector converges on the same wall sequence,
- * every step MAP_OK) stops holding is bracketed the same way, and the
- * continuation of that segment stops with the reason (stop, stop_detail).
+ * every step MAP_OK) stops holding is bracketed the same way (arclength
+ * bracket 1e-13); if that point is not yet within 1e-10 of the tangency
+ * (min_v or min_gap) the continuation steps on from it, up to 100 times,
+ * and the segment stops with the reason (stop, stop_detail) once no nearer
+ * point converges.  A flight's turning point reaching a wall is then
+ * located to ~1e-13; an impact velocity only down to what the map
+ * resolves (its wall tolerance and chatter thresholds, map.h: ~1e-7 ..
+ * 1e-5), so the event's bracket is widened to the linear extrapolation of
+ * min_v to 0 from an earlier point and says how far it is known.
  *
  * WINDOW.  A segment stops when the parameter reaches the target (the
  * last point is solved at the target exactly), or leaves the interval
