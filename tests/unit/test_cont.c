@@ -138,8 +138,12 @@ static int settle(const struct model_params *p, double v0, double tau0, int budg
         if (nh == 128 && k % 32 == 0) {
             int qq = cycle_detect(hist, nh, 40, 1e-11);
             if (qq > 0) {
+                /* detection may match after two turns first near a period
+                 * doubling (multiplier near -1); the refined cycle has the
+                 * least period */
+                struct cycle cy;
                 *x = hist[nh - 1];
-                *q = qq;
+                *q = cycle_refine(p, x, qq, &cy) == 0 ? cy.q : qq;
                 return 0;
             }
         }
