@@ -20,6 +20,13 @@ struct model_params {
 /* The paper's parameters: alpha 1.985, beta 0.1, gamma 0.1, r 0.95. */
 struct model_params model_paper_params(void);
 
+/* The default initial condition (s0, v0, tau0) of a trajectory: mid-gap on
+ * the section s0 = -0.5, moving towards the wall s = 0; at the paper's
+ * parameters it settles on attractor A. */
+#define MODEL_DEFAULT_S0 (-0.5)
+#define MODEL_DEFAULT_V0 0.5
+#define MODEL_DEFAULT_TAU0 1.0
+
 /* 0 if p is usable by the core (all finite, alpha >= 0, beta > 0, 0 < r < 1),
  * else -1 and *why (if non-NULL) points at a static description. */
 int model_params_check(const struct model_params *p, const char **why);

@@ -278,6 +278,9 @@ void ui_render(struct ui *u, struct canvas *c, int w, int h);
 /* A key: the focused view first, then the global keys.  Engine commands
  * end up in ui_get_state(u)->cmds (the caller sends and clears them). */
 enum ui_result ui_key(struct ui *u, int key);
+/* Drops the engine commands the keys queued, for a caller with no engine
+ * to send them to (rattle snapshot renders a replay). */
+void ui_drop_commands(struct ui *u);
 
 /* A mouse event at cell (x, y); press_x/press_y: where button 1 went down
  * (equal to x, y for a click). */

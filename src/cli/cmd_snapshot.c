@@ -207,7 +207,7 @@ int cli_snapshot_main(int argc, char **argv)
         return cli_bad(cmd, "bad parameters: %s", why ? why : "?");
 
     struct engine_view ev;
-    engine_view_init(&ev, cfg.ring_capacity > 0 ? cfg.ring_capacity : 1 << 16);
+    engine_view_init(&ev, engine_ring_capacity(&cfg));
     const char *err = 0;
     if (ui_feed_run(&cfg, (uint64_t)impacts, &ev, &err)) {
         engine_view_free(&ev);
@@ -221,7 +221,7 @@ int cli_snapshot_main(int argc, char **argv)
     for (const char *k = keys; k && *k;) { /* --keys: each one as the explorer gets it */
         int key = next_key(&k);
         ui_key(u, key);
-        ui_get_state(u)->ncmds = 0; /* no engine to send them to */
+        ui_drop_commands(u); /* no engine to send them to */
         ui_render(u, c, w, h);
     }
     ui_finish_jobs(u);

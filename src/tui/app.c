@@ -233,7 +233,7 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
         return 2;
     }
     struct engine_view ev;
-    engine_view_init(&ev, cfg->ring_capacity > 0 ? cfg->ring_capacity : 1 << 16);
+    engine_view_init(&ev, engine_ring_capacity(cfg));
 
     if (pipe(sig_pipe) == 0) {
         for (int i = 0; i < 2; i++) {

@@ -75,7 +75,7 @@ static double engine_ips(double *max_sync_ms, double *per_cpu)
         nanosleep(&frame, 0);
         engine_sync(e, &v);
     }
-    uint64_t n0 = v.total;
+    uint64_t n0 = v.status.total;
     double s0 = bench_now(), worst = 0, c0 = cpu_now();
     double s1 = s0;
     while (s1 - s0 < RUN_SECONDS) {
@@ -87,7 +87,7 @@ static double engine_ips(double *max_sync_ms, double *per_cpu)
             worst = b - a;
         s1 = b;
     }
-    uint64_t n1 = v.total;
+    uint64_t n1 = v.status.total;
     *per_cpu = (double)(n1 - n0) / (cpu_now() - c0);
     engine_view_free(&v);
     engine_destroy(e);

@@ -50,7 +50,7 @@ static double run(int hop_off, int grid, double *wall_rate)
     double t0 = bench_now();
     while (bench_now() - t0 < 120) {
         engine_sync(e, &v);
-        if (v.attr_ready && (grid <= 0 || v.basin_state == 2))
+        if (v.attr_ready && (grid <= 0 || v.status.basin_state == 2))
             break;
         nanosleep(&frame, 0);
     }
@@ -58,14 +58,14 @@ static double run(int hop_off, int grid, double *wall_rate)
     engine_send(e, &go);
     engine_barrier(e);
     engine_sync(e, &v);
-    uint64_t n0 = v.total;
+    uint64_t n0 = v.status.total;
     double c0 = cpu_now(), s0 = bench_now();
     while (bench_now() - s0 < RUN_SECONDS) {
         nanosleep(&frame, 0);
         engine_sync(e, &v);
     }
     double cpu = cpu_now() - c0;
-    uint64_t n = v.total - n0;
+    uint64_t n = v.status.total - n0;
     *wall_rate = (double)n / (bench_now() - s0);
     engine_view_free(&v);
     engine_destroy(e);

@@ -11,65 +11,13 @@
 
 #include "attr.h"
 #include "engine.h"
+#include "enginetest.h"
 #include "testlib.h"
-
-#define WAIT_TIMEOUT 120.0
-
-static double now_s(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
-static int send_cmd(struct engine *e, enum engine_cmd_kind k, double x0, double x1)
-{
-    struct engine_cmd c = {.kind = k, .x = {x0, x1, 0}};
-    return engine_send(e, &c);
-}
-
-static int wait_for(struct engine *e, struct engine_view *v,
-                    int (*pred)(const struct engine_view *, void *), void *arg)
-{
-    double t0 = now_s();
-    for (;;) {
-        engine_sync(e, v);
-        if (pred(v, arg))
-            return 1;
-        if (now_s() - t0 > WAIT_TIMEOUT)
-            return 0;
-        struct pollfd pf = {.fd = engine_wake_fd(e), .events = POLLIN};
-        poll(&pf, 1, 20);
-    }
-}
-
-static int n_at_least(const struct engine_view *v, void *arg)
-{
-    return v->n >= *(const uint64_t *)arg;
-}
 
 static int grid_ready(const struct engine_view *v, void *arg)
 {
     (void)arg;
-    return v->basin_state == 2;
-}
-
-static const struct engine_impact *at(const struct engine_view *v, int i)
-{
-    return &v->ring[(v->head + i) % v->cap];
-}
-
-/* Runs the engine flat out until its epoch has n impacts, then pauses. */
-static int run_until(struct engine *e, struct engine_view *v, uint64_t n)
-{
-    engine_barrier(e); /* the commands sent before are applied (and their epoch) */
-    engine_sync(e, v);
-    send_cmd(e, ENGINE_RESUME, 0, 0);
-    int ok = wait_for(e, v, n_at_least, &n);
-    send_cmd(e, ENGINE_PAUSE, 0, 0);
-    engine_barrier(e);
-    engine_sync(e, v);
-    return ok;
+    return v->status.basin_state == 2;
 }
 
 TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
@@ -87,68 +35,68 @@ TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
         return;
     struct engine_view v;
     engine_view_init(&v, 1 << 15);
-    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, -1, 0), -2);   /* bad rate */
-    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 1e-6, 1.5), -2); /* bad ceiling */
-    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, rate, ceil_), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_RAMP, -1, 0, 0, 0), -2);   /* bad rate */
+    CHECK_INT(et_send(e, ENGINE_SET_RAMP, 1e-6, 1.5, 0, 0), -2); /* bad ceiling */
+    CHECK_INT(et_send(e, ENGINE_SET_RAMP, rate, ceil_, 0, 0), 0);
     engine_barrier(e);
     engine_sync(e, &v);
-    CHECK(v.ramp_active);
-    CHECK_INT(v.ramp_starts, 1);
-    uint32_t ramp_epoch = v.epoch;
-    CHECK_INT(v.ramp_epoch, ramp_epoch);
-    CHECK(run_until(e, &v, 5000));
-    CHECK(v.ramp_active);
-    CHECK_INT(v.epoch, ramp_epoch); /* one epoch for the whole ramp */
+    CHECK(v.status.ramp_active);
+    CHECK_INT(v.status.ramp_starts, 1);
+    uint32_t ramp_epoch = v.status.epoch;
+    CHECK_INT(v.status.ramp_epoch, ramp_epoch);
+    CHECK(et_run_until(e, &v, 5000));
+    CHECK(v.status.ramp_active);
+    CHECK_INT(v.status.epoch, ramp_epoch); /* one epoch for the whole ramp */
     int first = -1, checked = 0, bad = 0;
     double prev = 0;
     for (int i = 0; i < v.count; i++) {
-        const struct engine_impact *im = at(&v, i);
+        const struct engine_impact *im = et_at(&v, i);
         if (im->epoch != ramp_epoch)
             continue;
         if (first < 0)
             first = i;
         double want = 0.001 + rate * (double)im->n;
         if (im->sigma != want || !(im->sigma > prev) ||
-            !(fabs(im->alpha_eff / v.p.alpha - 1) <= im->sigma * (1 + 1e-12)))
+            !(fabs(im->alpha_eff / v.status.p.alpha - 1) <= im->sigma * (1 + 1e-12)))
             bad++;
         prev = im->sigma;
         checked++;
     }
     CHECK_MSG(checked >= 5000, "%d ramp impacts in the ring", checked);
     CHECK_INT(bad, 0);
-    CHECK_NEAR(v.sigma, 0.001 + rate * (double)v.n, 1e-15);
+    CHECK_NEAR(v.status.sigma, 0.001 + rate * (double)v.status.n, 1e-15);
     /* a manual sigma stops it and starts a new epoch */
-    CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.002, 0), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_SIGMA, 0.002, 0, 0, 0), 0);
     engine_barrier(e);
     engine_sync(e, &v);
-    CHECK(!v.ramp_active);
-    CHECK_INT(v.epoch, ramp_epoch + 1);
-    CHECK_NEAR(v.sigma, 0.002, 0);
-    CHECK(run_until(e, &v, 200));
-    CHECK_NEAR(at(&v, v.count - 1)->sigma, 0.002, 0);
-    CHECK_NEAR(v.sigma, 0.002, 0);
+    CHECK(!v.status.ramp_active);
+    CHECK_INT(v.status.epoch, ramp_epoch + 1);
+    CHECK_NEAR(v.status.sigma, 0.002, 0);
+    CHECK(et_run_until(e, &v, 200));
+    CHECK_NEAR(et_at(&v, v.count - 1)->sigma, 0.002, 0);
+    CHECK_NEAR(v.status.sigma, 0.002, 0);
     /* a ramp to a ceiling ends there and stays */
-    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 1e-4, 0.01), 0);
-    CHECK(run_until(e, &v, 1000)); /* 80 impacts reach 0.01 */
-    CHECK(!v.ramp_active);
-    CHECK_NEAR(v.sigma, 0.01, 0);
-    CHECK_NEAR(at(&v, v.count - 1)->sigma, 0.01, 0);
-    CHECK_INT(v.ramp_starts, 2);
+    CHECK_INT(et_send(e, ENGINE_SET_RAMP, 1e-4, 0.01, 0, 0), 0);
+    CHECK(et_run_until(e, &v, 1000)); /* 80 impacts reach 0.01 */
+    CHECK(!v.status.ramp_active);
+    CHECK_NEAR(v.status.sigma, 0.01, 0);
+    CHECK_NEAR(et_at(&v, v.count - 1)->sigma, 0.01, 0);
+    CHECK_INT(v.status.ramp_starts, 2);
     /* a second press (rate 0) stops it where it is, same epoch */
-    CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.001, 0), 0);
-    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 1e-6, 0), 0);
-    CHECK(run_until(e, &v, 300));
-    uint32_t ep = v.epoch;
-    double s_stop = v.sigma;
-    CHECK_INT(send_cmd(e, ENGINE_SET_RAMP, 0, 0), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_SIGMA, 0.001, 0, 0, 0), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_RAMP, 1e-6, 0, 0, 0), 0);
+    CHECK(et_run_until(e, &v, 300));
+    uint32_t ep = v.status.epoch;
+    double s_stop = v.status.sigma;
+    CHECK_INT(et_send(e, ENGINE_SET_RAMP, 0, 0, 0, 0), 0);
     engine_barrier(e);
     engine_sync(e, &v);
-    CHECK(!v.ramp_active);
-    CHECK_INT(v.epoch, ep);
-    CHECK_NEAR(v.sigma, s_stop, 0);
+    CHECK(!v.status.ramp_active);
+    CHECK_INT(v.status.epoch, ep);
+    CHECK_NEAR(v.status.sigma, s_stop, 0);
     CHECK(s_stop > 0.001);
-    CHECK(run_until(e, &v, 600));
-    CHECK_NEAR(at(&v, v.count - 1)->sigma, s_stop, 0);
+    CHECK(et_run_until(e, &v, 600));
+    CHECK_NEAR(et_at(&v, v.count - 1)->sigma, s_stop, 0);
     engine_view_free(&v);
     engine_destroy(e);
 }
@@ -169,22 +117,22 @@ TEST(engine_basin_labels_agree_with_classification)
         return;
     struct engine_view v;
     engine_view_init(&v, 1 << 14);
-    CHECK(wait_for(e, &v, grid_ready, 0));
+    CHECK(et_wait_for(e, &v, grid_ready, 0));
     CHECK(v.attr_ready);
-    CHECK_INT(v.basin_grid, 48);
-    CHECK(v.basin_done == v.basin_total && v.basin_total == 2 * 48 * 48);
+    CHECK_INT(v.status.basin_grid, 48);
+    CHECK(v.status.basin_done == v.status.basin_total && v.status.basin_total == 2 * 48 * 48);
     /* a fresh epoch after the grid is in: every impact has a grid label */
-    CHECK_INT(send_cmd(e, ENGINE_SET_SPEED, ENGINE_SPEED_MAX, 0), 0);
-    CHECK_INT(send_cmd(e, ENGINE_SET_SIGMA, 0.01, 0), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_SPEED, ENGINE_SPEED_MAX, 0, 0, 0), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_SIGMA, 0.01, 0, 0, 0), 0);
     /* and a restart from a fixed initial condition, so the impacts sampled
      * do not depend on how far the orbit ran while the grid was filled */
     struct engine_cmd ic = {.kind = ENGINE_SET_IC, .x = {-0.5, 0.3, 2.0}};
     CHECK_INT(engine_send(e, &ic), 0);
-    CHECK(run_until(e, &v, 3000));
+    CHECK(et_run_until(e, &v, 3000));
     int confident = 0, agree = 0, uncertain = 0, unknown = 0, checked = 0, res_bad = 0;
     for (int i = 0; i < v.count; i++) {
-        const struct engine_impact *im = at(&v, i);
-        if (im->epoch != v.epoch)
+        const struct engine_impact *im = et_at(&v, i);
+        if (im->epoch != v.status.epoch)
             continue;
         if (!(im->residence == -1 || (im->residence >= 0 && im->residence < v.attrs.n)))
             res_bad++;
@@ -228,13 +176,13 @@ TEST(engine_hop_off_and_no_grid_leave_labels_unknown)
         return;
     struct engine_view v;
     engine_view_init(&v, 4096);
-    CHECK(run_until(e, &v, 2000));
+    CHECK(et_run_until(e, &v, 2000));
     int bad = 0;
     for (int i = 0; i < v.count; i++)
-        if (at(&v, i)->basin != ENGINE_BASIN_UNKNOWN || at(&v, i)->residence != ENGINE_LABEL_UNKNOWN)
+        if (et_at(&v, i)->basin != ENGINE_BASIN_UNKNOWN || et_at(&v, i)->residence != ENGINE_LABEL_UNKNOWN)
             bad++;
     CHECK_INT(bad, 0);
-    CHECK_INT(v.basin_state, 0);
+    CHECK_INT(v.status.basin_state, 0);
     engine_view_free(&v);
     engine_destroy(e);
     c.hop_off = 0;
@@ -243,39 +191,43 @@ TEST(engine_hop_off_and_no_grid_leave_labels_unknown)
     CHECK(engine_create(&c, &err) == 0 && err != 0);
 }
 
+/* Progress was reported: with one fill thread that thread is now held in
+ * the report of a paused engine (engine.h "BASIN LABEL"). */
+static int grid_reported(const struct engine_view *v, void *arg)
+{
+    (void)arg;
+    return v->status.basin_done > 0;
+}
+
 TEST(engine_pause_also_holds_the_basin_grid_fill)
 {
-    /* a paused explorer must cost no CPU: the background grid waits too */
+    /* a paused explorer must cost no CPU: the background grid waits too.
+     * Paused from the start with one fill thread, the fill stops at its
+     * first progress report for good, however long it took to get there. */
     struct engine_config c;
     engine_default_config(&c);
     c.paused = 1;
     c.basin_grid = 64;
     c.basin_threads = 1;
-    struct engine *e = engine_create(&c, 0);
-    CHECK(e != 0);
-    if (!e)
-        return;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 1024);
-    /* wait for the attractors (found whatever the pause), then give a batch
-     * in flight time to finish */
-    for (int i = 0; i < 400 && !v.attr_ready; i++) {
-        struct timespec ts = {0, 10 * 1000 * 1000};
-        nanosleep(&ts, 0);
+    REQUIRE(et_wait_for(e, &v, et_attrs_ready, 0));
+    uint64_t before = 0;
+    for (double t0 = et_now(); before == 0 && et_now() - t0 < ET_WAIT_TIMEOUT; et_sleep_ms(20)) {
+        engine_barrier(e); /* a paused engine publishes the progress on a barrier */
         engine_sync(e, &v);
+        before = v.status.basin_done;
     }
-    CHECK(v.attr_ready);
-    struct timespec ts = {0, 300 * 1000 * 1000};
-    nanosleep(&ts, 0);
+    REQUIRE(grid_reported(&v, 0));
+    et_sleep_ms(300); /* time for a fill that does not hold to show it */
     engine_barrier(e);
     engine_sync(e, &v);
-    uint64_t before = v.basin_done;
-    nanosleep(&ts, 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
-    CHECK_MSG(v.basin_done == before, "grid advanced while paused: %llu -> %llu",
-              (unsigned long long)before, (unsigned long long)v.basin_done);
-    CHECK(v.basin_done < v.basin_total);
+    CHECK_MSG(v.status.basin_done == before, "grid advanced while paused: %llu -> %llu",
+              (unsigned long long)before, (unsigned long long)v.status.basin_done);
+    CHECK(v.status.basin_done < v.status.basin_total);
+    CHECK_INT(v.status.n, 0);
     engine_view_free(&v);
     engine_destroy(e);
 }

@@ -7,6 +7,8 @@
  * "unit: N passed, N failed" counting test CASES (a case fails if any of its
  * checks fails).  Checks never abort the case: every failed check is printed
  * with file, line and the values involved, so one run shows all breakage.
+ * A REQUIRE is a precondition of what follows (a pointer, a count to index
+ * with): when it fails, the case ends there.
  */
 #ifndef RATTLE_TESTLIB_H
 #define RATTLE_TESTLIB_H
@@ -34,6 +36,17 @@ int test_case_failures(void);
 
 #define CHECK(cond)                                                         \
     ((cond) ? 1 : test_fail(__FILE__, __LINE__, "CHECK(%s)", #cond))
+
+/* Fails and ENDS the running case (returns from the function it is in, so
+ * use it in the TEST body) when cond is false.  What the case allocated is
+ * not freed then: the case has failed anyway. */
+#define REQUIRE(cond)                                                       \
+    do {                                                                    \
+        if (!(cond)) {                                                      \
+            test_fail(__FILE__, __LINE__, "REQUIRE(%s)", #cond);            \
+            return;                                                         \
+        }                                                                   \
+    } while (0)
 
 #define CHECK_MSG(cond, ...)                                                \
     ((cond) ? 1 : test_fail(__FILE__, __LINE__, __VA_ARGS__))
