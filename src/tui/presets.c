@@ -168,7 +168,7 @@ static void ramp_start(struct ui_state *st, const struct engine_view *ev)
     send_x(st, ENGINE_SET_RAMP, rate, ceil_, 0);
     st->ramp_on = 1;
     st->ramp_sent++;
-    double from = ev ? ev->sigma : st->want.sigma;
+    double from = ev ? ev->status.sigma : st->want.sigma;
     if (from >= ceil_)
         ui_state_message(st, 1, "sigma ramp: sigma %.4g is already at the ceiling %.4g (:ramp RATE CEIL)",
                          from, ceil_);
@@ -182,7 +182,7 @@ static void ramp_stop(struct ui_state *st, const struct engine_view *ev)
     send_x(st, ENGINE_SET_RAMP, 0, 0, 0);
     st->ramp_on = 0;
     if (ev)
-        ui_state_message(st, 0, "sigma ramp stopped at sigma %.4g", ev->sigma);
+        ui_state_message(st, 0, "sigma ramp stopped at sigma %.4g", ev->status.sigma);
     else
         ui_state_message(st, 0, "sigma ramp stopped");
 }
@@ -193,12 +193,12 @@ enum ui_result ui_presets_key(struct ui_state *st, const struct engine_view *ev,
         return UI_PASS;
     /* the engine has seen every ramp start and none runs: the ramp ended
      * (ceiling, a manual sigma, a new epoch) */
-    if (st->ramp_on && ev && ev->ramp_starts >= st->ramp_sent && !ev->ramp_active)
+    if (st->ramp_on && ev && ev->status.ramp_starts >= st->ramp_sent && !ev->status.ramp_active)
         st->ramp_on = 0;
     /* sigma nudges during or after a ramp start from the ramp's sigma */
-    if ((key == '+' || key == '=' || key == '-') && ev && ev->ramp_starts > 0 &&
-        ev->ramp_epoch == ev->epoch)
-        st->want.sigma = ev->sigma;
+    if ((key == '+' || key == '=' || key == '-') && ev && ev->status.ramp_starts > 0 &&
+        ev->status.ramp_epoch == ev->status.epoch)
+        st->want.sigma = ev->status.sigma;
     if (st->caption) {
         st->caption = 0;
         st->message[0] = '\0';
@@ -227,7 +227,7 @@ enum ui_result ui_presets_key(struct ui_state *st, const struct engine_view *ev,
         tour_step(st);
         return UI_RELAYOUT;
     case UI_RAMP_KEY:
-        if (st->ramp_on || (ev && ev->ramp_active))
+        if (st->ramp_on || (ev && ev->status.ramp_active))
             ramp_stop(st, ev);
         else
             ramp_start(st, ev);

@@ -116,39 +116,39 @@ int ui_status_format(const struct engine_view *ev, const struct ui_state *st, in
     int n = 0;
     char a[32], b[32], g[32], r[32], s[32], l1[32], l2[32], ips[32], spd[32];
     int ascii = st ? st->ascii : 0;
-    num(a, sizeof a, ev->p.alpha);
-    num(b, sizeof b, ev->p.beta);
-    num(g, sizeof g, ev->p.gamma);
-    num(r, sizeof r, ev->p.r);
-    num(s, sizeof s, ev->sigma);
-    lyapnum(l1, sizeof l1, ev->lyap[0]);
-    lyapnum(l2, sizeof l2, ev->lyap[1]);
-    rate(ips, sizeof ips, ev->ips);
-    ui_speed_format(ev->speed, spd, sizeof spd);
+    num(a, sizeof a, ev->status.p.alpha);
+    num(b, sizeof b, ev->status.p.beta);
+    num(g, sizeof g, ev->status.p.gamma);
+    num(r, sizeof r, ev->status.p.r);
+    num(s, sizeof s, ev->status.sigma);
+    lyapnum(l1, sizeof l1, ev->status.lyap[0]);
+    lyapnum(l2, sizeof l2, ev->status.lyap[1]);
+    rate(ips, sizeof ips, ev->status.ips);
+    ui_speed_format(ev->status.speed, spd, sizeof spd);
 
     add(f, &n, 0, ascii ? "alpha=%s" : "α=%s", a);
     add(f, &n, 5, ascii ? "beta=%s" : "β=%s", b);
     add(f, &n, 5, ascii ? "gamma=%s" : "γ=%s", g);
     add(f, &n, 5, "r=%s", r);
     add(f, &n, 0, ascii ? "sigma=%s" : "σ=%s", s);
-    if (ev->ramp_active) /* the sigma ramp (issue 5, engine.h "SIGMA RAMP") */
-        add(f, &n, 0, ascii ? "RAMP->%g(+%.2g/impact)" : "RAMP→%g(+%.2g/impact)", ev->ramp_ceiling,
-            ev->ramp_rate);
-    add(f, &n, 4, "seed=%llu", (unsigned long long)ev->seed);
-    add(f, &n, 0, "n=%llu", (unsigned long long)ev->n);
+    if (ev->status.ramp_active) /* the sigma ramp (issue 5, engine.h "SIGMA RAMP") */
+        add(f, &n, 0, ascii ? "RAMP->%g(+%.2g/impact)" : "RAMP→%g(+%.2g/impact)", ev->status.ramp_ceiling,
+            ev->status.ramp_rate);
+    add(f, &n, 4, "seed=%llu", (unsigned long long)ev->status.seed);
+    add(f, &n, 0, "n=%llu", (unsigned long long)ev->status.n);
     add(f, &n, 3, "%s/s", ips);
-    add(f, &n, 1, "label=%s", ui_label_name(ev, ev->count > 0 ? ev->current_label
+    add(f, &n, 1, "label=%s", ui_label_name(ev, ev->count > 0 ? ev->status.current_label
                                                               : ENGINE_LABEL_UNKNOWN));
     add(f, &n, 2, ascii ? "l1=%s" : "λ1=%s", l1);
     add(f, &n, 2, ascii ? "l2=%s" : "λ2=%s", l2);
-    add(f, &n, 4, "stick=%llu", (unsigned long long)ev->stick_count);
-    add(f, &n, 3, "epoch=%u", (unsigned)ev->epoch);
-    if (ev->paused)
+    add(f, &n, 4, "stick=%llu", (unsigned long long)ev->status.stick_count);
+    add(f, &n, 3, "epoch=%u", (unsigned)ev->status.epoch);
+    if (ev->status.paused)
         add(f, &n, 0, "PAUSED");
     else
         add(f, &n, 1, "speed=%s", spd);
-    if (ev->status >= 2) /* stuck forever, stalled, bad input: the orbit ended */
-        add(f, &n, 0, "%s", ev->status == 2 ? "STUCK" : "ENDED");
+    if (ev->status.map_status >= 2) /* stuck forever, stalled, bad input: the orbit ended */
+        add(f, &n, 0, "%s", ev->status.map_status == 2 ? "STUCK" : "ENDED");
 
     if (w < 1)
         w = 1;

@@ -19,7 +19,7 @@ int ui_epoch_first(const struct engine_view *ev)
     int lo = 0, hi = ev->count;
     while (lo < hi) {
         int mid = lo + (hi - lo) / 2;
-        if (ui_ring_at(ev, mid)->epoch < ev->epoch)
+        if (ui_ring_at(ev, mid)->epoch < ev->status.epoch)
             lo = mid + 1;
         else
             hi = mid;

@@ -152,7 +152,7 @@ BENCH(tui_basins_crossings)
     long long crossings = 0;
     double a = bench_now();
     for (int k = 0; k < ev.count; k++)
-        crossings += ui_cross_impact(&ev.p, ui_ring_at(&ev, k), -0.5, out, 16);
+        crossings += ui_cross_impact(&ev.status.p, ui_ring_at(&ev, k), -0.5, out, 16);
     double dt = bench_now() - a;
     char note[96];
     snprintf(note, sizeof note, "%.2f crossings per flight, %d flights", (double)crossings / ev.count,

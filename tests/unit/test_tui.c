@@ -261,16 +261,16 @@ static struct engine_view sample_view(void)
 {
     struct engine_view ev;
     engine_view_init(&ev, 16);
-    ev.p = model_paper_params();
-    ev.sigma = 0.008;
-    ev.seed = 7;
-    ev.n = 123456;
-    ev.ips = 1.5e6;
-    ev.lyap[0] = -0.114;
-    ev.lyap[1] = -0.1145;
-    ev.epoch = 3;
-    ev.stick_count = 2;
-    ev.paused = 1;
+    ev.status.p = model_paper_params();
+    ev.status.sigma = 0.008;
+    ev.status.seed = 7;
+    ev.status.n = 123456;
+    ev.status.ips = 1.5e6;
+    ev.status.lyap[0] = -0.114;
+    ev.status.lyap[1] = -0.1145;
+    ev.status.epoch = 3;
+    ev.status.stick_count = 2;
+    ev.status.paused = 1;
     return ev;
 }
 

@@ -214,7 +214,7 @@ TEST(tui_cross_impacts_of_a_real_orbit)
         if (im->n <= 1 || (im->launch_s != 0 && im->launch_s != -1))
             continue;
         struct ui_crossing c[16];
-        int n = ui_cross_impact(&ev.p, im, -0.5, c, 16);
+        int n = ui_cross_impact(&ev.status.p, im, -0.5, c, 16);
         int want_odd = (int)im->launch_s != im->wall;
         if ((n % 2 == 1) != want_odd && bad_parity++ < 5)
             test_fail(__FILE__, __LINE__, "impact %llu: %d crossings from wall %g to wall %d",
@@ -224,7 +224,7 @@ TEST(tui_cross_impacts_of_a_real_orbit)
             CHECK(c[k].tau_mod >= 0 && c[k].tau_mod < MODEL_TWO_PI);
             /* the state there lies on the section: redo the flight */
             struct flight f;
-            flight_init(&f, im->alpha_eff, ev.p.beta, ev.p.gamma, im->launch_phase, im->launch_s,
+            flight_init(&f, im->alpha_eff, ev.status.p.beta, ev.status.p.gamma, im->launch_phase, im->launch_s,
                         im->launch_v);
             double t = fmod(c[k].tau_mod - im->launch_phase + 4 * MODEL_TWO_PI, MODEL_TWO_PI);
             /* t is known mod 2 pi: try the first few periods */
@@ -506,14 +506,14 @@ TEST(tui_basins_view_job_draws_while_running)
     engine_default_config(&cfg);
     struct engine_view ev;
     engine_view_init(&ev, 16);
-    ev.p = cfg.p;
-    ev.s0 = -0.5;
-    ev.v0 = 0.5;
-    ev.tau0 = 1;
+    ev.status.p = cfg.p;
+    ev.status.s0 = -0.5;
+    ev.status.v0 = 0.5;
+    ev.status.tau0 = 1;
     struct attr_config ac = attr_default_config();
     ac.samples = 40;
     ac.max_impacts = 3000;
-    CHECK_INT(attr_find(&ev.p, &ac, &ev.attrs), 0);
+    CHECK_INT(attr_find(&ev.status.p, &ac, &ev.attrs), 0);
     ev.attr_ready = 1;
     ev.attr_generation = 1;
     struct ui_options uo;

@@ -275,7 +275,7 @@ static void start_job(struct view_ctx *ctx, struct bs_state *s, const struct bas
                          spec->height);
         return;
     }
-    s->jp = ev->p;
+    s->jp = ev->status.p;
     s->attr_gen = ev->attr_generation;
     s->chaotic = ev->attrs.chaotic_index;
     s->nattr = ev->attrs.n < ATTR_MAX ? ev->attrs.n : ATTR_MAX;
@@ -309,9 +309,9 @@ static void cross_push(struct bs_state *s, const struct ui_crossing *c)
 static void cross_update(struct view_ctx *ctx, struct bs_state *s)
 {
     const struct engine_view *ev = ctx->ev;
-    if (!s->cvalid || ev->epoch != s->cepoch) {
+    if (!s->cvalid || ev->status.epoch != s->cepoch) {
         cross_clear(s);
-        s->cepoch = ev->epoch;
+        s->cepoch = ev->status.epoch;
         s->clast_n = 0;
         s->cvalid = 1;
     }
@@ -327,7 +327,7 @@ static void cross_update(struct view_ctx *ctx, struct bs_state *s)
         if (im->n <= s->clast_n)
             continue;
         struct ui_crossing c[8];
-        int n = ui_cross_impact(&ev->p, im, s->s_sec, c, 8);
+        int n = ui_cross_impact(&ev->status.p, im, s->s_sec, c, 8);
         for (int i = 0; i < n; i++)
             cross_push(s, &c[i]);
         s->clast_n = im->n;
@@ -472,16 +472,16 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     const struct ui_theme *th = ctx->theme;
     s->last_draw = jobs_now();
     if (!s->s_set) {
-        s->s_sec = ev->s0 > -1 && ev->s0 < 0 ? ev->s0 : BS_S0_DEFAULT;
+        s->s_sec = ev->status.s0 > -1 && ev->status.s0 < 0 ? ev->status.s0 : BS_S0_DEFAULT;
         s->s_set = 1;
     }
     const struct ui_box *b = &s->stack[s->depth];
     /* the cursor follows the engine's initial condition when it changes */
-    if (ev->v0 != s->seen_v0 || ev->tau0 != s->seen_tau0) {
-        s->seen_v0 = ev->v0;
-        s->seen_tau0 = ev->tau0;
-        s->cv = ev->v0;
-        s->ct = fmod(ev->tau0, MODEL_TWO_PI);
+    if (ev->status.v0 != s->seen_v0 || ev->status.tau0 != s->seen_tau0) {
+        s->seen_v0 = ev->status.v0;
+        s->seen_tau0 = ev->status.tau0;
+        s->cv = ev->status.v0;
+        s->ct = fmod(ev->status.tau0, MODEL_TWO_PI);
         if (s->ct < 0)
             s->ct += MODEL_TWO_PI;
     }
@@ -508,8 +508,8 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     s->vspec = spec;
 
     /* the job: at these parameters, this attractor set, this grid */
-    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->p);
-    if (s->job && (!same_params(&s->jp, &ev->p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
+    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->status.p);
+    if (s->job && (!same_params(&s->jp, &ev->status.p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
         drop_job(s);
     if (attrs_ok && (!s->job || !same_spec(basin_job_spec(s->job), &spec)))
         start_job(ctx, s, &spec);
@@ -588,7 +588,7 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     }
     if (!attrs_ok && !s->job)
         snprintf(ctx->note, sizeof ctx->note, "finding the attractors at %s=%g ...",
-                 ui_txt(ctx, "α", "alpha"), ev->p.alpha);
+                 ui_txt(ctx, "α", "alpha"), ev->status.p.alpha);
     else if (s->editing)
         snprintf(ctx->note, sizeof ctx->note, "box: arrows move, + - size, Enter zoom, Esc");
     else if (side.w > 0)
@@ -603,7 +603,7 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     char line[96];
     int row = 0;
     snprintf(line, sizeof line, "s0=%g %s%.5g", s->s_sec, ui_txt(ctx, "α=", "alpha="),
-             s->job ? s->jp.alpha : ev->p.alpha);
+             s->job ? s->jp.alpha : ev->status.p.alpha);
     row = side_line(ctx, c, &side, row, line, th->title);
     for (int slot = 0; slot < BS_MAX_CODES; slot++) {
         if (!count[slot] && !(slot < s->nattr && s->job))
@@ -663,7 +663,7 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                                  CANVAS_COLOR_DEFAULT, 0) + 1;
         }
         row++;
-        snprintf(line, sizeof line, "epoch %u: %llu", (unsigned)ev->epoch,
+        snprintf(line, sizeof line, "epoch %u: %llu", (unsigned)ev->status.epoch,
                  (unsigned long long)s->ctotal);
         row = side_line(ctx, c, &side, row, line, th->epoch);
     }

@@ -94,7 +94,7 @@ static void start_job(struct view_ctx *ctx, struct bv_state *s, int columns)
     const struct box *b = &s->stack[s->depth];
     struct bif_config c;
     bif_default_config(&c);
-    c.p = ctx->ev->p;
+    c.p = ctx->ev->status.p;
     c.sigma = 0;
     c.alpha_lo = b->a0;
     c.alpha_hi = b->a1;
@@ -179,7 +179,7 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         want_cols = BV_MIN_COLUMNS;
     if (ax.map.area.w <= 0 || ax.map.area.h <= 0)
         return;
-    if (!s->job || params_differ(bif_config_of(s->job), &ev->p) ||
+    if (!s->job || params_differ(bif_config_of(s->job), &ev->status.p) ||
         (!bif_running(s->job) && want_cols > s->ncols * 3 / 2))
         start_job(ctx, s, want_cols);
     if (!s->job)
@@ -205,7 +205,7 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                 canvas_plot_point(s->plot, col->alpha, tau[k], color);
     }
     canvas_plot_render(s->plot, c);
-    canvas_vline(c, &ax.map, ev->p.alpha, ctx->theme->epoch, CANVAS_LINE_DASHED);
+    canvas_vline(c, &ax.map, ev->status.p.alpha, ctx->theme->epoch, CANVAS_LINE_DASHED);
     if (s->editing)
         draw_box(ctx, c, &ax.map, &s->edit);
     uint64_t done = bif_done_count(s->job);
@@ -294,7 +294,7 @@ static enum ui_result bv_key(struct view_ctx *ctx, int key)
     switch (key) {
     case 'x': {
         /* a box of half the size, centred on the current alpha */
-        double a = ctx->ev->p.alpha, w = (v->a1 - v->a0) / 4, h = (v->t1 - v->t0) / 4;
+        double a = ctx->ev->status.p.alpha, w = (v->a1 - v->a0) / 4, h = (v->t1 - v->t0) / 4;
         if (!(a > v->a0 && a < v->a1))
             a = 0.5 * (v->a0 + v->a1);
         double t = 0.5 * (v->t0 + v->t1);

@@ -90,17 +90,17 @@ static void histogram(struct view_ctx *ctx, struct canvas *c, struct canvas_rect
     int na = ev->attr_ready ? ev->attrs.n : 0;
     if (na > HOP_MAX_ATTR)
         na = HOP_MAX_ATTR;
-    if (na > ev->hop.nattr)
-        na = ev->hop.nattr;
+    if (na > ev->status.hop.nattr)
+        na = ev->status.hop.nattr;
     int bmax = 1;
     uint64_t cmax = 0;
     for (int a = 0; a < na; a++)
         for (int b = 0; b < HOP_HIST_BINS; b++)
-            if (ev->hop_hist[a][b]) {
+            if (ev->status.hop_hist[a][b]) {
                 if (b + 1 > bmax)
                     bmax = b + 1;
-                if (ev->hop_hist[a][b] > cmax)
-                    cmax = ev->hop_hist[a][b];
+                if (ev->status.hop_hist[a][b] > cmax)
+                    cmax = ev->status.hop_hist[a][b];
             }
     /* x: log2 of the residence time; bin b spans [b, b + 1) / per octave */
     double xhi = (double)(bmax + 1) / HOP_HIST_PER_OCTAVE;
@@ -119,10 +119,10 @@ static void histogram(struct view_ctx *ctx, struct canvas *c, struct canvas_rect
     double bw = 1.0 / HOP_HIST_PER_OCTAVE;
     for (int a = 0; a < na; a++)
         for (int b = 0; b < HOP_HIST_BINS; b++) {
-            if (!ev->hop_hist[a][b])
+            if (!ev->status.hop_hist[a][b])
                 continue;
             double x = b * bw + bw * (0.2 + 0.6 * a / (na > 1 ? na - 1 : 1));
-            canvas_plot_line(p, x, 0, x, (double)ev->hop_hist[a][b], res_color(ctx, a));
+            canvas_plot_line(p, x, 0, x, (double)ev->status.hop_hist[a][b], res_color(ctx, a));
         }
     canvas_plot_render(p, c);
     canvas_plot_free(p);
@@ -131,22 +131,22 @@ static void histogram(struct view_ctx *ctx, struct canvas *c, struct canvas_rect
 static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
 {
     const struct engine_view *ev = ctx->ev;
-    const struct hop_stats *st = &ev->hop;
+    const struct hop_stats *st = &ev->status.hop;
     char t[256];
     int dim = ctx->theme->dim, fg = ctx->theme->fg;
     canvas_clear_rect(c, &r);
     ctx->legend = 1;
-    if (!ev->hop_ready) {
+    if (!ev->status.hop_ready) {
         line(ctx, c, r, 0, ev->attr_ready ? "hop tracking off" :
                                "finding the attractors of these parameters ...", dim);
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u", (unsigned)ev->epoch);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u", (unsigned)ev->status.epoch);
         return;
     }
     int na = st->nattr < ev->attrs.n ? st->nattr : ev->attrs.n;
     const char *sg = ui_txt(ctx, "σ", "sigma");
-    snprintf(t, sizeof t, "%s=%.4g  rule: tol %.3g, K %d   impacts %llu (this epoch)%s", sg, ev->sigma,
+    snprintf(t, sizeof t, "%s=%.4g  rule: tol %.3g, K %d   impacts %llu (this epoch)%s", sg, ev->status.sigma,
              st->rule.tol, st->rule.confirm, (unsigned long long)st->impacts,
-             ev->ramp_active ? "  [ramp]" : "");
+             ev->status.ramp_active ? "  [ramp]" : "");
     line(ctx, c, r, 0, t, fg);
     if (st->hops > 0)
         snprintf(t, sizeof t, "hops %llu  returns %llu  hop rate %.3g per impact",
@@ -175,10 +175,10 @@ static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                               100 * st->time_fraction[a]);
     snprintf(t + k, sizeof t - k, "  transient %.1f%%", 100 * st->transient_fraction);
     line(ctx, c, r, 3, t, fg);
-    const char *basin = ev->basin_state == 2 ? "ready" : ev->basin_state == 1 ? "filling" : "off";
+    const char *basin = ev->status.basin_state == 2 ? "ready" : ev->status.basin_state == 1 ? "filling" : "off";
     char bp[48] = "";
-    if (ev->basin_state == 1 && ev->basin_total > 0)
-        snprintf(bp, sizeof bp, " %.0f%%", 100.0 * (double)ev->basin_done / (double)ev->basin_total);
+    if (ev->status.basin_state == 1 && ev->status.basin_total > 0)
+        snprintf(bp, sizeof bp, " %.0f%%", 100.0 * (double)ev->status.basin_done / (double)ev->status.basin_total);
     snprintf(t, sizeof t, "%s(noisy) %+.4f   on now: %s   basin grid %s%s",
              ui_txt(ctx, "λmax", "lmax"), st->lyapunov_max,
              st->current >= 0 ? att_name(ev, st->current) : "transient", basin, bp);
@@ -194,7 +194,7 @@ static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         struct canvas_rect h = {r.x, r.y + HV_TEXT_ROWS, r.w, r.h - HV_TEXT_ROWS};
         histogram(ctx, c, h);
     }
-    snprintf(ctx->note, sizeof ctx->note, "epoch %u, strip: last %d", (unsigned)ev->epoch,
+    snprintf(ctx->note, sizeof ctx->note, "epoch %u, strip: last %d", (unsigned)ev->status.epoch,
              ev->count - ui_epoch_first(ev));
 }
 

@@ -37,8 +37,8 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     const struct engine_view *ev = ctx->ev;
     int first = ui_epoch_first(ev);
     int n = ev->count - first;
-    if (s->epoch != ev->epoch) {
-        s->epoch = ev->epoch;
+    if (s->epoch != ev->status.epoch) {
+        s->epoch = ev->status.epoch;
         s->yr[0] = 1;
         s->yr[1] = -1;
     }
@@ -65,9 +65,9 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             hi = fmax(hi, sum);
         }
     }
-    if (isfinite(ev->identity)) {
-        lo = fmin(lo, ev->identity);
-        hi = fmax(hi, ev->identity);
+    if (isfinite(ev->status.identity)) {
+        lo = fmin(lo, ev->status.identity);
+        hi = fmax(hi, ev->status.identity);
     }
     if (isfinite(lo) && isfinite(hi))
         ui_range_track(s->yr, lo, hi);
@@ -106,8 +106,8 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         canvas_plot_render(p, c);
         canvas_plot_free(p);
     }
-    if (isfinite(ev->identity))
-        canvas_hline(c, &ax.map, ev->identity, ctx->theme->reference,
+    if (isfinite(ev->status.identity))
+        canvas_hline(c, &ax.map, ev->status.identity, ctx->theme->reference,
                      CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
     uint32_t mark = ctx->mode == CANVAS_BRAILLE ? 0x2500 : '-';
     struct canvas_legend_entry e[4] = {
@@ -118,13 +118,13 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     };
     if (ax.map.area.h >= 8 && ax.map.area.w >= 30)
         canvas_legend(c, &ax.map.area, e, 4, ctx->theme->dim);
-    double sum = ev->lyap[0] + ev->lyap[1];
-    if (isfinite(sum) && isfinite(ev->identity))
+    double sum = ev->status.lyap[0] + ev->status.lyap[1];
+    if (isfinite(sum) && isfinite(ev->status.identity))
         snprintf(ctx->note, sizeof ctx->note, "%s %.2e, epoch %u",
-                 ui_txt(ctx, "λ1+λ2 − identity", "l1+l2 - identity"), sum - ev->identity,
-                 (unsigned)ev->epoch);
+                 ui_txt(ctx, "λ1+λ2 − identity", "l1+l2 - identity"), sum - ev->status.identity,
+                 (unsigned)ev->status.epoch);
     else
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u", (unsigned)ev->epoch);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u", (unsigned)ev->status.epoch);
 }
 
 const struct ui_view_def ui_view_lyapunov = {

@@ -99,7 +99,7 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
 {
     const struct engine_view *ev = ctx->ev;
     drop_job(s);
-    double c = ev->sigma, lo = c / 4, hi = 4 * c;
+    double c = ev->status.sigma, lo = c / 4, hi = 4 * c;
     if (!(c > 0)) {
         lo = OV_LO;
         hi = OV_HI;
@@ -110,7 +110,7 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
         s->sigma[j] = lo * pow(hi / lo, (double)j / (OV_NSIGMA - 1));
     struct hopsweep_config cfg;
     hopsweep_default_config(&cfg);
-    cfg.p = ev->p;
+    cfg.p = ev->status.p;
     cfg.sigma = s->sigma;
     cfg.nsigma = OV_NSIGMA;
     cfg.seeds = OV_SEEDS;
@@ -118,10 +118,10 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
     cfg.lyapunov = 0;
     cfg.threads = ctx->threads;
     cfg.start = attr_by_label(&ev->attrs, "A") >= 0 ? "A" : NULL;
-    if (ev->label_tol > 0)
-        cfg.rule.tol = ev->label_tol;
+    if (ev->status.label_tol > 0)
+        cfg.rule.tol = ev->status.label_tol;
     char err[200];
-    s->p = ev->p;
+    s->p = ev->status.p;
     s->centre = c;
     s->hs = hopsweep_create(&cfg, &ev->attrs, err, sizeof err);
     if (!s->hs) {
@@ -189,9 +189,9 @@ static void marks(struct view_ctx *ctx, struct canvas *c, const struct canvas_ma
 {
     const struct engine_view *ev = ctx->ev;
     int cx, cy;
-    if (ev->sigma > 0) {
-        canvas_vline(c, m, log10(ev->sigma), ctx->theme->epoch, CANVAS_LINE_DASHED);
-        if (labels && canvas_map_cell(m, log10(ev->sigma), m->y1, &cx, &cy) &&
+    if (ev->status.sigma > 0) {
+        canvas_vline(c, m, log10(ev->status.sigma), ctx->theme->epoch, CANVAS_LINE_DASHED);
+        if (labels && canvas_map_cell(m, log10(ev->status.sigma), m->y1, &cx, &cy) &&
             cx + 4 < m->area.x + m->area.w)
             canvas_text(c, cx + 1, m->area.y, ui_txt(ctx, "σ now", "sigma now"), -1,
                         ctx->theme->epoch, CANVAS_COLOR_DEFAULT, 0);
@@ -214,8 +214,8 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                     ctx->theme->dim, CANVAS_COLOR_DEFAULT, 0);
         return;
     }
-    if (!s->hs ? !s->failed || params_differ(&s->p, &ev->p)
-               : params_differ(&s->p, &ev->p) || (!ev->ramp_active && recentre(s, ev->sigma)))
+    if (!s->hs ? !s->failed || params_differ(&s->p, &ev->status.p)
+               : params_differ(&s->p, &ev->status.p) || (!ev->status.ramp_active && recentre(s, ev->status.sigma)))
         start_job(ctx, s);
     if (!s->hs)
         return;

@@ -59,8 +59,8 @@ static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     int n = ev->count - first;
     if (n > s->flights)
         first = ev->count - s->flights, n = s->flights;
-    if (s->epoch != ev->epoch) {
-        s->epoch = ev->epoch;
+    if (s->epoch != ev->status.epoch) {
+        s->epoch = ev->status.epoch;
         s->vr[0] = 1;
         s->vr[1] = -1;
     }
@@ -77,7 +77,7 @@ static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     for (int i = 0; i < n; i++) {
         const struct engine_impact *im = ui_ring_at(ev, first + i);
         struct flight f;
-        flight_init(&f, im->alpha_eff, ev->p.beta, ev->p.gamma, im->launch_phase, im->launch_s,
+        flight_init(&f, im->alpha_eff, ev->status.p.beta, ev->status.p.gamma, im->launch_phase, im->launch_s,
                     im->launch_v);
         double T = free_time(im);
         for (int k = 1; k < PH_SAMPLES; k += 4) {
@@ -102,7 +102,7 @@ static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         const struct engine_impact *im = ui_ring_at(ev, first + i);
         int col = ui_label_color(ctx->theme, im->label, chaotic);
         struct flight f;
-        flight_init(&f, im->alpha_eff, ev->p.beta, ev->p.gamma, im->launch_phase, im->launch_s,
+        flight_init(&f, im->alpha_eff, ev->status.p.beta, ev->status.p.gamma, im->launch_phase, im->launch_s,
                     im->launch_v);
         double T = free_time(im);
         double ps = im->launch_s, pv = im->launch_v;
@@ -127,7 +127,7 @@ static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     canvas_vline(c, &ax.map, 0.0, ctx->theme->reference, CANVAS_LINE_UNDER);
     canvas_vline(c, &ax.map, -1.0, ctx->theme->reference, CANVAS_LINE_UNDER);
     ctx->legend = 1;
-    snprintf(ctx->note, sizeof ctx->note, "last %d flights, epoch %u", n, (unsigned)ev->epoch);
+    snprintf(ctx->note, sizeof ctx->note, "last %d flights, epoch %u", n, (unsigned)ev->status.epoch);
 }
 
 static enum ui_result ph_key(struct view_ctx *ctx, int key)

@@ -103,8 +103,8 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     const struct engine_view *ev = ctx->ev;
     int first = ui_epoch_first(ev);
     int n = ev->count - first;
-    if (s->epoch != ev->epoch) {
-        s->epoch = ev->epoch;
+    if (s->epoch != ev->status.epoch) {
+        s->epoch = ev->status.epoch;
         s->vr[0] = 1;
         s->vr[1] = -1;
     }
@@ -140,15 +140,15 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     else
         ui_density_points(ctx, c, &ax.map, s->xs, s->ys, n);
     if (from_hist)
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %llu impacts (binned)", (unsigned)ev->epoch,
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %llu impacts (binned)", (unsigned)ev->status.epoch,
                  (unsigned long long)(ev->hist_total + ev->hist_outside));
     else if (n == 0)
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u: no impacts yet", (unsigned)ev->epoch);
-    else if ((uint64_t)n < ev->n)
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u, newest %d of %llu", (unsigned)ev->epoch, n,
-                 (unsigned long long)ev->n);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u: no impacts yet", (unsigned)ev->status.epoch);
+    else if ((uint64_t)n < ev->status.n)
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, newest %d of %llu", (unsigned)ev->status.epoch, n,
+                 (unsigned long long)ev->status.n);
     else
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %d impacts", (unsigned)ev->epoch, n);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %d impacts", (unsigned)ev->status.epoch, n);
 }
 
 static enum ui_result sec_mouse(struct view_ctx *ctx, const struct ui_mouse *m)

@@ -48,7 +48,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     double xn = 0;
     if (count > 0) {
         const struct engine_impact *nw = ui_ring_at(ev, count - 1);
-        xn = nw->epoch == ev->epoch ? (double)nw->n : 0;
+        xn = nw->epoch == ev->status.epoch ? (double)nw->n : 0;
     }
     double x_old = xn - (count - 1);
     double x_hi = ceil((xn + 1) / step) * step;
@@ -63,7 +63,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             &ax);
     ctx->legend = 1;
     if (count == 0) {
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u: waiting for impacts", (unsigned)ev->epoch);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u: waiting for impacts", (unsigned)ev->status.epoch);
         return;
     }
     int i0 = (int)((double)(count - 1) - (xn - x_lo));
@@ -86,13 +86,13 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             prev_epoch = im->epoch;
         }
         int lab = im->residence != ENGINE_LABEL_UNKNOWN ? im->residence : im->label;
-        int col = im->epoch == ev->epoch ? ui_label_color(ctx->theme, lab, chaotic)
+        int col = im->epoch == ev->status.epoch ? ui_label_color(ctx->theme, lab, chaotic)
                                           : ctx->theme->dim;
         canvas_plot_point(p, x, im->tau_mod, col);
     }
-    if (prev_epoch != ev->epoch && nmarks < 8) { /* new epoch, no impact yet */
+    if (prev_epoch != ev->status.epoch && nmarks < 8) { /* new epoch, no impact yet */
         marks[nmarks] = xn + 0.5;
-        mark_epoch[nmarks++] = ev->epoch;
+        mark_epoch[nmarks++] = ev->status.epoch;
     }
     canvas_plot_render(p, c);
     canvas_plot_free(p);
@@ -108,7 +108,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         }
     }
     snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, colour: residence", s->window,
-             (unsigned)ev->epoch);
+             (unsigned)ev->status.epoch);
 }
 
 static enum ui_result ts_key(struct view_ctx *ctx, int key)

@@ -103,7 +103,7 @@ static void start_job(struct view_ctx *ctx, struct uv_state *s)
         ui_state_message(ctx->st, 1, "uncertainty: cannot start the job");
         return;
     }
-    s->jp = ev->p;
+    s->jp = ev->status.p;
     s->attr_gen = ev->attr_generation;
     s->yr[0] = 1;
     s->yr[1] = 0;
@@ -134,11 +134,11 @@ static void uv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     const struct ui_theme *th = ctx->theme;
     s->last_draw = jobs_now();
     if (!s->s_set) {
-        s->s0 = ev->s0 > -1 && ev->s0 < 0 ? ev->s0 : UV_S0_DEFAULT;
+        s->s0 = ev->status.s0 > -1 && ev->status.s0 < 0 ? ev->status.s0 : UV_S0_DEFAULT;
         s->s_set = 1;
     }
-    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->p);
-    if (s->job && (!same_params(&s->jp, &ev->p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
+    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->status.p);
+    if (s->job && (!same_params(&s->jp, &ev->status.p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
         drop_job(s);
     if (attrs_ok && !s->job)
         start_job(ctx, s);
