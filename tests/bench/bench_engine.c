@@ -42,7 +42,7 @@ static double headless_ips(int lyapunov, double *per_cpu)
 {
     struct model_params p = model_paper_params();
     struct orbit o;
-    orbit_init(&o, &p, 0, 1, 0, -0.5, 0.5, 1.0, lyapunov);
+    orbit_init(&o, &p, 0, 1, 0, MODEL_DEFAULT_S0, MODEL_DEFAULT_V0, MODEL_DEFAULT_TAU0, lyapunov);
     struct orbit_impact im;
     for (int i = 0; i < 20000; i++) /* onto the attractor */
         orbit_advance(&o, &im);
@@ -67,7 +67,7 @@ static double engine_ips(double *max_sync_ms, double *per_cpu)
     engine_default_config(&c);
     struct engine *e = engine_create(&c, 0);
     struct engine_view v;
-    engine_view_init(&v, 1 << 16);
+    engine_view_init(&v, ENGINE_RING_DEFAULT);
     struct timespec frame = {0, 16666667L};
     /* warm up onto the attractor (and let attr_find finish) */
     double t0 = bench_now();
@@ -128,7 +128,7 @@ static double idle_cpu(const struct engine_config *c)
 {
     struct engine *e = engine_create(c, 0);
     struct engine_view v;
-    engine_view_init(&v, 1 << 16);
+    engine_view_init(&v, ENGINE_RING_DEFAULT);
     engine_barrier(e);
     engine_sync(e, &v);
     struct timespec settle = {0, 200000000L};

@@ -1,11 +1,11 @@
 /* bench_engine_hop.c: the cost of live hop tracking and basin labels in
- * the engine (issue 5: target <= 20% of the engine's throughput).
+ * the engine (target: at most 5% of the engine's throughput).
  *
  *   engine_hop_cost   impacts per CPU-second of the engine thread's process
  *                     flat out at alpha 1.985, sigma 0.01 (the alternation
  *                     regime), synced at 60 Hz into a view as the UI does,
- *                     in three set-ups: hop_off (proximity labels only, as
- *                     before issue 5), hop tracking on without a basin grid,
+ *                     in three set-ups: hop_off (proximity labels
+ *                     only), hop tracking on without a basin grid,
  *                     and hop tracking + basin labels from a ready grid
  *                     (2 x 96 x 96 cells here, to keep the fill short: the
  *                     lookup costs the same at 256).  Interleaved rounds,
@@ -44,7 +44,7 @@ static double run(int hop_off, int grid, double *wall_rate)
     c.speed = 1;
     struct engine *e = engine_create(&c, 0);
     struct engine_view v;
-    engine_view_init(&v, 1 << 16);
+    engine_view_init(&v, ENGINE_RING_DEFAULT);
     struct timespec frame = {0, 16666667L};
     /* the attractors, and the grid if asked for, before measuring */
     double t0 = bench_now();
@@ -84,9 +84,9 @@ BENCH(engine_hop_cost)
            c = bench_median(both, ROUNDS);
     char note[160];
     bench_report("engine, no hop tracking (impacts per CPU-s)", a, "/s", "");
-    snprintf(note, sizeof note, "cost %.1f%% (target <= 20%%)", 100 * (1 - b / a));
+    snprintf(note, sizeof note, "cost %.1f%% (target <= 5%%)", 100 * (1 - b / a));
     bench_report("engine, hop tracking (impacts per CPU-s)", b, "/s", note);
-    snprintf(note, sizeof note, "cost %.1f%% (target <= 20%%)", 100 * (1 - c / a));
+    snprintf(note, sizeof note, "cost %.1f%% (target <= 5%%)", 100 * (1 - c / a));
     bench_report("engine, hop tracking + basin labels (per CPU-s)", c, "/s", note);
     double wa = bench_median(woff, ROUNDS), wb = bench_median(whop, ROUNDS),
            wc = bench_median(wboth, ROUNDS);

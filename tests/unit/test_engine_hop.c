@@ -1,8 +1,8 @@
-/* test_engine_hop.c: the engine's additions of issue 5 (engine.h "BASIN
- * LABEL PER IMPACT", "RESIDENCE PER IMPACT", "SIGMA RAMP").  Every case
- * name contains "engine" (they also run under ThreadSanitizer).  No timing
- * assertions: waits are for conditions with generous timeouts, and what is
- * checked is fixed per impact (the ramp is per impact, not per second). */
+/* test_engine_hop.c: the engine's basin labels, residences and sigma ramp
+ * (engine.h "BASIN LABEL", "HOP STATISTICS AND RESIDENCE", "SIGMA RAMP").
+ * Every case name contains "engine" (they also run under ThreadSanitizer).
+ * No timing assertions: waits are for conditions, and what is checked is
+ * fixed per impact (the ramp is per impact, not per second). */
 #include <math.h>
 #include <poll.h>
 #include <stdlib.h>
