@@ -2,8 +2,8 @@
  * (shared/DESIGN.md "The live engine and the screen").  Sources in
  * src/engine/: config.c (defaults and checks), loop.c (the thread, the
  * command queue, the barrier, pacing), publish.c (ring, histogram,
- * engine_sync), worker.c (the newest-request worker that finds the
- * attractors and fills the basin grid), step.c (engine_step, the only
+ * engine_sync), worker.c (the newest-request worker) and jobs.c (its two
+ * jobs: the attractors, the basin grid), step.c (engine_step, the only
  * per-impact path, also used by the TUI's replay).
  *
  * OWNERSHIP.  engine_create starts one thread that owns a trajectory
@@ -371,26 +371,15 @@ struct engine_traj {
  * epoch 0, attractors unknown.  Returns 0, or -1 if orbit_init refuses. */
 int engine_traj_init(struct engine_traj *t, const struct engine_config *cfg);
 
+/* The attractors of the current parameters (borrowed until the next call),
+ * or NULL when they are not known: sets the tolerance, restarts the hop
+ * tracker, forgets the basin grid. */
+void engine_traj_set_attrs(struct engine_traj *t, const struct attr_set *set);
+
 /* Runs one impact: fills *x and *bin (histogram cell, or ENGINE_BIN_OUTSIDE)
  * and returns 1; returns 0 (nothing filled, t->alive = 0) once the orbit
  * has ended. */
 int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin);
-
-/* A new epoch (see EPOCHS; ends any ramp). */
-void engine_traj_epoch(struct engine_traj *t);
-/* Restarts the orbit from t's seed and initial condition, in a new epoch. */
-void engine_traj_restart(struct engine_traj *t);
-/* The attractors of the current parameters (borrowed until the next call),
- * or NULL when they are not known: sets the tolerance, restarts the hop
- * tracker.  Also forgets the basin grid. */
-void engine_traj_set_attrs(struct engine_traj *t, const struct attr_set *set);
-/* The basin grid of the current attractors (borrowed), or NULL. */
-void engine_traj_set_grid(struct engine_traj *t, const struct hop_grid *g);
-/* Starts or stops a ramp (see SIGMA RAMP; arguments as ENGINE_SET_RAMP).
- * Returns 1 when it started an epoch. */
-int engine_traj_ramp(struct engine_traj *t, double rate, double ceiling);
-/* A new histogram range (vmin < vmax, both finite). */
-void engine_traj_hist_range(struct engine_traj *t, double vmin, double vmax);
 
 /* Fills the fields of s that the trajectory knows: all but total, paused,
  * speed, ips and the basin grid's. */

@@ -130,6 +130,17 @@ void engine_pub_attrs(struct engine_pub *p, const struct attr_set *set);
 
 /* ------------------------------------------------------------- step.c */
 
+/* A new epoch (see EPOCHS; ends any ramp). */
+void engine_traj_epoch(struct engine_traj *t);
+/* Restarts the orbit from t's seed and initial condition, in a new epoch. */
+void engine_traj_restart(struct engine_traj *t);
+/* The basin grid of the current attractors (borrowed), or NULL. */
+void engine_traj_set_grid(struct engine_traj *t, const struct hop_grid *g);
+/* Starts or stops a ramp (see SIGMA RAMP; arguments as ENGINE_SET_RAMP).
+ * Returns 1 when it started an epoch. */
+int engine_traj_ramp(struct engine_traj *t, double rate, double ceiling);
+/* A new histogram range (vmin < vmax, both finite). */
+void engine_traj_hist_range(struct engine_traj *t, double vmin, double vmax);
 /* engine_traj_status without the hop summary and histograms (hop_ready set). */
 void engine_status_base(const struct engine_traj *t, struct engine_status *s);
 /* Fills s->hop and s->hop_hist from tracker h when s->hop_ready, zeroes
