@@ -208,7 +208,7 @@ enum engine_cmd_kind {
     ENGINE_STEP,         /* pauses, then runs u impacts (u = 0: one) */
     ENGINE_SET_SPEED,    /* x[0] impacts per second, ENGINE_SPEED_MAX flat out */
     ENGINE_CLEAR,        /* empty the published ring and histogram */
-    ENGINE_QUIT          /* stops the thread (engine_destroy sends it) */
+    ENGINE_QUIT          /* stops the thread (engine_destroy still frees the engine) */
 };
 
 struct engine_cmd {
@@ -307,8 +307,8 @@ void engine_destroy(struct engine *e);
 /* Queues a command: 0, -1 when the queue is full, -2 for a value the engine
  * would refuse (not queued): alpha < 0, beta <= 0, r outside (0, 1), sigma
  * outside [0, 1), an ic with s0 outside [-1, 0], a negative speed, a ramp
- * rate outside [0, ENGINE_RAMP_RATE_MAX] or ceiling outside [0, 1), any
- * non-finite number, an unknown kind. */
+ * rate outside [0, ENGINE_RAMP_RATE_MAX] or ceiling outside [0, 1), a step
+ * count above 2^40, any non-finite number, an unknown kind. */
 int engine_send(struct engine *e, const struct engine_cmd *cmd);
 
 /* Queues a change of the histogram's v range to [vmin, vmax), in order with
