@@ -27,8 +27,6 @@
 /* Largest ENGINE_STEP count (more steps would be a run that ignores pause). */
 #define STEP_MAX (UINT64_C(1) << 40)
 
-double engine_now(void); /* CLOCK_MONOTONIC seconds */
-
 /* ---------------------------------------------------------- config.c */
 
 /* 1 if the engine would apply cmd (engine_send's -2 test). */

@@ -27,13 +27,6 @@
  * speeds it runs chunks rather than waking for every impact. */
 #define PACE_MIN_SLEEP 0.001
 
-double engine_now(void)
-{
-    struct timespec ts;
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static struct timespec abs_time(double t)
 {
     struct timespec ts;
@@ -66,7 +59,7 @@ void engine_publish(struct engine *e)
     engine_pub_publish(&e->pub, &s, &e->t.hop, e->stage, e->stage_bin, e->nstage);
     e->nstage = 0;
     e->dirty = 0;
-    e->last_pub = engine_now();
+    e->last_pub = jobs_now();
 }
 
 /* ------------------------------------------------------------- commands */
@@ -97,7 +90,7 @@ static void restart(struct engine *e)
 {
     engine_traj_restart(&e->t);
     empty_hist(e);
-    pace_restart(e, engine_now());
+    pace_restart(e, jobs_now());
 }
 
 static void set_param(struct engine *e, int kind, double x)
@@ -118,7 +111,7 @@ static void set_param(struct engine *e, int kind, double x)
 
 static void apply(struct engine *e, const struct qcmd *c)
 {
-    double t = engine_now();
+    double t = jobs_now();
     if (c->kind == CMD_HIST_RANGE) {
         engine_traj_hist_range(&e->t, c->x[0], c->x[1]);
         empty_hist(e);
@@ -298,7 +291,7 @@ static void idle(struct engine *e, double t, double wake)
 static void run_chunk(struct engine *e, int k)
 {
     int ran = run_impacts(e, k);
-    double t = engine_now();
+    double t = jobs_now();
     if (e->speed > ENGINE_SPEED_MAX && !e->steps_pending)
         e->pace_done += (uint64_t)ran;
     update_ips(e, t);
@@ -317,7 +310,7 @@ static void *engine_main(void *arg)
 {
     struct engine *e = arg;
     struct qcmd local[ENGINE_QUEUE_CAP];
-    e->ips_t0 = engine_now();
+    e->ips_t0 = jobs_now();
     engine_publish(e);
     pthread_mutex_lock(&e->qlock);
     while (!e->quit) {
@@ -341,7 +334,7 @@ static void *engine_main(void *arg)
             pthread_cond_broadcast(&e->bcond);
             continue;
         }
-        double t = engine_now(), wake;
+        double t = jobs_now(), wake;
         int k = budget(e, t, &wake);
         if (k == 0) {
             idle(e, t, wake);
@@ -405,7 +398,7 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
     if (!why) {
         e->paused = c.paused;
         e->speed = c.speed > 0 && c.speed < ENGINE_SPEED_MIN ? ENGINE_SPEED_MIN : c.speed;
-        pace_restart(e, engine_now());
+        pace_restart(e, jobs_now());
         if (engine_jobs_start(e) != 0 || jobs_spawn_quiet(&e->thread, engine_main, e) != 0)
             why = "cannot start the engine threads";
     }

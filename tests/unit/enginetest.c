@@ -42,11 +42,16 @@ int et_send(struct engine *e, enum engine_cmd_kind k, double x0, double x1, doub
 
 int et_send0(struct engine *e, enum engine_cmd_kind k) { return et_send(e, k, 0, 0, 0, 0); }
 
+void et_apply(struct engine *e, struct engine_view *v)
+{
+    engine_barrier(e);
+    engine_sync(e, v);
+}
+
 void et_steps(struct engine *e, struct engine_view *v, uint64_t n)
 {
     CHECK_INT(et_send(e, ENGINE_STEP, 0, 0, 0, n), 0);
-    engine_barrier(e);
-    engine_sync(e, v);
+    et_apply(e, v);
 }
 
 int et_wait_for(struct engine *e, struct engine_view *v, et_pred pred, void *arg)
@@ -81,13 +86,11 @@ int et_attrs_ready(const struct engine_view *v, void *arg)
 
 int et_run_until(struct engine *e, struct engine_view *v, uint64_t n)
 {
-    engine_barrier(e);
-    engine_sync(e, v);
+    et_apply(e, v);
     et_send0(e, ENGINE_RESUME);
     int ok = et_wait_for(e, v, et_n_at_least, &n);
     et_send0(e, ENGINE_PAUSE);
-    engine_barrier(e);
-    engine_sync(e, v);
+    et_apply(e, v);
     return ok;
 }
 

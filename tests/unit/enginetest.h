@@ -22,6 +22,9 @@ struct engine *et_start(const struct engine_config *c);
 int et_send(struct engine *e, enum engine_cmd_kind k, double x0, double x1, double x2,
             uint64_t u);
 int et_send0(struct engine *e, enum engine_cmd_kind k);
+/* Waits until the commands sent so far are applied and published
+ * (engine_barrier), then syncs v. */
+void et_apply(struct engine *e, struct engine_view *v);
 /* Exactly n impacts (ENGINE_STEP), applied and published: engine_barrier
  * and engine_sync into v. */
 void et_steps(struct engine *e, struct engine_view *v, uint64_t n);

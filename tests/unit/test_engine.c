@@ -58,8 +58,7 @@ TEST(engine_trajectory_matches_orbit_under_commands)
         et_sleep_ms(2);
     }
     CHECK_INT(et_send0(e, ENGINE_PAUSE), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(v.status.paused);
     CHECK_INT(v.status.epoch, 0);
     REQUIRE(v.status.n >= N);
@@ -104,15 +103,13 @@ TEST(engine_pause_stops_the_counter)
     struct engine_config c;
     et_base_config(&c);
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 1024);
     uint64_t want = 1000;
     CHECK(et_wait_for(e, &v, et_total_at_least, &want));
     CHECK_INT(et_send0(e, ENGINE_PAUSE), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     uint64_t n1 = v.status.total, g1 = v.generation;
     CHECK(v.status.paused);
     CHECK(v.status.ips == 0);
@@ -123,8 +120,7 @@ TEST(engine_pause_stops_the_counter)
     /* unrelated commands while paused do not advance it either */
     et_send(e, ENGINE_SET_SPEED, 100, 0, 0, 0);
     et_send0(e, ENGINE_CLEAR);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.total, n1);
     CHECK_INT(v.count, 0);
     /* toggle resumes */
@@ -143,23 +139,19 @@ TEST(engine_step_advances_exactly_one)
     et_base_config(&c);
     c.paused = 1;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 64);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.total, 0);
     CHECK_INT(et_send0(e, ENGINE_STEP), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.total, 1);
     CHECK_INT(v.status.n, 1);
     CHECK_INT(v.count, 1);
     for (int i = 0; i < 5; i++)
         CHECK_INT(et_send0(e, ENGINE_STEP), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.total, 6);
     CHECK_INT(v.count, 6);
     CHECK(v.status.paused);
@@ -168,13 +160,11 @@ TEST(engine_step_advances_exactly_one)
     uint64_t want = 200;
     CHECK(et_wait_for(e, &v, et_total_at_least, &want));
     CHECK_INT(et_send0(e, ENGINE_STEP), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     uint64_t n1 = v.status.total;
     CHECK(v.status.paused);
     CHECK_INT(et_send0(e, ENGINE_STEP), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.total, n1 + 1);
     engine_view_free(&v);
     engine_destroy(e);
@@ -186,8 +176,7 @@ TEST(engine_set_alpha_starts_an_epoch)
     et_base_config(&c);
     c.paused = 1;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 64);
     for (int i = 0; i < 4; i++)
@@ -195,8 +184,7 @@ TEST(engine_set_alpha_starts_an_epoch)
     CHECK_INT(et_send(e, ENGINE_SET_ALPHA, 1.95, 0, 0, 0), 0);
     for (int i = 0; i < 3; i++)
         et_send0(e, ENGINE_STEP);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.count, 7);
     CHECK_INT(v.status.epoch, 1);
     CHECK(v.status.p.alpha == 1.95);
@@ -230,8 +218,7 @@ TEST(engine_set_alpha_starts_an_epoch)
     CHECK_INT(et_send(e, ENGINE_SET_GAMMA, 0.09, 0, 0, 0), 0);
     CHECK_INT(et_send(e, ENGINE_SET_R, 0.9, 0, 0, 0), 0);
     et_send0(e, ENGINE_STEP);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.epoch, 5);
     CHECK(v.status.sigma == 0.05 && v.status.p.beta == 0.11 && v.status.p.gamma == 0.09 && v.status.p.r == 0.9);
     const struct engine_impact *last = et_at(&v, v.count - 1);
@@ -250,8 +237,7 @@ TEST(engine_reset_seed_and_ic_restart)
     c.paused = 1;
     c.sigma = 0.02;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 256);
     for (int i = 0; i < 30; i++)
@@ -259,8 +245,7 @@ TEST(engine_reset_seed_and_ic_restart)
     CHECK_INT(et_send0(e, ENGINE_RESET), 0);
     for (int i = 0; i < 10; i++)
         et_send0(e, ENGINE_STEP);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.epoch, 1);
     CHECK_INT(v.status.n, 10);
     CHECK_INT(v.count, 40);
@@ -282,8 +267,7 @@ TEST(engine_reset_seed_and_ic_restart)
     CHECK_INT(et_send(e, ENGINE_SET_IC, -0.25, 0.3, 2.0, 0), 0);
     for (int i = 0; i < 5; i++)
         et_send0(e, ENGINE_STEP);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.status.epoch, 3);
     CHECK_INT(v.status.seed, 777);
     CHECK(v.status.s0 == -0.25 && v.status.v0 == 0.3 && v.status.tau0 == 2.0);
@@ -357,8 +341,7 @@ TEST(engine_random_commands_while_syncing)
     c.attr_max_impacts = 1500;
     c.ring_capacity = 4096;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 1000);
     struct stream_arg a = {.e = e};
@@ -377,8 +360,7 @@ TEST(engine_random_commands_while_syncing)
             break;
     }
     pthread_join(t, 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(syncs > 0);
     CHECK(v.count >= 0 && v.count <= v.cap);
     CHECK(a.refused > 0);
@@ -404,8 +386,7 @@ TEST(engine_destroy_while_running_joins)
         c.attr_samples = 40;
         c.paused = round == 2;
         struct engine *e = et_start(&c);
-        if (!e)
-            return;
+        REQUIRE(e);
         struct engine_view v;
         engine_view_init(&v, 128);
         if (round == 0) {
@@ -424,8 +405,7 @@ TEST(engine_full_queue_returns_minus_one)
     struct engine_config c;
     et_base_config(&c);
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     engine_test_hold(e, 1);
     int ok = 0;
     for (int i = 0; i < ENGINE_QUEUE_CAP; i++)
@@ -458,8 +438,7 @@ TEST(engine_refuses_bad_values_and_config)
     et_base_config(&c);
     c.paused = 1;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     CHECK_INT(et_send(e, ENGINE_SET_ALPHA, -1, 0, 0, 0), -2);
     CHECK_INT(et_send(e, ENGINE_SET_BETA, 0, 0, 0, 0), -2);
     CHECK_INT(et_send(e, ENGINE_SET_R, 1, 0, 0, 0), -2);
@@ -487,8 +466,7 @@ TEST(engine_wake_fd_and_generation)
     et_base_config(&c);
     c.paused = 1;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 8);
     engine_barrier(e);
@@ -513,15 +491,13 @@ TEST(engine_small_view_keeps_the_newest)
     et_base_config(&c);
     c.ring_capacity = 500;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 10);
     uint64_t want = 5000;
     CHECK(et_wait_for(e, &v, et_total_at_least, &want));
     et_send0(e, ENGINE_PAUSE);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     /* 100 impacts between two syncs: the view keeps 10, misses 90 */
     uint64_t missed = v.missed;
     et_steps(e, &v, 100);
@@ -546,15 +522,13 @@ TEST(engine_histogram_lyapunov_and_identity)
     struct engine_config c;
     et_base_config(&c);
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 16);
     uint64_t want = 20000;
     CHECK(et_wait_for(e, &v, et_total_at_least, &want));
     et_send0(e, ENGINE_PAUSE);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     uint64_t sum = 0;
     uint32_t mx = 0;
     for (int i = 0; i < ENGINE_HIST_W * ENGINE_HIST_H; i++) {
@@ -574,24 +548,20 @@ TEST(engine_histogram_lyapunov_and_identity)
     /* a narrower range counts impacts outside it; clear empties all */
     CHECK_INT(engine_set_hist_range(e, -0.1, 0.1), 0);
     et_send0(e, ENGINE_STEP);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(v.hist_vmin == -0.1 && v.hist_vmax == 0.1);
     CHECK_INT(v.hist_total + v.hist_outside, 1);
     CHECK_INT(et_send0(e, ENGINE_CLEAR), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.count, 0);
     CHECK_INT(v.hist_total + v.hist_outside, 0);
     /* a new epoch empties the histogram and restarts the estimates */
     et_send(e, ENGINE_SET_ALPHA, 1.95, 0, 0, 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(isnan(v.status.lyap[0])); /* no Jacobian step counted yet */
     CHECK_INT(v.status.n, 0);
     et_send0(e, ENGINE_STEP);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_INT(v.hist_total + v.hist_outside, 1);
     CHECK(isfinite(v.status.lyap[0]));
     engine_view_free(&v);
@@ -616,8 +586,7 @@ TEST(engine_labels_from_the_attractor_worker)
     c.speed = 50000; /* paced: the worker gets the other core */
     c.attr_samples = 30;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 4096);
     CHECK(et_wait_for(e, &v, labelled, 0));
@@ -647,8 +616,7 @@ TEST(engine_labels_from_the_attractor_worker)
     /* a quick change of alpha and back: the stale set is dropped, the
      * labels end up those of alpha 1.985 again */
     et_send(e, ENGINE_SET_ALPHA, 1.95, 0, 0, 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(!v.attr_ready || v.attrs.p.alpha == 1.95);
     et_send(e, ENGINE_SET_ALPHA, 1.985, 0, 0, 0);
     double want = 1.985;
@@ -664,8 +632,7 @@ TEST(engine_paced_speed_runs)
     et_base_config(&c);
     c.speed = 300;
     struct engine *e = et_start(&c);
-    if (!e)
-        return;
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 64);
     uint64_t want = 30;
@@ -674,8 +641,7 @@ TEST(engine_paced_speed_runs)
     /* a slow crawl still applies commands at once */
     et_send(e, ENGINE_SET_SPEED, 2, 0, 0, 0);
     et_send0(e, ENGINE_PAUSE);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(v.status.paused && v.status.speed == 2);
     engine_view_free(&v);
     engine_destroy(e);

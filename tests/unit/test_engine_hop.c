@@ -29,17 +29,14 @@ TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
     c.sigma = 0.001;
     c.ring_capacity = 1 << 15;
     const double rate = 2e-6, ceil_ = 0.5;
-    struct engine *e = engine_create(&c, 0);
-    CHECK(e != 0);
-    if (!e)
-        return;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 1 << 15);
     CHECK_INT(et_send(e, ENGINE_SET_RAMP, -1, 0, 0, 0), -2);   /* bad rate */
     CHECK_INT(et_send(e, ENGINE_SET_RAMP, 1e-6, 1.5, 0, 0), -2); /* bad ceiling */
     CHECK_INT(et_send(e, ENGINE_SET_RAMP, rate, ceil_, 0, 0), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(v.status.ramp_active);
     CHECK_INT(v.status.ramp_starts, 1);
     uint32_t ramp_epoch = v.status.epoch;
@@ -67,8 +64,7 @@ TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
     CHECK_NEAR(v.status.sigma, 0.001 + rate * (double)v.status.n, 1e-15);
     /* a manual sigma stops it and starts a new epoch */
     CHECK_INT(et_send(e, ENGINE_SET_SIGMA, 0.002, 0, 0, 0), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(!v.status.ramp_active);
     CHECK_INT(v.status.epoch, ramp_epoch + 1);
     CHECK_NEAR(v.status.sigma, 0.002, 0);
@@ -89,8 +85,7 @@ TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
     uint32_t ep = v.status.epoch;
     double s_stop = v.status.sigma;
     CHECK_INT(et_send(e, ENGINE_SET_RAMP, 0, 0, 0, 0), 0);
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK(!v.status.ramp_active);
     CHECK_INT(v.status.epoch, ep);
     CHECK_NEAR(v.status.sigma, s_stop, 0);
@@ -111,10 +106,8 @@ TEST(engine_basin_labels_agree_with_classification)
     c.basin_grid = 48;   /* coarse, to keep the test short; confident cells only */
     c.basin_threads = 2;
     c.ring_capacity = 1 << 14;
-    struct engine *e = engine_create(&c, 0);
-    CHECK(e != 0);
-    if (!e)
-        return;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 1 << 14);
     CHECK(et_wait_for(e, &v, grid_ready, 0));
@@ -170,10 +163,8 @@ TEST(engine_hop_off_and_no_grid_leave_labels_unknown)
     c.paused = 1;
     c.hop_off = 1;
     c.sigma = 0.01;
-    struct engine *e = engine_create(&c, 0);
-    CHECK(e != 0);
-    if (!e)
-        return;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
     struct engine_view v;
     engine_view_init(&v, 4096);
     CHECK(et_run_until(e, &v, 2000));
@@ -222,8 +213,7 @@ TEST(engine_pause_also_holds_the_basin_grid_fill)
     }
     REQUIRE(grid_reported(&v, 0));
     et_sleep_ms(300); /* time for a fill that does not hold to show it */
-    engine_barrier(e);
-    engine_sync(e, &v);
+    et_apply(e, &v);
     CHECK_MSG(v.status.basin_done == before, "grid advanced while paused: %llu -> %llu",
               (unsigned long long)before, (unsigned long long)v.status.basin_done);
     CHECK(v.status.basin_done < v.status.basin_total);
