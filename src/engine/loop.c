@@ -44,7 +44,7 @@ static struct timespec abs_time(double t)
 
 void engine_publish(struct engine *e)
 {
-    struct engine_status s;
+    struct engine_status s = {0}; /* (hop and hop_hist are made at sync) */
     engine_status_base(&e->t, &s);
     s.total = e->total;
     s.paused = e->paused;

@@ -16,6 +16,7 @@
 #include "hop.h"
 #include "orbit.h"
 #include "testlib.h"
+#include "tui_feed.h"
 
 /* ------------------------------------------------------------------ */
 
@@ -707,6 +708,78 @@ TEST(engine_hop_statistics_with_noise)
     reference_hops(&ref, &v, 50, &want);
     CHECK_INT(v.status.hop.hops, want.hops);
     CHECK_INT(v.status.hop.current, want.current);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
+
+static int same_impact(const struct engine_impact *a, const struct engine_impact *b)
+{
+    return a->n == b->n && a->epoch == b->epoch && a->wall == b->wall && a->stuck == b->stuck &&
+           a->label == b->label && a->basin == b->basin && a->residence == b->residence &&
+           a->tau_mod == b->tau_mod && a->v == b->v && a->alpha_eff == b->alpha_eff &&
+           a->sigma == b->sigma && a->launch_phase == b->launch_phase &&
+           a->launch_s == b->launch_s && a->launch_v == b->launch_v && a->delta == b->delta &&
+           !memcmp(a->lyap, b->lyap, sizeof a->lyap);
+}
+
+/* Field by field (the structs have padding). */
+static int same_hops(const struct hop_stats *a, const struct hop_stats *b)
+{
+#define SAME(f) (!memcmp(&a->f, &b->f, sizeof a->f))
+    return SAME(rule.tol) && SAME(rule.confirm) && SAME(nattr) && SAME(impacts) && SAME(hops) &&
+           SAME(returns) && SAME(hop_rate) && SAME(hop_rate_upper95) && SAME(residence_mean) &&
+           SAME(residence_err) && SAME(residences) && SAME(time_fraction) &&
+           SAME(transient_fraction) && SAME(open_label) && SAME(open_length) && SAME(current) &&
+           SAME(lyapunov_max);
+#undef SAME
+}
+
+TEST(engine_and_replay_fill_views_alike)
+{
+    /* the engine thread (paused until its attractors are known, then N
+     * steps) and the TUI's replay (tui_feed.h) on the caller's thread must
+     * hand the views the same impacts, labels, histogram and statistics */
+    enum { N = 5000 };
+    struct engine_config c;
+    engine_default_config(&c);
+    c.sigma = 0.02;
+    c.seed = 9;
+    c.attr_samples = 30;
+    c.basin_grid = -1; /* the replay has no basin grid */
+    c.paused = 1;
+    c.ring_capacity = 4096;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
+    struct engine_view v, r;
+    engine_view_init(&v, 4096);
+    engine_view_init(&r, 4096);
+    REQUIRE(et_wait_for(e, &v, et_attrs_ready, 0));
+    et_steps(e, &v, N);
+    const char *err = 0;
+    REQUIRE(ui_feed_run(&c, N, &r, &err) == 0);
+    REQUIRE(r.attr_ready && v.count == r.count && v.count == 4096);
+    CHECK_INT(v.attrs.n, r.attrs.n);
+    int bad = 0;
+    for (int i = 0; i < v.count; i++)
+        bad += !same_impact(et_at(&v, i), et_at(&r, i));
+    CHECK_INT(bad, 0);
+    CHECK(!memcmp(v.hist, r.hist, sizeof v.hist[0] * ENGINE_HIST_W * ENGINE_HIST_H));
+    CHECK_INT(v.hist_total, r.hist_total);
+    CHECK_INT(v.hist_outside, r.hist_outside);
+    CHECK_INT(v.hist_max, r.hist_max);
+    const struct engine_status *a = &v.status, *b = &r.status;
+    CHECK_INT(a->n, N);
+    CHECK_INT(b->n, N);
+    CHECK_INT(a->stick_count, b->stick_count);
+    CHECK(!memcmp(a->lyap, b->lyap, sizeof a->lyap));
+    CHECK(a->identity == b->identity);
+    CHECK(a->label_tol == b->label_tol);
+    CHECK_INT(a->current_label, b->current_label);
+    CHECK(a->hop_ready && b->hop_ready);
+    CHECK(same_hops(&a->hop, &b->hop));
+    CHECK(!memcmp(a->hop_hist, b->hop_hist, sizeof a->hop_hist));
+    CHECK(a->hop.hops > 0); /* the comparison covers hops */
+    engine_view_free(&r);
     engine_view_free(&v);
     engine_destroy(e);
 }
