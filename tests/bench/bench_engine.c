@@ -13,6 +13,11 @@
  *   engine_cpu_paused   process CPU time over wall time while the engine is
  *                       paused and the UI thread sleeps in poll() on the
  *                       wake fd.  Target <= 1%.  Also at a crawl (5/s).
+ *   engine_step_cost    the per-impact path alone, on this thread: engine_step
+ *                       (labels, hop tracker, histogram bin, Lyapunov fill) at
+ *                       alpha 1.985, sigma 0.01, with and without hop tracking,
+ *                       against orbit_advance with the Lyapunov estimate;
+ *                       thread CPU time, interleaved rounds, medians.
  *   bifurcation_job     400 columns (the defaults) with 1 and 2 threads.
  */
 #include <poll.h>
@@ -155,6 +160,60 @@ BENCH(engine_cpu_paused)
     c.paused = 0;
     c.speed = 5;
     bench_report("CPU at a crawl (5 impacts/s)", idle_cpu(&c), "%", "");
+}
+
+static double thread_cpu(void) { return clock_s(CLOCK_THREAD_CPUTIME_ID); }
+
+#define STEP_IMPACTS 200000
+
+/* ns of thread CPU per impact: orbit_advance (mode 0) or engine_step with
+ * hop tracking (1) or without (2), after 20000 impacts onto the attractor. */
+static double step_ns(int mode, const struct attr_set *set)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    c.sigma = 0.01;
+    c.hop_off = mode == 2;
+    engine_config_check(&c, 0);
+    struct engine_traj t;
+    engine_traj_init(&t, &c);
+    engine_traj_set_attrs(&t, set);
+    struct engine_impact x;
+    struct orbit_impact im;
+    uint32_t bin;
+    for (int i = 0; i < 20000; i++)
+        engine_step(&t, &x, &bin);
+    double c0 = thread_cpu();
+    for (int i = 0; i < STEP_IMPACTS; i++)
+        if (mode == 0)
+            orbit_advance(&t.o, &im);
+        else
+            engine_step(&t, &x, &bin);
+    return 1e9 * (thread_cpu() - c0) / STEP_IMPACTS;
+}
+
+BENCH(engine_step_cost)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    struct attr_config ac = engine_attr_config(&c);
+    static struct attr_set set;
+    if (attr_find(&c.p, &ac, &set) != 0)
+        return;
+    enum { R = 5 };
+    double o[R], hop[R], off[R];
+    for (int r = 0; r < R; r++) {
+        o[r] = step_ns(0, &set);
+        hop[r] = step_ns(1, &set);
+        off[r] = step_ns(2, &set);
+    }
+    double mo = bench_median(o, R), mh = bench_median(hop, R), mf = bench_median(off, R);
+    char note[96];
+    bench_report("orbit_advance with Lyapunov (thread CPU)", mo, "ns/impact", "baseline");
+    snprintf(note, sizeof note, "%.1f%% over orbit_advance", 100 * (mf / mo - 1));
+    bench_report("engine_step, no hop tracking", mf, "ns/impact", note);
+    snprintf(note, sizeof note, "%.1f%% over no hop tracking", 100 * (mh / mf - 1));
+    bench_report("engine_step, hop tracking", mh, "ns/impact", note);
 }
 
 static double bif_time(int threads)
