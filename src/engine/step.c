@@ -173,9 +173,9 @@ void engine_status_base(const struct engine_traj *t, struct engine_status *s)
     s->stick_count = o->stick_count;
     s->map_status = (int)o->status;
     lyap_exponents(&o->lyap, s->lyap);
-    /* the area identity lambda1 + lambda2 = 2 ln r - beta <Delta> (lyap.h) */
-    double md = lyap_mean_delta(&o->lyap);
-    s->identity = isfinite(md) ? 2 * log(o->p.r) - o->p.beta * md : (double)NAN;
+    /* the area identity lambda1 + lambda2 = 2 ln r - beta <Delta> + the
+     * sticking term (lyap.h) */
+    s->identity = lyap_identity(&o->lyap, o->p.r, o->p.beta);
     s->label_tol = t->tol;
     s->current_label = t->last_label;
     s->hop_ready = t->attrs != 0;

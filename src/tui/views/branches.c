@@ -79,8 +79,8 @@ static void maybe_start(struct view_ctx *ctx, struct br_state *s)
     const struct engine_view *ev = ctx->ev;
     if (!ev->attr_ready || atomic_load(&s->running))
         return;
-    int moved = ev->p.beta != s->p.beta || ev->p.gamma != s->p.gamma || ev->p.r != s->p.r ||
-                fabs(ev->p.alpha - s->p.alpha) > 0.5 * BR_HALF;
+    int moved = ev->status.p.beta != s->p.beta || ev->status.p.gamma != s->p.gamma || ev->status.p.r != s->p.r ||
+                fabs(ev->status.p.alpha - s->p.alpha) > 0.5 * BR_HALF;
     if (s->force || moved)
         start(ctx, s);
 }
@@ -122,7 +122,7 @@ static void start(struct view_ctx *ctx, struct br_state *s)
 {
     join(s);
     free_results(s);
-    s->p = ctx->ev->p;
+    s->p = ctx->ev->status.p;
     s->attrs = ctx->ev->attrs;
     s->force = 0;
     atomic_store(&s->running, 1);
@@ -152,7 +152,7 @@ static void br_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     int ready = !atomic_load(&s->running);
     if (ready)
         join(s);
-    double centre = s->p.alpha > 0 ? s->p.alpha : ev->p.alpha;
+    double centre = s->p.alpha > 0 ? s->p.alpha : ev->status.p.alpha;
     struct canvas_axes ax;
     ui_axes(ctx, c, r, centre - BR_HALF, centre + BR_HALF, 0, MODEL_TWO_PI,
             ui_txt(ctx, "α", "alpha"), ui_txt(ctx, "τ mod 2π", "tau mod 2pi"), &ax);
@@ -200,7 +200,7 @@ static void br_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             }
         }
     }
-    canvas_vline(c, &ax.map, ev->p.alpha, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    canvas_vline(c, &ax.map, ev->status.p.alpha, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
     if (ready && ax.map.area.h >= 8 && ax.map.area.w >= 30) {
         struct canvas_legend_entry le[ATTR_MAX];
         int nl = 0;
