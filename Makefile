@@ -1,13 +1,27 @@
 # rattle: plain Makefile.  Sources by wildcard, objects under build/,
-# automatic header dependencies, sanitizer builds as separate trees.
+# automatic header dependencies, sanitizer and clang builds as separate trees.
+# Every target works with make -j.
 #
 #   make            build ./rattle
 #   make run        build and start the explorer on the paper's parameters
-#   make test       build and run every test (plain, ASan+UBSan, TSan, CLI, TUI)
+#   make test       build every tree (in parallel) and run every test:
+#                   unit (plain, ASan+UBSan, TSan, clang), CLI, TUI, golden screens
+#   make unit       build and run the plain unit tests (make unit T=name filters)
+#   make asan       build the ASan+UBSan tree and run its unit tests
+#   make tsan       build the TSan tree and run its thread tests
+#   make clang      build the clang tree (-Werror) and run its unit tests
+#   make golden     regenerate the golden screens tests/golden/*.txt
 #   make bench      benchmarks (figures, not tests)
 #   make screenshots regenerate screenshots/ from the real program
 #   make readme     regenerate the README section "Reproducing the paper"
+#   make install    install binary, man page, bash and zsh completions
+#   make uninstall  remove what make install installed
 #   make clean
+#
+# Variables: CC, CFLAGS, LDFLAGS, LDLIBS (appended to the project's own),
+# OPT (default -O2), WERROR=1 (warnings are errors), V=1 (show commands),
+# CLANG (the compiler of the clang tree; empty: no clang tree),
+# PREFIX (default /usr/local), DESTDIR (staging root for packagers).
 
 CC      ?= cc
 ifeq ($(origin CC),default)
@@ -17,13 +31,18 @@ STD     := -std=c17
 WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
            -Wformat=2 -Wpointer-arith -Wcast-qual -Wundef -Wvla \
            -Wold-style-definition -Wmissing-declarations -Wredundant-decls \
-           -Wnull-dereference -Wdouble-promotion -Wno-unused-parameter
+           -Wnull-dereference -Wdouble-promotion -Wno-unused-parameter \
+           $(if $(filter 1,$(WERROR)),-Werror)
 DEFS    := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -D_XOPEN_SOURCE_EXTENDED
 OPT     ?= -O2
 CURSES_CFLAGS := $(shell pkg-config --cflags ncursesw 2>/dev/null)
 CURSES_LIBS   := $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw)
 CFLAGS_ALL = $(STD) $(OPT) -g $(WARN) $(DEFS) -Iinclude $(CURSES_CFLAGS) $(CFLAGS)
 LDLIBS_ALL = $(CURSES_LIBS) -lpthread -lm $(LDLIBS)
+NPROC   := $(shell nproc 2>/dev/null || getconf _NPROCESSORS_ONLN 2>/dev/null || echo 2)
+ifeq ($(origin CLANG),undefined)
+CLANG   := $(shell command -v clang 2>/dev/null)
+endif
 
 SRC      := $(sort $(wildcard src/*.c src/*/*.c src/*/*/*.c))
 MAIN_SRC := src/main.c
@@ -34,10 +53,12 @@ BENCH_SRC:= $(sort $(wildcard tests/bench/*.c))
 OBJ_DIR  := build/obj
 ASAN_DIR := build/asan
 TSAN_DIR := build/tsan
+CLANG_DIR:= build/clang
 
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
-.PHONY: all run test bench screenshots readme clean deps unit asan tsan
+.PHONY: all run test test-build bench screenshots readme clean deps unit asan tsan clang \
+        golden install uninstall
 all: ./rattle
 
 # --- prerequisites: fail early with a message a person can act on ---------
@@ -61,15 +82,15 @@ $(OBJ_DIR)/%.o: %.c | build/.deps-ok
 
 ./rattle: $(call objs,$(OBJ_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 build/test_unit: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- ASan + UBSan ----------------------------------------------------------
 ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
@@ -79,10 +100,10 @@ $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- TSan (threads: engine, jobs) --------------------------------------------
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
@@ -92,14 +113,54 @@ $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(TSAN_FLAGS) -MMD -MP -c $< -o $@
 $(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+
+# --- clang (a second compiler's warnings; always -Werror) -------------------
+# Built and tested by make test when clang is installed.  Its objects do not
+# depend on the plain tree's, so the trees build in parallel.
+CLANG_CFLAGS = $(filter-out -Werror,$(CFLAGS_ALL)) -Werror
+$(CLANG_DIR)/%.o: %.c | build/.deps-ok
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC clang $<")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) -MMD -MP -c $< -o $@
+$(CLANG_DIR)/test_unit: $(call objs,$(CLANG_DIR),$(LIB_SRC) $(TEST_SRC))
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+$(CLANG_DIR)/rattle: $(call objs,$(CLANG_DIR),$(SRC))
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- entry points -------------------------------------------------------------
 run: ./rattle
 	./rattle
 
-test: ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle $(TSAN_DIR)/test_unit
-	@sh tests/run.sh
+# make test builds its trees with one job per core unless make was already
+# given -j (then the sub-make shares the parent's job slots).
+TEST_BINS := ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle \
+             $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_unit $(CLANG_DIR)/rattle)
+test:
+	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(NPROC) ;; esac; \
+	  $(MAKE) --no-print-directory $$j test-build
+	@CLANG="$(CLANG)" sh tests/run.sh
+test-build: $(TEST_BINS)
+
+unit: build/test_unit
+	build/test_unit $(T)
+asan: $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle
+	$(ASAN_DIR)/test_unit $(T)
+tsan: $(TSAN_DIR)/test_unit
+	$(TSAN_DIR)/test_unit $(or $(T),thread engine job)
+ifneq ($(CLANG),)
+clang: $(CLANG_DIR)/test_unit $(CLANG_DIR)/rattle
+	$(CLANG_DIR)/test_unit $(T)
+else
+clang:
+	@echo "rattle: clang is not installed. Install it with: sudo apt-get install clang" >&2; exit 1
+endif
+
+# the golden screens of tests/golden/ (see tests/golden/README)
+golden: ./rattle
+	@sh tests/golden/test_golden.sh --regenerate
 
 bench: ./rattle build/bench
 	@sh tests/bench/run.sh
@@ -110,6 +171,38 @@ screenshots: ./rattle
 # the README section "Reproducing the paper", from the program's own output
 readme: ./rattle
 	@sh tests/readme_paper.sh
+
+# --- install ------------------------------------------------------------------
+# The man page and the completions are generated by the program itself, from
+# the same tables as --help.
+PREFIX   ?= /usr/local
+BINDIR   ?= $(PREFIX)/bin
+MANDIR   ?= $(PREFIX)/share/man
+BASHDIR  ?= $(PREFIX)/share/bash-completion/completions
+ZSHDIR   ?= $(PREFIX)/share/zsh/site-functions
+INSTALL  ?= install
+
+build/rattle.1: ./rattle
+	@mkdir -p build
+	./rattle manpage > build/rattle.1 || { rm -f build/rattle.1; exit 1; }
+build/rattle.bash: ./rattle
+	@mkdir -p build
+	./rattle completion bash > build/rattle.bash || { rm -f build/rattle.bash; exit 1; }
+build/_rattle: ./rattle
+	@mkdir -p build
+	./rattle completion zsh > build/_rattle || { rm -f build/_rattle; exit 1; }
+
+install: ./rattle build/rattle.1 build/rattle.bash build/_rattle
+	$(INSTALL) -d "$(DESTDIR)$(BINDIR)" "$(DESTDIR)$(MANDIR)/man1" \
+	  "$(DESTDIR)$(BASHDIR)" "$(DESTDIR)$(ZSHDIR)"
+	$(INSTALL) -m 755 ./rattle "$(DESTDIR)$(BINDIR)/rattle"
+	$(INSTALL) -m 644 build/rattle.1 "$(DESTDIR)$(MANDIR)/man1/rattle.1"
+	$(INSTALL) -m 644 build/rattle.bash "$(DESTDIR)$(BASHDIR)/rattle"
+	$(INSTALL) -m 644 build/_rattle "$(DESTDIR)$(ZSHDIR)/_rattle"
+
+uninstall:
+	rm -f "$(DESTDIR)$(BINDIR)/rattle" "$(DESTDIR)$(MANDIR)/man1/rattle.1" \
+	  "$(DESTDIR)$(BASHDIR)/rattle" "$(DESTDIR)$(ZSHDIR)/_rattle"
 
 clean:
 	rm -rf build rattle

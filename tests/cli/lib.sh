@@ -1,19 +1,40 @@
 # Shared helpers for the shell test suites (sourced, not run).
-# Each check prints "ok"/"FAIL"; finish prints "<suite>: N passed, N failed".
+# Each check prints "ok"/"FAIL"/"skip"; finish prints
+# "<suite>: N passed, N failed, N skipped".
+#
+# A check that cannot run because a tool is missing (python3, tmux, an ASan
+# build) is reported with skip, never as a pass: locally a skip is shown and
+# counted; with CI=true a skip fails the suite (and make test), because a CI
+# machine is expected to have every tool (.ci/run installs them).
 RATTLE=${RATTLE:-./rattle}
 ASAN_RATTLE=${ASAN_RATTLE:-build/asan/rattle}
 T_PASS=0
 T_FAIL=0
+T_SKIP=0
 TMPD=$(mktemp -d)
 trap 'rm -rf "$TMPD"' EXIT
 
+# the status a check's command returns when it could not run (automake's 77)
+SKIP_STATUS=77
+
 pass() { T_PASS=$((T_PASS + 1)); echo "ok   $1"; }
 fail() { T_FAIL=$((T_FAIL + 1)); echo "FAIL $1"; }
-check() { # check "description" command...   (passes when command succeeds)
+skip() { T_SKIP=$((T_SKIP + 1)); echo "skip $1"; }
+check() { # check "description" command...   (passes when command succeeds;
+          # skipped when it returns $SKIP_STATUS)
     d=$1; shift
-    if "$@"; then pass "$d"; else fail "$d"; fi
+    "$@"
+    _st=$?
+    if [ "$_st" -eq 0 ]; then pass "$d"
+    elif [ "$_st" -eq "$SKIP_STATUS" ]; then skip "$d"
+    else fail "$d"; fi
 }
 finish() {
-    echo "${SUITE:-shell}: $T_PASS passed, $T_FAIL failed"
-    [ "$T_FAIL" -eq 0 ]
+    echo "${SUITE:-shell}: $T_PASS passed, $T_FAIL failed, $T_SKIP skipped"
+    [ "$T_FAIL" -eq 0 ] || return 1
+    if [ "$T_SKIP" -gt 0 ] && [ "${CI:-}" = true ]; then
+        echo "${SUITE:-shell}: CI=true and $T_SKIP checks skipped: install what they need (see .ci/run)"
+        return 1
+    fi
+    return 0
 }

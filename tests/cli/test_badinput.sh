@@ -154,7 +154,7 @@ if [ -x "$ASAN_RATTLE" ]; then
     bad "json series" lyap --json --series
     bad "nosuch" nosuch
 else
-    pass "(note) $ASAN_RATTLE not built: ASan cases skipped (make build/asan/rattle)"
+    skip "$ASAN_RATTLE not built: ASan cases (make build/asan/rattle)"
 fi
 
 finish

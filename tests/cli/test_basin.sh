@@ -58,6 +58,8 @@ assert 0.3<d["fractions"]["A"]<0.8, d
 assert d["impacts"]>30*24*10
 assert 0<=d["entropy"]["basin"]<=d["entropy"]["boundary"]<=0.7
 ' "$TMPD/j1"
+else
+    skip "python3 missing: basin --json parse"
 fi
 # no output option: the JSON summary by default
 $RATTLE basin $G >"$TMPD/j0" 2>/dev/null

@@ -32,7 +32,7 @@ json_ok() { # json_ok FILE: parses as JSON (python3), or skipped
     if [ "$HAVE_PY" -eq 1 ]; then
         python3 -c 'import json,sys; json.load(sys.stdin)' <"$1" 2>/dev/null
     else
-        return 0
+        return "$SKIP_STATUS"
     fi
 }
 
@@ -180,7 +180,7 @@ assert abs(sum(x["basin_fraction"] for x in a) + d["unresolved_fraction"] - 1) <
 assert d["samples"] == 400 and d["params"]["alpha"] == 1.985
 ' "$T/attr.json"
 else
-    pass "(note) python3 missing: JSON parse skipped, awk checks below still run"
+    skip "python3 missing: attractors --json parse and checks (the awk checks below still run)"
 fi
 # the same essentials without python
 awk '{
@@ -308,7 +308,7 @@ if [ -x "$A" ]; then
     "$A" orbit --sigma 0.02 --seed 7 --impacts 300 >"$T/s7asan"
     check "asan: same trajectory as the -O2 build, bit for bit" cmp -s "$T/s7a" "$T/s7asan"
 else
-    pass "(note) $A not built: ASan cases skipped (make build/asan/rattle)"
+    skip "$A not built: ASan cases (make build/asan/rattle)"
 fi
 
 finish

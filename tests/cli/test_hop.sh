@@ -103,6 +103,7 @@ assert d["onset_sigma"] == 0.05
 assert d["params"]["tol"] == 0.1 and d["params"]["confirm"] == 10
 EOF
 else
+    skip "python3 missing: hop --json parse (the grep below still runs)"
     check "json braces (no python3)" grep -q '"onset_sigma":0.05' "$TMPD/j"
 fi
 "$RATTLE" hop --sigma 0.002 --seeds 1 --impacts 200 --json --quiet >"$TMPD/jn" 2>/dev/null

@@ -47,6 +47,8 @@ assert len(d["eps"])==4 and len(d["fraction"])==4
 assert all(0<=f<=1 for f in d["fraction"])
 assert abs(d["exponent"])<1
 ' "$TMPD/j1"
+else
+    skip "python3 missing: uncertainty --json parse"
 fi
 # the CSV table: on stdout by default
 $RATTLE uncertainty $U >"$TMPD/c1"

@@ -6,44 +6,7 @@
 # background jobs short on a shared machine.  Run from the repository root.
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=tui-basins
-. tests/cli/lib.sh
-
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "tmux is not installed: sudo apt-get install tmux"
-    fail "tmux available"
-    finish
-    exit 1
-fi
-
-SOCK="rattle-basins-$$"
-tm() { tmux -L "$SOCK" "$@"; }
-trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
-ENVS="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
-HALF=$(printf '\342\226[\200\204]') # UTF-8 of U+2580 or U+2584
-
-start() { # NAME W H COMMAND
-    tm new-session -d -s "$1" -x "$2" -y "$3" \
-        "env $ENVS sh -c 'trap \"\" INT; $4; echo EXIT=\$?; exec env PS1=\"\$ \" sh'"
-}
-cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
-wait_for() { # NAME PATTERN [SECONDS]: the pane shows PATTERN (grep -e)
-    _end=$(($(date +%s) + ${3:-15}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" && return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
-}
-wait_gone() { # NAME PATTERN [SECONDS]: the pane no longer shows PATTERN
-    _end=$(($(date +%s) + ${3:-15}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" || return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
-}
-keys() { tm send-keys -t "$@"; }
-epoch_of() { cap "$1" | grep -o 'epoch=[0-9]*' | head -n 1; }
+. tests/tui/lib.sh
 
 # ---- 6: the basin map --------------------------------------------------------------
 start main 96 30 "./rattle --threads 2"

@@ -5,40 +5,7 @@
 # sleep is an assertion.  Run from the repository root (tests/run.sh does).
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=tui-explorer
-. tests/cli/lib.sh
-
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "tmux is not installed: sudo apt-get install tmux"
-    fail "tmux available"
-    finish
-    exit 1
-fi
-
-SOCK="rattle-test-$$"
-tm() { tmux -L "$SOCK" "$@"; }
-trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
-ENVS="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
-BRAILLE=$(printf '\342[\240-\243]') # UTF-8 lead bytes of U+2800..U+28FF
-
-# start NAME W H COMMAND: a session whose pane runs COMMAND, then reports
-# its exit status and leaves a shell (to check the terminal is usable).
-start() {
-    tm new-session -d -s "$1" -x "$2" -y "$3" \
-        "env $ENVS sh -c 'trap \"\" INT; $4; echo EXIT=\$?; exec env PS1=\"\$ \" sh'"
-}
-cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
-# wait_for NAME PATTERN [SECONDS]: the pane shows PATTERN (grep -e)
-wait_for() {
-    _end=$(($(date +%s) + ${3:-15}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" && return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
-}
-# n= of the status line
-count_of() { cap "$1" | grep -o 'n=[0-9]*' | head -n 1; }
-keys() { tm send-keys -t "$@"; }
+. tests/tui/lib.sh
 
 # ---- starts and draws braille -------------------------------------------
 start main 160 48 "./rattle"

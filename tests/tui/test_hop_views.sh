@@ -5,35 +5,7 @@
 # deadline; no fixed sleep is an assertion.  Run from the repository root.
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=tui-hop-views
-. tests/cli/lib.sh
-
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "tmux is not installed: sudo apt-get install tmux"
-    fail "tmux available"
-    finish
-    exit 1
-fi
-
-SOCK="rattle-hop-$$"
-tm() { tmux -L "$SOCK" "$@"; }
-trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
-ENVS="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
-
-start() {
-    tm new-session -d -s "$1" -x "$2" -y "$3" \
-        "env $ENVS sh -c 'trap \"\" INT; $4; echo EXIT=\$?; exec env PS1=\"\$ \" sh'"
-}
-cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
-wait_for() { # NAME PATTERN [SECONDS]
-    _end=$(($(date +%s) + ${3:-15}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" && return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.2
-    done
-}
-keys() { tm send-keys -t "$@"; }
-sigma_of() { cap "$1" | grep -o 'σ=[0-9.e-]*' | tail -n 1 | cut -d= -f2; }
+. tests/tui/lib.sh
 
 # threads 1: the onset sweep shares the machine politely
 start main 160 48 "$RATTLE --threads 1"

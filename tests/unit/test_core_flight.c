@@ -62,11 +62,13 @@ TEST(flight_matches_rk4_integration)
 /* Taylor series of the solution from the ODE itself:
  * s^(k+2) = -beta s^(k+1) + f^(k)(tau0), f^(k) the derivatives of
  * -alpha sin + alpha beta cos + gamma.  In long double. */
-static void taylor(double a, double b, double g, double th, double v0, double t,
+static void taylor(double a_, double b_, double g_, double th, double v0_, double t_,
                    long double *ds, long double *v)
 {
+    long double a = (long double)a_, b = (long double)b_, g = (long double)g_;
+    long double v0 = (long double)v0_, t = (long double)t_;
     long double d[12];
-    long double sn = sinl(th), cs = cosl(th);
+    long double sn = sinl((long double)th), cs = cosl((long double)th);
     /* f^(k): derivatives cycle through sin/cos */
     long double fk[10];
     for (int k = 0; k < 10; k++) {
@@ -112,13 +114,13 @@ TEST(flight_short_flights_keep_relative_precision)
         long double ds, v;
         taylor(a, b, gm, th, v0, t, &ds, &v);
         if (ds != 0) {
-            double e = (double)fabsl((pt.ds - ds) / ds);
+            double e = (double)fabsl(((long double)pt.ds - ds) / ds);
             if (e > worst_s)
                 worst_s = e;
         }
         /* v may pass through zero: measure its error against |v0| + |a t| */
         double scale = fabs(v0) + 3 * t;
-        double ev = (double)fabsl(pt.v - v) / scale;
+        double ev = (double)fabsl((long double)pt.v - v) / scale;
         if (ev > worst_v)
             worst_v = ev;
     }

@@ -192,7 +192,7 @@ TEST(tui_cross_finder_start_on_the_section)
     n = ui_cross_flight(&f, 0.3, -0.5, t, 8);
     CHECK_INT(n, 0);
     CHECK_INT(ui_cross_flight(&f, 0, -0.5, t, 8), 0);
-    CHECK_INT(ui_cross_flight(&f, NAN, -0.5, t, 8), 0);
+    CHECK_INT(ui_cross_flight(&f, (double)NAN, -0.5, t, 8), 0);
 }
 
 TEST(tui_cross_impacts_of_a_real_orbit)

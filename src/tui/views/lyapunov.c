@@ -50,7 +50,7 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             x1 = x0 + 10;
     }
     /* range from the settled part */
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     int skip = (int)(n * LY_SKIP);
     for (int i = first + skip; i < ev->count; i++) {
         const struct engine_impact *im = ui_ring_at(ev, i);
@@ -88,7 +88,7 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             stride = 1;
         /* the sum first (thin, grey), then lambda2, then lambda1 on top */
         for (int curve = 2; curve >= 0; curve--) {
-            double px = NAN, py = NAN;
+            double px = (double)NAN, py = (double)NAN;
             for (int i = first; i < ev->count; i += stride) {
                 if (i + stride >= ev->count)
                     i = ev->count - 1; /* always end on the newest */

@@ -223,7 +223,7 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     int npt = hopsweep_nsigma(s->hs);
     if (npt > OV_NSIGMA)
         npt = OV_NSIGMA;
-    double rmin = INFINITY, rmax = -INFINITY, tmin = INFINITY, tmax = -INFINITY;
+    double rmin = HUGE_VAL, rmax = -HUGE_VAL, tmin = HUGE_VAL, tmax = -HUGE_VAL;
     for (int j = 0; j < npt; j++) {
         hopsweep_point(s->hs, j, &pt[j]);
         if (pt[j].seeds_done == 0)
@@ -278,7 +278,7 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     ui_axes(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt,
             ui_txt(ctx, "log₁₀ hop rate /impact", "log10 hop rate /impact"), &ax);
     struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
-    double px = NAN, py = NAN;
+    double px = (double)NAN, py = (double)NAN;
     for (int j = 0; j < npt; j++) {
         if (pt[j].seeds_done == 0)
             continue;
@@ -314,7 +314,7 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     const struct attr_set *set = hopsweep_attrs(s->hs);
     for (int a = 0; a < set->n && a < 2; a++) {
         int col = ui_label_color(ctx->theme, a, set->chaotic_index);
-        px = py = NAN;
+        px = py = (double)NAN;
         for (int j = 0; j < npt; j++) {
             if (pt[j].seeds_done == 0 || !(pt[j].st.residence_mean[a] > 0))
                 continue;

@@ -64,7 +64,7 @@ static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         s->vr[0] = 1;
         s->vr[1] = -1;
     }
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int i = 0; i < n; i++) {
         const struct engine_impact *im = ui_ring_at(ev, first + i);
         double a = im->launch_v, b = im->v;

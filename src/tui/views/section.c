@@ -113,7 +113,7 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
         s->xs = xrealloc(s->xs, (size_t)n * sizeof *s->xs);
         s->ys = xrealloc(s->ys, (size_t)n * sizeof *s->ys);
     }
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int i = 0; i < n; i++) {
         const struct engine_impact *im = ui_ring_at(ev, first + i);
         s->xs[i] = im->tau_mod;

@@ -167,7 +167,7 @@ static void uv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
 
     /* ranges: x over the eps list, y over the error bars */
     double xlo = log10(cfg.eps_min) - 0.5, xhi = log10(cfg.eps_max) + 0.5;
-    double ylo = INFINITY, yhi = -INFINITY;
+    double ylo = HUGE_VAL, yhi = -HUGE_VAL;
     for (int k = 0; have && k < res->eps_count; k++) {
         double f = res->fraction[k], e = res->fraction_err[k];
         if (!(f > 0))
