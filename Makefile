@@ -9,7 +9,7 @@
 #   make unit       build and run the plain unit tests (make unit T=name filters)
 #   make asan       build the ASan+UBSan tree and run its unit tests
 #   make tsan       build the TSan tree and run its thread tests
-#   make clang      build the clang tree (-Werror) and run its unit tests
+#   make clang      build the clang tree (-Werror) and run all its unit tests
 #   make golden     regenerate the golden screens tests/golden/*.txt
 #   make bench      benchmarks (figures, not tests)
 #   make screenshots regenerate screenshots/ from the real program

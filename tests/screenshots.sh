@@ -17,14 +17,51 @@
 #   hop, onset           issue 5: hop statistics at sigma 0.01; hop rate and
 #                        residence against sigma around 0.01
 #   dashboard-light-ascii  the projector theme and the ASCII fallback
+#
+#   sh tests/screenshots.sh           regenerate screenshots/ (make screenshots)
+#   sh tests/screenshots.sh --check   a test suite: regenerate every .txt into a
+#                                     temporary directory and compare it with
+#                                     the committed screenshots/*.txt (a
+#                                     snapshot is deterministic for its seed)
+# After a change that alters a picture on purpose: make screenshots, look at
+# `git diff screenshots`, commit.
 cd "$(dirname "$0")/.." || exit 2
-R=./rattle
+R=${RATTLE:-./rattle}
 OUT=screenshots
+CHECK=0
+if [ "${1:-}" = --check ]; then
+    CHECK=1
+    SUITE=screenshots
+    . tests/cli/lib.sh
+    SEEN=build/test-logs/screenshots
+    rm -rf "$SEEN"
+    mkdir -p "$SEEN"
+fi
 mkdir -p "$OUT"
 status=0
+# compare NAME: the regenerated $SEEN/NAME.txt against $OUT/NAME.txt
+compare() {
+    if [ ! -f "$OUT/$1.txt" ]; then
+        fail "$1.txt: not in $OUT/ (make screenshots writes it)"
+    elif diff -u "$OUT/$1.txt" "$SEEN/$1.txt" >"$SEEN/$1.diff"; then
+        rm -f "$SEEN/$1.diff"
+        pass "$1.txt: same as $OUT/$1.txt"
+    else
+        fail "$1.txt differs from $OUT/$1.txt (- committed, + now; make screenshots regenerates)"
+        head -n 30 "$SEEN/$1.diff"
+    fi
+}
 shot() { # name view size impacts [options]
     name=$1 view=$2 size=$3 n=$4
     shift 4
+    if [ "$CHECK" -eq 1 ]; then
+        if $R snapshot "$view" --size "$size" --impacts "$n" --out "$SEEN/$name.txt" "$@"; then
+            compare "$name"
+        else
+            fail "$name.txt: rattle snapshot failed"
+        fi
+        return
+    fi
     for ext in txt svg; do
         if ! $R snapshot "$view" --size "$size" --impacts "$n" --out "$OUT/$name.$ext" "$@"; then
             echo "screenshots: $name.$ext failed" >&2
@@ -33,7 +70,7 @@ shot() { # name view size impacts [options]
     done
     echo "  $OUT/$name.{txt,svg}"
 }
-echo "regenerating $OUT/"
+[ "$CHECK" -eq 1 ] || echo "regenerating $OUT/"
 # B is reached from this initial condition (on the section s0 -0.5)
 B_IC="--s0 -0.5 --v0 -0.3 --tau0 0.5"
 shot dashboard dashboard 200x60 20000
@@ -57,6 +94,15 @@ shot uncertainty uncertainty 120x36 2000
 shot hop hop 120x36 50000 --sigma 0.01
 shot onset onset 120x36 2000 --sigma 0.01
 shot dashboard-light dashboard 160x48 20000 --theme light --sigma 0.01
+if [ "$CHECK" -eq 1 ]; then
+    if $R snapshot dashboard --size 120x40 --impacts 20000 --ascii --out "$SEEN/dashboard-ascii.txt"; then
+        compare dashboard-ascii
+    else
+        fail "dashboard-ascii.txt: rattle snapshot failed"
+    fi
+    finish
+    exit $?
+fi
 $R snapshot dashboard --size 120x40 --impacts 20000 --ascii --out "$OUT/dashboard-ascii.txt" || status=1
 echo "  $OUT/dashboard-ascii.txt"
 exit $status

@@ -14,7 +14,24 @@ fi
 
 SOCK="rattle-${SUITE:-tui}-$$"
 tm() { tmux -L "$SOCK" "$@"; }
-trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
+# On exit: the CPU seconds of the tmux server and of the panes it reaped (the
+# explorers under test are its children, not ours) go to
+# build/test-logs/cpu-SUITE.txt, so that a test run's CPU time can be told;
+# the server is kept alive between sessions (exit-empty off) for that.
+tui_cleanup() {
+    _pid=$(tm display-message -p '#{pid}' 2>/dev/null)
+    for _s in $(tm list-sessions -F '#{session_name}' 2>/dev/null); do
+        tm kill-session -t "$_s" >/dev/null 2>&1
+    done
+    sleep 0.2
+    if [ -n "$_pid" ] && [ -r "/proc/$_pid/stat" ] && [ -d build/test-logs ]; then
+        sed 's/.*) //' "/proc/$_pid/stat" | awk -v hz="$(getconf CLK_TCK)" \
+            '{ printf "%.2f\n", ($12 + $13 + $14 + $15) / hz }' >"build/test-logs/cpu-${SUITE:-tui}.txt"
+    fi
+    tm kill-server >/dev/null 2>&1
+    rm -rf "$TMPD"
+}
+trap tui_cleanup EXIT
 ENVS="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
 BRAILLE=$(printf '\342[\240-\243]') # UTF-8 lead bytes of U+2800..U+28FF
 HALF=$(printf '\342\226[\200\204]')  # UTF-8 of U+2580 or U+2584
@@ -25,6 +42,7 @@ POLL=${POLL:-0.1}                     # seconds between two looks at the pane
 start() {
     tm new-session -d -s "$1" -x "$2" -y "$3" \
         "env $ENVS sh -c 'trap \"\" INT; $4; echo EXIT=\$?; exec env PS1=\"\$ \" sh'"
+    tm set-option -s exit-empty off 2>/dev/null
 }
 cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
 # wait_for NAME PATTERN [SECONDS]: the pane shows PATTERN (grep -e), default 15 s
