@@ -158,7 +158,7 @@ clang:
 	@echo "rattle: clang is not installed. Install it with: sudo apt-get install clang" >&2; exit 1
 endif
 
-# the golden screens of tests/golden/ (see tests/golden/README)
+# the golden screens of tests/golden/ (see tests/golden/README.md)
 golden: ./rattle
 	@sh tests/golden/test_golden.sh --regenerate
 
