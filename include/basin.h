@@ -28,8 +28,9 @@
  * READING WHILE RUNNING.  Each cell is written once: impacts first, then
  * the code with a release store; readers load the code with acquire, so a
  * code != BASIN_PENDING guarantees its impacts are readable.  All
- * basin_job_cell / _peek / _progress / _levels_done calls are safe from any
- * thread while the job runs.
+ * basin_job_cell / _peek / _levels_done calls are safe from any
+ * thread while the job runs, and so are the lifecycle's job_progress,
+ * job_finished and job_seconds.
  *
  * TILES.  A job may cover only a band of rows [row0, row0 + rows) of the
  * grid (basin_tile_rows gives the band of tile K of N); its map is written
@@ -121,24 +122,17 @@ struct basin_job *basin_job_new(const struct attr_set *set, const struct basin_s
 
 /* Runs the job on `threads` workers (0 = one per core) in the calling
  * thread, reporting to sink (may be NULL).  Returns 0 when every cell is
- * done, -1 if cancelled (the cells done so far stay readable).  Call once. */
+ * done, -1 if cancelled (the cells done so far stay readable). */
 int basin_job_run(struct basin_job *job, int threads, const struct job_sink *sink);
-
-/* The same on a background thread (for the explorer); 0, or -1 if the
- * thread could not start.  basin_job_wait joins it and returns what
- * basin_job_run returned.  The sink is called from worker threads. */
-int basin_job_start(struct basin_job *job, int threads, const struct job_sink *sink);
-int basin_job_wait(struct basin_job *job);
 
 /* Asks the job to stop (no new cell starts).  Async-signal-safe (one atomic
  * store), callable from any thread or a signal handler. */
 void basin_job_cancel(struct basin_job *job);
 
-/* 1 once the run has returned (complete or cancelled), else 0. */
-int basin_job_finished(const struct basin_job *job);
-
-/* Cells done and total (the job's band). */
-void basin_job_progress(const struct basin_job *job, uint64_t *done, uint64_t *total);
+/* The job's lifecycle (jobs.h): job_start / job_wait for a background run
+ * (the explorer), job_finished, job_progress (cells done and total of the
+ * band), job_seconds.  Owned by the job, valid until basin_job_free. */
+struct job *basin_lifecycle(const struct basin_job *job);
 
 /* Number of refinement levels completely done (0 .. BASIN_LEVELS); the
  * picture is exact at stride BASIN_COARSE_STRIDE >> (levels_done - 1). */
@@ -157,9 +151,6 @@ int basin_job_cell(const struct basin_job *job, int i, int j, int *impacts);
  * coarser lattices (the lattice point at or below (i, j) at stride 2, 4,
  * ..., BASIN_COARSE_STRIDE), else BASIN_PENDING.  For progressive drawing. */
 int basin_job_peek(const struct basin_job *job, int i, int j);
-
-/* Wall seconds of the run so far (or of the whole run once finished). */
-double basin_job_seconds(const struct basin_job *job);
 
 /* Frees the job; a running background job is cancelled and joined first. */
 void basin_job_free(struct basin_job *job);

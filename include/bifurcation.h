@@ -34,8 +34,8 @@
  * (acquire), while the job runs.  A zoom is a new job on a sub-range.
  *
  * OWNERSHIP.  bif_create allocates everything (about columns * points * 17
- * bytes); bif_free releases it (after cancelling and joining a job started
- * with bif_start).  Pointers returned by the accessors live until bif_free.
+ * bytes); bif_free releases it (after cancelling and joining a background
+ * run).  Pointers returned by the accessors live until bif_free.
  */
 #ifndef RATTLE_BIFURCATION_H
 #define RATTLE_BIFURCATION_H
@@ -102,20 +102,16 @@ struct bif *bif_create(const struct bif_config *c, const char **err);
 void bif_free(struct bif *b);
 
 /* Runs every column on `threads` workers (0: one per core; following uses
- * one), on the calling thread and the pool's; progress and cancel as in
- * jobs_parallel_for.  Clears earlier results first.  Returns 0 when every
- * column ran, -1 when cancelled (the columns done so far stay valid). */
+ * one), in the calling thread and the pool's; progress to sink (may be
+ * NULL); cancel (may be NULL) an extra flag that stops this run (jobs.h).
+ * Clears earlier results first.  Returns 0 when every column ran, -1 when
+ * cancelled (the columns done so far stay valid). */
 int bif_run(struct bif *b, int threads, const struct job_sink *sink, atomic_int *cancel);
 
-/* The same on a background thread (signals blocked): returns 0, or -1 if
- * the thread cannot start or a job is already running.  bif_cancel asks it
- * to stop; bif_wait joins it and returns bif_run's result (-1 if no job
- * was ever started); bif_running is 1 until the job has finished (then
- * bif_wait does not block). */
-int bif_start(struct bif *b, int threads);
-void bif_cancel(struct bif *b);
-int bif_wait(struct bif *b);
-int bif_running(const struct bif *b);
+/* The job's lifecycle (jobs.h): job_start / job_wait for a background run
+ * (the explorer's view), job_cancel, job_running, job_progress (columns),
+ * job_seconds.  Valid until bif_free. */
+struct job *bif_lifecycle(const struct bif *b);
 
 const struct bif_config *bif_config_of(const struct bif *b);
 int bif_ncolumns(const struct bif *b);

@@ -15,14 +15,16 @@
  * the set's (A, B, ...); hops are between whatever periodic attractors
  * exist; with none, every impact is transient.
  *
- * THREADS.  hopsweep_run blocks until every run is done (or cancelled) and
- * uses jobs_parallel_for; call it from one thread (the CLI's main thread, or
- * a worker the TUI starts).  While it runs, any other thread may call
+ * THREADS.  hopsweep_run blocks until every run is done (or cancelled);
+ * the explorer runs the same work in the background through the sweep's
+ * lifecycle (hopsweep_lifecycle, jobs.h).  While it runs, any other thread
+ * may call
  * hopsweep_get_run, hopsweep_point, hopsweep_onset, hopsweep_runs_done and
  * hopsweep_impacts_done: completed runs are published with release/acquire
  * order and the per-sigma pools under a mutex, so those reads are safe and
- * cheap (no run is ever half visible).  hopsweep_destroy only after
- * hopsweep_run returned.
+ * cheap (no run is ever half visible).  hopsweep_destroy cancels and joins
+ * a background run; call it only after a hopsweep_run in another thread
+ * returned.
  */
 #ifndef RATTLE_HOPSWEEP_H
 #define RATTLE_HOPSWEEP_H
@@ -96,11 +98,18 @@ int hopsweep_nruns(const struct hopsweep *hs);
 /* The (possibly clipped) start state used, if any: 1 and *x, or 0 for the ic. */
 int hopsweep_start_state(const struct hopsweep *hs, struct map_state *x);
 
-/* Runs every run not done yet.  sink: progress in runs (done, total), may
- * be NULL.  cancel: see jobs.h; it is also checked every 4096 impacts
- * inside a run, and a cancelled run is not recorded.  Returns 0 when all
- * runs are done, -1 if cancelled (calling it again resumes). */
+/* Runs every run not done yet, on cfg.threads workers.  sink: progress in
+ * runs (done, total), may be NULL.  cancel: an extra flag that stops this
+ * call (jobs.h, may be NULL); the cancel flags are also checked every 4096
+ * impacts inside a run, and a cancelled run is not recorded.  Returns 0
+ * when all runs are done, -1 if cancelled (calling it again resumes, unless
+ * the lifecycle itself was cancelled with job_cancel). */
 int hopsweep_run(struct hopsweep *hs, const struct job_sink *sink, atomic_int *cancel);
+
+/* The sweep's lifecycle (jobs.h): job_start (threads: as cfg.threads) /
+ * job_wait in the background, job_cancel, job_running, job_progress (runs),
+ * job_seconds.  Valid until hopsweep_destroy. */
+struct job *hopsweep_lifecycle(const struct hopsweep *hs);
 
 /* Run i (in [0, nruns)): 1 and *out if it is done, else 0. */
 int hopsweep_get_run(const struct hopsweep *hs, int i, struct hopsweep_run *out);

@@ -1,13 +1,13 @@
 /* tui_basins: the pure pieces of the basin view (src/tui/views/basins.c)
  * and of its overlay, apart from the view so they can be unit-tested.
  *
- *   crossings   every crossing of a section s = s_sec by an exact flight
- *               (flight.h) in the open interval (0, T), certified
- *               (src/tui/views/section_cross.c);
- *   box         the zoom box arithmetic of the basin map;
+ *   crossings   the crossings of the section s = s_sec by the flight that
+ *               ended at a published impact (with the core's certified
+ *               finder, section.h);
  *   colours     the fill colour of a basin code and the marker colour of an
  *               overlay point in that basin, and the lookup of a point in a
  *               running basin job.
+ * The zoom box is the zoom views' (tui_view.h).
  *
  * Everything here is pure (no globals, no I/O, no curses).
  */
@@ -16,33 +16,10 @@
 
 #include "basin.h"
 #include "engine.h"
-#include "flight.h"
 #include "model.h"
 #include "tui.h"
 
 /* ---- section crossings --------------------------------------------------- */
-
-/* Times t in (0, T) at which the flight f has s(t) = s_sec, ascending, into
- * t_out (at most cap; returns how many were found, which may exceed cap:
- * only the first cap are stored).  f->s0 is the launch position.
- *
- * METHOD.  g(t) = s(t) - s_sec is smooth with |g''| <= M = alpha + beta|c|
- * (flight_bound_acc at t = 0, valid for all t >= 0).  [0, T] is subdivided:
- * on [c - h, c + h], Taylor with remainder gives |g(t) - g(c) - g'(c)(t-c)|
- * <= M h^2 / 2, so the interval is dropped when |g(c)| > |g'(c)| h + M h^2/2
- * (no root there); when |g'(c)| > M h, g is strictly monotone on it, so it
- * holds a root exactly when g changes sign between its ends, and the root
- * is refined by bracketed Newton (bisection fallback) to ~1e-15 relative.
- * Otherwise the interval is halved.  So every transversal crossing is found
- * and none is spurious (up to rounding in g, ~1e-15).  A tangency (a double
- * root, g and g' both ~0) is not a crossing: it is reported only if g
- * changes sign across an interval shorter than UI_CROSS_TINY, once.
- * Ends: a start exactly on the section (g(0) = 0, the initial condition of
- * an epoch) is not a crossing: the sign at t = 0 is that of g just after
- * (the sign of v, or of s'' if v = 0).  s_sec must be inside the gap
- * (-1 < s_sec < 0), so the impact at T is never on it. */
-#define UI_CROSS_TINY 1e-12
-int ui_cross_flight(const struct flight *f, double T, double s_sec, double *t_out, int cap);
 
 /* A crossing of the section: the state there (v, tau mod 2 pi). */
 struct ui_crossing {
@@ -57,34 +34,6 @@ struct ui_crossing {
  * Returns the number stored in out (at most cap). */
 int ui_cross_impact(const struct model_params *p, const struct engine_impact *im,
                     double s_sec, struct ui_crossing *out, int cap);
-
-/* ---- the zoom box ----------------------------------------------------------- */
-
-/* A rectangle of the section: v0 in [v0, v1], tau0 in [t0, t1]. */
-struct ui_box {
-    double v0, v1, t0, t1;
-};
-
-#define UI_BOX_MOVE_FRACTION 20 /* arrows move the box by 1/20 of the view */
-#define UI_BOX_RESIZE 0.1       /* + and - grow / shrink it by 10% per side */
-#define UI_BOX_MIN_PIXELS 2     /* a box never shrinks below 2 x 2 pixels of the view */
-
-/* The box e made to fit inside view (no larger than it, then moved in). */
-void ui_box_clamp(struct ui_box *e, const struct ui_box *view);
-/* The starting box of `x`: half the view's width and height, centred on
- * (v, t), clamped into view. */
-struct ui_box ui_box_start(const struct ui_box *view, double v, double t);
-/* A key on the box being edited: arrows move it by 1/UI_BOX_MOVE_FRACTION
- * of the view (up = larger tau0), + (or =) grows and - shrinks it by
- * UI_BOX_RESIZE of its size on each side, never below UI_BOX_MIN_PIXELS
- * pixels of a view of pw x ph pixels; then clamped into view.  Returns 1
- * if the key was one of these, else 0 (box unchanged). */
-int ui_box_key(struct ui_box *e, const struct ui_box *view, int pw, int ph, int key);
-/* The box covering every pixel between two pixels of a view of pw x ph
- * pixels (px right, py down from the top, as on the screen), both
- * included; pixels are clipped into the view. */
-struct ui_box ui_box_from_pixels(const struct ui_box *view, int pw, int ph, int pxa, int pya,
-                                 int pxb, int pyb);
 
 /* ---- colours ---------------------------------------------------------------- */
 

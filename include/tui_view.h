@@ -2,9 +2,18 @@
  *
  * A view is one file under src/tui/views/ defining one
  * `const struct ui_view_def ui_view_NAME` and one row in the table of
- * src/tui/viewtab.c (shared/DESIGN.md "Views").  A view:
- *   - draws itself from the UI's copy of the engine state (ctx->ev) onto a
- *     rectangle of a canvas: no curses, no engine calls, no blocking;
+ * src/tui/viewtab.c (shared/DESIGN.md "Views").  A view, each frame it is
+ * on screen (htop's meters: update apart from display):
+ *   - update(ctx, r) follows the UI's copy of the engine state (ctx->ev):
+ *     starts, restarts and cancels its jobs, reads what they have done so
+ *     far and prepares in its state everything draw shows, for the
+ *     rectangle r it is about to be drawn in;
+ *   - draw(ctx, c, r) only draws: from ctx->ev and its state (read only:
+ *     views take `const struct X_state *s = ctx->state`) onto the rectangle
+ *     of the canvas, writing nothing but the canvas and the frame fields of
+ *     ctx (note, legend, last_map).  No curses, no engine calls, no jobs,
+ *     no blocking, in either.
+ * Besides, a view:
  *   - keeps its own state (create/destroy), e.g. a zoom stack or a job;
  *   - may handle keys and mouse events when it has the focus, returning
  *     UI_PASS for anything it does not use (the global keys then run);
@@ -51,6 +60,8 @@ struct ui_view_def {
     const char *const *help; /* NULL-terminated "KEY  text" lines, or NULL */
     void *(*create)(void);             /* may be NULL (no state) */
     void (*destroy)(void *state);      /* may be NULL */
+    /* before each draw (see above); NULL: nothing to prepare */
+    void (*update)(struct view_ctx *ctx, struct canvas_rect r);
     void (*draw)(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r);
     enum ui_result (*handle_key)(struct view_ctx *ctx, int key);          /* NULL: none */
     enum ui_result (*handle_mouse)(struct view_ctx *ctx, const struct ui_mouse *m);
@@ -72,7 +83,16 @@ const struct engine_impact *ui_ring_at(const struct engine_view *ev, int i);
 /* Ring index of the first impact of the current epoch (== ev->count when
  * the ring has none). */
 int ui_epoch_first(const struct engine_view *ev);
-/* Draws axes for r, titles in UTF-8 or ASCII by mode, and returns the map. */
+/* Lays out axes for r (no drawing: for update, which needs the plot area's
+ * size): titles as given, the theme's dim colour, and, when a nice tick on
+ * the right end would drop every x label, the x range widened by 4% so the
+ * last tick moves inside. */
+void ui_axes_layout(const struct view_ctx *ctx, struct canvas_rect r, double x0, double x1,
+                    double y0, double y1, const char *x_title, const char *y_title,
+                    struct canvas_axes *ax);
+/* Draws laid-out axes and makes their map the frame's ctx->last_map. */
+void ui_axes_draw(struct view_ctx *ctx, struct canvas *c, const struct canvas_axes *ax);
+/* Both: lays out and draws axes for r, and returns the map. */
 void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r,
              double x0, double x1, double y0, double y1, const char *x_title,
              const char *y_title, struct canvas_axes *ax);
@@ -91,5 +111,78 @@ void ui_density_grid(struct view_ctx *ctx, struct canvas *c, const struct canvas
                      const uint32_t *cnt, int pw, int ph);
 /* Legend of the attractor labels (A, B, none) at the top right of area. */
 void ui_label_legend(struct view_ctx *ctx, struct canvas *c, const struct canvas_rect *area);
+
+/* ---- the zoom box and zoom stack (src/tui/zoom.c) ----
+ * For the zoom views (basins, bifurcation): a box edited with keys or
+ * dragged with the mouse becomes the next view of a stack. */
+
+/* A rectangle of the data plane: x in [x0, x1], y in [y0, y1]. */
+struct ui_box {
+    double x0, x1, y0, y1;
+};
+
+#define UI_BOX_START_FRACTION 4 /* `x` starts a box of 1/4 of the view each side of its
+                                   centre: half the view's width and height */
+#define UI_BOX_MOVE_FRACTION 20 /* arrows move the box by 1/20 of the view */
+#define UI_BOX_RESIZE 0.1       /* + and - grow / shrink it by 10% per side */
+#define UI_BOX_MIN_PIXELS 2     /* a box never shrinks below 2 x 2 pixels of the view */
+#define UI_BOX_EDGE_INSET 1e-9  /* drawing: the far edges, moved in by this fraction of
+                                   the map, fall in the last cell of the box */
+#define UI_ZOOM_DEPTH 16        /* views kept on the stack (the whole view included) */
+#define UI_ZOOM_MIN_SPAN 1e-12  /* a box narrower than this is not zoomed into */
+
+/* The box e made to fit inside view (no larger than it, then moved in); an
+ * empty e takes 1/UI_BOX_START_FRACTION of the view. */
+void ui_box_clamp(struct ui_box *e, const struct ui_box *view);
+/* The starting box of `x`: half the view's width and height, centred on
+ * (x, y) (the view's centre when outside it), clamped into view. */
+struct ui_box ui_box_start(const struct ui_box *view, double x, double y);
+/* A key on the box being edited: arrows move it by 1/UI_BOX_MOVE_FRACTION
+ * of the view (up = larger y), + (or =) grows and - shrinks it by
+ * UI_BOX_RESIZE of its size on each side, never below UI_BOX_MIN_PIXELS
+ * pixels of a view of pw x ph pixels; then clamped into view.  Returns 1
+ * if the key was one of these, else 0 (box unchanged). */
+int ui_box_key(struct ui_box *e, const struct ui_box *view, int pw, int ph, int key);
+/* The box covering every pixel between two pixels of a view of pw x ph
+ * pixels (px right, py down from the top, as on the screen), both
+ * included; pixels are clipped into the view. */
+struct ui_box ui_box_from_pixels(const struct ui_box *view, int pw, int ph, int pxa, int pya,
+                                 int pxb, int pyb);
+
+/* The zoom stack: stack[depth] is the view shown, stack[0] the whole one;
+ * edit is the box being edited while editing. */
+struct ui_zoom {
+    struct ui_box stack[UI_ZOOM_DEPTH];
+    int depth;
+    struct ui_box edit;
+    int editing;
+};
+
+/* What a zoom key or push did, for the view's message and its jobs. */
+enum ui_zoom_event {
+    UI_ZOOM_NONE,    /* the view box did not change */
+    UI_ZOOM_PUSHED,  /* zoomed into a new box */
+    UI_ZOOM_BACK,    /* back one zoom (u) or to the whole view (H) */
+    UI_ZOOM_FULL     /* a zoom refused: the stack is full */
+};
+
+/* An empty stack on the whole view home. */
+void ui_zoom_init(struct ui_zoom *z, struct ui_box home);
+/* The view shown. */
+const struct ui_box *ui_zoom_view(const struct ui_zoom *z);
+/* Ends editing and zooms into b, unless it is narrower than
+ * UI_ZOOM_MIN_SPAN (UI_ZOOM_NONE) or the stack is full (UI_ZOOM_FULL). */
+enum ui_zoom_event ui_zoom_push(struct ui_zoom *z, struct ui_box b);
+/* The zoom keys, for a view of pw x ph pixels: while editing, the box keys
+ * (ui_box_key), Enter zooms, Esc cancels, q passes, every other key is
+ * swallowed (modal); else `x` starts a box centred on (cx, cy), `u` goes
+ * back one zoom, `H` to the whole view.  Returns what the key loop should
+ * do (UI_PASS for a key not used) and *event what happened. */
+enum ui_result ui_zoom_key(struct ui_zoom *z, int key, double cx, double cy, int pw, int ph,
+                           enum ui_zoom_event *event);
+/* Draws box b (clipped to map m) as a frame of line glyphs in the theme's
+ * focus colour with attribute attr. */
+void ui_zoom_draw_box(const struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
+                      const struct ui_box *b, int attr);
 
 #endif

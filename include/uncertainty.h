@@ -99,16 +99,15 @@ struct unc_job; /* opaque */
 struct unc_job *unc_job_new(const struct unc_config *cfg, basin_classify_fn classify,
                             const void *ctx);
 
-/* Run in the calling thread (threads 0 = one per core): 0 complete, -1
- * cancelled.  Or on a background thread: start / wait (as basin.h). */
+/* Runs in the calling thread (threads 0 = one per core): 0 complete, -1
+ * cancelled. */
 int unc_job_run(struct unc_job *job, int threads, const struct job_sink *sink);
-int unc_job_start(struct unc_job *job, int threads, const struct job_sink *sink);
-int unc_job_wait(struct unc_job *job);
 /* Async-signal-safe. */
 void unc_job_cancel(struct unc_job *job);
-int unc_job_finished(const struct unc_job *job);
-/* Items (classifications) done and total = samples * (1 + 2 eps_count). */
-void unc_job_progress(const struct unc_job *job, uint64_t *done, uint64_t *total);
+/* The job's lifecycle (jobs.h): job_start / job_wait in the background,
+ * job_finished, job_progress (classifications done and total = samples *
+ * (1 + 2 eps_count)), job_seconds.  Valid until unc_job_free. */
+struct job *unc_lifecycle(const struct unc_job *job);
 
 /* While running (any thread): f(eps) and the fit over the samples complete
  * so far (no bootstrap: bootstrap_err NaN).  Returns the samples used. */

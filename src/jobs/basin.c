@@ -2,8 +2,6 @@
 #include "basin.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <signal.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -95,20 +93,10 @@ struct basin_job {
     atomic_schar *code;               /* rows * width, BASIN_PENDING until done */
     int32_t *impacts;                 /* written before the code's release store */
     atomic_uint_fast64_t level_done[BASIN_LEVELS];
-    atomic_uint_fast64_t done;
-    atomic_int cancel;
-    atomic_int finished;
-
-    _Atomic double t_start;           /* 0 until started */
-    _Atomic double t_end;             /* 0 until finished */
-
-    /* background run */
-    pthread_t thread;
-    int has_thread;
-    int threads;
-    const struct job_sink *sink;
-    int result;
+    struct job *job;                  /* the lifecycle: run, cancel, progress, timing */
 };
+
+static int basin_work(struct job *job, void *arg, int threads);
 
 /* Level of band-relative cell (i, jr): 0 for the stride-16 lattice, ...,
  * BASIN_LEVELS-1 for cells on no coarser lattice. */
@@ -168,11 +156,7 @@ struct basin_job *basin_job_new(const struct attr_set *set, const struct basin_s
             J->order[fill[cell_level(i, jr)]++] = (uint32_t)((size_t)jr * (size_t)W + (size_t)i);
     for (int L = 0; L < BASIN_LEVELS; L++)
         atomic_init(&J->level_done[L], 0);
-    atomic_init(&J->done, 0);
-    atomic_init(&J->cancel, 0);
-    atomic_init(&J->finished, 0);
-    atomic_init(&J->t_start, 0.0);
-    atomic_init(&J->t_end, 0.0);
+    J->job = job_new(basin_work, J, J->total);
     return J;
 }
 
@@ -195,68 +179,22 @@ static void basin_item(void *ctx, uint64_t k, int worker)
     while (L < BASIN_LEVELS - 1 && k >= J->level_start[L + 1])
         L++;
     atomic_fetch_add_explicit(&J->level_done[L], 1, memory_order_release);
-    atomic_fetch_add_explicit(&J->done, 1, memory_order_release);
 }
 
-static int run_inner(struct basin_job *J, int threads, const struct job_sink *sink)
+static int basin_work(struct job *job, void *arg, int threads)
 {
-    int rc = jobs_parallel_for(J->total, threads, basin_item, J, sink, &J->cancel);
-    double t = jobs_now() - atomic_load(&J->t_start);
-    atomic_store(&J->t_end, t > 0 ? t : 1e-300);
-    atomic_store(&J->finished, 1);
-    return rc;
+    struct basin_job *J = arg;
+    return job_for(job, J->total, threads, basin_item, J);
 }
 
 int basin_job_run(struct basin_job *J, int threads, const struct job_sink *sink)
 {
-    atomic_store(&J->t_start, jobs_now());
-    J->result = run_inner(J, threads, sink);
-    return J->result;
+    return job_run(J->job, threads, sink, 0);
 }
 
-static void *basin_thread(void *arg)
-{
-    struct basin_job *J = arg;
-    J->result = run_inner(J, J->threads, J->sink);
-    return 0;
-}
+void basin_job_cancel(struct basin_job *J) { job_cancel(J->job); }
 
-int basin_job_start(struct basin_job *J, int threads, const struct job_sink *sink)
-{
-    J->threads = threads;
-    J->sink = sink;
-    atomic_store(&J->t_start, jobs_now());
-    /* the launcher thread (worker 0 of the pool) takes no signals */
-    int rc = jobs_spawn_quiet(&J->thread, basin_thread, J);
-    if (rc != 0)
-        return -1;
-    J->has_thread = 1;
-    return 0;
-}
-
-int basin_job_wait(struct basin_job *J)
-{
-    if (J->has_thread) {
-        pthread_join(J->thread, 0);
-        J->has_thread = 0;
-    }
-    return J->result;
-}
-
-void basin_job_cancel(struct basin_job *J) { atomic_store(&J->cancel, 1); }
-
-int basin_job_finished(const struct basin_job *J)
-{
-    return atomic_load(&J->finished);
-}
-
-void basin_job_progress(const struct basin_job *J, uint64_t *done, uint64_t *total)
-{
-    if (done)
-        *done = (uint64_t)atomic_load(&J->done);
-    if (total)
-        *total = J->total;
-}
+struct job *basin_lifecycle(const struct basin_job *J) { return J->job; }
 
 int basin_job_levels_done(const struct basin_job *J)
 {
@@ -311,23 +249,11 @@ int basin_job_peek(const struct basin_job *J, int i, int j)
     return BASIN_PENDING;
 }
 
-double basin_job_seconds(const struct basin_job *J)
-{
-    double t = atomic_load(&J->t_end);
-    if (t > 0)
-        return t;
-    double t0 = atomic_load(&J->t_start);
-    return t0 > 0 ? jobs_now() - t0 : 0;
-}
-
 void basin_job_free(struct basin_job *J)
 {
     if (!J)
         return;
-    if (J->has_thread) {
-        basin_job_cancel(J);
-        basin_job_wait(J);
-    }
+    job_free(J->job); /* cancels and joins a background run */
     free(J->order);
     free(J->code);
     free(J->impacts);
@@ -376,7 +302,7 @@ void basin_map_free(struct basin_map *m)
 int basin_job_map(const struct basin_job *J, struct basin_map *out)
 {
     uint64_t done, total;
-    basin_job_progress(J, &done, &total);
+    job_progress(J->job, &done, &total);
     if (done != total)
         return -1;
     basin_map_alloc(out, &J->spec, J->row0, J->rows);
@@ -384,7 +310,7 @@ int basin_job_map(const struct basin_job *J, struct basin_map *out)
         out->code[c] = (int8_t)load_code(J, c);
         out->impacts[c] = J->impacts[c];
     }
-    out->seconds = basin_job_seconds(J);
+    out->seconds = job_seconds(J->job);
     return 0;
 }
 

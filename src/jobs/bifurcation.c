@@ -3,8 +3,6 @@
 #include "bifurcation.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <signal.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -25,13 +23,10 @@ struct bif {
     /* following: the last state of the previous column */
     struct map_state carry;
     int carry_ok;
-    /* background run */
-    pthread_t thread;
-    int started;               /* a thread to join */
-    atomic_int running;
-    atomic_int cancel;
-    int threads, result;
+    struct job *job;           /* the lifecycle: run, cancel, progress, timing */
 };
+
+static int bif_work(struct job *job, void *arg, int threads);
 
 void bif_default_config(struct bif_config *c)
 {
@@ -136,9 +131,7 @@ struct bif *bif_create(const struct bif_config *c, const char **err)
         b->col[i].alpha = bif_alpha(c, i);
     }
     atomic_init(&b->ndone, 0);
-    atomic_init(&b->running, 0);
-    atomic_init(&b->cancel, 0);
-    b->result = -1;
+    b->job = job_new(bif_work, b, (uint64_t)b->n);
     if (c->mode == BIF_INDEPENDENT)
         coarse_first(b->order, b->n);
     else
@@ -151,10 +144,7 @@ void bif_free(struct bif *b)
 {
     if (!b)
         return;
-    if (b->started) {
-        bif_cancel(b);
-        bif_wait(b);
-    }
+    job_free(b->job); /* cancels and joins a background run */
     free(b->order);
     free(b->col);
     free(b->tau);
@@ -249,54 +239,24 @@ static void item(void *ctx, uint64_t k, int worker)
     atomic_fetch_add_explicit(&b->ndone, 1, memory_order_relaxed);
 }
 
-int bif_run(struct bif *b, int threads, const struct job_sink *sink, atomic_int *cancel)
+static int bif_work(struct job *job, void *arg, int threads)
 {
+    struct bif *b = arg;
     for (int i = 0; i < b->n; i++)
         atomic_store(&b->done[i], 0);
     atomic_store(&b->ndone, 0);
     b->carry_ok = 0;
     if (b->cfg.mode != BIF_INDEPENDENT)
         threads = 1; /* each column needs the one before it */
-    return jobs_parallel_for((uint64_t)b->n, threads, item, b, sink, cancel);
+    return job_for(job, (uint64_t)b->n, threads, item, b);
 }
 
-static void *bif_thread(void *arg)
+int bif_run(struct bif *b, int threads, const struct job_sink *sink, atomic_int *cancel)
 {
-    struct bif *b = arg;
-    b->result = bif_run(b, b->threads, 0, &b->cancel);
-    atomic_store(&b->running, 0);
-    return 0;
+    return job_run(b->job, threads, sink, cancel);
 }
 
-int bif_start(struct bif *b, int threads)
-{
-    if (b->started)
-        return -1;
-    b->threads = threads;
-    atomic_store(&b->cancel, 0);
-    atomic_store(&b->running, 1);
-    /* the launcher thread (worker 0 of the pool) takes no signals */
-    int rc = jobs_spawn_quiet(&b->thread, bif_thread, b);
-    if (rc != 0) {
-        atomic_store(&b->running, 0);
-        return -1;
-    }
-    b->started = 1;
-    return 0;
-}
-
-void bif_cancel(struct bif *b) { atomic_store(&b->cancel, 1); }
-
-int bif_wait(struct bif *b)
-{
-    if (b->started) {
-        pthread_join(b->thread, 0);
-        b->started = 0;
-    }
-    return b->result;
-}
-
-int bif_running(const struct bif *b) { return atomic_load(&b->running); }
+struct job *bif_lifecycle(const struct bif *b) { return b->job; }
 
 const struct bif_config *bif_config_of(const struct bif *b) { return &b->cfg; }
 int bif_ncolumns(const struct bif *b) { return b->n; }

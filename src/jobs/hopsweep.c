@@ -36,8 +36,10 @@ struct hopsweep {
     pthread_mutex_t lock;        /* guards pool[] */
     struct hop_tracker *pool;    /* per sigma */
     int *failed;                 /* per sigma, under lock */
-    atomic_int *cancel;          /* of the current hopsweep_run */
+    struct job *job;             /* the lifecycle: run, cancel, progress, timing */
 };
+
+static int hopsweep_work(struct job *job, void *arg, int threads);
 
 void hopsweep_default_config(struct hopsweep_config *cfg)
 {
@@ -153,6 +155,7 @@ struct hopsweep *hopsweep_create(const struct hopsweep_config *cfg,
     int nattr = hs->set.n > 0 ? hs->set.n : 1;
     for (int j = 0; j < cfg->nsigma; j++)
         hop_init(&hs->pool[j], &cfg->rule, nattr);
+    hs->job = job_new(hopsweep_work, hs, (uint64_t)hs->nruns);
     return hs;
 }
 
@@ -160,6 +163,7 @@ void hopsweep_destroy(struct hopsweep *hs)
 {
     if (!hs)
         return;
+    job_free(hs->job); /* cancels and joins a background run */
     pthread_mutex_destroy(&hs->lock);
     free(hs->sigma);
     free(hs->runs);
@@ -217,7 +221,7 @@ static void run_item(void *ctx, uint64_t index, int worker)
             counted = n;
             if (rec.status)
                 break;
-            if (hs->cancel && atomic_load(hs->cancel))
+            if (job_cancelled(hs->job))
                 return;                          /* not recorded */
         }
     }
@@ -234,13 +238,19 @@ static void run_item(void *ctx, uint64_t index, int worker)
     atomic_fetch_add(&hs->ndone, 1);
 }
 
-int hopsweep_run(struct hopsweep *hs, const struct job_sink *sink, atomic_int *cancel)
+static int hopsweep_work(struct job *job, void *arg, int threads)
 {
-    hs->cancel = cancel;
-    int rc = jobs_parallel_for((uint64_t)hs->nruns, hs->cfg.threads, run_item, hs, sink, cancel);
-    hs->cancel = 0;
+    struct hopsweep *hs = arg;
+    int rc = job_for(job, (uint64_t)hs->nruns, threads, run_item, hs);
     return rc == 0 && atomic_load(&hs->ndone) == hs->nruns ? 0 : -1;
 }
+
+int hopsweep_run(struct hopsweep *hs, const struct job_sink *sink, atomic_int *cancel)
+{
+    return job_run(hs->job, hs->cfg.threads, sink, cancel);
+}
+
+struct job *hopsweep_lifecycle(const struct hopsweep *hs) { return hs->job; }
 
 int hopsweep_get_run(const struct hopsweep *hs, int i, struct hopsweep_run *out)
 {

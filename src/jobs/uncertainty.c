@@ -3,8 +3,6 @@
 #include "uncertainty.h"
 
 #include <math.h>
-#include <pthread.h>
-#include <signal.h>
 #include <stdatomic.h>
 #include <stdlib.h>
 #include <string.h>
@@ -111,13 +109,11 @@ struct unc_job {
     double *v0, *tau0;                /* the samples */
     atomic_schar *code;               /* samples * slots */
     atomic_int *slots_done;           /* per sample */
-    atomic_uint_fast64_t done, impacts;
-    atomic_int cancel, finished;
-    _Atomic double t_start, t_end;
-    pthread_t thread;
-    int has_thread, threads, result;
-    const struct job_sink *sink;
+    atomic_uint_fast64_t impacts;
+    struct job *job;                  /* the lifecycle: run, cancel, progress, timing */
 };
+
+static int unc_work(struct job *job, void *arg, int threads);
 
 struct unc_job *unc_job_new(const struct unc_config *cfg, basin_classify_fn classify,
                             const void *ctx)
@@ -144,12 +140,8 @@ struct unc_job *unc_job_new(const struct unc_config *cfg, basin_classify_fn clas
     }
     for (size_t k = 0; k < N * (size_t)J->slots; k++)
         atomic_init(&J->code[k], (signed char)BASIN_PENDING);
-    atomic_init(&J->done, 0);
     atomic_init(&J->impacts, 0);
-    atomic_init(&J->cancel, 0);
-    atomic_init(&J->finished, 0);
-    atomic_init(&J->t_start, 0.0);
-    atomic_init(&J->t_end, 0.0);
+    J->job = job_new(unc_work, J, (uint64_t)cfg->samples * (uint64_t)J->slots);
     return J;
 }
 
@@ -171,66 +163,23 @@ static void unc_item(void *ctx, uint64_t index, int worker)
     atomic_store_explicit(&J->code[index], (signed char)code, memory_order_relaxed);
     atomic_fetch_add_explicit(&J->slots_done[i], 1, memory_order_release);
     atomic_fetch_add_explicit(&J->impacts, (uint64_t)(used > 0 ? used : 0), memory_order_relaxed);
-    atomic_fetch_add_explicit(&J->done, 1, memory_order_relaxed);
 }
 
-static int run_inner(struct unc_job *J, int threads, const struct job_sink *sink)
+static int unc_work(struct job *job, void *arg, int threads)
 {
+    struct unc_job *J = arg;
     uint64_t total = (uint64_t)J->cfg.samples * (uint64_t)J->slots;
-    int rc = jobs_parallel_for(total, threads, unc_item, J, sink, &J->cancel);
-    double t = jobs_now() - atomic_load(&J->t_start);
-    atomic_store(&J->t_end, t > 0 ? t : 1e-300);
-    atomic_store(&J->finished, 1);
-    J->result = rc;
-    return rc;
+    return job_for(job, total, threads, unc_item, J);
 }
 
 int unc_job_run(struct unc_job *J, int threads, const struct job_sink *sink)
 {
-    atomic_store(&J->t_start, jobs_now());
-    return run_inner(J, threads, sink);
+    return job_run(J->job, threads, sink, 0);
 }
 
-static void *unc_thread(void *arg)
-{
-    struct unc_job *J = arg;
-    run_inner(J, J->threads, J->sink);
-    return 0;
-}
+void unc_job_cancel(struct unc_job *J) { job_cancel(J->job); }
 
-int unc_job_start(struct unc_job *J, int threads, const struct job_sink *sink)
-{
-    J->threads = threads;
-    J->sink = sink;
-    atomic_store(&J->t_start, jobs_now());
-    /* the launcher thread (worker 0 of the pool) takes no signals */
-    int rc = jobs_spawn_quiet(&J->thread, unc_thread, J);
-    if (rc != 0)
-        return -1;
-    J->has_thread = 1;
-    return 0;
-}
-
-int unc_job_wait(struct unc_job *J)
-{
-    if (J->has_thread) {
-        pthread_join(J->thread, 0);
-        J->has_thread = 0;
-    }
-    return J->result;
-}
-
-void unc_job_cancel(struct unc_job *J) { atomic_store(&J->cancel, 1); }
-
-int unc_job_finished(const struct unc_job *J) { return atomic_load(&J->finished); }
-
-void unc_job_progress(const struct unc_job *J, uint64_t *done, uint64_t *total)
-{
-    if (done)
-        *done = (uint64_t)atomic_load(&J->done);
-    if (total)
-        *total = (uint64_t)J->cfg.samples * (uint64_t)J->slots;
-}
+struct job *unc_lifecycle(const struct unc_job *J) { return J->job; }
 
 /* Uncertain flags of sample i (complete): flags[k] = 1 when the codes at
  * v0 - eps_k, v0, v0 + eps_k are not all equal. */
@@ -263,9 +212,7 @@ static int collect(const struct unc_job *J, struct unc_result *out, int need_all
     memcpy(out->eps, J->eps, sizeof out->eps);
     out->bootstrap_err = (double)NAN;
     out->impacts = (uint64_t)atomic_load(&J->impacts);
-    double t = atomic_load(&J->t_end);
-    double t0 = atomic_load(&J->t_start);
-    out->seconds = t > 0 ? t : (t0 > 0 ? jobs_now() - t0 : 0);
+    out->seconds = job_seconds(J->job);
     unsigned char flags[UNC_MAX_EPS];
     int n = 0;
     for (size_t i = 0; i < (size_t)J->cfg.samples; i++) {
@@ -348,10 +295,7 @@ void unc_job_free(struct unc_job *J)
 {
     if (!J)
         return;
-    if (J->has_thread) {
-        unc_job_cancel(J);
-        unc_job_wait(J);
-    }
+    job_free(J->job); /* cancels and joins a background run */
     free(J->v0);
     free(J->tau0);
     free(J->code);

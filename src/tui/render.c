@@ -301,6 +301,8 @@ void ui_render(struct ui *u, struct canvas *c, int w, int h)
         x->legend = 0;
         x->focused = pn->view == u->st.focus;
         struct canvas_rect body = {pn->r.x, pn->r.y + 1, pn->r.w, pn->r.h - 1};
+        if (ui_view_table[pn->view]->update)
+            ui_view_table[pn->view]->update(x, body);
         ui_view_table[pn->view]->draw(x, c, body);
         fill_row(c, pn->r.x, pn->r.y, pn->r.w);
         header(u, c, pn, x->focused && (u->layout.npanes > 1 || 1));

@@ -32,9 +32,9 @@ const char *ui_txt(const struct view_ctx *ctx, const char *utf8, const char *asc
     return ctx->mode == CANVAS_BRAILLE ? utf8 : ascii;
 }
 
-void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, double x0,
-             double x1, double y0, double y1, const char *x_title, const char *y_title,
-             struct canvas_axes *ax)
+void ui_axes_layout(const struct view_ctx *ctx, struct canvas_rect r, double x0, double x1,
+                    double y0, double y1, const char *x_title, const char *y_title,
+                    struct canvas_axes *ax)
 {
     memset(ax, 0, sizeof *ax);
     ax->outer = r;
@@ -55,8 +55,20 @@ void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, doubl
         ax->x_max = x1 + (x1 - x0) * 0.04;
         canvas_axes_layout(ax);
     }
+}
+
+void ui_axes_draw(struct view_ctx *ctx, struct canvas *c, const struct canvas_axes *ax)
+{
     canvas_axes_draw(c, ax);
     ctx->last_map = ax->map;
+}
+
+void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, double x0,
+             double x1, double y0, double y1, const char *x_title, const char *y_title,
+             struct canvas_axes *ax)
+{
+    ui_axes_layout(ctx, r, x0, x1, y0, y1, x_title, y_title, ax);
+    ui_axes_draw(ctx, c, ax);
 }
 
 void ui_range_track(double r[2], double lo, double hi)

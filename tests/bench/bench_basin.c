@@ -47,14 +47,14 @@ BENCH(basin_600x600_paper)
     struct basin_job *j = basin_job_new(&set, &s, 0, 0, 0, 0);
     int threads = jobs_default_threads();
     double t1 = bench_now(), c1 = cpu_now();
-    basin_job_start(j, threads, 0);
+    job_start(basin_lifecycle(j), threads, 0);
     double t_coarse = -1;
-    while (!basin_job_finished(j)) {
+    while (!job_finished(basin_lifecycle(j))) {
         if (t_coarse < 0 && basin_job_levels_done(j) >= 1)
             t_coarse = bench_now() - t1;
         usleep(1000);
     }
-    basin_job_wait(j);
+    job_wait(basin_lifecycle(j));
     double t_grid = bench_now() - t1, c_grid = cpu_now() - c1;
     if (t_coarse < 0)
         t_coarse = t_grid;

@@ -111,14 +111,14 @@ TEST(job_basin_cancel_before_start)
     CHECK(j != 0);
     CHECK_INT(basin_job_levels_done(j), 0);
     CHECK_INT(basin_job_peek(j, 3, 3), BASIN_PENDING);
-    CHECK(!basin_job_finished(j));
+    CHECK(!job_finished(basin_lifecycle(j)));
     basin_job_cancel(j);
     CHECK_INT(basin_job_run(j, 1, 0), -1);
     uint64_t done, total;
-    basin_job_progress(j, &done, &total);
+    job_progress(basin_lifecycle(j), &done, &total);
     CHECK_INT(done, 0);
     CHECK_INT(total, 70 * 45);
-    CHECK(basin_job_finished(j));
+    CHECK(job_finished(basin_lifecycle(j)));
     struct basin_map m;
     CHECK_INT(basin_job_map(j, &m), -1);
     basin_job_free(j);
@@ -160,7 +160,7 @@ TEST(job_basin_progressive_peek)
     struct job_sink sink = {level_cancel_report, &lc};
     int rc = basin_job_run(j, 1, &sink);
     uint64_t done, total;
-    basin_job_progress(j, &done, &total);
+    job_progress(basin_lifecycle(j), &done, &total);
     if (rc == 0) {
         /* the whole grid finished between two reports (a fast machine):
          * nothing to check about partial pictures */
@@ -211,11 +211,11 @@ TEST(job_basin_background_read_while_running)
 {
     struct basin_spec s = small_spec(64, 40);
     struct basin_job *j = basin_job_new(0, &s, 0, 0, slow_classify, 0);
-    CHECK_INT(basin_job_start(j, 2, 0), 0);
+    CHECK_INT(job_start(basin_lifecycle(j), 2, 0), 0);
     int seen_partial = 0;
-    while (!basin_job_finished(j)) {
+    while (!job_finished(basin_lifecycle(j))) {
         uint64_t done, total;
-        basin_job_progress(j, &done, &total);
+        job_progress(basin_lifecycle(j), &done, &total);
         if (done > 0 && done < total)
             seen_partial = 1;
         for (int jj = 0; jj < 40; jj += 3)
@@ -231,16 +231,16 @@ TEST(job_basin_background_read_while_running)
                 }
                 (void)basin_job_peek(j, i, jj);
             }
-        (void)basin_job_seconds(j);
+        (void)job_seconds(basin_lifecycle(j));
         (void)basin_job_levels_done(j);
     }
-    CHECK_INT(basin_job_wait(j), 0);
+    CHECK_INT(job_wait(basin_lifecycle(j)), 0);
     CHECK_INT(basin_job_levels_done(j), BASIN_LEVELS);
     (void)seen_partial;
     basin_job_free(j);
     /* freeing a running background job cancels and joins it */
     j = basin_job_new(0, &s, 0, 0, slow_classify, 0);
-    CHECK_INT(basin_job_start(j, 2, 0), 0);
+    CHECK_INT(job_start(basin_lifecycle(j), 2, 0), 0);
     basin_job_free(j);
 }
 

@@ -233,8 +233,7 @@ TEST(job_bifurcation_progress_and_background_run)
     struct bif *d = make(&c);
     if (!d)
         return;
-    CHECK_INT(bif_start(d, 2), 0);
-    CHECK_INT(bif_start(d, 2), -1); /* one at a time */
+    CHECK_INT(job_start(bif_lifecycle(d), 2, 0), 0);
     double sum = 0;
     int seen = 0;
     char *got = calloc(40, 1);
@@ -247,7 +246,7 @@ TEST(job_bifurcation_progress_and_background_run)
                 for (int k = 0; k < bif_column(d, i)->npoints; k++)
                     sum += t[k];
             }
-        if (!bif_running(d) && seen < 40) {
+        if (!job_running(bif_lifecycle(d)) && seen < 40) {
             for (int i = 0; i < 40; i++)
                 if (!got[i])
                     CHECK_MSG(bif_column_done(d, i), "column %d not done after the run", i);
@@ -256,7 +255,7 @@ TEST(job_bifurcation_progress_and_background_run)
         struct timespec ts = {0, 1000000L};
         nanosleep(&ts, 0);
     }
-    CHECK_INT(bif_wait(d), 0);
+    CHECK_INT(job_wait(bif_lifecycle(d)), 0);
     CHECK(sum > 0);
     CHECK(same_results(b, d));
     free(got);
@@ -267,15 +266,17 @@ TEST(job_bifurcation_progress_and_background_run)
     d = make(&c);
     if (!d)
         return;
-    CHECK_INT(bif_start(d, 2), 0);
-    bif_cancel(d);
-    int rc = bif_wait(d);
+    CHECK_INT(job_start(bif_lifecycle(d), 2, 0), 0);
+    CHECK_INT(job_start(bif_lifecycle(d), 2, 0), -1); /* one run at a time (minutes of work) */
+    CHECK_INT(bif_run(d, 2, 0, 0), -1);
+    job_cancel(bif_lifecycle(d));
+    int rc = job_wait(bif_lifecycle(d));
     CHECK(rc == -1 || rc == 0);
     CHECK(bif_done_count(d) <= 400);
     bif_free(d);
     /* bif_free of a running job cancels and joins it */
     d = make(&c);
-    if (d && bif_start(d, 2) == 0)
+    if (d && job_start(bif_lifecycle(d), 2, 0) == 0)
         bif_free(d);
     bif_free(b);
 }

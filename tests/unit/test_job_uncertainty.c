@@ -216,9 +216,9 @@ TEST(job_unc_snapshot_while_running)
     c.eps_min = 1e-2, c.eps_max = 1e-1;
     c.eps_count = 4;
     struct unc_job *j = unc_job_new(&c, slow_line, &lc);
-    CHECK_INT(unc_job_start(j, 2, 0), 0);
+    CHECK_INT(job_start(unc_lifecycle(j), 2, 0), 0);
     int last = 0;
-    while (!unc_job_finished(j)) {
+    while (!job_finished(unc_lifecycle(j))) {
         struct unc_result r;
         int n = unc_job_snapshot(j, &r);
         CHECK(n >= 0 && n <= 600);
@@ -227,11 +227,11 @@ TEST(job_unc_snapshot_while_running)
             CHECK(r.uncertain[k] <= n);
         last = n;
         uint64_t done, total;
-        unc_job_progress(j, &done, &total);
+        job_progress(unc_lifecycle(j), &done, &total);
         CHECK(done <= total);
     }
     (void)last;
-    CHECK_INT(unc_job_wait(j), 0);
+    CHECK_INT(job_wait(unc_lifecycle(j)), 0);
     struct unc_result r;
     CHECK_INT(unc_job_snapshot(j, &r), 600);
     CHECK(isnan(r.bootstrap_err));
@@ -240,6 +240,6 @@ TEST(job_unc_snapshot_while_running)
     unc_job_free(j);
     /* freeing a running job cancels it */
     j = unc_job_new(&c, slow_line, &lc);
-    CHECK_INT(unc_job_start(j, 2, 0), 0);
+    CHECK_INT(job_start(unc_lifecycle(j), 2, 0), 0);
     unc_job_free(j);
 }

@@ -1,10 +1,8 @@
 /* Tests of the basin view's pure pieces (include/tui_basins.h) and of the
  * basin and uncertainty views drawn headless:
- *   - the section-crossing finder against a dense brute-force sampler on
- *     random flights (every crossing found, none spurious), on built
- *     near-tangencies, and on the flights of a real orbit (parity of the
- *     crossings between walls, s = s0 at each crossing);
- *   - the zoom box arithmetic;
+ *   - the section crossings of the flights of a real orbit (parity of the
+ *     crossings between walls, s = s0 at each crossing; the finder itself
+ *     is tested in test_core_section.c);
  *   - the overlay colour lookup on a synthetic basin map;
  *   - the views rendered by ui_render (half blocks, progress to 100%, zoom
  *     keys, Enter sends the initial condition, ASCII mode). */
@@ -18,182 +16,12 @@
 #include "canvas.h"
 #include "engine.h"
 #include "flight.h"
+#include "map.h"
 #include "testlib.h"
 #include "tui.h"
 #include "tui_basins.h"
 #include "tui_feed.h"
 #include "tui_view.h"
-
-/* ---- a small deterministic generator ---------------------------------------- */
-
-static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
-static double urand(double lo, double hi)
-{
-    rng_state ^= rng_state << 13;
-    rng_state ^= rng_state >> 7;
-    rng_state ^= rng_state << 17;
-    return lo + (hi - lo) * (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
-}
-
-static double g_of(const struct flight *f, double t, double s_sec)
-{
-    struct flight_point p;
-    flight_eval(f, t, &p);
-    return f->s0 + p.ds - s_sec;
-}
-
-/* Brute force: sign changes of g on a uniform grid of n steps over (0, T);
- * brackets of the changes into lo/hi (at most cap).  The sign at t = 0 is
- * taken just after 0, as the finder does. */
-static int brute(const struct flight *f, double T, double s_sec, int n, double *lo, double *hi,
-                 int cap)
-{
-    int k = 0;
-    double t0 = 0, g0 = g_of(f, 0, s_sec);
-    if (g0 == 0)
-        g0 = f->v0 != 0 ? f->v0 : 1;
-    for (int i = 1; i <= n; i++) {
-        double t = T * i / n;
-        double g = g_of(f, t, s_sec);
-        if ((g > 0) != (g0 > 0)) {
-            if (k < cap) {
-                lo[k] = t0;
-                hi[k] = t;
-            }
-            k++;
-        }
-        if (g != 0)
-            g0 = g;
-        t0 = t;
-    }
-    return k;
-}
-
-TEST(tui_cross_finder_against_brute_force)
-{
-    enum { FLIGHTS = 3000, CAP = 64 };
-    int bad_count = 0, bad_place = 0, bad_value = 0, total = 0;
-    for (int k = 0; k < FLIGHTS; k++) {
-        struct flight f;
-        double beta = k % 3 ? 0.1 : urand(0.02, 1.0);
-        flight_init(&f, urand(1.5, 2.5), beta, urand(0, 0.3), urand(0, MODEL_TWO_PI),
-                    urand(-1, 0), urand(-3, 3));
-        double T = urand(0.001, 12);
-        double s_sec = k % 5 ? -0.5 : urand(-0.95, -0.05);
-        double t[CAP], lo[CAP], hi[CAP];
-        int n = ui_cross_flight(&f, T, s_sec, t, CAP);
-        int nb = brute(&f, T, s_sec, 40000, lo, hi, CAP);
-        total += n;
-        if (n != nb) {
-            if (bad_count++ < 5)
-                test_fail(__FILE__, __LINE__, "flight %d: %d crossings found, brute force %d", k, n,
-                          nb);
-            continue;
-        }
-        for (int i = 0; i < n && i < CAP; i++) {
-            if (!(t[i] >= lo[i] && t[i] <= hi[i]) || !(t[i] > 0 && t[i] < T)) {
-                if (bad_place++ < 5)
-                    test_fail(__FILE__, __LINE__, "flight %d: crossing %d at %.17g not in [%g, %g]",
-                              k, i, t[i], lo[i], hi[i]);
-            }
-            if (!(fabs(g_of(&f, t[i], s_sec)) < 1e-12) && bad_value++ < 5)
-                test_fail(__FILE__, __LINE__, "flight %d: |s - s0| = %g at a crossing", k,
-                          fabs(g_of(&f, t[i], s_sec)));
-        }
-    }
-    CHECK(total > FLIGHTS / 2); /* the sample does cross the section */
-    CHECK_INT(bad_count, 0);
-    CHECK_INT(bad_place, 0);
-    CHECK_INT(bad_value, 0);
-}
-
-/* A local maximum of s (v changes sign from + to -) inside (0, T): bisection
- * on v.  Returns -1 if none is found on the sampling grid. */
-static double find_max(const struct flight *f, double T)
-{
-    struct flight_point p;
-    double a = 0;
-    flight_eval(f, 0, &p);
-    double va = p.v;
-    for (int i = 1; i <= 2000; i++) {
-        double b = T * i / 2000;
-        flight_eval(f, b, &p);
-        if (va > 0 && p.v <= 0) {
-            for (int it = 0; it < 200; it++) {
-                double c = 0.5 * (a + b);
-                flight_eval(f, c, &p);
-                if (p.v > 0)
-                    a = c;
-                else
-                    b = c;
-            }
-            return 0.5 * (a + b);
-        }
-        a = b;
-        va = p.v;
-    }
-    return -1;
-}
-
-TEST(tui_cross_finder_near_tangencies)
-{
-    int tried = 0, bad = 0;
-    for (int k = 0; k < 400 && tried < 100; k++) {
-        struct flight f;
-        flight_init(&f, urand(1.5, 2.5), 0.1, 0.1, urand(0, MODEL_TWO_PI), urand(-1, 0),
-                    urand(-3, 3));
-        double T = urand(2, 10);
-        double tm = find_max(&f, T);
-        if (tm < 0.01 || tm > T - 0.01)
-            continue;
-        struct flight_point p;
-        flight_eval(&f, tm, &p);
-        double smax = f.s0 + p.ds, curv = fabs(p.acc);
-        if (curv < 1e-3)
-            continue;
-        tried++;
-        static const double deltas[] = {1e-4, 1e-7, 1e-9};
-        for (size_t d = 0; d < sizeof deltas / sizeof deltas[0]; d++) {
-            double t[64];
-            /* just below the maximum: two crossings near tm; above: none */
-            for (int side = -1; side <= 1; side += 2) {
-                double s_sec = smax + side * deltas[d];
-                int n = ui_cross_flight(&f, T, s_sec, t, 64);
-                /* the two roots are ~sqrt(2 delta / |s''|) from the maximum */
-                double win = 3 * sqrt(2 * deltas[d] / curv) + 1e-6;
-                if (tm - win <= 0 || tm + win >= T)
-                    continue; /* a root would fall outside the flight */
-                int near = 0;
-                for (int i = 0; i < n && i < 64; i++)
-                    if (fabs(t[i] - tm) < win)
-                        near++;
-                int want = side < 0 ? 2 : 0;
-                if (near != want && bad++ < 5)
-                    test_fail(__FILE__, __LINE__,
-                              "tangency %d, delta %c%g: %d crossings near the maximum %.6g "
-                              "(T %.6g, s'' %.3g), want %d",
-                              k, side < 0 ? '-' : '+', deltas[d], near, tm, T, curv, want);
-            }
-        }
-    }
-    CHECK(tried >= 50);
-    CHECK_INT(bad, 0);
-}
-
-TEST(tui_cross_finder_start_on_the_section)
-{
-    /* a flight launched on the section itself: t = 0 is not a crossing */
-    struct flight f;
-    flight_init(&f, 1.985, 0.1, 0.1, 1.0, -0.5, 0.5);
-    double t[8];
-    int n = ui_cross_flight(&f, 0.3, -0.5, t, 8);
-    CHECK_INT(n, 0);
-    flight_init(&f, 1.985, 0.1, 0.1, 1.0, -0.5, -0.5);
-    n = ui_cross_flight(&f, 0.3, -0.5, t, 8);
-    CHECK_INT(n, 0);
-    CHECK_INT(ui_cross_flight(&f, 0, -0.5, t, 8), 0);
-    CHECK_INT(ui_cross_flight(&f, NAN, -0.5, t, 8), 0);
-}
 
 TEST(tui_cross_impacts_of_a_real_orbit)
 {
@@ -245,73 +73,6 @@ TEST(tui_cross_impacts_of_a_real_orbit)
     CHECK_INT(bad_s, 0);
     (void)stuck;
     engine_view_free(&ev);
-}
-
-/* ---- zoom box ------------------------------------------------------------------- */
-
-TEST(tui_basins_box_arithmetic)
-{
-    const struct ui_box view = {-3, 3, 0, 6};
-    struct ui_box b = ui_box_start(&view, 0.5, 3);
-    CHECK_NEAR(b.v0, -1, 1e-12);
-    CHECK_NEAR(b.v1, 2, 1e-12);
-    CHECK_NEAR(b.t0, 1.5, 1e-12);
-    CHECK_NEAR(b.t1, 4.5, 1e-12);
-    /* centred on a point near the corner: moved inside, size kept */
-    b = ui_box_start(&view, 2.9, 5.9);
-    CHECK_NEAR(b.v1, 3, 1e-12);
-    CHECK_NEAR(b.v1 - b.v0, 3, 1e-12);
-    CHECK_NEAR(b.t1, 6, 1e-12);
-    CHECK_NEAR(b.t1 - b.t0, 3, 1e-12);
-    /* outside the view: its centre */
-    b = ui_box_start(&view, 10, -1);
-    CHECK_NEAR(0.5 * (b.v0 + b.v1), 0, 1e-12);
-    CHECK_NEAR(0.5 * (b.t0 + b.t1), 3, 1e-12);
-    /* arrows: 1/20 of the view; up = larger tau0 */
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, UI_KEY_RIGHT), 1);
-    CHECK_NEAR(b.v0, -1.5 + 0.3, 1e-12);
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, UI_KEY_UP), 1);
-    CHECK_NEAR(b.t0, 1.5 + 0.3, 1e-12);
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, UI_KEY_DOWN), 1);
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, UI_KEY_LEFT), 1);
-    CHECK_NEAR(b.v0, -1.5, 1e-12);
-    CHECK_NEAR(b.t0, 1.5, 1e-12);
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, 'q'), 0);
-    /* - shrinks by 10% per side about the centre, + grows back */
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, '-'), 1);
-    CHECK_NEAR(b.v1 - b.v0, 3 * 0.8, 1e-12);
-    CHECK_NEAR(0.5 * (b.v0 + b.v1), 0, 1e-12);
-    CHECK_NEAR(0.5 * (b.t0 + b.t1), 3, 1e-12);
-    CHECK_INT(ui_box_key(&b, &view, 100, 80, '+'), 1);
-    CHECK_NEAR(b.v1 - b.v0, 3 * 0.8 * 1.2, 1e-12);
-    /* never below 2 pixels, never larger than the view, always inside */
-    for (int i = 0; i < 200; i++)
-        ui_box_key(&b, &view, 100, 80, '-');
-    CHECK_NEAR(b.v1 - b.v0, 2 * 6.0 / 100, 1e-12);
-    CHECK_NEAR(b.t1 - b.t0, 2 * 6.0 / 80, 1e-12);
-    for (int i = 0; i < 200; i++) {
-        ui_box_key(&b, &view, 100, 80, '+');
-        ui_box_key(&b, &view, 100, 80, i % 2 ? UI_KEY_RIGHT : UI_KEY_UP);
-        CHECK(b.v0 >= view.v0 - 1e-12 && b.v1 <= view.v1 + 1e-12);
-        CHECK(b.t0 >= view.t0 - 1e-12 && b.t1 <= view.t1 + 1e-12);
-    }
-    CHECK_NEAR(b.v1 - b.v0, 6, 1e-12);
-    CHECK_NEAR(b.t1 - b.t0, 6, 1e-12);
-    /* pixels -> box: pixel row 0 is the top (the highest tau0) */
-    struct ui_box p = ui_box_from_pixels(&view, 60, 40, 0, 0, 59, 39);
-    CHECK(p.v0 == view.v0 && p.v1 == view.v1 && p.t0 == view.t0 && p.t1 == view.t1);
-    p = ui_box_from_pixels(&view, 60, 40, 0, 0, 0, 0);
-    CHECK_NEAR(p.v0, -3, 1e-12);
-    CHECK_NEAR(p.v1, -2.9, 1e-12);
-    CHECK_NEAR(p.t1, 6, 1e-12);
-    CHECK_NEAR(p.t0, 6 - 0.15, 1e-12);
-    p = ui_box_from_pixels(&view, 60, 40, 40, 30, 10, 20); /* any corner order */
-    CHECK_NEAR(p.v0, -3 + 10 * 0.1, 1e-12);
-    CHECK_NEAR(p.v1, -3 + 41 * 0.1, 1e-12);
-    CHECK_NEAR(p.t1, 6 - 20 * 0.15, 1e-12);
-    CHECK_NEAR(p.t0, 6 - 31 * 0.15, 1e-12);
-    p = ui_box_from_pixels(&view, 60, 40, -5, -5, 500, 500); /* clipped */
-    CHECK(p.v0 == view.v0 && p.v1 == view.v1 && p.t0 == view.t0 && p.t1 == view.t1);
 }
 
 /* ---- overlay colours on a synthetic map --------------------------------------------- */

@@ -28,11 +28,19 @@
  * when that changes elsewhere (the :ic prompt, a click in the section).
  *
  * OVERLAY (`o`, on by default).  Every crossing of s = s0 by the live
- * trajectory in the current epoch (tui_basins.h, ui_cross_impact, from the
- * flights of the engine's ring; at most BS_NEW_PER_FRAME new impacts per
- * frame, the newest) is drawn as one pixel at (v, tau mod 2 pi) in the
- * marker colour of the basin of its cell (yellow in A, white in B), the
- * last BS_CROSS_KEEP of them; a new epoch clears them. */
+ * trajectory in the current epoch (ui_cross_impact, from the flights of the
+ * engine's ring, with the core's certified finder section.h; at most
+ * BS_NEW_PER_FRAME new impacts per frame, the newest) is drawn as one pixel
+ * at (v, tau mod 2 pi) in the marker colour of the basin of its cell
+ * (yellow in A, white in B), the last BS_CROSS_KEEP of them; a new epoch
+ * clears them.
+ *
+ * UPDATE AND DRAW.  bs_update does everything that changes the view's
+ * state: the section and the cursor follow the engine, the layout gives
+ * the grid, the job is (re)started, new crossings are found, and the cells
+ * done so far are copied into the frame's picture (codes, counts, overlay
+ * markers, the cursor's basin, the progress text).  bs_draw draws that
+ * picture and its legend and changes nothing. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,6 +48,8 @@
 
 #include "basin.h"
 #include "jobs.h"
+#include "map.h"
+#include "section.h"
 #include "tui_basins.h"
 #include "tui_view.h"
 #include "xalloc.h"
@@ -57,6 +67,30 @@ enum {
 #define BS_V_LO (-3.0)
 #define BS_V_HI 3.0
 
+/* An overlay point of the frame: its half-block pixel and colour. */
+struct bs_mark {
+    int px, py, color;
+};
+
+/* What bs_update prepares for bs_draw. */
+struct bs_frame {
+    struct canvas_rect plot, side;  /* the pane: plot and legend column (w 0: none) */
+    struct canvas_axes ax;          /* laid out for the box shown */
+    int pw, ph;                     /* half-block pixels of the plot area (0: none) */
+    int attrs_ok;                   /* the engine's attractor set is of its parameters */
+    signed char *shown;             /* pw * ph codes, row py = 0 at the top */
+    size_t shown_cap;
+    long long count[BS_MAX_CODES];  /* cells computed exactly, by code slot */
+    long long exact;
+    struct bs_mark marks[BS_CROSS_KEEP];
+    int nmarks;
+    int cursor_in;                  /* the cursor is inside the box ... */
+    int ci, cj;                     /* ... in this cell */
+    int cursor_code;                /* the code shown at its cell */
+    int cursor_exact;               /* the cursor point's own basin (cursor_basin) */
+    char prog[48];                  /* "37% 1.2 s left", "" without a job */
+};
+
 struct bs_state {
     struct basin_job *job;
     struct model_params jp;     /* the job's parameters */
@@ -67,15 +101,12 @@ struct bs_state {
     double started;
     double first_coarse;        /* seconds from start to the coarse picture (0: not yet) */
     int drawn_done;             /* a frame was drawn after the job finished */
-    double last_draw;           /* jobs_now() of the last draw */
+    double last_draw;           /* jobs_now() of the last frame */
     /* the view */
-    struct ui_box stack[BS_STACK];
-    int depth;
-    struct ui_box edit;
-    int editing;
+    struct ui_zoom zoom;
     double s_sec;
     int s_set;
-    struct basin_spec vspec;    /* box + pixel size of the last draw (width 0: none) */
+    struct basin_spec vspec;    /* box + pixel size of the last frame (width 0: none) */
     /* cursor */
     double cv, ct;
     double seen_v0, seen_tau0;  /* engine initial condition last seen */
@@ -90,97 +121,43 @@ struct bs_state {
     uint32_t cepoch;
     uint64_t clast_n;           /* impact number of the last impact scanned */
     int cvalid;
+    struct bs_frame fr;         /* the picture of this frame */
 };
 
 /* ---------------------------------------------------------------- helpers */
 
-void ui_box_clamp(struct ui_box *e, const struct ui_box *v)
+int ui_cross_impact(const struct model_params *p, const struct engine_impact *im,
+                    double s_sec, struct ui_crossing *out, int cap)
 {
-    double w = e->v1 - e->v0, h = e->t1 - e->t0;
-    if (!(w > 0))
-        w = (v->v1 - v->v0) / 4;
-    if (!(h > 0))
-        h = (v->t1 - v->t0) / 4;
-    if (w > v->v1 - v->v0)
-        w = v->v1 - v->v0;
-    if (h > v->t1 - v->t0)
-        h = v->t1 - v->t0;
-    if (!(e->v0 >= v->v0))
-        e->v0 = v->v0;
-    if (e->v0 + w > v->v1)
-        e->v0 = v->v1 - w;
-    if (!(e->t0 >= v->t0))
-        e->t0 = v->t0;
-    if (e->t0 + h > v->t1)
-        e->t0 = v->t1 - h;
-    e->v1 = e->v0 + w;
-    e->t1 = e->t0 + h;
-}
-
-struct ui_box ui_box_start(const struct ui_box *view, double v, double t)
-{
-    double w = (view->v1 - view->v0) / 4, h = (view->t1 - view->t0) / 4;
-    if (!(v >= view->v0 && v <= view->v1))
-        v = 0.5 * (view->v0 + view->v1);
-    if (!(t >= view->t0 && t <= view->t1))
-        t = 0.5 * (view->t0 + view->t1);
-    struct ui_box b = {v - w, v + w, t - h, t + h};
-    ui_box_clamp(&b, view);
-    return b;
-}
-
-int ui_box_key(struct ui_box *e, const struct ui_box *view, int pw, int ph, int key)
-{
-    double dv = (view->v1 - view->v0) / UI_BOX_MOVE_FRACTION;
-    double dt = (view->t1 - view->t0) / UI_BOX_MOVE_FRACTION;
-    double w = e->v1 - e->v0, h = e->t1 - e->t0;
-    double minw = UI_BOX_MIN_PIXELS * (view->v1 - view->v0) / (pw > 0 ? pw : 1);
-    double minh = UI_BOX_MIN_PIXELS * (view->t1 - view->t0) / (ph > 0 ? ph : 1);
-    double cv = 0.5 * (e->v0 + e->v1), ct = 0.5 * (e->t0 + e->t1);
-    switch (key) {
-    case UI_KEY_LEFT: e->v0 -= dv; e->v1 -= dv; break;
-    case UI_KEY_RIGHT: e->v0 += dv; e->v1 += dv; break;
-    case UI_KEY_UP: e->t0 += dt; e->t1 += dt; break;
-    case UI_KEY_DOWN: e->t0 -= dt; e->t1 -= dt; break;
-    case '+':
-    case '=':
-        w *= 1 + 2 * UI_BOX_RESIZE;
-        h *= 1 + 2 * UI_BOX_RESIZE;
-        *e = (struct ui_box){cv - w / 2, cv + w / 2, ct - h / 2, ct + h / 2};
-        break;
-    case '-':
-        w = fmax(w * (1 - 2 * UI_BOX_RESIZE), minw);
-        h = fmax(h * (1 - 2 * UI_BOX_RESIZE), minh);
-        *e = (struct ui_box){cv - w / 2, cv + w / 2, ct - h / 2, ct + h / 2};
-        break;
-    default:
-        return 0;
+    double T = im->delta;
+    if (im->stuck) {
+        double ti, vi;
+        int wall, steps;
+        if (map_find_impact(p, im->alpha_eff, im->launch_phase, im->launch_s, im->launch_v, &ti,
+                            &vi, &wall, &steps) != MAP_OK)
+            return 0;
+        T = ti;
     }
-    ui_box_clamp(e, view);
-    return 1;
-}
-
-struct ui_box ui_box_from_pixels(const struct ui_box *view, int pw, int ph, int pxa, int pya,
-                                 int pxb, int pyb)
-{
-    if (pw < 1)
-        pw = 1;
-    if (ph < 1)
-        ph = 1;
-    int x0 = pxa < pxb ? pxa : pxb, x1 = pxa < pxb ? pxb : pxa;
-    int y0 = pya < pyb ? pya : pyb, y1 = pya < pyb ? pyb : pya;
-    x0 = x0 < 0 ? 0 : x0 >= pw ? pw - 1 : x0;
-    x1 = x1 < 0 ? 0 : x1 >= pw ? pw - 1 : x1;
-    y0 = y0 < 0 ? 0 : y0 >= ph ? ph - 1 : y0;
-    y1 = y1 < 0 ? 0 : y1 >= ph ? ph - 1 : y1;
-    double dv = (view->v1 - view->v0) / pw, dt = (view->t1 - view->t0) / ph;
-    struct ui_box b;
-    b.v0 = view->v0 + x0 * dv;
-    b.v1 = x1 + 1 == pw ? view->v1 : view->v0 + (x1 + 1) * dv;
-    /* pixel row 0 is the top: the highest tau0 */
-    b.t1 = view->t1 - y0 * dt;
-    b.t0 = y1 + 1 == ph ? view->t0 : view->t1 - (y1 + 1) * dt;
-    return b;
+    struct flight f;
+    flight_init(&f, im->alpha_eff, p->beta, p->gamma, im->launch_phase, im->launch_s,
+                im->launch_v);
+    enum { LOCAL = 16 };
+    double t[LOCAL];
+    int n = section_crossings(&f, T, s_sec, t, LOCAL);
+    if (n > LOCAL)
+        n = LOCAL;
+    int k = 0;
+    for (int i = 0; i < n && k < cap; i++) {
+        struct flight_point q;
+        flight_eval(&f, t[i], &q);
+        double ph = fmod(im->launch_phase + t[i], MODEL_TWO_PI);
+        if (ph < 0)
+            ph += MODEL_TWO_PI;
+        out[k].v = q.v;
+        out[k].tau_mod = ph;
+        k++;
+    }
+    return k;
 }
 
 int ui_basin_fill_color(const struct ui_theme *t, int code, int chaotic)
@@ -218,7 +195,7 @@ int ui_basin_lookup(const struct basin_job *job, double v, double tau, int *code
 static void *bs_create(void)
 {
     struct bs_state *s = xcalloc(1, sizeof *s);
-    s->stack[0] = (struct ui_box){BS_V_LO, BS_V_HI, 0, MODEL_TWO_PI};
+    ui_zoom_init(&s->zoom, (struct ui_box){BS_V_LO, BS_V_HI, 0, MODEL_TWO_PI});
     s->overlay = 1;
     s->seen_v0 = s->seen_tau0 = NAN;
     s->cv = 0;
@@ -238,6 +215,7 @@ static void bs_destroy(void *p)
     if (!s)
         return;
     drop_job(s);
+    free(s->fr.shown);
     free(s);
 }
 
@@ -250,7 +228,7 @@ static int bs_busy(void *p)
      * so it does not keep the loop awake) */
     if (!s->job || s->drawn_done)
         return 0;
-    return !basin_job_finished(s->job) || jobs_now() - s->last_draw < 1.0;
+    return !job_finished(basin_lifecycle(s->job)) || jobs_now() - s->last_draw < 1.0;
 }
 
 static int same_params(const struct model_params *a, const struct model_params *b)
@@ -284,7 +262,7 @@ static void start_job(struct view_ctx *ctx, struct bs_state *s, const struct bas
     s->started = jobs_now();
     s->first_coarse = 0;
     s->drawn_done = 0;
-    if (basin_job_start(s->job, ctx->threads, NULL) != 0)
+    if (job_start(basin_lifecycle(s->job), ctx->threads, NULL) != 0)
         basin_job_run(s->job, 1, NULL); /* no thread: here (blocks) */
 }
 
@@ -336,32 +314,32 @@ static void cross_update(struct view_ctx *ctx, struct bs_state *s)
 
 /* ------------------------------------------------------------------ drawing */
 
-static void axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r,
-                 const struct ui_box *b, struct canvas_axes *ax)
+/* ------------------------------------------------------------------ update */
+
+/* Axes for the box b in r (laid out only).  The x labels are dropped when a
+ * nice tick sits on the right end (its label would stick out): give it room
+ * on the right instead of changing the range, which is the grid's. */
+static void axes_layout(const struct view_ctx *ctx, struct canvas_rect r, const struct ui_box *b,
+                        struct canvas_axes *ax)
 {
     memset(ax, 0, sizeof *ax);
     ax->outer = r;
-    ax->x_min = b->v0;
-    ax->x_max = b->v1;
-    ax->y_min = b->t0;
-    ax->y_max = b->t1;
+    ax->x_min = b->x0;
+    ax->x_max = b->x1;
+    ax->y_min = b->y0;
+    ax->y_max = b->y1;
     ax->x_title = ui_txt(ctx, "v₀", "v0");
     ax->y_title = ui_txt(ctx, "τ₀", "tau0");
     ax->fg = ctx->theme->dim;
     canvas_axes_layout(ax);
-    /* the x labels are dropped when a nice tick sits on the right end (its
-     * label would stick out): give it room on the right instead of
-     * changing the range, which is the grid's */
     if (!(ax->shown & CANVAS_AXES_XLABELS) && r.w >= 24 && r.h >= 6) {
         ax->outer.w = r.w - 3;
-        ax->x_min = b->v0;
-        ax->x_max = b->v1;
-        ax->y_min = b->t0;
-        ax->y_max = b->t1;
+        ax->x_min = b->x0;
+        ax->x_max = b->x1;
+        ax->y_min = b->y0;
+        ax->y_max = b->y1;
         canvas_axes_layout(ax);
     }
-    canvas_axes_draw(c, ax);
-    ctx->last_map = ax->map;
 }
 
 /* The basin of the cursor point itself (not of its cell's centre): one
@@ -384,33 +362,159 @@ static int cursor_basin(struct view_ctx *ctx, struct bs_state *s)
     return s->kcode;
 }
 
+/* Progress "37% 1.2 s left" or "100%" into buf (no time once done, so a
+ * snapshot is a function of its options). */
+static void progress_text(const struct bs_state *s, char *buf, size_t cap)
+{
+    const struct job *life = basin_lifecycle(s->job);
+    uint64_t done, total;
+    job_progress(life, &done, &total);
+    double pct = total ? 100.0 * (double)done / (double)total : 100;
+    double el = job_seconds(life);
+    if (job_finished(life) && done == total)
+        snprintf(buf, cap, "100%%");
+    else if (job_finished(life))
+        snprintf(buf, cap, "%.0f%% stopped", pct);
+    else {
+        double left = done > 0 ? el * (double)(total - done) / (double)done : 0;
+        snprintf(buf, cap, "%.0f%% %.1f s left", pct > 99 ? 99 : pct, left);
+    }
+}
+
+/* The section (once) and the cursor follow the engine's initial condition. */
+static void follow_engine(const struct engine_view *ev, struct bs_state *s)
+{
+    if (!s->s_set) {
+        s->s_sec = ev->s0 > -1 && ev->s0 < 0 ? ev->s0 : BS_S0_DEFAULT;
+        s->s_set = 1;
+    }
+    if (ev->v0 != s->seen_v0 || ev->tau0 != s->seen_tau0) {
+        s->seen_v0 = ev->v0;
+        s->seen_tau0 = ev->tau0;
+        s->cv = ev->v0;
+        s->ct = fmod(ev->tau0, MODEL_TWO_PI);
+        if (s->ct < 0)
+            s->ct += MODEL_TWO_PI;
+    }
+}
+
+/* The job: at the engine's parameters, its attractor set, this grid. */
+static void sync_job(struct view_ctx *ctx, struct bs_state *s, const struct basin_spec *spec)
+{
+    const struct engine_view *ev = ctx->ev;
+    int attrs_ok = s->fr.attrs_ok;
+    if (s->job && (!same_params(&s->jp, &ev->p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
+        drop_job(s);
+    if (attrs_ok && (!s->job || !same_spec(basin_job_spec(s->job), spec)))
+        start_job(ctx, s, spec);
+}
+
+/* Code slot of a code in the counts: attractors 0 .. ATTR_MAX-1, then the
+ * four negative codes -1 .. -4 at ATTR_MAX .. ATTR_MAX + 3. */
+static int code_slot(int code)
+{
+    return code >= 0 ? (code < ATTR_MAX ? code : ATTR_MAX - 1) : ATTR_MAX - 1 - code;
+}
+
+/* The cells of the job as this frame shows them (a pending cell takes the
+ * nearest coarse one), the exact counts, and the overlay markers. */
+static void copy_picture(struct bs_state *s, const struct basin_spec *spec)
+{
+    struct bs_frame *f = &s->fr;
+    int pw = f->pw, ph = f->ph;
+    size_t need = (size_t)pw * (size_t)ph;
+    if (need > f->shown_cap) {
+        f->shown = xrealloc(f->shown, need);
+        f->shown_cap = need;
+    }
+    int fin = job_finished(basin_lifecycle(s->job)); /* before reading the cells */
+    for (int py = 0; py < ph; py++) {
+        int j = ph - 1 - py;
+        for (int px = 0; px < pw; px++) {
+            int code = basin_job_cell(s->job, px, j, NULL);
+            if (code != BASIN_PENDING) {
+                f->exact++;
+                int slot = code_slot(code);
+                if (slot >= 0 && slot < BS_MAX_CODES)
+                    f->count[slot]++;
+            } else {
+                code = basin_job_peek(s->job, px, j);
+            }
+            f->shown[(size_t)py * (size_t)pw + (size_t)px] = (signed char)code;
+        }
+    }
+    if (s->first_coarse == 0 && basin_job_levels_done(s->job) >= 1)
+        s->first_coarse = jobs_now() - s->started;
+    for (int k = 0; s->overlay && k < s->ncross; k++) {
+        const struct ui_crossing *q = &s->cross[k];
+        int i, j, code;
+        if (basin_spec_locate(spec, q->v, q->tau_mod, &i, &j) != 0)
+            continue;
+        ui_basin_lookup(s->job, q->v, q->tau_mod, &code);
+        f->marks[f->nmarks++] = (struct bs_mark){i, ph - 1 - j, ui_basin_marker_color(code)};
+    }
+    if (fin)
+        s->drawn_done = 1;
+}
+
+static void bs_update(struct view_ctx *ctx, struct canvas_rect r)
+{
+    struct bs_state *s = ctx->state;
+    struct bs_frame *f = &s->fr;
+    const struct engine_view *ev = ctx->ev;
+    s->last_draw = jobs_now();
+    follow_engine(ev, s);
+    const struct ui_box *b = ui_zoom_view(&s->zoom);
+    f->plot = r;
+    f->side = (struct canvas_rect){0, 0, 0, 0};
+    if (r.w >= BS_SIDE_MIN_W) {
+        f->plot.w = r.w - BS_SIDE_W;
+        f->side = (struct canvas_rect){r.x + f->plot.w, r.y, BS_SIDE_W, r.h};
+    }
+    axes_layout(ctx, f->plot, b, &f->ax);
+    const struct canvas_map *m = &f->ax.map;
+    f->pw = f->ph = 0;
+    s->vspec.width = 0;
+    if (m->area.w <= 0 || m->area.h <= 0)
+        return;
+    f->pw = m->area.w;
+    f->ph = 2 * m->area.h;
+    struct basin_spec spec = basin_default_spec();
+    spec.width = f->pw;
+    spec.height = f->ph;
+    spec.v0_lo = b->x0;
+    spec.v0_hi = b->x1;
+    spec.tau0_lo = b->y0;
+    spec.tau0_hi = b->y1;
+    spec.s0 = s->s_sec;
+    s->vspec = spec;
+    f->attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->p);
+    sync_job(ctx, s, &spec);
+    cross_update(ctx, s);
+    memset(f->count, 0, sizeof f->count);
+    f->exact = 0;
+    f->nmarks = 0;
+    f->prog[0] = '\0';
+    if (s->job) {
+        copy_picture(s, &spec);
+        progress_text(s, f->prog, sizeof f->prog);
+    }
+    f->cursor_code = BASIN_PENDING;
+    f->cursor_in = basin_spec_locate(&spec, s->cv, s->ct, &f->ci, &f->cj) == 0;
+    if (f->cursor_in && s->job)
+        f->cursor_code = basin_job_peek(s->job, f->ci, f->cj);
+    /* the cursor point's own basin, for the legend column only (a
+     * classification when the cursor moves) */
+    f->cursor_exact = f->cursor_in && f->side.w > 0 ? cursor_basin(ctx, s) : BASIN_PENDING;
+}
+
+/* ------------------------------------------------------------------ drawing */
+
 static uint32_t swatch_glyph(const struct view_ctx *ctx, int color)
 {
     if (ctx->mode == CANVAS_ASCII || ctx->depth == CANVAS_DEPTH_NONE)
         return (uint32_t)(unsigned char)canvas_half_ascii(color);
     return 0x2588;
-}
-
-static void draw_box(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
-                     const struct ui_box *b)
-{
-    int xa, ya, xb, yb;
-    double v0 = fmax(b->v0, m->x0), v1 = fmin(b->v1, m->x1);
-    double t0 = fmax(b->t0, m->y0), t1 = fmin(b->t1, m->y1);
-    /* the cells holding the box's corners (just inside its far edges) */
-    double ev = (m->x1 - m->x0) * 1e-9, et = (m->y1 - m->y0) * 1e-9;
-    if (!canvas_map_cell(m, v0, t1 - et, &xa, &ya) || !canvas_map_cell(m, v1 - ev, t0, &xb, &yb))
-        return;
-    int bra = ctx->mode == CANVAS_BRAILLE;
-    int col = ctx->theme->focus;
-    for (int x = xa; x <= xb; x++) {
-        canvas_set_cell(c, x, ya, bra ? 0x2500 : '-', col, CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
-        canvas_set_cell(c, x, yb, bra ? 0x2500 : '-', col, CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
-    }
-    for (int y = ya; y <= yb; y++) {
-        canvas_set_cell(c, xa, y, bra ? 0x2502 : '|', col, CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
-        canvas_set_cell(c, xb, y, bra ? 0x2502 : '|', col, CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
-    }
 }
 
 static const char *code_name(const struct bs_state *s, int code)
@@ -423,24 +527,6 @@ static const char *code_name(const struct bs_state *s, int code)
     case ATTR_UNRESOLVED: return "unresolved";
     case ATTR_FAILED: return "failed";
     default: return "pending";
-    }
-}
-
-/* Progress "37% 1.2 s left" or "100%" into buf (no time once done, so a
- * snapshot is a function of its options). */
-static void progress_text(const struct bs_state *s, char *buf, size_t cap)
-{
-    uint64_t done, total;
-    basin_job_progress(s->job, &done, &total);
-    double pct = total ? 100.0 * (double)done / (double)total : 100;
-    double el = basin_job_seconds(s->job);
-    if (basin_job_finished(s->job) && done == total)
-        snprintf(buf, cap, "100%%");
-    else if (basin_job_finished(s->job))
-        snprintf(buf, cap, "%.0f%% stopped", pct);
-    else {
-        double left = done > 0 ? el * (double)(total - done) / (double)done : 0;
-        snprintf(buf, cap, "%.0f%% %.1f s left", pct > 99 ? 99 : pct, left);
     }
 }
 
@@ -465,101 +551,26 @@ static int side_swatch(struct view_ctx *ctx, struct canvas *c, const struct canv
     return row + 1;
 }
 
-static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* The map (from the frame's picture), the overlay markers and the cursor. */
+static void draw_map(struct view_ctx *ctx, const struct bs_state *s, struct canvas *c)
 {
-    struct bs_state *s = ctx->state;
-    const struct engine_view *ev = ctx->ev;
-    const struct ui_theme *th = ctx->theme;
-    s->last_draw = jobs_now();
-    if (!s->s_set) {
-        s->s_sec = ev->s0 > -1 && ev->s0 < 0 ? ev->s0 : BS_S0_DEFAULT;
-        s->s_set = 1;
-    }
-    const struct ui_box *b = &s->stack[s->depth];
-    /* the cursor follows the engine's initial condition when it changes */
-    if (ev->v0 != s->seen_v0 || ev->tau0 != s->seen_tau0) {
-        s->seen_v0 = ev->v0;
-        s->seen_tau0 = ev->tau0;
-        s->cv = ev->v0;
-        s->ct = fmod(ev->tau0, MODEL_TWO_PI);
-        if (s->ct < 0)
-            s->ct += MODEL_TWO_PI;
-    }
-    struct canvas_rect plot = r, side = {0, 0, 0, 0};
-    if (r.w >= BS_SIDE_MIN_W) {
-        plot.w = r.w - BS_SIDE_W;
-        side = (struct canvas_rect){r.x + plot.w, r.y, BS_SIDE_W, r.h};
-    }
-    struct canvas_axes ax;
-    axes(ctx, c, plot, b, &ax);
-    const struct canvas_map *m = &ax.map;
-    int pw = m->area.w, ph = 2 * m->area.h;
-    s->vspec.width = 0;
-    if (pw <= 0 || m->area.h <= 0)
-        return;
-    struct basin_spec spec = basin_default_spec();
-    spec.width = pw;
-    spec.height = ph;
-    spec.v0_lo = b->v0;
-    spec.v0_hi = b->v1;
-    spec.tau0_lo = b->t0;
-    spec.tau0_hi = b->t1;
-    spec.s0 = s->s_sec;
-    s->vspec = spec;
-
-    /* the job: at these parameters, this attractor set, this grid */
-    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->p);
-    if (s->job && (!same_params(&s->jp, &ev->p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
-        drop_job(s);
-    if (attrs_ok && (!s->job || !same_spec(basin_job_spec(s->job), &spec)))
-        start_job(ctx, s, &spec);
-    cross_update(ctx, s);
-
-    long long count[BS_MAX_CODES] = {0};
-    long long exact = 0;
+    const struct bs_frame *f = &s->fr;
+    const struct canvas_map *m = &f->ax.map;
     if (s->job) {
-        int fin = basin_job_finished(s->job); /* before reading the cells */
         struct canvas_plot *p = canvas_plot_create(m, CANVAS_PLOT_HALF);
-        for (int py = 0; py < ph; py++) {
-            int j = ph - 1 - py;
-            for (int px = 0; px < pw; px++) {
-                int code = basin_job_cell(s->job, px, j, NULL);
-                if (code != BASIN_PENDING) {
-                    exact++;
-                    int slot = code >= 0 ? (code < ATTR_MAX ? code : ATTR_MAX - 1)
-                                         : ATTR_MAX - 1 - code; /* -1..-4 -> MAX..MAX+3 */
-                    if (slot >= 0 && slot < BS_MAX_CODES)
-                        count[slot]++;
-                } else {
-                    code = basin_job_peek(s->job, px, j);
-                }
+        for (int py = 0; py < f->ph; py++)
+            for (int px = 0; px < f->pw; px++) {
+                int code = f->shown[(size_t)py * (size_t)f->pw + (size_t)px];
                 if (code != BASIN_PENDING)
-                    canvas_plot_pixel(p, px, py, ui_basin_fill_color(th, code, s->chaotic));
+                    canvas_plot_pixel(p, px, py, ui_basin_fill_color(ctx->theme, code, s->chaotic));
             }
-        }
-        if (s->first_coarse == 0 && basin_job_levels_done(s->job) >= 1)
-            s->first_coarse = jobs_now() - s->started;
-        if (s->overlay)
-            for (int k = 0; k < s->ncross; k++) {
-                const struct ui_crossing *q = &s->cross[k];
-                int i, j, code;
-                if (basin_spec_locate(&spec, q->v, q->tau_mod, &i, &j) != 0)
-                    continue;
-                ui_basin_lookup(s->job, q->v, q->tau_mod, &code);
-                canvas_plot_pixel(p, i, ph - 1 - j, ui_basin_marker_color(code));
-            }
+        for (int k = 0; k < f->nmarks; k++)
+            canvas_plot_pixel(p, f->marks[k].px, f->marks[k].py, f->marks[k].color);
         canvas_plot_render(p, c);
         canvas_plot_free(p);
-        if (fin)
-            s->drawn_done = 1;
     }
-    /* the cursor */
-    int ci, cj, cursor_code = BASIN_PENDING, cursor_in = 0;
-    if (basin_spec_locate(&spec, s->cv, s->ct, &ci, &cj) == 0) {
-        cursor_in = 1;
-        int x = m->area.x + ci, y = m->area.y + (ph - 1 - cj) / 2;
-        if (s->job)
-            cursor_code = basin_job_peek(s->job, ci, cj);
+    if (f->cursor_in) {
+        int x = m->area.x + f->ci, y = m->area.y + (f->ph - 1 - f->cj) / 2;
         const struct canvas_cell *cell = canvas_cell(c, x, y);
         int bg = cell ? cell->bg : CANVAS_COLOR_DEFAULT;
         if (cell && cell->glyph == 0x2588)
@@ -567,77 +578,93 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         canvas_set_cell(c, x, y, ctx->mode == CANVAS_BRAILLE ? 0x253C : 'X', 231, bg,
                         CANVAS_ATTR_BOLD);
     }
-    if (s->editing)
-        draw_box(ctx, c, m, &s->edit);
+    if (s->zoom.editing)
+        ui_zoom_draw_box(ctx, c, m, &s->zoom.edit, CANVAS_ATTR_BOLD);
+}
 
-    /* texts: progress and fractions */
-    char prog[48] = "";
-    if (s->job)
-        progress_text(s, prog, sizeof prog);
+/* The header note: what is happening, or progress and fractions when there
+ * is no legend column. */
+static void draw_note(struct view_ctx *ctx, const struct bs_state *s)
+{
+    const struct bs_frame *f = &s->fr;
     char frac[160] = "";
     size_t fl = 0;
-    for (int slot = 0; slot < BS_MAX_CODES && exact > 0; slot++) {
-        if (!count[slot])
+    for (int slot = 0; slot < BS_MAX_CODES && f->exact > 0; slot++) {
+        if (!f->count[slot])
             continue;
         int code = slot < ATTR_MAX ? slot : ATTR_MAX - 1 - slot;
         int n = snprintf(frac + fl, sizeof frac - fl, "%s%s %.1f%%", fl ? " " : "",
-                         code_name(s, code), 100.0 * (double)count[slot] / (double)exact);
+                         code_name(s, code), 100.0 * (double)f->count[slot] / (double)f->exact);
         if (n < 0 || (size_t)n >= sizeof frac - fl)
             break;
         fl += (size_t)n;
     }
-    if (!attrs_ok && !s->job)
+    if (!f->attrs_ok && !s->job)
         snprintf(ctx->note, sizeof ctx->note, "finding the attractors at %s=%g ...",
-                 ui_txt(ctx, "α", "alpha"), ev->p.alpha);
-    else if (s->editing)
+                 ui_txt(ctx, "α", "alpha"), ctx->ev->p.alpha);
+    else if (s->zoom.editing)
         snprintf(ctx->note, sizeof ctx->note, "box: arrows move, + - size, Enter zoom, Esc");
-    else if (side.w > 0)
-        snprintf(ctx->note, sizeof ctx->note, "%s", prog);
+    else if (f->side.w > 0)
+        snprintf(ctx->note, sizeof ctx->note, "%s", f->prog);
     else
-        snprintf(ctx->note, sizeof ctx->note, "%.30s  %.60s", prog, frac);
-    ctx->legend = side.w == 0;
+        snprintf(ctx->note, sizeof ctx->note, "%.30s  %.60s", f->prog, frac);
+    ctx->legend = f->side.w == 0;
+}
 
-    if (side.w <= 0)
-        return;
-    /* the legend column, most important first (it is cut at the bottom) */
+/* Legend column rows: parameters, fractions, progress, zoom. */
+static int draw_side_map(struct view_ctx *ctx, const struct bs_state *s, struct canvas *c, int row)
+{
+    const struct bs_frame *f = &s->fr;
+    const struct ui_theme *th = ctx->theme;
+    const struct canvas_rect *side = &f->side;
     char line[96];
-    int row = 0;
     snprintf(line, sizeof line, "s0=%g %s%.5g", s->s_sec, ui_txt(ctx, "α=", "alpha="),
-             s->job ? s->jp.alpha : ev->p.alpha);
-    row = side_line(ctx, c, &side, row, line, th->title);
+             s->job ? s->jp.alpha : ctx->ev->p.alpha);
+    row = side_line(ctx, c, side, row, line, th->title);
     for (int slot = 0; slot < BS_MAX_CODES; slot++) {
-        if (!count[slot] && !(slot < s->nattr && s->job))
+        if (!f->count[slot] && !(slot < s->nattr && s->job))
             continue;
         int code = slot < ATTR_MAX ? slot : ATTR_MAX - 1 - slot;
         int col = ui_basin_fill_color(th, code, s->chaotic);
         snprintf(line, sizeof line, "%-10s %5.1f%%", code_name(s, code),
-                 exact ? 100.0 * (double)count[slot] / (double)exact : 0.0);
-        row = side_swatch(ctx, c, &side, row, col, swatch_glyph(ctx, col), line);
+                 f->exact ? 100.0 * (double)f->count[slot] / (double)f->exact : 0.0);
+        row = side_swatch(ctx, c, side, row, col, swatch_glyph(ctx, col), line);
     }
     if (s->job) {
-        snprintf(line, sizeof line, "%dx%d %s", pw, ph, prog);
-        row = side_line(ctx, c, &side, row, line, th->fg);
+        snprintf(line, sizeof line, "%dx%d %s", f->pw, f->ph, f->prog);
+        row = side_line(ctx, c, side, row, line, th->fg);
     } else {
-        row = side_line(ctx, c, &side, row, "finding attractors", th->dim);
+        row = side_line(ctx, c, side, row, "finding attractors", th->dim);
     }
-    const struct ui_box *shown = s->editing ? &s->edit : b;
-    if (s->editing)
-        row = side_line(ctx, c, &side, row, "box (Enter zooms)", th->focus);
+    const struct ui_box *shown = s->zoom.editing ? &s->zoom.edit : ui_zoom_view(&s->zoom);
+    if (s->zoom.editing)
+        row = side_line(ctx, c, side, row, "box (Enter zooms)", th->focus);
     else {
-        snprintf(line, sizeof line, "zoom %d %s", s->depth, s->depth ? "(u back, H)" : "(x, drag)");
-        row = side_line(ctx, c, &side, row, line, th->dim);
+        snprintf(line, sizeof line, "zoom %d %s", s->zoom.depth,
+                 s->zoom.depth ? "(u back, H)" : "(x, drag)");
+        row = side_line(ctx, c, side, row, line, th->dim);
     }
-    snprintf(line, sizeof line, "%s %.4g..%.4g", ui_txt(ctx, "v₀", "v0"), shown->v0, shown->v1);
-    row = side_line(ctx, c, &side, row, line, s->editing ? th->focus : th->dim);
-    snprintf(line, sizeof line, "%s %.4g..%.4g", ui_txt(ctx, "τ₀", "tau0"), shown->t0, shown->t1);
-    row = side_line(ctx, c, &side, row, line, s->editing ? th->focus : th->dim);
-    row++;
-    row = side_line(ctx, c, &side, row, "cursor (Enter: start)", th->title);
-    if (cursor_in) {
+    int fg = s->zoom.editing ? th->focus : th->dim;
+    snprintf(line, sizeof line, "%s %.4g..%.4g", ui_txt(ctx, "v₀", "v0"), shown->x0, shown->x1);
+    row = side_line(ctx, c, side, row, line, fg);
+    snprintf(line, sizeof line, "%s %.4g..%.4g", ui_txt(ctx, "τ₀", "tau0"), shown->y0, shown->y1);
+    return side_line(ctx, c, side, row, line, fg);
+}
+
+/* Legend column rows: the cursor and the overlay. */
+static void draw_side_cursor(struct view_ctx *ctx, const struct bs_state *s, struct canvas *c,
+                             int row)
+{
+    const struct bs_frame *f = &s->fr;
+    const struct ui_theme *th = ctx->theme;
+    const struct canvas_rect *side = &f->side;
+    char line[96];
+    row = side_line(ctx, c, side, row, "cursor (Enter: start)", th->title);
+    if (f->cursor_in) {
         snprintf(line, sizeof line, "%s%.4g %s%.4g", ui_txt(ctx, "v₀=", "v0="), s->cv,
                  ui_txt(ctx, "τ₀=", "tau0="), s->ct);
-        row = side_line(ctx, c, &side, row, line, th->fg);
-        int exact_code = cursor_basin(ctx, s);
+        row = side_line(ctx, c, side, row, line, th->fg);
+        int exact_code = f->cursor_exact, cursor_code = f->cursor_code;
         if (exact_code == BASIN_PENDING)
             exact_code = cursor_code;
         if (exact_code == cursor_code || cursor_code == BASIN_PENDING)
@@ -645,43 +672,57 @@ static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         else /* the cell's centre is elsewhere: the basins are finer than a pixel */
             snprintf(line, sizeof line, "basin %s (cell %s)", code_name(s, exact_code),
                      code_name(s, cursor_code));
-        row = side_line(ctx, c, &side, row, line, th->fg);
+        row = side_line(ctx, c, side, row, line, th->fg);
     } else {
-        row = side_line(ctx, c, &side, row, "outside the box", th->dim);
+        row = side_line(ctx, c, side, row, "outside the box", th->dim);
     }
     row++;
     snprintf(line, sizeof line, "overlay (o) %s", s->overlay ? "on" : "off");
-    row = side_line(ctx, c, &side, row, line, th->title);
-    if (s->overlay && row < side.h) {
+    row = side_line(ctx, c, side, row, line, th->title);
+    if (s->overlay && row < side->h) {
         /* "X in A  X in B": the marker colours */
-        int x = side.x + 1;
+        int x = side->x + 1;
         for (int k = 0; k < s->nattr && k < 2; k++) {
             int col = ui_basin_marker_color(k);
-            canvas_set_cell(c, x, side.y + row, swatch_glyph(ctx, col), col, CANVAS_COLOR_DEFAULT, 0);
+            canvas_set_cell(c, x, side->y + row, swatch_glyph(ctx, col), col, CANVAS_COLOR_DEFAULT, 0);
             snprintf(line, sizeof line, "in %s", s->label[k]);
-            x += 2 + canvas_text(c, x + 2, side.y + row, line, side.x + side.w - x - 2, th->fg,
+            x += 2 + canvas_text(c, x + 2, side->y + row, line, side->x + side->w - x - 2, th->fg,
                                  CANVAS_COLOR_DEFAULT, 0) + 1;
         }
         row++;
-        snprintf(line, sizeof line, "epoch %u: %llu", (unsigned)ev->epoch,
+        snprintf(line, sizeof line, "epoch %u: %llu", (unsigned)ctx->ev->epoch,
                  (unsigned long long)s->ctotal);
-        row = side_line(ctx, c, &side, row, line, th->epoch);
+        side_line(ctx, c, side, row, line, th->epoch);
     }
+}
+
+static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct bs_state *s = ctx->state;
+    const struct bs_frame *f = &s->fr;
+    ui_axes_draw(ctx, c, &f->ax);
+    if (f->pw <= 0)
+        return;
+    draw_map(ctx, s, c);
+    draw_note(ctx, s);
+    if (f->side.w <= 0)
+        return;
+    /* the legend column, most important first (it is cut at the bottom) */
+    int row = draw_side_map(ctx, s, c, 0);
+    draw_side_cursor(ctx, s, c, row + 1);
 }
 
 /* ------------------------------------------------------------------ input */
 
-static void push_zoom(struct view_ctx *ctx, struct bs_state *s, struct ui_box nb)
+/* A zoom event's message. */
+static void zoom_message(struct view_ctx *ctx, const struct bs_state *s, enum ui_zoom_event e)
 {
-    if (!(nb.v1 - nb.v0 > 1e-12) || !(nb.t1 - nb.t0 > 1e-12))
-        return;
-    if (s->depth + 1 >= BS_STACK) {
+    const struct ui_box *nb = ui_zoom_view(&s->zoom);
+    if (e == UI_ZOOM_FULL)
         ui_state_message(ctx->st, 1, "basins: zoom stack full (u to go back)");
-        return;
-    }
-    s->stack[++s->depth] = nb;
-    ui_state_message(ctx->st, 0, "basins: zoom to v0 %.6g..%.6g, tau0 %.6g..%.6g", nb.v0, nb.v1,
-                     nb.t0, nb.t1);
+    else if (e == UI_ZOOM_PUSHED)
+        ui_state_message(ctx->st, 0, "basins: zoom to v0 %.6g..%.6g, tau0 %.6g..%.6g", nb->x0,
+                         nb->x1, nb->y0, nb->y1);
 }
 
 static void start_here(struct view_ctx *ctx, struct bs_state *s)
@@ -722,37 +763,13 @@ static int move_cursor(struct bs_state *s, int di, int dj)
 static enum ui_result bs_key(struct view_ctx *ctx, int key)
 {
     struct bs_state *s = ctx->state;
-    const struct ui_box *v = &s->stack[s->depth];
-    if (s->editing) {
-        if (ui_box_key(&s->edit, v, s->vspec.width, s->vspec.height, key))
-            return UI_REDRAW;
-        switch (key) {
-        case UI_KEY_ENTER:
-        case '\r':
-            s->editing = 0;
-            push_zoom(ctx, s, s->edit);
-            return UI_REDRAW;
-        case UI_KEY_ESC:
-            s->editing = 0;
-            return UI_REDRAW;
-        case 'q':
-            return UI_PASS;
-        default:
-            return UI_HANDLED; /* modal while editing */
-        }
-    }
+    enum ui_zoom_event e;
+    enum ui_result zr = ui_zoom_key(&s->zoom, key, s->cv, s->ct, s->vspec.width,
+                                    s->vspec.height, &e);
+    zoom_message(ctx, s, e);
+    if (zr != UI_PASS || s->zoom.editing)
+        return zr;
     switch (key) {
-    case 'x':
-        s->edit = ui_box_start(v, s->cv, s->ct);
-        s->editing = 1;
-        return UI_REDRAW;
-    case 'u':
-        if (s->depth > 0)
-            s->depth--;
-        return UI_REDRAW;
-    case 'H':
-        s->depth = 0;
-        return UI_REDRAW;
     case 'o':
         s->overlay = !s->overlay;
         ui_state_message(ctx->st, 0, "basins: overlay %s", s->overlay ? "on" : "off");
@@ -788,10 +805,9 @@ static enum ui_result bs_mouse(struct view_ctx *ctx, const struct ui_mouse *me)
         return UI_REDRAW;
     }
     int ya = me->y0 < me->y1 ? me->y0 : me->y1, yb = me->y0 < me->y1 ? me->y1 : me->y0;
-    struct ui_box nb = ui_box_from_pixels(&s->stack[s->depth], pw, ph, me->x0 - a->x,
+    struct ui_box nb = ui_box_from_pixels(ui_zoom_view(&s->zoom), pw, ph, me->x0 - a->x,
                                           2 * (ya - a->y), me->x1 - a->x, 2 * (yb - a->y) + 1);
-    s->editing = 0;
-    push_zoom(ctx, s, nb);
+    zoom_message(ctx, s, ui_zoom_push(&s->zoom, nb));
     return UI_REDRAW;
 }
 
@@ -799,7 +815,7 @@ static void bs_finish(struct view_ctx *ctx)
 {
     struct bs_state *s = ctx->state;
     if (s->job)
-        basin_job_wait(s->job);
+        job_wait(basin_lifecycle(s->job));
 }
 
 static const char *const bs_help[] = {
@@ -820,6 +836,7 @@ const struct ui_view_def ui_view_basins = {
     .help = bs_help,
     .create = bs_create,
     .destroy = bs_destroy,
+    .update = bs_update,
     .draw = bs_draw,
     .handle_key = bs_key,
     .handle_mouse = bs_mouse,

@@ -16,7 +16,11 @@
  * and resized with + and -, Enter to zoom, Esc to cancel; the new alpha
  * range is recomputed at full resolution (the tau range only narrows the
  * picture, with more points per column as it narrows).  `u` goes back one
- * zoom, `H` to the full range.  A click sets alpha. */
+ * zoom, `H` to the full range.  A click sets alpha.
+ *
+ * bv_update starts and restarts the job and adds the columns done since the
+ * last frame to the cached picture; bv_draw draws the picture, the alpha
+ * line, the box and the note, and changes nothing. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,18 +31,17 @@
 #include "tui_view.h"
 #include "xalloc.h"
 
-enum { BV_MAX_COLUMNS = 1000, BV_MIN_COLUMNS = 20, BV_STACK = 16, BV_MAX_POINTS_MULT = 8 };
-
-struct box {
-    double a0, a1, t0, t1;
+enum {
+    BV_MAX_COLUMNS = 1000,      /* columns of a job at most ... */
+    BV_MIN_COLUMNS = 20,        /* ... and at least (one per braille pixel column between) */
+    BV_MAX_POINTS_MULT = 8,     /* a zoom in tau records up to 8 x BIF_POINTS per column */
+    BV_RESTART_COLUMNS = 200    /* columns of a zoom before any job ran */
 };
 
 struct bv_state {
     struct bif *job;
-    struct box stack[BV_STACK]; /* stack[depth] is the current view */
-    int depth;
-    struct box edit;            /* the box being edited with keys */
-    int editing;
+    struct ui_zoom zoom;        /* alpha (x) and tau mod 2 pi (y) */
+    int restart;                /* the zoom changed: a new job at the next update */
     /* cached picture of the done columns */
     struct canvas_plot *plot;
     struct canvas_map plot_map;
@@ -46,12 +49,13 @@ struct bv_state {
     int ncols;
     uint64_t attr_gen;
     double started;
+    struct canvas_axes ax;      /* this frame's axes (laid out by update) */
 };
 
 static void *bv_create(void)
 {
     struct bv_state *s = xcalloc(1, sizeof *s);
-    s->stack[0] = (struct box){BIF_ALPHA_LO, BIF_ALPHA_HI, 0, MODEL_TWO_PI};
+    ui_zoom_init(&s->zoom, (struct ui_box){BIF_ALPHA_LO, BIF_ALPHA_HI, 0, MODEL_TWO_PI});
     return s;
 }
 
@@ -66,8 +70,7 @@ static void drop_plot(struct bv_state *s)
 static void drop_job(struct bv_state *s)
 {
     if (s->job) {
-        bif_cancel(s->job);
-        bif_free(s->job); /* joins */
+        bif_free(s->job); /* cancels and joins */
         s->job = NULL;
     }
     drop_plot(s);
@@ -85,21 +88,21 @@ static void bv_destroy(void *p)
 static int bv_busy(void *p)
 {
     struct bv_state *s = p;
-    return s->job && bif_running(s->job);
+    return s->job && job_running(bif_lifecycle(s->job));
 }
 
 static void start_job(struct view_ctx *ctx, struct bv_state *s, int columns)
 {
     drop_job(s);
-    const struct box *b = &s->stack[s->depth];
+    const struct ui_box *b = ui_zoom_view(&s->zoom);
     struct bif_config c;
     bif_default_config(&c);
     c.p = ctx->ev->p;
     c.sigma = 0;
-    c.alpha_lo = b->a0;
-    c.alpha_hi = b->a1;
+    c.alpha_lo = b->x0;
+    c.alpha_hi = b->x1;
     c.columns = columns;
-    double zoom = MODEL_TWO_PI / (b->t1 - b->t0);
+    double zoom = MODEL_TWO_PI / (b->y1 - b->y0);
     int mult = zoom > BV_MAX_POINTS_MULT ? BV_MAX_POINTS_MULT : (int)ceil(zoom);
     c.points = BIF_POINTS * (mult < 1 ? 1 : mult);
     const char *err = 0;
@@ -110,7 +113,7 @@ static void start_job(struct view_ctx *ctx, struct bv_state *s, int columns)
     }
     s->ncols = columns;
     s->started = jobs_now();
-    if (bif_start(s->job, ctx->threads) != 0) {
+    if (job_start(bif_lifecycle(s->job), ctx->threads, NULL) != 0) {
         /* no thread: run here (blocks; only when threads are unavailable) */
         bif_run(s->job, 1, NULL, NULL);
     }
@@ -144,51 +147,30 @@ static int same_map(const struct canvas_map *a, const struct canvas_map *b)
            a->y1 == b->y1;
 }
 
-static void draw_box(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
-                     const struct box *b)
+/* The job: started on the first frame, restarted when beta, gamma or r
+ * change, the zoom changed, or the pane grew a lot since it finished. */
+static void sync_job(struct view_ctx *ctx, struct bv_state *s, int want_cols)
 {
-    int xa, ya, xb, yb;
-    double a0 = fmax(b->a0, fmin(m->x0, m->x1)), a1 = fmin(b->a1, fmax(m->x0, m->x1));
-    double t0 = fmax(b->t0, m->y0), t1 = fmin(b->t1, m->y1);
-    if (!canvas_map_cell(m, a0, t1, &xa, &ya) || !canvas_map_cell(m, a1, t0, &xb, &yb))
-        return;
-    int bra = ctx->mode == CANVAS_BRAILLE;
-    int col = ctx->theme->focus;
-    for (int x = xa; x <= xb; x++) {
-        canvas_set_cell(c, x, ya, bra ? 0x2500 : '-', col, CANVAS_COLOR_DEFAULT, 0);
-        canvas_set_cell(c, x, yb, bra ? 0x2500 : '-', col, CANVAS_COLOR_DEFAULT, 0);
+    const struct engine_view *ev = ctx->ev;
+    if (s->restart) {
+        s->restart = 0;
+        start_job(ctx, s, s->ncols > 0 ? s->ncols : BV_RESTART_COLUMNS);
     }
-    for (int y = ya; y <= yb; y++) {
-        canvas_set_cell(c, xa, y, bra ? 0x2502 : '|', col, CANVAS_COLOR_DEFAULT, 0);
-        canvas_set_cell(c, xb, y, bra ? 0x2502 : '|', col, CANVAS_COLOR_DEFAULT, 0);
-    }
+    if (!s->job || params_differ(bif_config_of(s->job), &ev->p) ||
+        (!job_running(bif_lifecycle(s->job)) && want_cols > s->ncols * 3 / 2))
+        start_job(ctx, s, want_cols);
 }
 
-static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* Adds the columns done since the last frame to the cached picture, which
+ * is rebuilt when the map or the labels change. */
+static void add_columns(struct view_ctx *ctx, struct bv_state *s, const struct canvas_map *m)
 {
-    struct bv_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
-    const struct box *b = &s->stack[s->depth];
-    struct canvas_axes ax;
-    ui_axes(ctx, c, r, b->a0, b->a1, b->t0, b->t1, ui_txt(ctx, "α", "alpha"),
-            ui_txt(ctx, "τ mod 2π", "tau mod 2pi"), &ax);
-    int want_cols = 2 * ax.map.area.w;
-    if (want_cols > BV_MAX_COLUMNS)
-        want_cols = BV_MAX_COLUMNS;
-    if (want_cols < BV_MIN_COLUMNS)
-        want_cols = BV_MIN_COLUMNS;
-    if (ax.map.area.w <= 0 || ax.map.area.h <= 0)
-        return;
-    if (!s->job || params_differ(bif_config_of(s->job), &ev->p) ||
-        (!bif_running(s->job) && want_cols > s->ncols * 3 / 2))
-        start_job(ctx, s, want_cols);
-    if (!s->job)
-        return;
-    /* the cached picture: rebuilt when the map or the labels change */
-    if (!s->plot || !same_map(&s->plot_map, &ax.map) || s->attr_gen != ev->attr_generation) {
+    const struct ui_box *b = ui_zoom_view(&s->zoom);
+    if (!s->plot || !same_map(&s->plot_map, m) || s->attr_gen != ev->attr_generation) {
         drop_plot(s);
-        s->plot = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
-        s->plot_map = ax.map;
+        s->plot = canvas_plot_create(m, CANVAS_PLOT_DOTS);
+        s->plot_map = *m;
         s->added = xcalloc((size_t)s->ncols, 1);
         s->attr_gen = ev->attr_generation;
     }
@@ -201,123 +183,85 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         const double *tau = bif_tau_mod(s->job, i);
         int color = column_color(ctx, col);
         for (int k = 0; k < col->npoints; k++)
-            if (tau[k] >= b->t0 && tau[k] <= b->t1)
+            if (tau[k] >= b->y0 && tau[k] <= b->y1)
                 canvas_plot_point(s->plot, col->alpha, tau[k], color);
     }
+}
+
+static void bv_update(struct view_ctx *ctx, struct canvas_rect r)
+{
+    struct bv_state *s = ctx->state;
+    const struct ui_box *b = ui_zoom_view(&s->zoom);
+    ui_axes_layout(ctx, r, b->x0, b->x1, b->y0, b->y1, ui_txt(ctx, "α", "alpha"),
+                   ui_txt(ctx, "τ mod 2π", "tau mod 2pi"), &s->ax);
+    const struct canvas_rect *area = &s->ax.map.area;
+    int want_cols = 2 * area->w;
+    if (want_cols > BV_MAX_COLUMNS)
+        want_cols = BV_MAX_COLUMNS;
+    if (want_cols < BV_MIN_COLUMNS)
+        want_cols = BV_MIN_COLUMNS;
+    if (area->w <= 0 || area->h <= 0)
+        return;
+    sync_job(ctx, s, want_cols);
+    if (s->job)
+        add_columns(ctx, s, &s->ax.map);
+}
+
+static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct bv_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    const struct ui_box *b = ui_zoom_view(&s->zoom);
+    const struct canvas_axes *ax = &s->ax;
+    ui_axes_draw(ctx, c, ax);
+    if (ax->map.area.w <= 0 || ax->map.area.h <= 0 || !s->job || !s->plot)
+        return;
     canvas_plot_render(s->plot, c);
-    canvas_vline(c, &ax.map, ev->p.alpha, ctx->theme->epoch, CANVAS_LINE_DASHED);
-    if (s->editing)
-        draw_box(ctx, c, &ax.map, &s->edit);
+    canvas_vline(c, &ax->map, ev->p.alpha, ctx->theme->epoch, CANVAS_LINE_DASHED);
+    if (s->zoom.editing)
+        ui_zoom_draw_box(ctx, c, &ax->map, &s->zoom.edit, 0);
+    const struct job *life = bif_lifecycle(s->job);
     uint64_t done = bif_done_count(s->job);
+    int n = bif_ncolumns(s->job);
     char range[64];
-    snprintf(range, sizeof range, "%s %.4g-%.4g", ui_txt(ctx, "α", "alpha"), b->a0, b->a1);
-    if (bif_running(s->job)) {
+    snprintf(range, sizeof range, "%s %.4g-%.4g", ui_txt(ctx, "α", "alpha"), b->x0, b->x1);
+    if (job_running(life)) {
         double el = jobs_now() - s->started;
         double left = done > 0 ? el * (double)(n - (int)done) / (double)done : 0;
         snprintf(ctx->note, sizeof ctx->note, "%s  %llu/%d columns, %.1f s left", range,
                  (unsigned long long)done, n, left);
-    } else if (s->editing) {
+    } else if (s->zoom.editing) {
         snprintf(ctx->note, sizeof ctx->note, "box: arrows move, + - size, Enter zoom, Esc");
     } else {
-        snprintf(ctx->note, sizeof ctx->note, "%s  zoom %d%s", range, s->depth,
-                 s->depth ? " (u back)" : " (drag or x)");
+        snprintf(ctx->note, sizeof ctx->note, "%s  zoom %d%s", range, s->zoom.depth,
+                 s->zoom.depth ? " (u back)" : " (drag or x)");
     }
 }
 
-static void push_zoom(struct view_ctx *ctx, struct bv_state *s, struct box nb)
+/* After a zoom key or drag: the message, and a new job when the view box
+ * changed. */
+static void zoom_done(struct view_ctx *ctx, struct bv_state *s, enum ui_zoom_event e)
 {
-    if (nb.a1 - nb.a0 < 1e-9 || nb.t1 - nb.t0 < 1e-9)
-        return;
-    if (s->depth + 1 >= BV_STACK) {
+    const struct ui_box *nb = ui_zoom_view(&s->zoom);
+    if (e == UI_ZOOM_FULL)
         ui_state_message(ctx->st, 1, "bifurcation: zoom stack full (u to go back)");
-        return;
-    }
-    s->stack[++s->depth] = nb;
-    start_job(ctx, s, s->ncols > 0 ? s->ncols : 200);
-    ui_state_message(ctx->st, 0, "bifurcation: zoom to alpha %.5g-%.5g", nb.a0, nb.a1);
-}
-
-static void clamp_box(struct box *e, const struct box *v)
-{
-    double w = e->a1 - e->a0, h = e->t1 - e->t0;
-    if (w > v->a1 - v->a0)
-        w = v->a1 - v->a0;
-    if (h > v->t1 - v->t0)
-        h = v->t1 - v->t0;
-    if (e->a0 < v->a0)
-        e->a0 = v->a0;
-    if (e->a0 + w > v->a1)
-        e->a0 = v->a1 - w;
-    if (e->t0 < v->t0)
-        e->t0 = v->t0;
-    if (e->t0 + h > v->t1)
-        e->t0 = v->t1 - h;
-    e->a1 = e->a0 + w;
-    e->t1 = e->t0 + h;
+    if (e == UI_ZOOM_PUSHED)
+        ui_state_message(ctx->st, 0, "bifurcation: zoom to alpha %.5g-%.5g", nb->x0, nb->x1);
+    if (e == UI_ZOOM_PUSHED || e == UI_ZOOM_BACK)
+        s->restart = 1;
 }
 
 static enum ui_result bv_key(struct view_ctx *ctx, int key)
 {
     struct bv_state *s = ctx->state;
-    const struct box *v = &s->stack[s->depth];
-    if (s->editing) {
-        struct box *e = &s->edit;
-        double da = (v->a1 - v->a0) / 20, dt = (v->t1 - v->t0) / 20;
-        double cw = e->a1 - e->a0, ch = e->t1 - e->t0;
-        switch (key) {
-        case UI_KEY_LEFT: e->a0 -= da; e->a1 -= da; break;
-        case UI_KEY_RIGHT: e->a0 += da; e->a1 += da; break;
-        case UI_KEY_UP: e->t0 += dt; e->t1 += dt; break;
-        case UI_KEY_DOWN: e->t0 -= dt; e->t1 -= dt; break;
-        case '+':
-        case '=':
-            e->a0 -= cw * 0.1; e->a1 += cw * 0.1; e->t0 -= ch * 0.1; e->t1 += ch * 0.1;
-            break;
-        case '-':
-            e->a0 += cw * 0.1; e->a1 -= cw * 0.1; e->t0 += ch * 0.1; e->t1 -= ch * 0.1;
-            break;
-        case UI_KEY_ENTER:
-            s->editing = 0;
-            push_zoom(ctx, s, *e);
-            return UI_REDRAW;
-        case UI_KEY_ESC:
-            s->editing = 0;
-            return UI_REDRAW;
-        case 'q':
-            return UI_PASS;
-        default:
-            return UI_HANDLED; /* modal: other keys do nothing while editing */
-        }
-        clamp_box(e, v);
-        return UI_REDRAW;
-    }
-    switch (key) {
-    case 'x': {
-        /* a box of half the size, centred on the current alpha */
-        double a = ctx->ev->p.alpha, w = (v->a1 - v->a0) / 4, h = (v->t1 - v->t0) / 4;
-        if (!(a > v->a0 && a < v->a1))
-            a = 0.5 * (v->a0 + v->a1);
-        double t = 0.5 * (v->t0 + v->t1);
-        s->edit = (struct box){a - w, a + w, t - h, t + h};
-        clamp_box(&s->edit, v);
-        s->editing = 1;
-        return UI_REDRAW;
-    }
-    case 'u':
-        if (s->depth > 0) {
-            s->depth--;
-            start_job(ctx, s, s->ncols > 0 ? s->ncols : 200);
-        }
-        return UI_REDRAW;
-    case 'H':
-        if (s->depth > 0) {
-            s->depth = 0;
-            start_job(ctx, s, s->ncols > 0 ? s->ncols : 200);
-        }
-        return UI_REDRAW;
-    default:
-        return UI_PASS;
-    }
+    const struct ui_box *v = ui_zoom_view(&s->zoom);
+    const struct canvas_rect *area = &s->ax.map.area;
+    enum ui_zoom_event e;
+    /* `x`: a box centred on the current alpha, half the view's size */
+    enum ui_result r = ui_zoom_key(&s->zoom, key, ctx->ev->p.alpha, 0.5 * (v->y0 + v->y1),
+                                   2 * area->w, 4 * area->h, &e);
+    zoom_done(ctx, s, e);
+    return r;
 }
 
 /* Cell -> data through the last map (cell centres). */
@@ -351,16 +295,15 @@ static enum ui_result bv_mouse(struct view_ctx *ctx, const struct ui_mouse *me)
         ui_state_message(ctx->st, 0, "alpha %g (from the bifurcation diagram)", cmd.x[0]);
         return UI_REDRAW;
     }
-    struct box nb = {fmin(a0, a1), fmax(a0, a1), fmin(t0, t1), fmax(t0, t1)};
+    struct ui_box nb = {fmin(a0, a1), fmax(a0, a1), fmin(t0, t1), fmax(t0, t1)};
     /* a drag of one row or column still zooms the other direction only */
     if (me->y0 == me->y1) {
-        nb.t0 = s->stack[s->depth].t0;
-        nb.t1 = s->stack[s->depth].t1;
+        nb.y0 = ui_zoom_view(&s->zoom)->y0;
+        nb.y1 = ui_zoom_view(&s->zoom)->y1;
     }
     if (me->x0 == me->x1)
         return UI_HANDLED;
-    s->editing = 0;
-    push_zoom(ctx, s, nb);
+    zoom_done(ctx, s, ui_zoom_push(&s->zoom, nb));
     return UI_REDRAW;
 }
 
@@ -368,7 +311,7 @@ static void bv_finish(struct view_ctx *ctx)
 {
     struct bv_state *s = ctx->state;
     if (s->job)
-        bif_wait(s->job);
+        job_wait(bif_lifecycle(s->job));
 }
 
 static const char *const bv_help[] = {
@@ -386,6 +329,7 @@ const struct ui_view_def ui_view_bifurcation = {
     .help = bv_help,
     .create = bv_create,
     .destroy = bv_destroy,
+    .update = bv_update,
     .draw = bv_draw,
     .handle_key = bv_key,
     .handle_mouse = bv_mouse,

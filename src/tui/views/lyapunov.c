@@ -31,7 +31,9 @@ static void *ly_create(void)
 
 static void ly_destroy(void *p) { free(p); }
 
-static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* The y range follows the settled part of the epoch's estimates (a new
+ * epoch resets it). */
+static void ly_update(struct view_ctx *ctx, struct canvas_rect r)
 {
     struct ly_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
@@ -41,13 +43,6 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         s->epoch = ev->epoch;
         s->yr[0] = 1;
         s->yr[1] = -1;
-    }
-    double x0 = 0, x1 = 100;
-    if (n > 0) {
-        x0 = (double)ui_ring_at(ev, first)->n;
-        x1 = (double)ui_ring_at(ev, ev->count - 1)->n;
-        if (x1 < x0 + 10)
-            x1 = x0 + 10;
     }
     /* range from the settled part */
     double lo = INFINITY, hi = -INFINITY;
@@ -71,6 +66,21 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     }
     if (isfinite(lo) && isfinite(hi))
         ui_range_track(s->yr, lo, hi);
+}
+
+static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct ly_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    int first = ui_epoch_first(ev);
+    int n = ev->count - first;
+    double x0 = 0, x1 = 100;
+    if (n > 0) {
+        x0 = (double)ui_ring_at(ev, first)->n;
+        x1 = (double)ui_ring_at(ev, ev->count - 1)->n;
+        if (x1 < x0 + 10)
+            x1 = x0 + 10;
+    }
     double y0 = s->yr[0], y1 = s->yr[1];
     if (y0 > y1) {
         y0 = -0.5;
@@ -134,6 +144,7 @@ const struct ui_view_def ui_view_lyapunov = {
     .key = '4',
     .create = ly_create,
     .destroy = ly_destroy,
+    .update = ly_update,
     .draw = ly_draw,
     .dashboard = 4,
 };

@@ -1,4 +1,4 @@
-/* onset.c: the onset view (issue 5): hop rate and mean residence against
+/* onset.c: the onset view: hop rate and mean residence against
  * sigma, log scales, over a range around the current sigma, from the
  * sigma x seeds sweep job (hopsweep.h) on worker threads while the view
  * draws what is done.
@@ -14,11 +14,12 @@
  * sigma of the range whose runs saw a hop (solid), and under them the
  * safe-noise sentence of `rattle hop`: "no hop below sigma = ... in ...
  * impacts; rate < ... per impact, 95%" (3/N: the rule of three over the
- * N = seeds x impacts impacts of each sigma value). */
+ * N = seeds x impacts impacts of each sigma value).
+ *
+ * The sweep runs in the background on its own lifecycle (jobs.h).
+ * ov_update (re)starts it and takes the pooled points done so far; ov_draw
+ * draws them. */
 #include <math.h>
-#include <pthread.h>
-#include <signal.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -37,47 +38,27 @@
 
 struct ov_state {
     struct hopsweep *hs;
-    pthread_t thread;
-    int thread_on;
-    atomic_int running, cancel;
     struct model_params p;   /* the job's parameters */
     double centre;           /* the sigma the range was made for */
     double sigma[OV_NSIGMA];
     double started;
     int failed;              /* could not start (message shown once) */
+    /* this frame, from the update */
+    struct hopsweep_point pt[OV_NSIGMA];
+    int npt;
+    double onset;
+    int runs_done, nruns, running;
 };
 
 static void *ov_create(void)
 {
-    struct ov_state *s = xcalloc(1, sizeof *s);
-    atomic_init(&s->running, 0);
-    atomic_init(&s->cancel, 0);
-    return s;
-}
-
-static void *ov_main(void *arg)
-{
-    struct ov_state *s = arg;
-    sigset_t all;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, 0);
-    hopsweep_run(s->hs, NULL, &s->cancel);
-    atomic_store(&s->running, 0);
-    return 0;
+    return xcalloc(1, sizeof(struct ov_state));
 }
 
 static void drop_job(struct ov_state *s)
 {
-    if (s->thread_on) {
-        atomic_store(&s->cancel, 1);
-        pthread_join(s->thread, 0);
-        s->thread_on = 0;
-    }
-    if (s->hs) {
-        hopsweep_destroy(s->hs);
-        s->hs = NULL;
-    }
-    atomic_store(&s->running, 0);
+    hopsweep_destroy(s->hs); /* cancels and joins a background run */
+    s->hs = NULL;
 }
 
 static void ov_destroy(void *p)
@@ -92,7 +73,7 @@ static void ov_destroy(void *p)
 static int ov_busy(void *p)
 {
     struct ov_state *s = p;
-    return atomic_load(&s->running);
+    return s->hs && job_running(hopsweep_lifecycle(s->hs));
 }
 
 static void start_job(struct view_ctx *ctx, struct ov_state *s)
@@ -132,14 +113,8 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
     }
     s->failed = 0;
     s->started = jobs_now();
-    atomic_store(&s->cancel, 0);
-    atomic_store(&s->running, 1);
-    if (pthread_create(&s->thread, 0, ov_main, s) == 0) {
-        s->thread_on = 1;
-    } else {
-        hopsweep_run(s->hs, NULL, &s->cancel); /* no thread: here (blocks) */
-        atomic_store(&s->running, 0);
-    }
+    if (job_start(hopsweep_lifecycle(s->hs), ctx->threads, NULL) != 0)
+        hopsweep_run(s->hs, NULL, NULL); /* no thread: here (blocks) */
 }
 
 static int params_differ(const struct model_params *a, const struct model_params *b)
@@ -204,9 +179,56 @@ static void marks(struct view_ctx *ctx, struct canvas *c, const struct canvas_ma
     }
 }
 
-static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* The sweep restarts when the parameters change or sigma moved far
+ * (not during a ramp); then the pooled points done so far. */
+static void ov_update(struct view_ctx *ctx, struct canvas_rect r)
 {
     struct ov_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    if (!ev->attr_ready)
+        return;
+    if (!s->hs ? !s->failed || params_differ(&s->p, &ev->p)
+               : params_differ(&s->p, &ev->p) || (!ev->ramp_active && recentre(s, ev->sigma)))
+        start_job(ctx, s);
+    if (!s->hs)
+        return;
+    s->npt = hopsweep_nsigma(s->hs);
+    if (s->npt > OV_NSIGMA)
+        s->npt = OV_NSIGMA;
+    for (int j = 0; j < s->npt; j++)
+        hopsweep_point(s->hs, j, &s->pt[j]);
+    s->onset = hopsweep_onset(s->hs);
+    s->runs_done = hopsweep_runs_done(s->hs);
+    s->nruns = hopsweep_nruns(s->hs);
+    s->running = job_running(hopsweep_lifecycle(s->hs));
+}
+
+/* Log ranges of the rates and of the residences over the points done. */
+static void data_ranges(const struct ov_state *s, double *rmin, double *rmax, double *tmin,
+                        double *tmax)
+{
+    const struct hopsweep_point *pt = s->pt;
+    *rmin = *tmin = INFINITY;
+    *rmax = *tmax = -INFINITY;
+    for (int j = 0; j < s->npt; j++) {
+        if (pt[j].seeds_done == 0)
+            continue;
+        double rate = pt[j].st.hops > 0 ? pt[j].st.hop_rate : pt[j].st.hop_rate_upper95;
+        if (rate > 0) {
+            *rmin = fmin(*rmin, log10(rate));
+            *rmax = fmax(*rmax, log10(rate));
+        }
+        for (int a = 0; a < pt[j].st.nattr && a < 2; a++)
+            if (pt[j].st.residence_mean[a] > 0) {
+                *tmin = fmin(*tmin, log10(pt[j].st.residence_mean[a]));
+                *tmax = fmax(*tmax, log10(pt[j].st.residence_mean[a]));
+            }
+    }
+}
+
+static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct ov_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
     canvas_clear_rect(c, &r);
     if (!ev->attr_ready) {
@@ -214,40 +236,21 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                     ctx->theme->dim, CANVAS_COLOR_DEFAULT, 0);
         return;
     }
-    if (!s->hs ? !s->failed || params_differ(&s->p, &ev->p)
-               : params_differ(&s->p, &ev->p) || (!ev->ramp_active && recentre(s, ev->sigma)))
-        start_job(ctx, s);
     if (!s->hs)
         return;
-    struct hopsweep_point pt[OV_NSIGMA];
-    int npt = hopsweep_nsigma(s->hs);
-    if (npt > OV_NSIGMA)
-        npt = OV_NSIGMA;
-    double rmin = INFINITY, rmax = -INFINITY, tmin = INFINITY, tmax = -INFINITY;
-    for (int j = 0; j < npt; j++) {
-        hopsweep_point(s->hs, j, &pt[j]);
-        if (pt[j].seeds_done == 0)
-            continue;
-        double rate = pt[j].st.hops > 0 ? pt[j].st.hop_rate : pt[j].st.hop_rate_upper95;
-        if (rate > 0) {
-            rmin = fmin(rmin, log10(rate));
-            rmax = fmax(rmax, log10(rate));
-        }
-        for (int a = 0; a < pt[j].st.nattr && a < 2; a++)
-            if (pt[j].st.residence_mean[a] > 0) {
-                tmin = fmin(tmin, log10(pt[j].st.residence_mean[a]));
-                tmax = fmax(tmax, log10(pt[j].st.residence_mean[a]));
-            }
-    }
-    double onset = hopsweep_onset(s->hs);
+    const struct hopsweep_point *pt = s->pt;
+    int npt = s->npt;
+    double rmin, rmax, tmin, tmax;
+    data_ranges(s, &rmin, &rmax, &tmin, &tmax);
+    double onset = s->onset;
     double x0 = log10(s->sigma[0]), x1 = log10(s->sigma[npt - 1]);
     double pad = 0.04 * (x1 - x0);
     x0 -= pad;
     x1 += pad;
     /* text rows: progress, sentence */
-    int done = hopsweep_runs_done(s->hs), nruns = hopsweep_nruns(s->hs);
+    int done = s->runs_done, nruns = s->nruns;
     char t[256];
-    if (atomic_load(&s->running)) {
+    if (s->running) {
         double el = jobs_now() - s->started;
         double left = done > 0 ? el * (nruns - done) / done : 0;
         snprintf(ctx->note, sizeof ctx->note, "runs %d/%d, %.1f s left", done, nruns, left);
@@ -337,10 +340,8 @@ static void ov_finish(struct view_ctx *ctx)
     struct ov_state *s = ctx->state;
     if (!s->hs && ctx->ev->attr_ready)
         start_job(ctx, s);
-    if (s->thread_on) {
-        pthread_join(s->thread, 0);
-        s->thread_on = 0;
-    }
+    if (s->hs)
+        job_wait(hopsweep_lifecycle(s->hs));
 }
 
 static const char *const ov_help[] = {
@@ -356,6 +357,7 @@ const struct ui_view_def ui_view_onset = {
     .help = ov_help,
     .create = ov_create,
     .destroy = ov_destroy,
+    .update = ov_update,
     .draw = ov_draw,
     .busy = ov_busy,
     .finish = ov_finish,

@@ -51,14 +51,22 @@ static double free_time(const struct engine_impact *im)
     return t > 0 ? t : 0;
 }
 
-static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* The flights shown: the newest s->flights of the current epoch. */
+static void shown_span(const struct ph_state *s, const struct engine_view *ev, int *first, int *n)
+{
+    *first = ui_epoch_first(ev);
+    *n = ev->count - *first;
+    if (*n > s->flights)
+        *first = ev->count - s->flights, *n = s->flights;
+}
+
+/* The v range follows the flights shown (a new epoch resets it). */
+static void ph_update(struct view_ctx *ctx, struct canvas_rect r)
 {
     struct ph_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
-    int first = ui_epoch_first(ev);
-    int n = ev->count - first;
-    if (n > s->flights)
-        first = ev->count - s->flights, n = s->flights;
+    int first, n;
+    shown_span(s, ev, &first, &n);
     if (s->epoch != ev->epoch) {
         s->epoch = ev->epoch;
         s->vr[0] = 1;
@@ -88,6 +96,15 @@ static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     }
     if (n > 0)
         ui_range_track(s->vr, vr0, vr1);
+}
+
+static void ph_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct ph_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    int first, n;
+    shown_span(s, ev, &first, &n);
+    struct flight_point pt;
     double v0 = s->vr[0], v1 = s->vr[1];
     if (v0 > v1) {
         v0 = -2;
@@ -153,6 +170,7 @@ const struct ui_view_def ui_view_phase = {
     .help = (const char *const[]){"w / W     draw half / twice as many flights", NULL},
     .create = ph_create,
     .destroy = ph_destroy,
+    .update = ph_update,
     .draw = ph_draw,
     .handle_key = ph_key,
     .dashboard = 3,

@@ -8,7 +8,9 @@
  * says which.  The v range follows the data (ui_range_track:
  * grows at once, shrinks only when the data use under a third of it).
  * Mouse: a click in the plot starts the trajectory there (v0, tau0 from
- * the click, s0 unchanged): ENGINE_SET_IC. */
+ * the click, s0 unchanged): ENGINE_SET_IC.
+ * sec_update gathers the epoch's points (or bins the histogram onto the
+ * plot's pixels) and tracks the range; sec_draw draws them. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -23,6 +25,10 @@ struct sec_state {
     int scap;
     uint32_t *grid;    /* pixel counts from the histogram */
     size_t gcap;
+    /* this frame */
+    int n;             /* points of the epoch in xs, ys */
+    int from_hist;     /* draw the binned histogram (grid) instead */
+    struct canvas_axes ax;
 };
 
 static void *sec_create(void)
@@ -64,8 +70,7 @@ static void bin_span(double lo, double hi, double b0, double bw, int nb, int *i0
     *i1 = b;
 }
 
-static void hist_density(struct view_ctx *ctx, struct sec_state *s, struct canvas *c,
-                         const struct canvas_map *m)
+static void hist_bin(const struct view_ctx *ctx, struct sec_state *s, const struct canvas_map *m)
 {
     const struct engine_view *ev = ctx->ev;
     int pw = 2 * m->area.w, ph = 4 * m->area.h;
@@ -94,10 +99,9 @@ static void hist_density(struct view_ctx *ctx, struct sec_state *s, struct canva
             s->grid[(size_t)py * (size_t)pw + (size_t)px] = sum;
         }
     }
-    ui_density_grid(ctx, c, m, s->grid, pw, ph);
 }
 
-static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+static void sec_update(struct view_ctx *ctx, struct canvas_rect r)
 {
     struct sec_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
@@ -130,16 +134,27 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
         v0 = -2;
         v1 = 2;
     }
-    struct canvas_axes ax;
-    ui_axes(ctx, c, r, 0, MODEL_TWO_PI, v0, v1, ui_txt(ctx, "τ mod 2π", "tau mod 2pi"),
-            ui_txt(ctx, "v", "v"), &ax);
-    canvas_hline(c, &ax.map, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
-    int from_hist = ev->hist && ev->hist_total > (uint64_t)n;
-    if (from_hist)
-        hist_density(ctx, s, c, &ax.map);
-    else
-        ui_density_points(ctx, c, &ax.map, s->xs, s->ys, n);
-    if (from_hist)
+    s->n = n;
+    ui_axes_layout(ctx, r, 0, MODEL_TWO_PI, v0, v1, ui_txt(ctx, "τ mod 2π", "tau mod 2pi"),
+                   ui_txt(ctx, "v", "v"), &s->ax);
+    s->from_hist = ev->hist && ev->hist_total > (uint64_t)n;
+    if (s->from_hist)
+        hist_bin(ctx, s, &s->ax.map);
+}
+
+static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct sec_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    const struct canvas_map *m = &s->ax.map;
+    int n = s->n;
+    ui_axes_draw(ctx, c, &s->ax);
+    canvas_hline(c, m, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    if (s->from_hist && m->area.w > 0 && m->area.h > 0)
+        ui_density_grid(ctx, c, m, s->grid, 2 * m->area.w, 4 * m->area.h);
+    else if (!s->from_hist)
+        ui_density_points(ctx, c, m, s->xs, s->ys, n);
+    if (s->from_hist)
         snprintf(ctx->note, sizeof ctx->note, "epoch %u, %llu impacts (binned)", (unsigned)ev->epoch,
                  (unsigned long long)(ev->hist_total + ev->hist_outside));
     else if (n == 0)
@@ -183,6 +198,7 @@ const struct ui_view_def ui_view_section = {
     .help = (const char *const[]){"click     start the trajectory at (v0, tau0)", NULL},
     .create = sec_create,
     .destroy = sec_destroy,
+    .update = sec_update,
     .draw = sec_draw,
     .handle_mouse = sec_mouse,
     .dashboard = 2,

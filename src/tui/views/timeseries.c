@@ -39,7 +39,7 @@ static void ts_destroy(void *p) { free(p); }
 
 static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
 {
-    struct ts_state *s = ctx->state;
+    const struct ts_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
     int count = ev->count;
     double W = s->window;

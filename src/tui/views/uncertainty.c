@@ -11,7 +11,10 @@
  * resamples.  While it runs the plot shows f and the fit over the samples
  * complete so far (unc_job_snapshot); once complete, the bootstrap error
  * too.  `m` doubles the samples (up to UV_MAX_SAMPLES) and recomputes.  A
- * parameter change (or a new attractor set) restarts the job. */
+ * parameter change (or a new attractor set) restarts the job.
+ *
+ * uv_update follows the engine (restarting the job), takes the job's
+ * result so far and tracks the y range; uv_draw draws them. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,8 +43,10 @@ struct uv_state {
     struct unc_result res;
     int have_final;               /* res is the complete result (with bootstrap) */
     int drawn_done;
-    double last_draw;           /* jobs_now() of the last draw */
+    double last_draw;             /* jobs_now() of the last frame */
     double yr[2];                 /* stable y range */
+    int attrs_ok;                 /* this frame: the engine's set is of its parameters */
+    char prog[48];                /* this frame's progress text */
 };
 
 static void *uv_create(void)
@@ -79,7 +84,7 @@ static int uv_busy(void *p)
      * so it does not keep the loop awake) */
     if (!s->job || s->drawn_done)
         return 0;
-    return !unc_job_finished(s->job) || jobs_now() - s->last_draw < 1.0;
+    return !job_finished(unc_lifecycle(s->job)) || jobs_now() - s->last_draw < 1.0;
 }
 
 static int same_params(const struct model_params *a, const struct model_params *b)
@@ -107,18 +112,18 @@ static void start_job(struct view_ctx *ctx, struct uv_state *s)
     s->attr_gen = ev->attr_generation;
     s->yr[0] = 1;
     s->yr[1] = 0;
-    if (unc_job_start(s->job, ctx->threads, NULL) != 0)
+    if (job_start(unc_lifecycle(s->job), ctx->threads, NULL) != 0)
         unc_job_run(s->job, 1, NULL); /* no thread: here (blocks) */
 }
 
 static void progress_text(const struct uv_state *s, char *buf, size_t cap)
 {
     uint64_t done, total;
-    unc_job_progress(s->job, &done, &total);
+    job_progress(unc_lifecycle(s->job), &done, &total);
     double el = s->res.seconds;
     if (s->have_final) {
         snprintf(buf, cap, "100%%"); /* no time: snapshots stay deterministic */
-    } else if (unc_job_finished(s->job)) {
+    } else if (job_finished(unc_lifecycle(s->job))) {
         snprintf(buf, cap, "stopped");
     } else {
         double pct = total ? 100.0 * (double)done / (double)total : 0;
@@ -127,46 +132,12 @@ static void progress_text(const struct uv_state *s, char *buf, size_t cap)
     }
 }
 
-static void uv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* The y range of the frame: over the error bars, at least UV_MIN_YSPAN,
+ * tracked so it stays put while the estimate moves. */
+static void track_range(struct uv_state *s)
 {
-    struct uv_state *s = ctx->state;
-    const struct engine_view *ev = ctx->ev;
-    const struct ui_theme *th = ctx->theme;
-    s->last_draw = jobs_now();
-    if (!s->s_set) {
-        s->s0 = ev->s0 > -1 && ev->s0 < 0 ? ev->s0 : UV_S0_DEFAULT;
-        s->s_set = 1;
-    }
-    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->p);
-    if (s->job && (!same_params(&s->jp, &ev->p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
-        drop_job(s);
-    if (attrs_ok && !s->job)
-        start_job(ctx, s);
-
-    struct unc_config cfg = unc_default_config();
-    double eps[UNC_MAX_EPS];
-    unc_eps_list(&cfg, eps);
-    if (s->job) {
-        int fin = unc_job_finished(s->job);
-        if (fin && !s->have_final) {
-            if (unc_job_result(s->job, &s->res) == 0) {
-                s->have_final = 1;
-                s->yr[0] = 1; /* a tight range for the final picture */
-                s->yr[1] = 0;
-            }
-            else
-                unc_job_snapshot(s->job, &s->res);
-        } else if (!fin) {
-            unc_job_snapshot(s->job, &s->res);
-        }
-        if (fin)
-            s->drawn_done = 1;
-    }
     const struct unc_result *res = &s->res;
     int have = s->job && res->samples > 0;
-
-    /* ranges: x over the eps list, y over the error bars */
-    double xlo = log10(cfg.eps_min) - 0.5, xhi = log10(cfg.eps_max) + 0.5;
     double ylo = INFINITY, yhi = -INFINITY;
     for (int k = 0; have && k < res->eps_count; k++) {
         double f = res->fraction[k], e = res->fraction_err[k];
@@ -185,18 +156,93 @@ static void uv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         yhi = m + 0.5 * UV_MIN_YSPAN;
     }
     ui_range_track(s->yr, ylo, yhi);
+}
+
+static void uv_update(struct view_ctx *ctx, struct canvas_rect r)
+{
+    struct uv_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    s->last_draw = jobs_now();
+    if (!s->s_set) {
+        s->s0 = ev->s0 > -1 && ev->s0 < 0 ? ev->s0 : UV_S0_DEFAULT;
+        s->s_set = 1;
+    }
+    int attrs_ok = ev->attr_ready && same_params(&ev->attrs.p, &ev->p);
+    s->attrs_ok = attrs_ok;
+    if (s->job && (!same_params(&s->jp, &ev->p) || (attrs_ok && s->attr_gen != ev->attr_generation)))
+        drop_job(s);
+    if (attrs_ok && !s->job)
+        start_job(ctx, s);
+    if (s->job) {
+        int fin = job_finished(unc_lifecycle(s->job));
+        if (fin && !s->have_final) {
+            if (unc_job_result(s->job, &s->res) == 0) {
+                s->have_final = 1;
+                s->yr[0] = 1; /* a tight range for the final picture */
+                s->yr[1] = 0;
+            }
+            else
+                unc_job_snapshot(s->job, &s->res);
+        } else if (!fin) {
+            unc_job_snapshot(s->job, &s->res);
+        }
+        if (fin)
+            s->drawn_done = 1;
+    }
+    track_range(s);
+    s->prog[0] = '\0';
+    if (s->job)
+        progress_text(s, s->prog, sizeof s->prog);
+}
+
+/* The exponent and the run, top left inside the plot. */
+static void draw_texts(struct view_ctx *ctx, const struct uv_state *s, struct canvas *c,
+                       const struct canvas_map *m, int fit_ok, int zeros)
+{
+    const struct ui_theme *th = ctx->theme;
+    const struct unc_result *res = &s->res;
+    const struct unc_fit *fit = &res->fit;
+    char line[160];
+    const char *w = ui_txt(ctx, "ϖ", "exponent");
+    const char *pm = ui_txt(ctx, "±", "+-");
+    if (fit_ok && isfinite(fit->slope_err) && s->have_final && isfinite(res->bootstrap_err))
+        snprintf(line, sizeof line, " %s = %.4f %s %.4f (fit) %s %.4f (bootstrap) ", w, fit->slope,
+                 pm, fit->slope_err, pm, res->bootstrap_err);
+    else if (fit_ok && isfinite(fit->slope_err))
+        snprintf(line, sizeof line, " %s = %.4f %s %.4f (fit, so far) ", w, fit->slope, pm,
+                 fit->slope_err);
+    else if (fit_ok)
+        snprintf(line, sizeof line, " %s = %.4f (so far) ", w, fit->slope);
+    else
+        snprintf(line, sizeof line, " %s: not enough points yet ", w);
+    canvas_text(c, m->area.x + 1, m->area.y, line, m->area.w - 1, th->focus, CANVAS_COLOR_DEFAULT,
+                CANVAS_ATTR_BOLD);
+    snprintf(line, sizeof line, " %s %.4g, N = %d of %d, %d %s%s; m: more ",
+             ui_txt(ctx, "α =", "alpha"), s->jp.alpha, res->samples, s->samples, res->eps_count,
+             ui_txt(ctx, "ε", "eps"), zeros ? ", some f = 0 (left out)" : "");
+    if (m->area.h >= 3)
+        canvas_text(c, m->area.x + 1, m->area.y + 1, line, m->area.w - 1, th->dim,
+                    CANVAS_COLOR_DEFAULT, 0);
+}
+
+static void uv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct uv_state *s = ctx->state;
+    const struct ui_theme *th = ctx->theme;
+    struct unc_config cfg = unc_default_config();
+    const struct unc_result *res = &s->res;
+    int have = s->job && res->samples > 0;
+    /* x over the eps list, y as tracked by the update */
+    double xlo = log10(cfg.eps_min) - 0.5, xhi = log10(cfg.eps_max) + 0.5;
     struct canvas_axes ax;
     ui_axes(ctx, c, r, xlo, xhi, s->yr[0], s->yr[1], ui_txt(ctx, "log₁₀ ε", "log10 eps"),
             ui_txt(ctx, "log₁₀ f(ε)", "log10 f(eps)"), &ax);
     const struct canvas_map *m = &ax.map;
-    char prog[48] = "";
-    if (s->job)
-        progress_text(s, prog, sizeof prog);
     if (!s->job) {
-        snprintf(ctx->note, sizeof ctx->note, attrs_ok ? "cannot start" : "finding the attractors ...");
+        snprintf(ctx->note, sizeof ctx->note, s->attrs_ok ? "cannot start" : "finding the attractors ...");
         return;
     }
-    snprintf(ctx->note, sizeof ctx->note, "N=%d  %s", res->samples, prog);
+    snprintf(ctx->note, sizeof ctx->note, "N=%d  %s", res->samples, s->prog);
     if (m->area.w <= 0 || m->area.h <= 0 || !have)
         return;
 
@@ -234,28 +280,7 @@ static void uv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                                 th->dim, CANVAS_COLOR_DEFAULT, 0);
         }
     }
-    /* the exponent, top left inside the plot */
-    char line[160];
-    const char *w = ui_txt(ctx, "ϖ", "exponent");
-    const char *pm = ui_txt(ctx, "±", "+-");
-    if (fit_ok && isfinite(fit->slope_err) && s->have_final && isfinite(res->bootstrap_err))
-        snprintf(line, sizeof line, " %s = %.4f %s %.4f (fit) %s %.4f (bootstrap) ", w, fit->slope,
-                 pm, fit->slope_err, pm, res->bootstrap_err);
-    else if (fit_ok && isfinite(fit->slope_err))
-        snprintf(line, sizeof line, " %s = %.4f %s %.4f (fit, so far) ", w, fit->slope, pm,
-                 fit->slope_err);
-    else if (fit_ok)
-        snprintf(line, sizeof line, " %s = %.4f (so far) ", w, fit->slope);
-    else
-        snprintf(line, sizeof line, " %s: not enough points yet ", w);
-    canvas_text(c, m->area.x + 1, m->area.y, line, m->area.w - 1, th->focus, CANVAS_COLOR_DEFAULT,
-                CANVAS_ATTR_BOLD);
-    snprintf(line, sizeof line, " %s %.4g, N = %d of %d, %d %s%s; m: more ",
-             ui_txt(ctx, "α =", "alpha"), s->jp.alpha, res->samples, s->samples, res->eps_count,
-             ui_txt(ctx, "ε", "eps"), zeros ? ", some f = 0 (left out)" : "");
-    if (m->area.h >= 3)
-        canvas_text(c, m->area.x + 1, m->area.y + 1, line, m->area.w - 1, th->dim,
-                    CANVAS_COLOR_DEFAULT, 0);
+    draw_texts(ctx, s, c, m, fit_ok, zeros);
 }
 
 static enum ui_result uv_key(struct view_ctx *ctx, int key)
@@ -278,7 +303,7 @@ static void uv_finish(struct view_ctx *ctx)
 {
     struct uv_state *s = ctx->state;
     if (s->job)
-        unc_job_wait(s->job);
+        job_wait(unc_lifecycle(s->job));
 }
 
 static const char *const uv_help[] = {
@@ -294,6 +319,7 @@ const struct ui_view_def ui_view_uncertainty = {
     .help = uv_help,
     .create = uv_create,
     .destroy = uv_destroy,
+    .update = uv_update,
     .draw = uv_draw,
     .handle_key = uv_key,
     .handle_mouse = NULL,

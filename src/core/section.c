@@ -1,18 +1,12 @@
-/* section_cross.c: where a flight crosses the section s = s_sec, for the
- * overlay of the basin view (include/tui_basins.h: method, guarantees).
- *
- * Certified subdivision with a Taylor remainder bound: an interval is
- * dropped only when the bound proves g = s - s_sec has no zero in it, and a
- * root is reported only on an interval where g is proven strictly monotone
- * and changes sign, so nothing is missed and nothing is spurious (up to the
- * ~1e-15 rounding of the flight formulas).  Cost at the paper's parameters:
- * ~10-20 flight evaluations per flight. */
+/* section.c: the certified section-crossing finder; method, the no-miss
+ * argument and accuracy in include/section.h. */
+#include "section.h"
+
 #include <math.h>
 
-#include "map.h"
-#include "tui_basins.h"
-
-enum { CROSS_MAX_DEPTH = 64, CROSS_NEWTON_ITERS = 60 };
+/* Newton steps before giving up on a bracket (bisection halves it each
+ * time Newton fails, so 60 steps reach 4 ulp from any double bracket). */
+enum { NEWTON_ITERS = 60 };
 
 struct cross_ctx {
     const struct flight *f;
@@ -55,7 +49,7 @@ static double refine(const struct cross_ctx *x, struct gpt a, struct gpt b)
     const struct gpt *e = fabs(a.g) < fabs(b.g) ? &a : &b;
     double t = e->v != 0 ? e->t - e->g / e->v : 0.5 * (lo + hi);
     double dold = hi - lo;
-    for (int it = 0; it < CROSS_NEWTON_ITERS; it++) {
+    for (int it = 0; it < NEWTON_ITERS; it++) {
         if (!(t > lo && t < hi))
             t = 0.5 * (lo + hi);
         struct gpt q = eval_at(x, t);
@@ -97,7 +91,7 @@ static void search(struct cross_ctx *x, struct gpt a, struct gpt b, int depth)
             emit(x, refine(x, a, b));
         return;
     }
-    if (h < 0.5 * UI_CROSS_TINY || depth >= CROSS_MAX_DEPTH) {
+    if (h < 0.5 * SECTION_TINY || depth >= SECTION_MAX_DEPTH) {
         /* a near-tangency: one crossing if the sign changes across it */
         if (a.sign != b.sign)
             emit(x, c.t);
@@ -107,7 +101,7 @@ static void search(struct cross_ctx *x, struct gpt a, struct gpt b, int depth)
     search(x, c, b, depth + 1);
 }
 
-int ui_cross_flight(const struct flight *f, double T, double s_sec, double *t_out, int cap)
+int section_crossings(const struct flight *f, double T, double s_sec, double *t_out, int cap)
 {
     if (!(T > 0) || !isfinite(T) || !isfinite(s_sec))
         return 0;
@@ -116,38 +110,4 @@ int ui_cross_flight(const struct flight *f, double T, double s_sec, double *t_ou
         return 0;
     search(&x, eval_at(&x, 0), eval_at(&x, T), 0);
     return x.n;
-}
-
-int ui_cross_impact(const struct model_params *p, const struct engine_impact *im,
-                    double s_sec, struct ui_crossing *out, int cap)
-{
-    double T = im->delta;
-    if (im->stuck) {
-        double ti, vi;
-        int wall, steps;
-        if (map_find_impact(p, im->alpha_eff, im->launch_phase, im->launch_s, im->launch_v, &ti,
-                            &vi, &wall, &steps) != MAP_OK)
-            return 0;
-        T = ti;
-    }
-    struct flight f;
-    flight_init(&f, im->alpha_eff, p->beta, p->gamma, im->launch_phase, im->launch_s,
-                im->launch_v);
-    enum { LOCAL = 16 };
-    double t[LOCAL];
-    int n = ui_cross_flight(&f, T, s_sec, t, LOCAL);
-    if (n > LOCAL)
-        n = LOCAL;
-    int k = 0;
-    for (int i = 0; i < n && k < cap; i++) {
-        struct flight_point q;
-        flight_eval(&f, t[i], &q);
-        double ph = fmod(im->launch_phase + t[i], MODEL_TWO_PI);
-        if (ph < 0)
-            ph += MODEL_TWO_PI;
-        out[k].v = q.v;
-        out[k].tau_mod = ph;
-        k++;
-    }
-    return k;
 }

@@ -1,0 +1,187 @@
+/* Tests of the certified section-crossing finder (include/section.h),
+ * each against something independent:
+ *   - a dense brute-force sampler (sign changes of s - s_sec on a grid of
+ *     40000 steps) on 3000 random flights: the same number of crossings,
+ *     each inside its sampler bracket, |s - s_sec| < 1e-12 there;
+ *   - built near-tangencies (the section just below / above a local
+ *     maximum of s found by bisection on v): two crossings / none;
+ *   - a launch on the section itself: not a crossing. */
+#include <math.h>
+#include <stdint.h>
+
+#include "flight.h"
+#include "model.h"
+#include "section.h"
+#include "testlib.h"
+
+/* ---- a small deterministic generator ---------------------------------------- */
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ull;
+static double urand(double lo, double hi)
+{
+    rng_state ^= rng_state << 13;
+    rng_state ^= rng_state >> 7;
+    rng_state ^= rng_state << 17;
+    return lo + (hi - lo) * (double)(rng_state >> 11) * (1.0 / 9007199254740992.0);
+}
+
+static double g_of(const struct flight *f, double t, double s_sec)
+{
+    struct flight_point p;
+    flight_eval(f, t, &p);
+    return f->s0 + p.ds - s_sec;
+}
+
+/* Brute force: sign changes of g on a uniform grid of n steps over (0, T);
+ * brackets of the changes into lo/hi (at most cap).  The sign at t = 0 is
+ * taken just after 0, as the finder does. */
+static int brute(const struct flight *f, double T, double s_sec, int n, double *lo, double *hi,
+                 int cap)
+{
+    int k = 0;
+    double t0 = 0, g0 = g_of(f, 0, s_sec);
+    if (g0 == 0)
+        g0 = f->v0 != 0 ? f->v0 : 1;
+    for (int i = 1; i <= n; i++) {
+        double t = T * i / n;
+        double g = g_of(f, t, s_sec);
+        if ((g > 0) != (g0 > 0)) {
+            if (k < cap) {
+                lo[k] = t0;
+                hi[k] = t;
+            }
+            k++;
+        }
+        if (g != 0)
+            g0 = g;
+        t0 = t;
+    }
+    return k;
+}
+
+TEST(core_section_against_brute_force)
+{
+    enum { FLIGHTS = 3000, CAP = 64 };
+    int bad_count = 0, bad_place = 0, bad_value = 0, total = 0;
+    for (int k = 0; k < FLIGHTS; k++) {
+        struct flight f;
+        double beta = k % 3 ? 0.1 : urand(0.02, 1.0);
+        flight_init(&f, urand(1.5, 2.5), beta, urand(0, 0.3), urand(0, MODEL_TWO_PI),
+                    urand(-1, 0), urand(-3, 3));
+        double T = urand(0.001, 12);
+        double s_sec = k % 5 ? -0.5 : urand(-0.95, -0.05);
+        double t[CAP], lo[CAP], hi[CAP];
+        int n = section_crossings(&f, T, s_sec, t, CAP);
+        int nb = brute(&f, T, s_sec, 40000, lo, hi, CAP);
+        total += n;
+        if (n != nb) {
+            if (bad_count++ < 5)
+                test_fail(__FILE__, __LINE__, "flight %d: %d crossings found, brute force %d", k, n,
+                          nb);
+            continue;
+        }
+        for (int i = 0; i < n && i < CAP; i++) {
+            if (!(t[i] >= lo[i] && t[i] <= hi[i]) || !(t[i] > 0 && t[i] < T)) {
+                if (bad_place++ < 5)
+                    test_fail(__FILE__, __LINE__, "flight %d: crossing %d at %.17g not in [%g, %g]",
+                              k, i, t[i], lo[i], hi[i]);
+            }
+            if (!(fabs(g_of(&f, t[i], s_sec)) < 1e-12) && bad_value++ < 5)
+                test_fail(__FILE__, __LINE__, "flight %d: |s - s0| = %g at a crossing", k,
+                          fabs(g_of(&f, t[i], s_sec)));
+        }
+    }
+    CHECK(total > FLIGHTS / 2); /* the sample does cross the section */
+    CHECK_INT(bad_count, 0);
+    CHECK_INT(bad_place, 0);
+    CHECK_INT(bad_value, 0);
+}
+
+/* A local maximum of s (v changes sign from + to -) inside (0, T): bisection
+ * on v.  Returns -1 if none is found on the sampling grid. */
+static double find_max(const struct flight *f, double T)
+{
+    struct flight_point p;
+    double a = 0;
+    flight_eval(f, 0, &p);
+    double va = p.v;
+    for (int i = 1; i <= 2000; i++) {
+        double b = T * i / 2000;
+        flight_eval(f, b, &p);
+        if (va > 0 && p.v <= 0) {
+            for (int it = 0; it < 200; it++) {
+                double c = 0.5 * (a + b);
+                flight_eval(f, c, &p);
+                if (p.v > 0)
+                    a = c;
+                else
+                    b = c;
+            }
+            return 0.5 * (a + b);
+        }
+        a = b;
+        va = p.v;
+    }
+    return -1;
+}
+
+TEST(core_section_near_tangencies)
+{
+    int tried = 0, bad = 0;
+    for (int k = 0; k < 400 && tried < 100; k++) {
+        struct flight f;
+        flight_init(&f, urand(1.5, 2.5), 0.1, 0.1, urand(0, MODEL_TWO_PI), urand(-1, 0),
+                    urand(-3, 3));
+        double T = urand(2, 10);
+        double tm = find_max(&f, T);
+        if (tm < 0.01 || tm > T - 0.01)
+            continue;
+        struct flight_point p;
+        flight_eval(&f, tm, &p);
+        double smax = f.s0 + p.ds, curv = fabs(p.acc);
+        if (curv < 1e-3)
+            continue;
+        tried++;
+        static const double deltas[] = {1e-4, 1e-7, 1e-9};
+        for (size_t d = 0; d < sizeof deltas / sizeof deltas[0]; d++) {
+            double t[64];
+            /* just below the maximum: two crossings near tm; above: none */
+            for (int side = -1; side <= 1; side += 2) {
+                double s_sec = smax + side * deltas[d];
+                int n = section_crossings(&f, T, s_sec, t, 64);
+                /* the two roots are ~sqrt(2 delta / |s''|) from the maximum */
+                double win = 3 * sqrt(2 * deltas[d] / curv) + 1e-6;
+                if (tm - win <= 0 || tm + win >= T)
+                    continue; /* a root would fall outside the flight */
+                int near = 0;
+                for (int i = 0; i < n && i < 64; i++)
+                    if (fabs(t[i] - tm) < win)
+                        near++;
+                int want = side < 0 ? 2 : 0;
+                if (near != want && bad++ < 5)
+                    test_fail(__FILE__, __LINE__,
+                              "tangency %d, delta %c%g: %d crossings near the maximum %.6g "
+                              "(T %.6g, s'' %.3g), want %d",
+                              k, side < 0 ? '-' : '+', deltas[d], near, tm, T, curv, want);
+            }
+        }
+    }
+    CHECK(tried >= 50);
+    CHECK_INT(bad, 0);
+}
+
+TEST(core_section_start_on_the_section)
+{
+    /* a flight launched on the section itself: t = 0 is not a crossing */
+    struct flight f;
+    flight_init(&f, 1.985, 0.1, 0.1, 1.0, -0.5, 0.5);
+    double t[8];
+    int n = section_crossings(&f, 0.3, -0.5, t, 8);
+    CHECK_INT(n, 0);
+    flight_init(&f, 1.985, 0.1, 0.1, 1.0, -0.5, -0.5);
+    n = section_crossings(&f, 0.3, -0.5, t, 8);
+    CHECK_INT(n, 0);
+    CHECK_INT(section_crossings(&f, 0, -0.5, t, 8), 0);
+    CHECK_INT(section_crossings(&f, NAN, -0.5, t, 8), 0);
+}
+
