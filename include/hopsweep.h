@@ -18,9 +18,8 @@
  * THREADS.  hopsweep_run blocks until every run is done (or cancelled);
  * the explorer runs the same work in the background through the sweep's
  * lifecycle (hopsweep_lifecycle, jobs.h).  While it runs, any other thread
- * may call
- * hopsweep_get_run, hopsweep_point, hopsweep_onset, hopsweep_runs_done and
- * hopsweep_impacts_done: completed runs are published with release/acquire
+ * may call hopsweep_get_run, hopsweep_point, hopsweep_onset,
+ * hopsweep_runs_done and hopsweep_impacts_done: completed runs are published with release/acquire
  * order and the per-sigma pools under a mutex, so those reads are safe and
  * cheap (no run is ever half visible).  hopsweep_destroy cancels and joins
  * a background run; call it only after a hopsweep_run in another thread

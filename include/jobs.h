@@ -121,9 +121,10 @@ void job_progress(const struct job *job, uint64_t *done, uint64_t *total);
  * finished (> 0); 0 before any run. */
 double job_seconds(const struct job *job);
 
-/* For work functions: jobs_parallel_for over [0, count) with the job's
- * sink, stopped by its cancel flags, each item done adding one to the
- * job's progress. */
+/* For work functions: jobs_parallel_for over [0, count) on `threads`
+ * workers with the job's sink, stopped by its cancel flags; the items done
+ * count into the job's progress (after each batch of a few items).
+ * Returns 0 when all ran, -1 if cancelled. */
 int job_for(struct job *job, uint64_t count, int threads, job_item_fn item, void *ctx);
 
 /* A progress sink for the command line: a bar with time left when stderr is

@@ -1,7 +1,8 @@
 /* viewtab.c: the table of views.  To add a view: write
- * src/tui/views/NAME.c defining `const struct ui_view_def ui_view_NAME`,
- * declare it below and add one row.  The order is the Tab order; the
- * `dashboard` field of each view orders the dashboard. */
+ * src/tui/views/NAME.c defining `const struct ui_view_def ui_view_NAME`
+ * (its name, key, update, draw and keys: include/tui_view.h), declare it
+ * below and add one row.  The order is the Tab order; the `dashboard`
+ * field of each view orders the dashboard. */
 #include <stdlib.h>
 #include <string.h>
 
@@ -12,10 +13,10 @@ extern const struct ui_view_def ui_view_section;
 extern const struct ui_view_def ui_view_phase;
 extern const struct ui_view_def ui_view_lyapunov;
 extern const struct ui_view_def ui_view_bifurcation;
-extern const struct ui_view_def ui_view_basins;      /* 6 (issue 4) */
-extern const struct ui_view_def ui_view_uncertainty; /* 7 (issue 4) */
-extern const struct ui_view_def ui_view_hop;   /* 8 (issue 5) */
-extern const struct ui_view_def ui_view_onset; /* 9 (issue 5) */
+extern const struct ui_view_def ui_view_basins;
+extern const struct ui_view_def ui_view_uncertainty;
+extern const struct ui_view_def ui_view_hop;
+extern const struct ui_view_def ui_view_onset;
 
 const struct ui_view_def *const ui_view_table[] = {
     &ui_view_timeseries,

@@ -55,7 +55,6 @@
 #include "xalloc.h"
 
 enum {
-    BS_STACK = 16,          /* zoom levels kept */
     BS_CROSS_KEEP = 4096,   /* overlay crossings kept (the newest) */
     BS_NEW_PER_FRAME = 2048, /* newest impacts scanned for crossings per frame (~3 ms) */
     BS_SIDE_W = 22,         /* legend column on the right ... */
@@ -222,7 +221,6 @@ static void bs_destroy(void *p)
 static int bs_busy(void *p)
 {
     struct bs_state *s = p;
-    /* until one frame shows the finished job (else "99%" could stay up) */
     /* running, or finished and not yet shown while the view is on screen
      * (one more frame, so "99%" is not left up; a hidden view is not drawn,
      * so it does not keep the loop awake) */

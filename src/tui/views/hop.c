@@ -1,4 +1,4 @@
-/* hop.c: the hop view (issue 5): live basin-hopping statistics of the
+/* hop.c: the hop view: live basin-hopping statistics of the
  * engine's noisy trajectory, from its hop tracker (hop.h, engine.h "HOP
  * STATISTICS"; the rule, tol and K, is printed with every number).
  *

@@ -1,5 +1,5 @@
 /* timeseries.c: tau_n mod 2 pi against n (the paper's Fig. 6), each point
- * coloured by its RESIDENCE (issue 5): A, B, ... while the hop tracker
+ * coloured by its RESIDENCE: A, B, ... while the hop tracker
  * counts the orbit in a stay on that attractor, grey ("none") while it
  * counts it as transient.  The colour is engine_impact.residence, the
  * tracker's classification AT that impact: a stay is confirmed only K
