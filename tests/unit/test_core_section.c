@@ -182,6 +182,6 @@ TEST(core_section_start_on_the_section)
     n = section_crossings(&f, 0.3, -0.5, t, 8);
     CHECK_INT(n, 0);
     CHECK_INT(section_crossings(&f, 0, -0.5, t, 8), 0);
-    CHECK_INT(section_crossings(&f, NAN, -0.5, t, 8), 0);
+    CHECK_INT(section_crossings(&f, (double)NAN, -0.5, t, 8), 0);
 }
 

@@ -196,7 +196,7 @@ static void *bs_create(void)
     struct bs_state *s = xcalloc(1, sizeof *s);
     ui_zoom_init(&s->zoom, (struct ui_box){BS_V_LO, BS_V_HI, 0, MODEL_TWO_PI});
     s->overlay = 1;
-    s->seen_v0 = s->seen_tau0 = NAN;
+    s->seen_v0 = s->seen_tau0 = (double)NAN;
     s->cv = 0;
     s->ct = MODEL_TWO_PI / 2;
     return s;

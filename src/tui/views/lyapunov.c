@@ -45,7 +45,7 @@ static void ly_update(struct view_ctx *ctx, struct canvas_rect r)
         s->yr[1] = -1;
     }
     /* range from the settled part */
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = (double)INFINITY, hi = -(double)INFINITY;
     int skip = (int)(n * LY_SKIP);
     for (int i = first + skip; i < ev->count; i++) {
         const struct engine_impact *im = ui_ring_at(ev, i);
@@ -98,7 +98,7 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             stride = 1;
         /* the sum first (thin, grey), then lambda2, then lambda1 on top */
         for (int curve = 2; curve >= 0; curve--) {
-            double px = NAN, py = NAN;
+            double px = (double)NAN, py = (double)NAN;
             for (int i = first; i < ev->count; i += stride) {
                 if (i + stride >= ev->count)
                     i = ev->count - 1; /* always end on the newest */

@@ -208,8 +208,8 @@ static void data_ranges(const struct ov_state *s, double *rmin, double *rmax, do
                         double *tmax)
 {
     const struct hopsweep_point *pt = s->pt;
-    *rmin = *tmin = INFINITY;
-    *rmax = *tmax = -INFINITY;
+    *rmin = *tmin = (double)INFINITY;
+    *rmax = *tmax = -(double)INFINITY;
     for (int j = 0; j < s->npt; j++) {
         if (pt[j].seeds_done == 0)
             continue;
@@ -281,7 +281,7 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     ui_axes(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt,
             ui_txt(ctx, "log₁₀ hop rate /impact", "log10 hop rate /impact"), &ax);
     struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
-    double px = NAN, py = NAN;
+    double px = (double)NAN, py = (double)NAN;
     for (int j = 0; j < npt; j++) {
         if (pt[j].seeds_done == 0)
             continue;
@@ -317,7 +317,7 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     const struct attr_set *set = hopsweep_attrs(s->hs);
     for (int a = 0; a < set->n && a < 2; a++) {
         int col = ui_label_color(ctx->theme, a, set->chaotic_index);
-        px = py = NAN;
+        px = py = (double)NAN;
         for (int j = 0; j < npt; j++) {
             if (pt[j].seeds_done == 0 || !(pt[j].st.residence_mean[a] > 0))
                 continue;

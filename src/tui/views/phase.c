@@ -72,7 +72,7 @@ static void ph_update(struct view_ctx *ctx, struct canvas_rect r)
         s->vr[0] = 1;
         s->vr[1] = -1;
     }
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = (double)INFINITY, hi = -(double)INFINITY;
     for (int i = 0; i < n; i++) {
         const struct engine_impact *im = ui_ring_at(ev, first + i);
         double a = im->launch_v, b = im->v;

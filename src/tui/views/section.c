@@ -117,7 +117,7 @@ static void sec_update(struct view_ctx *ctx, struct canvas_rect r)
         s->xs = xrealloc(s->xs, (size_t)n * sizeof *s->xs);
         s->ys = xrealloc(s->ys, (size_t)n * sizeof *s->ys);
     }
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = (double)INFINITY, hi = -(double)INFINITY;
     for (int i = 0; i < n; i++) {
         const struct engine_impact *im = ui_ring_at(ev, first + i);
         s->xs[i] = im->tau_mod;

@@ -138,7 +138,7 @@ static void track_range(struct uv_state *s)
 {
     const struct unc_result *res = &s->res;
     int have = s->job && res->samples > 0;
-    double ylo = INFINITY, yhi = -INFINITY;
+    double ylo = (double)INFINITY, yhi = -(double)INFINITY;
     for (int k = 0; have && k < res->eps_count; k++) {
         double f = res->fraction[k], e = res->fraction_err[k];
         if (!(f > 0))
