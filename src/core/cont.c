@@ -235,7 +235,7 @@ static double flight_gap(const struct model_params *p, double theta0, double s0,
     int n = (int)ceil(D / GAP_SAMPLE_DT);
     if (n < 8)
         n = 8;
-    double best = INFINITY;
+    double best = HUGE_VAL;
     struct flight_point a, b, c;
     flight_eval(&f, 0, &a);
     double ta = 0;
@@ -280,9 +280,9 @@ static int orbit_fill(const struct model_params *p, const struct map_state *x, i
     double P[2][2] = {{1, 0}, {0, 1}};
     o->p = *p;
     o->q = q;
-    o->min_v = INFINITY;
+    o->min_v = HUGE_VAL;
     o->min_v_index = 0;
-    o->min_gap = INFINITY;
+    o->min_gap = HUGE_VAL;
     o->min_gap_index = -1;
     o->min_gap_wall = 0;
     for (int i = 0; i < q; i++) {
@@ -433,7 +433,7 @@ static enum eval_rc correct(struct seg *s, const double y0[3], const double t0[3
 {
     for (int i = 0; i < 3; i++)
         y[i] = y0[i] + h * t0[i];
-    double res = INFINITY;
+    double res = HUGE_VAL;
     for (int it = 0; it < CORR_MAX_ITERS; it++) {
         double F[2], DF[2][3];
         enum eval_rc rc = eval(s, y, F, DF);
@@ -661,7 +661,7 @@ int cont_orbit_solve(const struct model_params *p, const struct map_state *x0, i
     if (s.m < 1)
         return -1;
     double y[3] = {x.v, x.phase, p->alpha};
-    double res = INFINITY;
+    double res = HUGE_VAL;
     for (int it = 0; it < SOLVE_MAX_ITERS; it++) {
         double F[2], DF[2][3];
         if (eval(&s, y, F, DF) != EV_OK)

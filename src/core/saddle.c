@@ -49,7 +49,7 @@ static double dphase(double a, double b)
 static double target_distance(const struct saddle_target *tg, int ntg, const struct map_state *x,
                               int *which)
 {
-    double best = INFINITY;
+    double best = HUGE_VAL;
     int w = map_wall_of(x->v);
     for (int t = 0; t < ntg; t++)
         for (int i = 0; i < tg[t].q; i++) {
@@ -230,7 +230,7 @@ int saddle_power_fit(const double *a, const double *tau, const double *err, int 
     memset(out, 0, sizeof *out);
     if (n < 3 || !(lo < hi))
         return -1;
-    double amin = INFINITY, amax = -INFINITY;
+    double amin = HUGE_VAL, amax = -HUGE_VAL;
     for (int i = 0; i < n; i++) {
         if (!(tau[i] > 0) || !(err[i] > 0))
             return -1;
@@ -250,7 +250,7 @@ int saddle_power_fit(const double *a, const double *tau, const double *err, int 
     /* golden section on chi^2(a_c) over (lo, hi); a coarse scan first so a
      * non-unimodal profile does not trap it */
     const int scan = 400;
-    double bestx = lo, bestc = INFINITY;
+    double bestx = lo, bestc = HUGE_VAL;
     for (int i = 1; i < scan; i++) {
         double x = lo + (hi - lo) * i / scan;
         double c = pchi2(&f, x, &c0, &c1, &v1);

@@ -153,7 +153,7 @@ static int settle(const struct model_params *p, double v0, double tau0, int budg
 
 static double orbit_dist(const struct cont_orbit *o, const struct map_state *x)
 {
-    double best = INFINITY;
+    double best = HUGE_VAL;
     for (int i = 0; i < o->q; i++) {
         if (map_wall_of(o->pts[i].v) != map_wall_of(x->v))
             continue;
@@ -372,7 +372,7 @@ static double closed_gap(const struct model_params *p, int branch, int *wall)
 {
     double tau = closed_tau(p, branch);
     const int n = 62832;
-    double best = INFINITY;
+    double best = HUGE_VAL;
     double s0 = closed_s(p, tau, 0), s1 = closed_s(p, tau, MODEL_TWO_PI / n);
     for (int i = 1; i < n; i++) {
         double s2 = closed_s(p, tau, MODEL_TWO_PI * (i + 1) / n);

@@ -9,15 +9,13 @@
  * Continuation takes milliseconds, so a running job is joined, not
  * cancelled, before the next starts. */
 #include <math.h>
-#include <pthread.h>
-#include <signal.h>
-#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "attr.h"
 #include "cont.h"
+#include "jobs.h"
 #include "tui_view.h"
 #include "xalloc.h"
 
@@ -25,9 +23,9 @@
 #define BR_RUNS (2 * ATTR_MAX) /* down and up for each attractor */
 
 struct br_state {
-    pthread_t thread;
-    int thread_on;
-    atomic_int running;
+    struct job *job;           /* the continuation runs (one background job) */
+    int started;               /* the job was started and not yet waited for */
+    int ready;                 /* results are complete (set by update) */
     struct model_params p;     /* the job's parameters */
     struct attr_set attrs;     /* the attractors it continued */
     int nruns;
@@ -39,7 +37,6 @@ struct br_state {
 static void *br_create(void)
 {
     struct br_state *s = xcalloc(1, sizeof *s);
-    atomic_init(&s->running, 0);
     s->force = 1;
     return s;
 }
@@ -53,9 +50,9 @@ static void free_results(struct br_state *s)
 
 static void join(struct br_state *s)
 {
-    if (s->thread_on) {
-        pthread_join(s->thread, 0);
-        s->thread_on = 0;
+    if (s->started) {
+        job_wait(s->job);
+        s->started = 0;
     }
 }
 
@@ -65,11 +62,16 @@ static void br_destroy(void *p)
     if (!s)
         return;
     join(s);
+    job_free(s->job);
     free_results(s);
     free(s);
 }
 
-static int br_busy(void *p) { return atomic_load(&((struct br_state *)p)->running); }
+static int br_busy(void *p)
+{
+    struct br_state *s = p;
+    return s->job && job_running(s->job);
+}
 
 static void start(struct view_ctx *ctx, struct br_state *s);
 
@@ -77,7 +79,7 @@ static void start(struct view_ctx *ctx, struct br_state *s);
 static void maybe_start(struct view_ctx *ctx, struct br_state *s)
 {
     const struct engine_view *ev = ctx->ev;
-    if (!ev->attr_ready || atomic_load(&s->running))
+    if (!ev->attr_ready || br_busy(s))
         return;
     int moved = ev->status.p.beta != s->p.beta || ev->status.p.gamma != s->p.gamma || ev->status.p.r != s->p.r ||
                 fabs(ev->status.p.alpha - s->p.alpha) > 0.5 * BR_HALF;
@@ -90,14 +92,12 @@ static void br_finish(struct view_ctx *ctx)
     struct br_state *s = ctx->state;
     maybe_start(ctx, s);
     join(s);
+    s->ready = s->job != NULL;
 }
 
-static void *br_main(void *arg)
+static int br_work(struct job *job, void *arg, int threads)
 {
     struct br_state *s = arg;
-    sigset_t all;
-    sigfillset(&all);
-    pthread_sigmask(SIG_SETMASK, &all, 0);
     int n = 0;
     for (int a = 0; a < s->attrs.n && n + 2 <= BR_RUNS; a++) {
         const struct attractor *at = &s->attrs.a[a];
@@ -114,7 +114,6 @@ static void *br_main(void *arg)
         }
     }
     s->nruns = n;
-    atomic_store(&s->running, 0);
     return 0;
 }
 
@@ -125,11 +124,25 @@ static void start(struct view_ctx *ctx, struct br_state *s)
     s->p = ctx->ev->status.p;
     s->attrs = ctx->ev->attrs;
     s->force = 0;
-    atomic_store(&s->running, 1);
-    if (pthread_create(&s->thread, 0, br_main, s) == 0)
-        s->thread_on = 1;
+    s->ready = 0;
+    if (!s->job)
+        s->job = job_new(br_work, s, 1);
+    if (job_start(s->job, 1, NULL) == 0)
+        s->started = 1;
     else
-        br_main(s); /* no thread: here (milliseconds) */
+        job_run(s->job, 1, NULL, NULL); /* no thread: here (milliseconds) */
+}
+
+/* Starts or restarts the continuation when needed and collects it once it
+ * has finished; draw only reads what is here. */
+static void br_update(struct view_ctx *ctx, struct canvas_rect r)
+{
+    struct br_state *s = ctx->state;
+    maybe_start(ctx, s);
+    if (!br_busy(s)) {
+        join(s);
+        s->ready = s->job != NULL;
+    }
 }
 
 static const char *ev_mark(enum cont_event_type t)
@@ -146,12 +159,9 @@ static const char *ev_mark(enum cont_event_type t)
 
 static void br_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
 {
-    struct br_state *s = ctx->state;
+    const struct br_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
-    maybe_start(ctx, s);
-    int ready = !atomic_load(&s->running);
-    if (ready)
-        join(s);
+    int ready = s->ready;
     double centre = s->p.alpha > 0 ? s->p.alpha : ev->status.p.alpha;
     struct canvas_axes ax;
     ui_axes(ctx, c, r, centre - BR_HALF, centre + BR_HALF, 0, MODEL_TWO_PI,
@@ -247,6 +257,7 @@ const struct ui_view_def ui_view_branches = {
     .help = br_help,
     .create = br_create,
     .destroy = br_destroy,
+    .update = br_update,
     .draw = br_draw,
     .handle_key = br_key,
     .busy = br_busy,
