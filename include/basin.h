@@ -33,7 +33,7 @@
  *
  * TILES.  A job may cover only a band of rows [row0, row0 + rows) of the
  * grid (basin_tile_rows gives the band of tile K of N); its map is written
- * as a tile file (basin_io.c) and `rattle merge` joins the tiles.
+ * as a tile file (src/cli/basin_files.c) and `rattle merge` joins the tiles.
  *
  * BASIN ENTROPY (basin_entropy).  Daza, Wagemakers, Georgeot, Guery-Odelin
  * & Sanjuan, "Basin entropy: a new tool to analyze uncertainty in dynamical
@@ -217,81 +217,7 @@ int basin_entropy(const int8_t *code, int width, int height, int box, double *sb
  * "chaotic", "unresolved", "failed", "pending". */
 const char *basin_code_name(const struct basin_meta *meta, int code);
 
-/* ---- files (src/jobs/basin_io.c) ------------------------------------------
- * Writers return 0, or -1 on an I/O error (errno set).  Images are binary
- * Netpbm, one pixel per cell, v0 to the right and tau0 upwards (the top
- * image row is the highest tau0): .pgm (P5) one grey level per code,
- * .ppm (P6) one colour per attractor (basin_code_grey / basin_code_rgb).
- * CSV: header "v0,tau0,label,impacts", one line per cell in storage order
- * (row 0 first), v0 and tau0 with 17 significant digits, label the code
- * name.
- */
-int basin_code_grey(int code);
-void basin_code_rgb(int code, unsigned char rgb[3]);
-int basin_write_pgm(FILE *f, const struct basin_map *m);
-int basin_write_ppm(FILE *f, const struct basin_map *m);
-int basin_write_csv(FILE *f, const struct basin_map *m);
-
-/* TILE FILE (text, version 1):
- *     rattle-basin-tile 1
- *     alpha A / beta B / gamma G / r R           one "key value" per line,
- *     width W / height H                          doubles with %.17g
- *     v0 LO HI / tau0 LO HI / s0 S
- *     max_impacts M / attr_samples N / attr_seed SEED
- *     attractors N, then N lines "attractor LABEL ID..." (ID = attr_id)
- *     tile K N / rows ROW0 ROWS / seconds T
- *     cells
- *     ROWS lines of WIDTH tokens "CODE:IMPACTS" separated by one space
- *     end
- * Tiles of one grid agree on every line before "tile". */
-int basin_tile_write(FILE *f, const struct basin_map *m, int k, int n);
-/* Reads a tile into *m (allocated) and *k, *n.  Returns 0, or -1 with a
- * one-line reason in err (no trailing newline). */
-int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, size_t errlen);
-
-/* Files written whole or not at all: basin_out_open creates a temporary
- * file in the directory of path (".NAME.tmp.XXXXXX"); basin_out_commit
- * flushes, closes and renames it onto path; basin_out_abort closes and
- * removes it.  path "-" means stdout (no temporary; commit flushes).  Open
- * returns 0, or -1 with errno set. */
-struct basin_out {
-    char *path, *tmp;
-    FILE *f;
-};
-int basin_out_open(struct basin_out *o, const char *path);
-int basin_out_commit(struct basin_out *o);
-void basin_out_abort(struct basin_out *o);
-
-/* Image format of an output path by its extension: 1 ".pgm", 2 ".ppm"
- * (case-insensitive), -1 anything else. */
-int basin_image_format(const char *path);
-
-/* The --json summary of a full map, one line:
- *   {"params":{"alpha":..,"beta":..,"gamma":..,"r":..,"max_impacts":M,
- *    "attr_samples":N,"attr_seed":S},
- *    "grid":{"width":W,"height":H,"v0":[lo,hi],"tau0":[lo,hi],"s0":..},
- *    "fractions":{"A":..,"B":..,...,"unresolved":..},
- *    "entropy":{"basin":Sb,"boundary":Sbb},"impacts":N,"seconds":T}
- * fractions: one key per attractor label (in label order), then "other",
- * "chaotic", "failed" only when some cell has that code, "unresolved"
- * always.  Entropy with boxes of box x box cells (null if none fits).
- * Doubles with 17 significant digits. */
-int basin_write_json(FILE *f, const struct basin_map *m, int box);
-
-/* The outputs of a full map, shared by `rattle basin` and `rattle merge`:
- * image (path or NULL), csv (path, "-" or NULL), json (to stdout).  open
- * creates the temporaries (so an unwritable path fails before any work):
- * 0, or -1 with a one-line reason in err.  write writes and commits all
- * (0, or -1 with err; nothing is left behind on failure); abort removes
- * the temporaries. */
-struct basin_outputs {
-    const char *image, *csv;
-    int json;
-    struct basin_out img_o, csv_o;
-};
-int basin_outputs_open(struct basin_outputs *o, char *err, size_t errlen);
-int basin_outputs_write(struct basin_outputs *o, const struct basin_map *m, int box,
-                        char *err, size_t errlen);
-void basin_outputs_abort(struct basin_outputs *o);
+/* The files of a map (images, CSV, JSON, tile files) are written by the
+ * command line: src/cli/basin_files.h. */
 
 #endif

@@ -17,7 +17,7 @@
  *            ramps.  It accumulates, then renders onto the canvas.
  *   axes     struct canvas_axes: layout (outer rectangle -> plot rectangle),
  *            frame, "nice" ticks and labels, titles; legend, reference lines.
- *   export   txt / ANSI / SVG to a FILE* or atomically to a path.
+ *   export   txt / ANSI / SVG to a FILE* (files: outfile.h).
  *
  * Threads: no mutable global state; distinct canvases (and plots) may be used
  * from distinct threads at once.  One canvas must not be used by two threads
@@ -51,7 +51,7 @@
  *         canvas_plot_point(p, x[i], y[i], 196);
  *     canvas_plot_render(p, c);
  *     canvas_plot_free(p);
- *     canvas_export_path(c, "shot.svg", CANVAS_FMT_SVG);
+ *     canvas_export(c, f, CANVAS_FMT_SVG);
  *     canvas_free(c);
  */
 #ifndef RATTLE_CANVAS_H
@@ -384,11 +384,6 @@ size_t canvas_row_utf8(const struct canvas *c, int y, char *buf, size_t cap);
 /* Writes the grid to f in a format.  Returns 0, or -1 on a write error
  * (errno as left by stdio; EINVAL for an unknown format). */
 int canvas_export(const struct canvas *c, FILE *f, enum canvas_format fmt);
-/* Writes to "path.tmp.XXXXXX" in the same directory, then renames over
- * path, so readers never see a partial file.  Mode 0644.  Returns 0, or -1
- * with errno set, and then no temporary file is left behind. */
-int canvas_export_path(const struct canvas *c, const char *path,
-                       enum canvas_format fmt);
 /* Format from a file name's extension: .txt, .ans/.ansi, .svg; -1 if none. */
 int canvas_format_from_path(const char *path);
 

@@ -1,58 +1,63 @@
-/* cli: shared pieces of the headless command line (src/cli/).
+/* cli: the headless command line (src/cli/).
  *
- * Every subcommand is `int cli_<name>_main(int argc, char **argv)` with
- * argv[0] = the subcommand name, returning the exit status: 0 success,
- * 1 a run-time failure (message on stderr), 2 bad input (exactly one line
- * on stderr naming the option, the value and what is allowed; nothing on
- * stdout).  Data goes to stdout, messages to stderr.
+ * EVERY SUBCOMMAND is one `struct cli_command` (its name, help text and a
+ * table of `struct cli_opt`) and one `int cli_<name>_main(int argc, char
+ * **argv)` with argv[0] = the subcommand name, returning the exit status:
+ * 0 success, 1 a run-time failure (message on stderr), 2 bad input (exactly
+ * one line on stderr naming the option, the value and what is allowed;
+ * nothing on stdout), 128 + N when signal N ended the work.  Data goes to
+ * stdout, messages to stderr.
  *
- * Common options (all subcommands that run the model): --alpha --beta
- * --gamma --r --sigma --seed --s0 --v0 --tau0, defaults the paper's
- * (alpha 1.985, beta 0.1, gamma 0.1, r 0.95, sigma 0, seed 1, s0 -0.5,
- * v0 0.5, tau0 1).  Use CLI_COMMON_LONGOPTS in the getopt_long table and
- * pass every option to cli_common_option first.
+ * THE OPTION TABLE is the only place an option is described: cli_parse
+ * parses argv with it, applies the defaults it lists (parsed with the same
+ * rules as a value given by hand), checks ranges, and generates --help; the
+ * man page (`rattle manpage`) and the shell completions (`rattle completion
+ * bash|zsh`) are generated from the same tables, so they cannot drift.
+ *
+ * PORTING A COMMAND is mechanical:
+ *
+ *     struct orbit_args { struct cli_common c; long long impacts; int json; };
+ *     static const struct cli_opt opts[] = {
+ *         {"impacts", CLI_COUNT, offsetof(struct orbit_args, impacts), "N", "1000",
+ *          "rows to print", .lo = 1, .hi = 1e9},
+ *         {"json", CLI_FLAG, offsetof(struct orbit_args, json), 0, 0, "JSON output", .flags = 0},
+ *         {0},
+ *     };
+ *     const struct cli_command cli_cmd_orbit = {
+ *         .name = "orbit", .summary = "one trajectory, CSV per impact",
+ *         .synopsis = "[options]", .description = "...", .opts = opts,
+ *         .common = CLI_COMMON_ALL, .common_off = offsetof(struct orbit_args, c),
+ *         .main = cli_orbit_main,
+ *     };
+ *     int cli_orbit_main(int argc, char **argv)
+ *     {
+ *         struct orbit_args a;
+ *         struct cli_parsed pr;
+ *         int rc = cli_parse(&cli_cmd_orbit, argc, argv, &a, &pr);
+ *         if (rc != CLI_CONTINUE)
+ *             return rc;             (0 after --help, 2 after a bad option)
+ *         ... the work ...
+ *         return cli_finish(cmd, 0);  (checks the final flush of stdout)
+ *     }
+ *
+ * and one line in src/main.c's command list.  `-h` and `--help` are added to
+ * every command.  An own option named like a common one replaces it (basin's
+ * --v0 is a range).
+ *
+ * COMMON OPTIONS (struct cli_common): --alpha --beta --gamma --r --sigma
+ * --seed --s0 --v0 --tau0, defaults the paper's (alpha 1.985, beta 0.1,
+ * gamma 0.1, r 0.95, sigma 0, seed 1, s0 -0.5, v0 0.5, tau0 1).
  */
 #ifndef RATTLE_CLI_H
 #define RATTLE_CLI_H
 
-#include <getopt.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 
 #include "model.h"
 
 #define RATTLE_VERSION "0.1.0"
-
-/* getopt_long codes of the common options (above any short option char) */
-enum {
-    CLI_OPT_ALPHA = 1000, CLI_OPT_BETA, CLI_OPT_GAMMA, CLI_OPT_R, CLI_OPT_SIGMA,
-    CLI_OPT_SEED, CLI_OPT_S0, CLI_OPT_V0, CLI_OPT_TAU0,
-    CLI_OPT_FIRST_FREE = 1100 /* subcommands number their own options from here */
-};
-
-#define CLI_COMMON_LONGOPTS                                   \
-    {"alpha", required_argument, 0, CLI_OPT_ALPHA},           \
-    {"beta", required_argument, 0, CLI_OPT_BETA},             \
-    {"gamma", required_argument, 0, CLI_OPT_GAMMA},           \
-    {"r", required_argument, 0, CLI_OPT_R},                   \
-    {"sigma", required_argument, 0, CLI_OPT_SIGMA},           \
-    {"seed", required_argument, 0, CLI_OPT_SEED},             \
-    {"s0", required_argument, 0, CLI_OPT_S0},                 \
-    {"v0", required_argument, 0, CLI_OPT_V0},                 \
-    {"tau0", required_argument, 0, CLI_OPT_TAU0}
-
-/* The text describing the common options, for --help screens. */
-#define CLI_COMMON_HELP                                                        \
-    "Model options (defaults: the paper's):\n"                                 \
-    "  --alpha A   driving amplitude (1.985), 0 .. 1e6\n"                       \
-    "  --beta B    damping (0.1), > 0\n"                                       \
-    "  --gamma G   oil-splash torque (0.1), -1e6 .. 1e6\n"                     \
-    "  --r R       restitution (0.95), 0 < r < 1\n"                            \
-    "  --sigma S   parametric noise level (0), 0 <= sigma < 1\n"               \
-    "  --seed N    noise seed (1), 0 .. 2^64-1\n"                              \
-    "  --s0 S      initial position (-0.5), -1 <= s0 <= 0\n"                   \
-    "  --v0 V      initial velocity (0.5), -1e6 .. 1e6\n"                      \
-    "  --tau0 T    initial phase (1.0), -1e9 .. 1e9\n"
 
 struct cli_common {
     struct model_params p;
@@ -61,16 +66,142 @@ struct cli_common {
     double s0, v0, tau0;
 };
 
+/* The paper's values listed above. */
 void cli_common_defaults(struct cli_common *c);
 
-/* Handles a common option: 1 if opt was one (value stored), 0 if opt is not
- * a common option, 2 if the value is bad (the one-line message printed). */
-int cli_common_option(const char *cmd, struct cli_common *c, int opt, const char *arg);
+/* ------------------------------------------------------------ the table */
+
+enum cli_type {
+    CLI_END = 0, /* terminates a table: {0} */
+    CLI_FLAG,    /* int, set to 1; takes no value */
+    CLI_REAL,    /* double in [lo, hi] (CLI_LO_OPEN / CLI_HI_OPEN make a bound strict) */
+    CLI_COUNT,   /* long long, a whole number in [lo, hi] */
+    CLI_U64,     /* uint64_t, 0 .. 2^64-1 */
+    CLI_RANGE,   /* double[2] from "LO:HI", LO < HI, |LO|, |HI| <= hi */
+    CLI_CHOICE,  /* int: the value of one of .choices */
+    CLI_STRING,  /* const char *, the argument as given (checked by the command) */
+    CLI_OUTPUT,  /* const char *, an output file ("-" = stdout): checked before the work */
+    CLI_DIR,     /* const char *, an existing writable directory: checked at parse time */
+    CLI_CUSTOM,  /* .parse(cmd, arg, dst) checks and stores; returns 0 or 2 (message printed) */
+    CLI_REFUSE   /* not accepted by this command: exit 2 with .allowed as the reason */
+};
+
+enum {
+    CLI_LO_OPEN = 1u << 0, /* lo is excluded */
+    CLI_HI_OPEN = 1u << 1, /* hi is excluded */
+    CLI_HIDDEN = 1u << 2,  /* not in --help, the man page or the completions */
+    CLI_NO_STDOUT = 1u << 3 /* CLI_OUTPUT: "-" is refused */
+};
+
+struct cli_choice {
+    const char *name;
+    int value;
+};
+
+struct cli_opt {
+    const char *name;      /* long name without "--" */
+    enum cli_type type;
+    size_t off;            /* offset of the value in the command's argument struct */
+    const char *arg;       /* metavariable in help ("N", "LO:HI"); NULL for flags */
+    const char *def;       /* default, applied as if given (NULL: the struct's zero value);
+                            * shown in --help */
+    const char *help;      /* one line */
+    double lo, hi;         /* CLI_REAL, CLI_COUNT bounds; CLI_RANGE: |LO|, |HI| <= hi */
+    unsigned flags;
+    const char *allowed;   /* what is allowed, in words (messages, help); NULL: from lo, hi;
+                            * CLI_REFUSE: the reason */
+    const struct cli_choice *choices; /* CLI_CHOICE, terminated by {0} */
+    int (*parse)(const char *cmd, const char *arg, void *dst); /* CLI_CUSTOM */
+    const char *env;       /* environment variable read before argv (NULL: none) */
+};
+
+/* Options several commands share, parsed one way everywhere. */
+extern const struct cli_choice cli_theme_choices[]; /* dark 0, light 1 */
+extern const struct cli_choice cli_depth_choices[]; /* auto -1, 256, 8, none 0 (alias 0) */
+#define CLI_OPT_THREADS(off)                                                              \
+    {"threads", CLI_COUNT, (off), "N", "0", "worker threads (0 = one per core)", .lo = 0, \
+     .hi = 256}
+#define CLI_OPT_QUIET(off) {"quiet", CLI_FLAG, (off), 0, 0, "no progress on stderr", .flags = 0}
+#define CLI_OPT_THEME(off, envvar)                                                        \
+    {"theme", CLI_CHOICE, (off), "T", "dark", "colour theme (light: projectors)",         \
+     .choices = cli_theme_choices, .env = (envvar)}
+
+/* Which common options a command takes. */
+enum {
+    CLI_C_ALPHA = 1u << 0, CLI_C_BETA = 1u << 1, CLI_C_GAMMA = 1u << 2, CLI_C_R = 1u << 3,
+    CLI_C_SIGMA = 1u << 4, CLI_C_SEED = 1u << 5, CLI_C_S0 = 1u << 6, CLI_C_V0 = 1u << 7,
+    CLI_C_TAU0 = 1u << 8,
+    CLI_COMMON_MODEL = CLI_C_ALPHA | CLI_C_BETA | CLI_C_GAMMA | CLI_C_R,
+    CLI_COMMON_ALL = 0x1ff
+};
+
+struct cli_command {
+    const char *name;
+    const char *summary;     /* one line, for `rattle --help` and the man page */
+    const char *synopsis;    /* after "rattle NAME ": "[--json] [options]" */
+    const char *description; /* paragraphs, lines <= 78 columns, '\n' separated */
+    const struct cli_opt *opts; /* own options, {0}-terminated (may be NULL) */
+    unsigned common;         /* CLI_C_* bits */
+    size_t common_off;       /* offset of struct cli_common in the argument struct */
+    int operands_max;        /* positional arguments allowed (0: none, -1: any) */
+    const char *operands;    /* their name in help ("TILE...", "VIEW"); completion word */
+    const char *notes;       /* text after the options (may be NULL) */
+    const char *exit_status; /* "0 ok; 1 ...; 2 bad input." (NULL: the standard one) */
+    const char *examples;    /* lines, each a command (may be NULL) */
+    /* More text for --help and the man page, printed after the description
+     * (lists that live elsewhere: the explorer's keys, the view names). */
+    void (*more)(FILE *f);
+    int (*main)(int argc, char **argv);
+    unsigned hidden;         /* 1: not listed by `rattle --help` */
+};
+
+/* What cli_parse saw besides the values. */
+#define CLI_MAX_OPTS 48
+struct cli_parsed {
+    char **operands;         /* positional arguments, in order (pointers into argv) */
+    int noperands;
+    const char *raw[CLI_MAX_OPTS]; /* own option i: its argument text as given (NULL: not
+                                    * given; flags: "") */
+    const char *craw[9];     /* common options, in the order alpha .. tau0 */
+};
+
+#define CLI_CONTINUE (-1)
+
+/* Parses argv (argv[0] = the command name) into the argument struct args:
+ * first every default (and environment variable) of the table, then argv.
+ * Returns CLI_CONTINUE when the command should run, 0 after printing --help
+ * (checked write), 2 after printing a one-line message for bad input.
+ * After the options: output paths (CLI_OUTPUT) are checked to be writable
+ * and two output options naming the same file are refused. */
+int cli_parse(const struct cli_command *cmd, int argc, char **argv, void *args,
+              struct cli_parsed *pr);
+
+/* 1 if the option `name` (own or common) was given on the command line. */
+int cli_given(const struct cli_command *cmd, const struct cli_parsed *pr, const char *name);
+
+/* --help of a command, from its table. */
+void cli_usage(FILE *f, const struct cli_command *cmd);
+
+/* Every command, NULL-terminated (src/main.c), for the dispatcher, the
+ * top-level --help, the man page and the completions. */
+extern const struct cli_command *const cli_commands[];
+/* The explorer's command (rattle with no subcommand). */
+extern const struct cli_command cli_cmd_explore;
+/* The options of the common table, for the generators. */
+extern const struct cli_opt cli_common_opts[];
+
+/* The generators: `rattle manpage` (roff) and `rattle completion bash|zsh`. */
+int cli_manpage_main(int argc, char **argv);
+int cli_completion_main(int argc, char **argv);
+void cli_top_usage(FILE *f);
+
+/* ------------------------------------------------------ parse helpers */
 
 /* Strict number parsing: the whole string must be a finite number (no
- * trailing junk, no NaN/inf) in the range; lo_open/hi_open make the bound
- * exclusive.  On failure prints "rattle CMD: --OPT 'ARG': WHAT" and returns 2;
- * `allowed` describes the range in words. */
+ * leading blanks, no trailing junk, no NaN/inf, no underflow to zero or a
+ * subnormal) in the range; lo_open/hi_open make the bound exclusive.  On
+ * failure prints "rattle CMD: --OPT 'ARG': WHAT (allowed: ALLOWED)" and
+ * returns 2. */
 int cli_parse_double(const char *cmd, const char *opt, const char *arg, double lo,
                      double hi, int lo_open, int hi_open, const char *allowed,
                      double *out);
@@ -81,24 +212,50 @@ int cli_parse_range(const char *cmd, const char *opt, const char *arg, double li
                     double *lo, double *hi);
 int cli_parse_u64(const char *cmd, const char *opt, const char *arg, uint64_t *out);
 
+/* The same rules without messages, for data read from files (tiles):
+ * 0 and *out, or -1.  cli_num_count: a whole decimal number, no sign but
+ * '-' for negatives, no blanks. */
+int cli_num_real(const char *s, double *out);
+int cli_num_count(const char *s, long long lo, long long hi, long long *out);
+int cli_num_u64(const char *s, uint64_t *out);
+
 /* Prints "rattle CMD: MESSAGE" on stderr; returns 2 (for `return cli_bad(...)`). */
 int cli_bad(const char *cmd, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
 
-/* Standard handling of getopt_long's '?' and ':' and of stray arguments:
- * prints the one-line message and returns 2. */
-int cli_unknown_option(const char *cmd, int argc, char **argv);
-int cli_stray_argument(const char *cmd, const char *arg);
+/* Ends a command: flushes stdout; on a write error prints one line ("rattle
+ * CMD: cannot write to stdout: No space left on device") and returns 1,
+ * else returns status. */
+int cli_finish(const char *cmd, int status);
 
-/* JSON helpers: a double with 17 significant digits (null if not finite),
- * a quoted string with escapes, and the "params" object of c. */
+/* ------------------------------------------------------------- JSON */
+
+/* JSON writers used by every command: a double as the shortest text that
+ * reads back as the same double (1.985, not 1.9850000000000001; null if
+ * not finite), a quoted string with every control byte, '"' and '\\'
+ * escaped, and the "params" object of c. */
 void cli_json_double(FILE *f, double x);
+/* The shortest round-trip text of a finite x into buf (32 bytes suffice). */
+const char *cli_shortest(char *buf, size_t n, double x);
 void cli_json_string(FILE *f, const char *s);
 void cli_json_params(FILE *f, const struct cli_common *c);
 
-/* Resets getopt for a new parse (the dispatcher may parse twice). */
-void cli_getopt_reset(void);
+/* ----------------------------------------------------------- signals */
 
-/* The subcommands.  Each prints its --help. */
+/* HUP, INT, TERM and QUIT, the signals a user sends to stop a command.
+ * cli_sig_hold blocks them (while temporary files exist outside a
+ * cancellable job, so none is left behind); cli_sig_catch installs a
+ * handler that records the signal and calls cancel(ctx) (which must be
+ * async-signal-safe), then unblocks; cli_sig_uncatch blocks them again,
+ * restores the old handlers and returns the signal caught (0 if none);
+ * cli_sig_release restores the mask of before cli_sig_hold, so a signal
+ * held meanwhile acts now with its default action (on whole files). */
+void cli_sig_hold(void);
+void cli_sig_catch(void (*cancel)(void *ctx), void *ctx);
+int cli_sig_uncatch(void);
+void cli_sig_release(void);
+
+/* ------------------------------------------------------- subcommands */
+
 int cli_orbit_main(int argc, char **argv);
 int cli_flow_main(int argc, char **argv);
 int cli_attractors_main(int argc, char **argv);
@@ -110,5 +267,9 @@ int cli_merge_main(int argc, char **argv);
 int cli_hop_main(int argc, char **argv);
 int cli_bifurcation_main(int argc, char **argv);
 int cli_explore_main(int argc, char **argv); /* the ncurses explorer (no subcommand) */
+
+extern const struct cli_command cli_cmd_orbit, cli_cmd_flow, cli_cmd_attractors,
+    cli_cmd_lyap, cli_cmd_snapshot, cli_cmd_basin, cli_cmd_uncertainty, cli_cmd_merge,
+    cli_cmd_hop, cli_cmd_bifurcation, cli_cmd_manpage, cli_cmd_completion;
 
 #endif

@@ -43,17 +43,4 @@ int jobs_spawn_quiet(pthread_t *thread, void *(*fn)(void *), void *arg);
 /* Monotonic clock in seconds, for progress estimates and timings. */
 double jobs_now(void);
 
-/* A progress sink for the command line: a bar with time left when stderr is
- * a terminal, plain lines "label: done/total (x%)" otherwise (every ~2 s),
- * nothing when quiet.  Initialise with jobs_cli_progress_init. */
-struct jobs_cli_progress {
-    const char *label;
-    int quiet, tty;
-    double start, last;
-};
-void jobs_cli_progress_init(struct jobs_cli_progress *p, const char *label, int quiet);
-void jobs_cli_progress_report(void *ctx, uint64_t done, uint64_t total);
-/* Ends the bar line (if any). */
-void jobs_cli_progress_done(struct jobs_cli_progress *p);
-
 #endif

@@ -1,11 +1,8 @@
-/* export.c: the grid as UTF-8 text, ANSI (SGR) text and SVG, to a FILE* or
- * atomically to a path; see include/canvas.h.
+/* export.c: the grid as UTF-8 text, ANSI (SGR) text and SVG, to a FILE*;
+ * see include/canvas.h.  (Files are opened by the caller: outfile.h.)
  *
  * All numbers are printed with integer formats only: a program that calls
  * setlocale(LC_ALL, "") may have a decimal comma, which would break SVG. */
-#ifndef _POSIX_C_SOURCE
-#define _POSIX_C_SOURCE 200809L /* mkstemp, fdopen, fsync, fchmod */
-#endif
 #include "canvas.h"
 
 #include <errno.h>
@@ -258,59 +255,6 @@ int canvas_export(const struct canvas *c, FILE *f, enum canvas_format fmt)
     if (fflush(f) != 0 || ferror(f))
         return -1;
     return 0;
-}
-
-int canvas_export_path(const struct canvas *c, const char *path,
-                       enum canvas_format fmt)
-{
-    if (!path || !*path || (fmt != CANVAS_FMT_TXT && fmt != CANVAS_FMT_ANSI &&
-                            fmt != CANVAS_FMT_SVG)) {
-        errno = EINVAL;
-        return -1;
-    }
-    static const char suffix[] = ".tmp.XXXXXX";
-    size_t n = strlen(path);
-    char *tmp = xmalloc(n + sizeof suffix);
-    memcpy(tmp, path, n);
-    memcpy(tmp + n, suffix, sizeof suffix);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(tmp);
-        errno = e;
-        return -1;
-    }
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        int e = errno;
-        close(fd);
-        unlink(tmp);
-        free(tmp);
-        errno = e;
-        return -1;
-    }
-    int rc = 0, e = 0;
-    errno = 0;
-    /* mkstemp makes 0600; a snapshot is meant to be shared. */
-    if (fchmod(fd, 0644) != 0 || canvas_export(c, f, fmt) != 0 ||
-        fsync(fd) != 0) {
-        rc = -1;
-        e = errno ? errno : EIO;
-    }
-    if (fclose(f) != 0 && rc == 0) {
-        rc = -1;
-        e = errno;
-    }
-    if (rc == 0 && rename(tmp, path) != 0) {
-        rc = -1;
-        e = errno;
-    }
-    if (rc != 0)
-        unlink(tmp);
-    free(tmp);
-    if (rc != 0)
-        errno = e;
-    return rc;
 }
 
 static int ends_with(const char *s, const char *suf)

@@ -22,53 +22,80 @@
  * --v0 and --tau0 do not apply (the initial conditions are sampled) and are
  * refused rather than silently ignored.
  */
+#include <stddef.h>
 #include <stdio.h>
 
 #include "attr.h"
 #include "cli.h"
 
-#define ATTRS_MAX_SAMPLES 10000000LL   /* 1e7 initial conditions */
-#define ATTRS_MAX_IMPACTS 100000000LL  /* 1e8 impacts per sample */
+#define ATTRS_MAX_SAMPLES 1e7  /* initial conditions */
+#define ATTRS_MAX_IMPACTS 1e8  /* impacts per sample */
 /* Below this budget no cycle can be detected (cycle_detect needs a history of
  * 2 qmax = 64 impacts) and the tail exponent is meaningless. */
-#define ATTRS_MIN_IMPACTS 100LL
-#define ATTRS_MAX_V 1e6                /* |vmin|, |vmax| */
+#define ATTRS_MIN_IMPACTS 100
+#define ATTRS_MAX_V 1e6        /* |vmin|, |vmax| */
+#define ATTRS_NOT_SAMPLED "does not apply (initial conditions are sampled on s = s0 with " \
+                          "--vmin/--vmax and --samples)"
 
-enum { OPT_JSON = CLI_OPT_FIRST_FREE, OPT_SAMPLES, OPT_VMIN, OPT_VMAX, OPT_MAX_IMPACTS };
+struct attractors_args {
+    struct cli_common c;
+    int json;
+    long long samples, max_impacts;
+    double vmin, vmax;
+};
 
-static void usage(FILE *f)
+static int parse_noiseless(const char *cmd, const char *arg, void *dst)
 {
-    fputs("usage: rattle attractors [--json] [options]\n"
-          "\n"
-          "The attractors of the noiseless map: initial conditions on the section\n"
-          "s = s0 (v0 uniform in [vmin, vmax], tau0 uniform in [0, 2pi), sample i from\n"
-          "noise stream i of --seed) are iterated until they settle on a periodic\n"
-          "orbit (refined by Newton; Floquet multipliers), or run out of impacts\n"
-          "(then chaotic if the largest Lyapunov exponent of the tail is > 0.005,\n"
-          "else unresolved).  Basin fractions f come with the standard error\n"
-          "sqrt(f (1 - f) / samples).  Labels A, B, ... follow the rule of attr.h:\n"
-          "impacts per period, then forcing periods (ascending), then impacts on the\n"
-          "wall -1 (descending), then the smallest impact phase.\n"
-          "\n"
-          "Options:\n"
-          "  --json            one JSON object instead of the text table\n"
-          "  --samples N       initial conditions (400), 1 .. 1e7\n"
-          "  --vmin V          lowest v0 (-3), -1e6 .. 1e6, below --vmax\n"
-          "  --vmax V          highest v0 (3), -1e6 .. 1e6, above --vmin\n"
-          "  --max-impacts N   impact budget per sample (20000), 100 .. 1e8\n"
-          "  --s0 S            the section (-0.5), -1 <= s0 <= 0\n"
-          "  --seed N          seed of the sampled initial conditions (1)\n"
-          "  -h, --help        this text\n"
-          "\n" CLI_COMMON_HELP
-          "  (--sigma must be 0 here, and --v0/--tau0 do not apply: the map is\n"
-          "  noiseless and the initial conditions are sampled.)\n"
-          "\n"
-          "Exit status: 0 ok; 2 bad input.\n"
-          "\n"
-          "Example (the paper's A and B):\n"
-          "  rattle attractors --alpha 1.985 --samples 400 --json\n",
-          f);
+    if (cli_parse_double(cmd, "sigma", arg, 0, 1, 0, 1, "0", (double *)dst))
+        return 2;
+    if (*(double *)dst != 0)
+        return cli_bad(cmd, "--sigma '%s': attractors are those of the noiseless map "
+                            "(allowed: 0)", arg);
+    return 0;
 }
+
+#define A(f) offsetof(struct attractors_args, f)
+static const struct cli_opt opts[] = {
+    {"json", CLI_FLAG, A(json), 0, 0, "one JSON object instead of the text table", .flags = 0},
+    {"samples", CLI_COUNT, A(samples), "N", "400", "initial conditions", .lo = 1,
+     .hi = ATTRS_MAX_SAMPLES},
+    {"vmin", CLI_REAL, A(vmin), "V", "-3", "lowest v0, below --vmax", .lo = -ATTRS_MAX_V,
+     .hi = ATTRS_MAX_V, .allowed = "-1e6 <= vmin <= 1e6"},
+    {"vmax", CLI_REAL, A(vmax), "V", "3", "highest v0, above --vmin", .lo = -ATTRS_MAX_V,
+     .hi = ATTRS_MAX_V, .allowed = "-1e6 <= vmax <= 1e6"},
+    {"max-impacts", CLI_COUNT, A(max_impacts), "N", "20000", "impact budget per sample",
+     .lo = ATTRS_MIN_IMPACTS, .hi = ATTRS_MAX_IMPACTS},
+    {"sigma", CLI_CUSTOM, A(c.sigma), "S", "0", "must be 0: the map is noiseless",
+     .allowed = "0", .parse = parse_noiseless},
+    {"v0", CLI_REFUSE, 0, "V", 0, 0, .allowed = ATTRS_NOT_SAMPLED},
+    {"tau0", CLI_REFUSE, 0, "T", 0, 0, .allowed = ATTRS_NOT_SAMPLED},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_attractors = {
+    .name = "attractors",
+    .summary = "attractors, Floquet multipliers, basin fractions",
+    .synopsis = "[--json] [options]",
+    .description =
+        "The attractors of the noiseless map: initial conditions on the section\n"
+        "s = s0 (v0 uniform in [vmin, vmax], tau0 uniform in [0, 2pi), sample i from\n"
+        "noise stream i of --seed) are iterated until they settle on a periodic\n"
+        "orbit (refined by Newton; Floquet multipliers), or run out of impacts\n"
+        "(then chaotic if the largest Lyapunov exponent of the tail is > 0.005,\n"
+        "else unresolved).  Basin fractions f come with the standard error\n"
+        "sqrt(f (1 - f) / samples).  Labels A, B, ... follow the rule of attr.h:\n"
+        "impacts per period, then forcing periods (ascending), then impacts on the\n"
+        "wall -1 (descending), then the smallest impact phase.\n",
+    .opts = opts,
+    .common = CLI_COMMON_MODEL | CLI_C_SEED | CLI_C_S0,
+    .common_off = offsetof(struct attractors_args, c),
+    .notes = "--s0 is the section, --seed seeds the sampled initial conditions; --v0 and\n"
+             "--tau0 do not apply (the initial conditions are sampled).\n",
+    .exit_status = "0 ok; 2 bad input; 128+N signal N.",
+    .examples = "  rattle attractors --alpha 1.985 --samples 400 --json   (the paper's A and B)\n",
+    .main = cli_attractors_main,
+};
 
 static void json_attractor(FILE *o, const struct attractor *a)
 {
@@ -166,73 +193,19 @@ static void print_text(const struct cli_common *c, const struct attr_set *s)
 
 int cli_attractors_main(int argc, char **argv)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"json", no_argument, 0, OPT_JSON},
-        {"samples", required_argument, 0, OPT_SAMPLES},
-        {"vmin", required_argument, 0, OPT_VMIN},
-        {"vmax", required_argument, 0, OPT_VMAX},
-        {"max-impacts", required_argument, 0, OPT_MAX_IMPACTS},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    struct cli_common c;
-    cli_common_defaults(&c);
+    const char *cmd = "attractors";
+    struct attractors_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_attractors, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    struct cli_common c = a.c;
     struct attr_config cfg = attr_default_config();
-    int json = 0;
-    long long n;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        if (opt == CLI_OPT_V0 || opt == CLI_OPT_TAU0)
-            return cli_bad(cmd,
-                           "--%s '%s': does not apply (initial conditions are sampled on "
-                           "s = s0 with --vmin/--vmax and --samples)",
-                           opt == CLI_OPT_V0 ? "v0" : "tau0", optarg ? optarg : "");
-        int rc = cli_common_option(cmd, &c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1) {
-            if (opt == CLI_OPT_SIGMA && c.sigma != 0)
-                return cli_bad(cmd, "--sigma '%s': attractors are those of the noiseless map "
-                                    "(allowed: 0)",
-                               optarg);
-            continue;
-        }
-        switch (opt) {
-        case 'h':
-            usage(stdout);
-            return 0;
-        case OPT_JSON:
-            json = 1;
-            break;
-        case OPT_SAMPLES:
-            if (cli_parse_count(cmd, "samples", optarg, 1, ATTRS_MAX_SAMPLES, &n))
-                return 2;
-            cfg.samples = (int)n;
-            break;
-        case OPT_VMIN:
-            if (cli_parse_double(cmd, "vmin", optarg, -ATTRS_MAX_V, ATTRS_MAX_V, 0, 0,
-                                 "-1e6 <= vmin <= 1e6", &cfg.vmin))
-                return 2;
-            break;
-        case OPT_VMAX:
-            if (cli_parse_double(cmd, "vmax", optarg, -ATTRS_MAX_V, ATTRS_MAX_V, 0, 0,
-                                 "-1e6 <= vmax <= 1e6", &cfg.vmax))
-                return 2;
-            break;
-        case OPT_MAX_IMPACTS:
-            if (cli_parse_count(cmd, "max-impacts", optarg, ATTRS_MIN_IMPACTS, ATTRS_MAX_IMPACTS,
-                                &n))
-                return 2;
-            cfg.max_impacts = (int)n;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
+    int json = a.json;
+    cfg.samples = (int)a.samples;
+    cfg.max_impacts = (int)a.max_impacts;
+    cfg.vmin = a.vmin;
+    cfg.vmax = a.vmax;
     if (!(cfg.vmin < cfg.vmax))
         return cli_bad(cmd, "--vmin %.17g, --vmax %.17g: empty range (allowed: vmin < vmax)",
                        cfg.vmin, cfg.vmax);
@@ -249,9 +222,5 @@ int cli_attractors_main(int argc, char **argv)
         print_json(&c, &set);
     else
         print_text(&c, &set);
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "rattle %s: write error on stdout\n", cmd);
-        return 1;
-    }
-    return 0;
+    return cli_finish(cmd, 0);
 }

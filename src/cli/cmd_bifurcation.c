@@ -11,175 +11,108 @@
  * exact.  Everything is validated before any work
  * starts, so bad input leaves stdout empty (exit 2).
  */
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bifurcation.h"
 #include "cli.h"
+#include "cli_progress.h"
 #include "jobs.h"
 #include "map.h"
 
-enum {
-    OPT_ALPHA_MIN = CLI_OPT_FIRST_FREE, OPT_ALPHA_MAX, OPT_COLUMNS, OPT_TRANSIENT,
-    OPT_POINTS, OPT_THREADS, OPT_QUIET, OPT_SUMMARY, OPT_FOLLOW, OPT_FOLLOW_DOWN,
-    OPT_CYCLE_TOL
+struct bifurcation_args {
+    struct cli_common c;
+    double alpha_lo, alpha_hi, cycle_tol;
+    long long columns, transient, points, threads;
+    int follow, follow_down, summary, quiet;
 };
 
-static void usage(FILE *f)
-{
-    fputs("usage: rattle bifurcation [options]\n"
-          "\n"
-          "The bifurcation diagram of the impact map: tau_n mod 2pi against alpha\n"
-          "(the paper's Fig. 2).  For each of --columns values of alpha, evenly spaced\n"
-          "from --alpha-min to --alpha-max (both included), one orbit starts from the\n"
-          "initial condition (s0, v0, tau0), discards --transient impacts and records\n"
-          "--points impacts.  CSV to stdout, one row per recorded impact:\n"
-          "  alpha,tau_mod,v,wall\n"
-          "tau_mod: impact phase in [0, 2pi); v: velocity just before the impact;\n"
-          "wall: 0 or -1.  With --summary, one row per column instead:\n"
-          "  alpha,period_impacts,period_forcing\n"
-          "the impacts and the forcing periods of the cycle the recorded points repeat\n"
-          "(to within --cycle-tol), or 0,0 when they do not (chaos, noise, a long\n"
-          "transient).  Rows are in increasing alpha; the output is the same for any\n"
-          "--threads.  Noise (--sigma) is allowed: each column draws its own noise\n"
-          "stream of the seed.  Numbers are printed exactly (shortest round trip).\n"
-          "\n"
-          "Options:\n"
-          "  --alpha-min A   first alpha (1.5), >= 0\n"
-          "  --alpha-max A   last alpha (2.5), >= --alpha-min\n"
-          "  --columns N     alpha values (400), 1 .. 100000\n"
-          "  --transient N   impacts discarded per column (2000), 0 .. 1e9\n"
-          "  --points N      impacts recorded per column (300), 1 .. 1000000\n"
-          "                  (columns x points at most 2e7)\n"
-          "  --follow        follow the attractor: each column starts from the last\n"
-          "                  state of the previous one, alpha increasing (sequential)\n"
-          "  --follow-down   the same with alpha decreasing\n"
-          "  --cycle-tol X   tolerance of the period detection (1e-6), > 0\n"
-          "  --summary       one row per column: the period, not the points\n"
-          "  --threads N     worker threads (one per core), 1 .. 256\n"
-          "  --quiet         no progress on stderr\n"
-          "  -h, --help      this text\n"
-          "\n" CLI_COMMON_HELP
-          "  (--alpha is not used here: the range is --alpha-min .. --alpha-max.)\n"
-          "\n"
-          "Exit status: 0 ok (columns whose orbit ended early, stuck on a wall or at\n"
-          "the finder's work bound, keep the points computed and are named on\n"
-          "stderr); 2 bad input.\n"
-          "\n"
-          "Examples:\n"
-          "  rattle bifurcation > fig2.csv\n"
-          "  rattle bifurcation --alpha-min 1.94 --alpha-max 2.0 --columns 600 --summary\n"
-          "  rattle bifurcation --follow-down --alpha-min 1.95 --alpha-max 1.985\n",
-          f);
-}
+#define A(f) offsetof(struct bifurcation_args, f)
+static const struct cli_opt opts[] = {
+    {"alpha-min", CLI_REAL, A(alpha_lo), "A", "1.5", "first alpha", .lo = 0, .hi = 1e6,
+     .allowed = "0 <= alpha <= 1e6"},
+    {"alpha-max", CLI_REAL, A(alpha_hi), "A", "2.5", "last alpha, >= --alpha-min", .lo = 0,
+     .hi = 1e6, .allowed = "0 <= alpha <= 1e6"},
+    {"columns", CLI_COUNT, A(columns), "N", "400", "alpha values", .lo = 1, .hi = BIF_MAX_COLUMNS},
+    {"transient", CLI_COUNT, A(transient), "N", "2000", "impacts discarded per column", .lo = 0,
+     .hi = BIF_MAX_TRANSIENT},
+    {"points", CLI_COUNT, A(points), "N", "300",
+     "impacts recorded per column (columns x points at most 2e7)", .lo = 1, .hi = BIF_MAX_POINTS},
+    {"follow", CLI_FLAG, A(follow), 0, 0,
+     "follow the attractor: each column starts from the last state of the previous one, "
+     "alpha increasing (sequential)", .flags = 0},
+    {"follow-down", CLI_FLAG, A(follow_down), 0, 0, "the same with alpha decreasing", .flags = 0},
+    {"cycle-tol", CLI_REAL, A(cycle_tol), "X", "1e-6", "tolerance of the period detection",
+     .lo = 0, .hi = 1, .flags = CLI_LO_OPEN, .allowed = "0 < tol <= 1"},
+    {"summary", CLI_FLAG, A(summary), 0, 0, "one row per column: the period, not the points", .flags = 0},
+    CLI_OPT_THREADS(A(threads)),
+    CLI_OPT_QUIET(A(quiet)),
+    {"alpha", CLI_REFUSE, 0, "A", 0, 0,
+     .allowed = "not used by bifurcation: give the range with --alpha-min and --alpha-max"},
+    {0},
+};
+#undef A
 
-/* The shortest of %.15g, %.16g, %.17g that reads back as x. */
-static const char *num(char *buf, size_t n, double x)
-{
-    for (int prec = 15; prec < 17; prec++) {
-        snprintf(buf, n, "%.*g", prec, x);
-        if (strtod(buf, 0) == x)
-            return buf;
-    }
-    snprintf(buf, n, "%.17g", x);
-    return buf;
-}
+const struct cli_command cli_cmd_bifurcation = {
+    .name = "bifurcation",
+    .summary = "bifurcation diagram: tau mod 2pi against alpha",
+    .synopsis = "[options]",
+    .description =
+        "The bifurcation diagram of the impact map: tau_n mod 2pi against alpha\n"
+        "(the paper's Fig. 2).  For each of --columns values of alpha, evenly spaced\n"
+        "from --alpha-min to --alpha-max (both included), one orbit starts from the\n"
+        "initial condition (s0, v0, tau0), discards --transient impacts and records\n"
+        "--points impacts.  CSV to stdout, one row per recorded impact:\n"
+        "  alpha,tau_mod,v,wall\n"
+        "tau_mod: impact phase in [0, 2pi); v: velocity just before the impact;\n"
+        "wall: 0 or -1.  With --summary, one row per column instead:\n"
+        "  alpha,period_impacts,period_forcing\n"
+        "the impacts and the forcing periods of the cycle the recorded points repeat\n"
+        "(to within --cycle-tol), or 0,0 when they do not (chaos, noise, a long\n"
+        "transient).  Rows are in increasing alpha; the output is the same for any\n"
+        "--threads.  Noise (--sigma) is allowed: each column draws its own noise\n"
+        "stream of the seed.  Numbers are printed exactly (shortest round trip).\n",
+    .opts = opts,
+    .common = CLI_COMMON_ALL & ~CLI_C_ALPHA,
+    .common_off = offsetof(struct bifurcation_args, c),
+    .notes = "(--alpha is not used here: the range is --alpha-min .. --alpha-max.)\n",
+    .exit_status = "0 ok (columns whose orbit ended early, stuck on a wall or at the\n"
+                   "finder's work bound, keep the points computed and are named on stderr);\n"
+                   "2 bad input; 128+N signal N.",
+    .examples = "  rattle bifurcation > fig2.csv\n"
+                "  rattle bifurcation --alpha-min 1.94 --alpha-max 2.0 --columns 600 --summary\n"
+                "  rattle bifurcation --follow-down --alpha-min 1.95 --alpha-max 1.985\n",
+    .main = cli_bifurcation_main,
+};
 
 int cli_bifurcation_main(int argc, char **argv)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"alpha-min", required_argument, 0, OPT_ALPHA_MIN},
-        {"alpha-max", required_argument, 0, OPT_ALPHA_MAX},
-        {"columns", required_argument, 0, OPT_COLUMNS},
-        {"transient", required_argument, 0, OPT_TRANSIENT},
-        {"points", required_argument, 0, OPT_POINTS},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"summary", no_argument, 0, OPT_SUMMARY},
-        {"follow", no_argument, 0, OPT_FOLLOW},
-        {"follow-down", no_argument, 0, OPT_FOLLOW_DOWN},
-        {"cycle-tol", required_argument, 0, OPT_CYCLE_TOL},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    struct cli_common com;
-    cli_common_defaults(&com);
+    const char *cmd = "bifurcation";
+    struct bifurcation_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_bifurcation, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    if (a.follow && a.follow_down)
+        return cli_bad(cmd, "--follow and --follow-down: choose one direction (allowed: "
+                            "either, or neither)");
+    struct cli_common com = a.c;
     struct bif_config bc;
     bif_default_config(&bc);
-    int quiet = 0, summary = 0, alpha_given = 0;
-    long long threads = jobs_default_threads(), x;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        int rc = cli_common_option(cmd, &com, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1) {
-            if (opt == CLI_OPT_ALPHA)
-                alpha_given = 1;
-            continue;
-        }
-        switch (opt) {
-        case 'h':
-            usage(stdout);
-            return 0;
-        case OPT_ALPHA_MIN:
-            if (cli_parse_double(cmd, "alpha-min", optarg, 0, 1e6, 0, 0, "0 <= alpha <= 1e6",
-                                 &bc.alpha_lo))
-                return 2;
-            break;
-        case OPT_ALPHA_MAX:
-            if (cli_parse_double(cmd, "alpha-max", optarg, 0, 1e6, 0, 0, "0 <= alpha <= 1e6",
-                                 &bc.alpha_hi))
-                return 2;
-            break;
-        case OPT_COLUMNS:
-            if (cli_parse_count(cmd, "columns", optarg, 1, BIF_MAX_COLUMNS, &x))
-                return 2;
-            bc.columns = (int)x;
-            break;
-        case OPT_TRANSIENT:
-            if (cli_parse_count(cmd, "transient", optarg, 0, BIF_MAX_TRANSIENT, &x))
-                return 2;
-            bc.transient = (int)x;
-            break;
-        case OPT_POINTS:
-            if (cli_parse_count(cmd, "points", optarg, 1, BIF_MAX_POINTS, &x))
-                return 2;
-            bc.points = (int)x;
-            break;
-        case OPT_THREADS:
-            if (cli_parse_count(cmd, "threads", optarg, 1, 256, &threads))
-                return 2;
-            break;
-        case OPT_CYCLE_TOL:
-            if (cli_parse_double(cmd, "cycle-tol", optarg, 0, 1, 1, 0, "0 < tol <= 1",
-                                 &bc.cycle_tol))
-                return 2;
-            break;
-        case OPT_QUIET:
-            quiet = 1;
-            break;
-        case OPT_SUMMARY:
-            summary = 1;
-            break;
-        case OPT_FOLLOW:
-            bc.mode = BIF_FOLLOW_UP;
-            break;
-        case OPT_FOLLOW_DOWN:
-            bc.mode = BIF_FOLLOW_DOWN;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
-    if (alpha_given)
-        return cli_bad(cmd, "--alpha is not used by bifurcation: give the range with "
-                            "--alpha-min and --alpha-max");
+    bc.alpha_lo = a.alpha_lo;
+    bc.alpha_hi = a.alpha_hi;
+    bc.columns = (int)a.columns;
+    bc.transient = (int)a.transient;
+    bc.points = (int)a.points;
+    bc.cycle_tol = a.cycle_tol;
+    if (a.follow)
+        bc.mode = BIF_FOLLOW_UP;
+    if (a.follow_down)
+        bc.mode = BIF_FOLLOW_DOWN;
+    int quiet = a.quiet, summary = a.summary;
+    long long threads = a.threads;
     if (bc.alpha_hi < bc.alpha_lo)
         return cli_bad(cmd, "--alpha-max %.15g is below --alpha-min %.15g (allowed: "
                             "alpha-min <= alpha-max)", bc.alpha_hi, bc.alpha_lo);
@@ -197,11 +130,11 @@ int cli_bifurcation_main(int argc, char **argv)
     if (!b)
         return cli_bad(cmd, "%s", why ? why : "bad configuration");
 
-    struct jobs_cli_progress prog;
-    jobs_cli_progress_init(&prog, "bifurcation", quiet);
-    struct job_sink sink = {jobs_cli_progress_report, &prog};
+    struct cli_progress prog;
+    cli_progress_init(&prog, "bifurcation", quiet);
+    struct job_sink sink = {cli_progress_report, &prog};
     int rc = bif_run(b, (int)threads, &sink, 0);
-    jobs_cli_progress_done(&prog);
+    cli_progress_done(&prog);
     if (rc != 0) {
         bif_free(b);
         fprintf(stderr, "rattle %s: the job did not complete\n", cmd);
@@ -218,21 +151,20 @@ int cli_bifurcation_main(int argc, char **argv)
         const struct bif_column *col = bif_column(b, i);
         if (col->status != MAP_OK && ended++ == 0)
             first_ended = col->alpha;
-        char a[32], tb[32], vb[32];
-        num(a, sizeof a, col->alpha);
+        char al[32], tb[32], vb[32];
+        cli_shortest(al, sizeof al, col->alpha);
         if (summary) {
-            printf("%s,%d,%d\n", a, col->q, col->m);
+            printf("%s,%d,%d\n", al, col->q, col->m);
             continue;
         }
         const double *t = bif_tau_mod(b, i), *v = bif_v(b, i);
         const int8_t *w = bif_wall(b, i);
         for (int k = 0; k < col->npoints; k++)
-            printf("%s,%s,%s,%d\n", a, num(tb, sizeof tb, t[k]), num(vb, sizeof vb, v[k]),
+            printf("%s,%s,%s,%d\n", al, cli_shortest(tb, sizeof tb, t[k]), cli_shortest(vb, sizeof vb, v[k]),
                    (int)w[k]);
     }
-    if (fflush(stdout) != 0 || ferror(stdout)) {
+    if (cli_finish(cmd, 0) != 0) {
         bif_free(b);
-        fprintf(stderr, "rattle %s: error writing the output\n", cmd);
         return 1;
     }
     if (ended)

@@ -21,43 +21,53 @@
  * Reals use %.17g.  Bad input: exit 2, stdout empty.  An orbit that ends
  * early keeps what was written and exits 1 with a message on stderr.
  */
+#include <stddef.h>
 #include <stdio.h>
 
 #include "cli.h"
 #include "flight.h"
 #include "orbit.h"
 
-#define FLOW_MAX_COUNT 1000000000LL   /* flights, transient */
-#define FLOW_MAX_PER_PERIOD 1000000LL /* samples per forcing period */
+#define FLOW_MAX_COUNT 1e9      /* flights, transient */
+#define FLOW_MAX_PER_PERIOD 1e6 /* samples per forcing period */
 
-enum { OPT_IMPACTS = CLI_OPT_FIRST_FREE, OPT_TRANSIENT, OPT_PER_PERIOD };
+struct flow_args {
+    struct cli_common c;
+    long long impacts, transient, per_period;
+};
 
-static void usage(FILE *f)
-{
-    fputs("usage: rattle flow [options]\n"
-          "\n"
-          "The continuous-time path between impacts, CSV to stdout with the header\n"
-          "  tau,s,v\n"
-          "(tau absolute, -1 <= s <= 0).  Each flight is sampled K times per forcing\n"
-          "period from its launch with the exact flight formulas; a sticking phase is\n"
-          "written as s = wall, v = 0 up to the release; every impact is written with\n"
-          "s exactly 0 or -1 and the arrival velocity, then the next flight opens at the\n"
-          "same tau with the reset velocity -r v.  Reals are printed with %.17g.\n"
-          "\n"
-          "Options:\n"
-          "  --impacts N     flights to write (1000), 1 .. 1e9\n"
-          "  --transient N   flights computed but not written first (0), 0 .. 1e9\n"
-          "  --per-period K  samples per forcing period 2pi (200), 1 .. 1e6\n"
-          "  -h, --help      this text\n"
-          "\n" CLI_COMMON_HELP
-          "\n"
-          "Exit status: 0 ok; 1 the orbit ended early (what was computed is kept);\n"
-          "2 bad input.\n"
-          "\n"
-          "Example (the attractor A of Fig. 3, one forcing period = 5 flights):\n"
-          "  rattle flow --alpha 1.985 --transient 2000 --impacts 5 --per-period 400\n",
-          f);
-}
+#define A(f) offsetof(struct flow_args, f)
+static const struct cli_opt opts[] = {
+    {"impacts", CLI_COUNT, A(impacts), "N", "1000", "flights to write", .lo = 1, .hi = FLOW_MAX_COUNT},
+    {"transient", CLI_COUNT, A(transient), "N", "0", "flights computed but not written first",
+     .lo = 0, .hi = FLOW_MAX_COUNT},
+    {"per-period", CLI_COUNT, A(per_period), "K", "200", "samples per forcing period 2pi",
+     .lo = 1, .hi = FLOW_MAX_PER_PERIOD},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_flow = {
+    .name = "flow",
+    .summary = "the continuous-time path between impacts, CSV tau,s,v",
+    .synopsis = "[options]",
+    .description =
+        "The continuous-time path between impacts, CSV to stdout with the header\n"
+        "  tau,s,v\n"
+        "(tau absolute, -1 <= s <= 0).  Each flight is sampled K times per forcing\n"
+        "period from its launch with the exact flight formulas; a sticking phase is\n"
+        "written as s = wall, v = 0 up to the release; every impact is written with\n"
+        "s exactly 0 or -1 and the arrival velocity, then the next flight opens at the\n"
+        "same tau with the reset velocity -r v.  Reals are printed with %.17g.\n",
+    .opts = opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct flow_args, c),
+    .exit_status = "0 ok; 1 the orbit ended early (what was computed is kept); 2 bad input;\n"
+                   "128+N signal N.",
+    .examples = "  rattle flow --alpha 1.985 --transient 2000 --impacts 5 --per-period 400\n"
+                "  (the attractor A of Fig. 3, one forcing period = 5 flights)\n",
+    .main = cli_flow_main,
+};
 
 static void row(double tau, double s, double v)
 {
@@ -107,47 +117,14 @@ static void write_flight(const struct orbit *o, int first, const struct map_stat
 
 int cli_flow_main(int argc, char **argv)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"impacts", required_argument, 0, OPT_IMPACTS},
-        {"transient", required_argument, 0, OPT_TRANSIENT},
-        {"per-period", required_argument, 0, OPT_PER_PERIOD},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    struct cli_common c;
-    cli_common_defaults(&c);
-    long long impacts = 1000, transient = 0, per_period = 200;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        int rc = cli_common_option(cmd, &c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1)
-            continue;
-        switch (opt) {
-        case 'h':
-            usage(stdout);
-            return 0;
-        case OPT_IMPACTS:
-            if (cli_parse_count(cmd, "impacts", optarg, 1, FLOW_MAX_COUNT, &impacts))
-                return 2;
-            break;
-        case OPT_TRANSIENT:
-            if (cli_parse_count(cmd, "transient", optarg, 0, FLOW_MAX_COUNT, &transient))
-                return 2;
-            break;
-        case OPT_PER_PERIOD:
-            if (cli_parse_count(cmd, "per-period", optarg, 1, FLOW_MAX_PER_PERIOD, &per_period))
-                return 2;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
+    const char *cmd = "flow";
+    struct flow_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_flow, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    struct cli_common c = a.c;
+    long long impacts = a.impacts, transient = a.transient, per_period = a.per_period;
 
     struct orbit o;
     const char *why = 0;
@@ -174,10 +151,8 @@ int cli_flow_main(int argc, char **argv)
             write_flight(&o, first, &pre, &o.st, h);
         }
     }
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "rattle %s: write error on stdout\n", cmd);
+    if (cli_finish(cmd, 0) != 0)
         return 1;
-    }
     if (st != MAP_OK && st != MAP_STUCK) {
         const char *end = st == MAP_STUCK_FOREVER
                               ? "the tooth sticks to a wall forever (gamma > alpha sqrt(1 + beta^2))"

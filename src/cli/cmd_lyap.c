@@ -21,44 +21,55 @@
  * early (stuck forever, stalled) exits 1 with a message on stderr.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 
 #include "cli.h"
 #include "orbit.h"
 
-#define LYAP_MAX_COUNT 1000000000LL /* impacts, transient, every */
+#define LYAP_MAX_COUNT 1e9 /* impacts, transient, every */
 
-enum { OPT_JSON = CLI_OPT_FIRST_FREE, OPT_SERIES, OPT_IMPACTS, OPT_TRANSIENT, OPT_EVERY };
+struct lyap_args {
+    struct cli_common c;
+    int json, series;
+    long long impacts, transient, every;
+};
 
-static void usage(FILE *f)
-{
-    fputs("usage: rattle lyap [--json | --series] [options]\n"
-          "\n"
-          "Lyapunov exponents per impact of one trajectory (analytic Jacobian, QR),\n"
-          "after a transient: lambda1, lambda2, their sum, the identity value\n"
-          "2 ln r - beta <Delta> (<Delta>: mean flight time), the mean flight time and\n"
-          "the number of steps with a sticking phase.  With noise (--sigma) each flight\n"
-          "has its own alpha.  The sum and the identity agree up to the boundary term\n"
-          "(1/N) ln|v_first / v_last|.\n"
-          "\n"
-          "Options:\n"
-          "  --json          one JSON object instead of the text table\n"
-          "  --series        CSV n,lambda1,lambda2 of the running estimates instead\n"
-          "                  (n: impacts after the transient)\n"
-          "  --every K       with --series: a row every K impacts (100), 1 .. 1e9\n"
-          "  --impacts N     impacts counted (100000), 1 .. 1e9\n"
-          "  --transient N   impacts run before counting (1000), 0 .. 1e9\n"
-          "  -h, --help      this text\n"
-          "\n" CLI_COMMON_HELP
-          "\n"
-          "Exit status: 0 ok; 1 the orbit ended early, or no step could be counted;\n"
-          "2 bad input.\n"
-          "\n"
-          "Examples:\n"
-          "  rattle lyap --alpha 1.95 --json                 (chaotic: lambda1 > 0)\n"
-          "  rattle lyap --alpha 1.985 --sigma 0.02 --series --every 1000\n",
-          f);
-}
+#define A(f) offsetof(struct lyap_args, f)
+static const struct cli_opt opts[] = {
+    {"json", CLI_FLAG, A(json), 0, 0, "one JSON object instead of the text table", .flags = 0},
+    {"series", CLI_FLAG, A(series), 0, 0,
+     "CSV n,lambda1,lambda2 of the running estimates (n: impacts after the transient)", .flags = 0},
+    {"every", CLI_COUNT, A(every), "K", "100", "with --series: a row every K impacts", .lo = 1,
+     .hi = LYAP_MAX_COUNT},
+    {"impacts", CLI_COUNT, A(impacts), "N", "100000", "impacts counted", .lo = 1,
+     .hi = LYAP_MAX_COUNT},
+    {"transient", CLI_COUNT, A(transient), "N", "1000", "impacts run before counting", .lo = 0,
+     .hi = LYAP_MAX_COUNT},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_lyap = {
+    .name = "lyap",
+    .summary = "Lyapunov spectrum and the area identity",
+    .synopsis = "[--json | --series] [options]",
+    .description =
+        "Lyapunov exponents per impact of one trajectory (analytic Jacobian, QR),\n"
+        "after a transient: lambda1, lambda2, their sum, the identity value\n"
+        "2 ln r - beta <Delta> (<Delta>: mean flight time), the mean flight time and\n"
+        "the number of steps with a sticking phase.  With noise (--sigma) each flight\n"
+        "has its own alpha.  The sum and the identity agree up to the boundary term\n"
+        "(1/N) ln|v_first / v_last|.\n",
+    .opts = opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct lyap_args, c),
+    .exit_status = "0 ok; 1 the orbit ended early, or no step could be counted; 2 bad input;\n"
+                   "128+N signal N.",
+    .examples = "  rattle lyap --alpha 1.95 --json                 (chaotic: lambda1 > 0)\n"
+                "  rattle lyap --alpha 1.985 --sigma 0.02 --series --every 1000\n",
+    .main = cli_lyap_main,
+};
 
 static void print_end(const char *cmd, enum map_status st, unsigned long long n)
 {
@@ -71,59 +82,17 @@ static void print_end(const char *cmd, enum map_status st, unsigned long long n)
 
 int cli_lyap_main(int argc, char **argv)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"json", no_argument, 0, OPT_JSON},
-        {"series", no_argument, 0, OPT_SERIES},
-        {"impacts", required_argument, 0, OPT_IMPACTS},
-        {"transient", required_argument, 0, OPT_TRANSIENT},
-        {"every", required_argument, 0, OPT_EVERY},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    struct cli_common c;
-    cli_common_defaults(&c);
-    long long impacts = 100000, transient = 1000, every = 100;
-    int json = 0, series = 0, every_given = 0;
-    const char *every_arg = 0;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        int rc = cli_common_option(cmd, &c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1)
-            continue;
-        switch (opt) {
-        case 'h':
-            usage(stdout);
-            return 0;
-        case OPT_JSON:
-            json = 1;
-            break;
-        case OPT_SERIES:
-            series = 1;
-            break;
-        case OPT_IMPACTS:
-            if (cli_parse_count(cmd, "impacts", optarg, 1, LYAP_MAX_COUNT, &impacts))
-                return 2;
-            break;
-        case OPT_TRANSIENT:
-            if (cli_parse_count(cmd, "transient", optarg, 0, LYAP_MAX_COUNT, &transient))
-                return 2;
-            break;
-        case OPT_EVERY:
-            if (cli_parse_count(cmd, "every", optarg, 1, LYAP_MAX_COUNT, &every))
-                return 2;
-            every_given = 1;
-            every_arg = optarg;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
+    const char *cmd = "lyap";
+    struct lyap_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_lyap, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    struct cli_common c = a.c;
+    long long impacts = a.impacts, transient = a.transient, every = a.every;
+    int json = a.json, series = a.series;
+    int every_given = cli_given(&cli_cmd_lyap, &pr, "every");
+    const char *every_arg = pr.raw[2];
     if (json && series)
         return cli_bad(cmd, "--json and --series: choose one output (allowed: either, or neither)");
     if (every_given && !series)
@@ -152,7 +121,8 @@ int cli_lyap_main(int argc, char **argv)
         }
     }
     if (st != MAP_OK && st != MAP_STUCK) {
-        fflush(stdout);
+        if (cli_finish(cmd, 0) != 0)
+            return 1;
         print_end(cmd, st, (unsigned long long)o.n);
         return 1;
     }
@@ -184,10 +154,8 @@ int cli_lyap_main(int argc, char **argv)
         printf("mean_flight  %.12g\n", mean);
         printf("sticking     %llu\n", sticking);
     }
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "rattle %s: write error on stdout\n", cmd);
+    if (cli_finish(cmd, 0) != 0)
         return 1;
-    }
     if (o.lyap.steps == 0) {
         fprintf(stderr, "rattle %s: no step could be counted (every step stuck, or only the "
                         "first impact): the exponents are undefined\n", cmd);

@@ -1,30 +1,53 @@
 /* cmd_merge.c: `rattle merge TILE...`, joining basin tiles (rattle basin
  * --tile K/N) into exactly the outputs of a single run. */
 #include <errno.h>
-#include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "basin.h"
+#include "basin_files.h"
 #include "cli.h"
 #include "xalloc.h"
 
 static const char *const CMD = "merge";
 
-static void usage(void)
-{
-    printf("usage: rattle merge TILE... [options]\n"
-           "Joins the tile files of one basin grid (rattle basin --tile K/N --out TILE)\n"
-           "into the outputs a single run would have written, byte for byte (the JSON\n"
-           "\"seconds\" is the sum over the tiles).  The tiles must agree on the grid,\n"
-           "the parameters and the attractors, and cover the grid exactly once.\n\n"
-           "  --out F.pgm|F.ppm image, grey per label / one colour per attractor\n"
-           "  --csv FILE|-      per cell: v0,tau0,label,impacts\n"
-           "  --json            summary on stdout (the default when nothing else is asked)\n"
-           "  --box N           basin-entropy box side in cells (5)\n"
-           "  --quiet           accepted for symmetry with rattle basin\n");
-}
+struct merge_args {
+    const char *out, *csv;
+    int json, quiet;
+    long long box;
+};
+
+#define A(f) offsetof(struct merge_args, f)
+static const struct cli_opt opts[] = {
+    {"out", CLI_OUTPUT, A(out), "FILE", 0,
+     "image, .pgm grey per label / .ppm one colour per attractor", .flags = CLI_NO_STDOUT},
+    {"csv", CLI_OUTPUT, A(csv), "FILE", 0, "per cell: v0,tau0,label,impacts (- for stdout)", .flags = 0},
+    {"json", CLI_FLAG, A(json), 0, 0, "summary on stdout (the default when nothing else is asked)", .flags = 0},
+    {"box", CLI_COUNT, A(box), "N", "5", "basin-entropy box side in cells", .lo = 1,
+     .hi = BASIN_MAX_SIDE},
+    {"quiet", CLI_FLAG, A(quiet), 0, 0, "accepted for symmetry with rattle basin", .flags = 0},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_merge = {
+    .name = "merge",
+    .summary = "join basin tiles into one map",
+    .synopsis = "TILE... [options]",
+    .description =
+        "Joins the tile files of one basin grid (rattle basin --tile K/N --out TILE)\n"
+        "into the outputs a single run would have written, byte for byte (the JSON\n"
+        "\"seconds\" is the sum over the tiles).  The tiles must agree on the grid,\n"
+        "the parameters and the attractors, and cover the grid exactly once.  Every\n"
+        "value of a tile is checked with the rules of the command line that wrote it.\n",
+    .opts = opts,
+    .operands_max = -1,
+    .operands = "TILE...",
+    .examples = "  rattle merge tile-*.txt --out basin.ppm --csv basin.csv --json > basin.json\n",
+    .main = cli_merge_main,
+};
 
 /* 0 when a and b are tiles of the same grid and run. */
 static int same_run(const struct basin_map *a, const struct basin_map *b, const char **what)
@@ -55,47 +78,19 @@ static int same_run(const struct basin_map *a, const struct basin_map *b, const 
     return 0;
 }
 
-enum { OPT_OUT = CLI_OPT_FIRST_FREE, OPT_CSV, OPT_JSON, OPT_BOX, OPT_QUIET, OPT_HELP };
 
 int cli_merge_main(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        {"out", required_argument, 0, OPT_OUT},
-        {"csv", required_argument, 0, OPT_CSV},
-        {"json", no_argument, 0, OPT_JSON},
-        {"box", required_argument, 0, OPT_BOX},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"help", no_argument, 0, OPT_HELP},
-        {0, 0, 0, 0},
-    };
-    const char *out = 0, *csv = 0;
-    int json = 0, box_given = 0;
-    long long box = BASIN_DEFAULT_BOX;
-    /* getopt_long permutes: options may come before or after the tiles,
-     * which are left in argv[optind..] */
-    const char **files = xcalloc((size_t)argc + 1, sizeof *files);
-    int nfiles = 0, opt;
-    while ((opt = getopt_long(argc, argv, ":", longopts, 0)) != -1) {
-        int rc = 0;
-        switch (opt) {
-        case OPT_OUT: out = optarg; break;
-        case OPT_CSV: csv = optarg; break;
-        case OPT_JSON: json = 1; break;
-        case OPT_BOX:
-            rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box);
-            box_given = 1;
-            break;
-        case OPT_QUIET: break;
-        case OPT_HELP: usage(); free(files); return 0;
-        default: free(files); return cli_unknown_option(CMD, argc, argv);
-        }
-        if (rc) {
-            free(files);
-            return 2;
-        }
-    }
-    while (optind < argc)
-        files[nfiles++] = argv[optind++];
+    struct merge_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_merge, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    const char *out = a.out, *csv = a.csv;
+    int json = a.json, box_given = cli_given(&cli_cmd_merge, &pr, "box");
+    long long box = a.box;
+    char *const *files = pr.operands;
+    int nfiles = pr.noperands;
     int status = 2;
     struct basin_map *tiles = 0;
     int *tk = 0, nread = 0;
@@ -104,6 +99,13 @@ int cli_merge_main(int argc, char **argv)
         cli_bad(CMD, "no tile files given (see rattle merge --help)");
         goto done;
     }
+    for (int f = 0; f < nfiles; f++)
+        if (outfile_same(out, files[f]) || outfile_same(csv, files[f])) {
+            cli_bad(CMD, "--%s '%s': is the tile '%s' (allowed: an output apart from the tiles)",
+                    outfile_same(out, files[f]) ? "out" : "csv",
+                    outfile_same(out, files[f]) ? out : csv, files[f]);
+            goto done;
+        }
     if (out && basin_image_format(out) < 0) {
         cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
         goto done;
@@ -163,16 +165,12 @@ int cli_merge_main(int argc, char **argv)
                 spec->width < spec->height ? spec->width : spec->height);
         goto done;
     }
-    /* Ctrl-C / SIGTERM are held while the temporaries exist: they act
+    /* the stop signals are held while the temporaries exist: they act
      * once the files are whole (or removed) */
-    sigset_t stop, oldmask;
-    sigemptyset(&stop);
-    sigaddset(&stop, SIGINT);
-    sigaddset(&stop, SIGTERM);
-    sigprocmask(SIG_BLOCK, &stop, &oldmask);
+    cli_sig_hold();
     struct basin_outputs outs = {.image = out, .csv = csv, .json = json};
     if (basin_outputs_open(&outs, err, sizeof err) != 0) {
-        sigprocmask(SIG_SETMASK, &oldmask, 0);
+        cli_sig_release();
         cli_bad(CMD, "%s", err);
         goto done;
     }
@@ -194,12 +192,11 @@ int cli_merge_main(int argc, char **argv)
         status = 0;
     }
     basin_map_free(&map);
-    sigprocmask(SIG_SETMASK, &oldmask, 0);
+    cli_sig_release();
 done:
     for (int f = 0; f < nread; f++)
         basin_map_free(&tiles[f]);
     free(tiles);
     free(tk);
-    free(files);
-    return status;
+    return cli_finish(CMD, status);
 }

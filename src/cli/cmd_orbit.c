@@ -16,40 +16,48 @@
  * forever, or the finder's work bound hit) keeps the rows computed so far
  * and exits 1 with a one-line message on stderr.
  */
+#include <stddef.h>
 #include <stdio.h>
 
 #include "cli.h"
 #include "orbit.h"
 
-#define ORBIT_MAX_COUNT 1000000000LL /* impacts, transient: at most 1e9 */
+#define ORBIT_MAX_COUNT 1e9 /* impacts, transient: at most 1e9 */
 
-enum { OPT_IMPACTS = CLI_OPT_FIRST_FREE, OPT_TRANSIENT };
+struct orbit_args {
+    struct cli_common c;
+    long long impacts, transient;
+};
 
-static void usage(FILE *f)
-{
-    fputs("usage: rattle orbit [options]\n"
-          "\n"
-          "One trajectory of the impact map (noise alpha -> alpha (1 + sigma p_n) per\n"
-          "flight), CSV to stdout, one row per impact, with the header\n"
-          "  n,tau,tau_mod,v,wall,alpha_eff,stuck\n"
-          "n: impact number (1 = first impact after the initial condition); tau: absolute\n"
-          "time; tau_mod: tau mod 2pi in [0, 2pi); v: velocity just before the impact;\n"
-          "wall: 0 or -1; alpha_eff: alpha of the flight ending there; stuck: 1 if that\n"
-          "flight began with a sticking phase.  Reals are printed with %.17g (exact).\n"
-          "\n"
-          "Options:\n"
-          "  --impacts N    rows to print (1000), 1 .. 1e9\n"
-          "  --transient N  impacts computed but not printed first (0), 0 .. 1e9\n"
-          "  -h, --help     this text\n"
-          "\n" CLI_COMMON_HELP
-          "\n"
-          "Exit status: 0 ok; 1 the orbit ended early (stuck forever, or the finder's\n"
-          "work bound was hit): the rows computed are kept; 2 bad input.\n"
-          "\n"
-          "Example:\n"
-          "  rattle orbit --alpha 1.985 --sigma 0.02 --seed 7 --transient 1000 --impacts 500\n",
-          f);
-}
+#define A(f) offsetof(struct orbit_args, f)
+static const struct cli_opt opts[] = {
+    {"impacts", CLI_COUNT, A(impacts), "N", "1000", "rows to print", .lo = 1, .hi = ORBIT_MAX_COUNT},
+    {"transient", CLI_COUNT, A(transient), "N", "0", "impacts computed but not printed first",
+     .lo = 0, .hi = ORBIT_MAX_COUNT},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_orbit = {
+    .name = "orbit",
+    .summary = "one trajectory, CSV per impact",
+    .synopsis = "[options]",
+    .description =
+        "One trajectory of the impact map (noise alpha -> alpha (1 + sigma p_n) per\n"
+        "flight), CSV to stdout, one row per impact, with the header\n"
+        "  n,tau,tau_mod,v,wall,alpha_eff,stuck\n"
+        "n: impact number (1 = first impact after the initial condition); tau: absolute\n"
+        "time; tau_mod: tau mod 2pi in [0, 2pi); v: velocity just before the impact;\n"
+        "wall: 0 or -1; alpha_eff: alpha of the flight ending there; stuck: 1 if that\n"
+        "flight began with a sticking phase.  Reals are printed with %.17g (exact).\n",
+    .opts = opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct orbit_args, c),
+    .exit_status = "0 ok; 1 the orbit ended early (stuck forever, or the finder's work\n"
+                   "bound was hit): the rows computed are kept; 2 bad input; 128+N signal N.",
+    .examples = "  rattle orbit --alpha 1.985 --sigma 0.02 --seed 7 --transient 1000 --impacts 500\n",
+    .main = cli_orbit_main,
+};
 
 /* One line on stderr saying why the orbit ended. */
 static void report_end(const char *cmd, enum map_status st, unsigned long long n)
@@ -63,42 +71,14 @@ static void report_end(const char *cmd, enum map_status st, unsigned long long n
 
 int cli_orbit_main(int argc, char **argv)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"impacts", required_argument, 0, OPT_IMPACTS},
-        {"transient", required_argument, 0, OPT_TRANSIENT},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    struct cli_common c;
-    cli_common_defaults(&c);
-    long long impacts = 1000, transient = 0;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        int rc = cli_common_option(cmd, &c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1)
-            continue;
-        switch (opt) {
-        case 'h':
-            usage(stdout);
-            return 0;
-        case OPT_IMPACTS:
-            if (cli_parse_count(cmd, "impacts", optarg, 1, ORBIT_MAX_COUNT, &impacts))
-                return 2;
-            break;
-        case OPT_TRANSIENT:
-            if (cli_parse_count(cmd, "transient", optarg, 0, ORBIT_MAX_COUNT, &transient))
-                return 2;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
+    const char *cmd = "orbit";
+    struct orbit_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_orbit, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    struct cli_common c = a.c;
+    long long impacts = a.impacts, transient = a.transient;
 
     struct orbit o;
     const char *why = 0;
@@ -124,10 +104,8 @@ int cli_orbit_main(int argc, char **argv)
                    im.tau_mod, im.v, im.wall, im.alpha_eff, im.stuck);
         }
     }
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "rattle %s: write error on stdout\n", cmd);
+    if (cli_finish(cmd, 0) != 0)
         return 1;
-    }
     if (st != MAP_OK && st != MAP_STUCK) {
         report_end(cmd, st, (unsigned long long)o.n);
         return 1;

@@ -9,6 +9,8 @@
  * (the bifurcation diagram) are run to completion first.  The format
  * follows the extension: .txt, .ans/.ansi, .svg.  The file is written
  * whole or not at all. */
+#include <errno.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -16,48 +18,76 @@
 #include "canvas.h"
 #include "cli.h"
 #include "engine.h"
+#include "outfile.h"
 #include "tui.h"
 #include "tui_feed.h"
 #include "tui_view.h"
 
-enum {
-    OPT_SIZE = CLI_OPT_FIRST_FREE,
-    OPT_OUT,
-    OPT_IMPACTS,
-    OPT_ASCII,
-    OPT_THEME,
-    OPT_DEPTH,
-    OPT_THREADS,
-    OPT_KEYS,
-    OPT_HELP
-};
-
-#define SNAP_DEFAULT_IMPACTS 20000
+#define SNAP_DEFAULT_IMPACTS "20000"
 #define SNAP_MAX_DIM 1000
 
-static void usage(FILE *f)
+struct snapshot_args {
+    struct cli_common c;
+    int size[2];
+    const char *out, *keys;
+    long long impacts, threads;
+    int ascii, light, depth, format;
+};
+
+static int parse_size(const char *cmd, const char *arg, void *dst);
+
+static const struct cli_choice snap_depths[] = {{"256", 256}, {"8", 8}, {"none", 0}, {"0", 0}, {0, 0}};
+static const struct cli_choice snap_formats[] = {
+    {"auto", -1}, {"txt", CANVAS_FMT_TXT}, {"ans", CANVAS_FMT_ANSI}, {"svg", CANVAS_FMT_SVG}, {0, 0}};
+
+static void list_views(FILE *f)
 {
-    fprintf(f,
-            "usage: rattle snapshot VIEW --out FILE [--size WxH] [--impacts N] [options]\n\n"
-            "Renders VIEW headless, as the explorer draws it on a W x H terminal, after N\n"
-            "impacts; deterministic for a seed.  VIEW is one of: dashboard");
+    fputs("VIEW is one of: dashboard", f);
     for (int i = 0; i < ui_view_count; i++)
         fprintf(f, " %s", ui_view_table[i]->name);
-    fprintf(f,
-            "\n\nOptions:\n"
-            "  --out FILE      output; format by extension: .txt, .ans (ANSI colours), .svg\n"
-            "  --size WxH      terminal size in cells (default 120x40, up to %dx%d)\n"
-            "  --impacts N     impacts before the picture (default %d)\n"
-            "  --ascii         ASCII only (no braille, no Unicode)\n"
-            "  --theme T       dark (default) or light\n"
-            "  --depth D       colours: 256 (default), 8 or none\n"
-            "  --threads N     worker threads for background views (0 = one per core)\n"
-            "  --keys KEYS     keys pressed before the picture, as typed; <Up> <Down>\n"
-            "                  <Left> <Right> <Enter> <Esc> <Tab> <lt> name special keys,\n"
-            "                  e.g. 'x---<Enter>' (engine commands have no effect here)\n"
-            "  --help          this text\n" CLI_COMMON_HELP,
-            SNAP_MAX_DIM, SNAP_MAX_DIM, SNAP_DEFAULT_IMPACTS);
+    fputs("\n", f);
 }
+
+#define A(f) offsetof(struct snapshot_args, f)
+static const struct cli_opt opts[] = {
+    {"out", CLI_OUTPUT, A(out), "FILE", 0,
+     "output, - for stdout; format by extension: .txt, .ans (ANSI colours), .svg", .flags = 0},
+    {"format", CLI_CHOICE, A(format), "F", "auto",
+     "the format whatever the extension (auto: by extension, txt for -)",
+     .choices = snap_formats},
+    {"size", CLI_CUSTOM, A(size), "WxH", "120x40", "terminal size in cells",
+     .allowed = "1x1 to 1000x1000", .parse = parse_size},
+    {"impacts", CLI_COUNT, A(impacts), "N", SNAP_DEFAULT_IMPACTS, "impacts before the picture",
+     .lo = 0, .hi = 1e8},
+    {"ascii", CLI_FLAG, A(ascii), 0, 0, "ASCII only (no braille, no Unicode)", .flags = 0},
+    CLI_OPT_THEME(A(light), 0),
+    {"depth", CLI_CHOICE, A(depth), "D", "256", "colours", .choices = snap_depths},
+    CLI_OPT_THREADS(A(threads)),
+    {"keys", CLI_STRING, A(keys), "KEYS", 0,
+     "keys pressed before the picture, as typed; <Up> <Down> <Left> <Right> <Enter> <Esc> "
+     "<Tab> <lt> name special keys, e.g. 'x---<Enter>' (engine commands have no effect here)", .flags = 0},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_snapshot = {
+    .name = "snapshot",
+    .summary = "render a view headless to .txt/.ans/.svg",
+    .synopsis = "VIEW --out FILE [--size WxH] [--impacts N] [options]",
+    .description =
+        "Renders VIEW headless, as the explorer draws it on a W x H terminal, after N\n"
+        "impacts; deterministic for a seed.  A file is written whole or not at all;\n"
+        "--out - writes to stdout.\n",
+    .more = list_views,
+    .opts = opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct snapshot_args, c),
+    .operands_max = 1,
+    .operands = "VIEW",
+    .examples = "  rattle snapshot dashboard --size 160x48 --sigma 0.01 --out shot.svg\n"
+                "  rattle snapshot section --out - --ascii\n",
+    .main = cli_snapshot_main,
+};
 
 /* The next key of a --keys string: a character, or <Name> for a special key
  * (an unknown <...> is the character '<'). */
@@ -78,15 +108,18 @@ static int next_key(const char **p)
     return (unsigned char)*(*p)++;
 }
 
-static int parse_size(const char *cmd, const char *arg, int *w, int *h)
+static int parse_size(const char *cmd, const char *arg, void *dst)
 {
+    int *w = (int *)dst, *h = w + 1;
     char *end = 0;
+    if (!(*arg >= '0' && *arg <= '9'))
+        return cli_bad(cmd, "--size '%s': expected WxH, e.g. 120x40", arg);
     long a = strtol(arg, &end, 10);
     if (end == arg || (*end != 'x' && *end != 'X'))
         return cli_bad(cmd, "--size '%s': expected WxH, e.g. 120x40", arg);
     const char *s = end + 1;
     long b = strtol(s, &end, 10);
-    if (end == s || *end != '\0')
+    if (end == s || !(*s >= '0' && *s <= '9') || *end != '\0')
         return cli_bad(cmd, "--size '%s': expected WxH, e.g. 120x40", arg);
     if (a < 1 || b < 1 || a > SNAP_MAX_DIM || b > SNAP_MAX_DIM)
         return cli_bad(cmd, "--size '%s': out of range (allowed: 1x1 to %dx%d)", arg,
@@ -96,102 +129,56 @@ static int parse_size(const char *cmd, const char *arg, int *w, int *h)
     return 0;
 }
 
+/* The picture to out, whole or not at all, the stop signals held meanwhile
+ * (so no temporary is left).  0, or 1 after the message. */
+static int write_picture(const char *cmd, const struct canvas *c, const char *out,
+                         enum canvas_format fmt)
+{
+    struct outfile o;
+    int rc = 0;
+    cli_sig_hold();
+    if (outfile_open(&o, out) != 0) {
+        fprintf(stderr, "rattle %s: --out '%s': cannot write: %s\n", cmd, out, strerror(errno));
+        rc = 1;
+    } else if (canvas_export(c, o.f, fmt) != 0 || outfile_commit(&o) != 0) {
+        int e = errno ? errno : EIO;
+        outfile_abort(&o);
+        fprintf(stderr, "rattle %s: --out '%s': cannot write: %s\n", cmd, out, strerror(e));
+        rc = 1;
+    }
+    cli_sig_release();
+    return rc;
+}
+
 int cli_snapshot_main(int argc, char **argv)
 {
     const char *cmd = "snapshot";
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"size", required_argument, 0, OPT_SIZE},
-        {"out", required_argument, 0, OPT_OUT},
-        {"impacts", required_argument, 0, OPT_IMPACTS},
-        {"ascii", no_argument, 0, OPT_ASCII},
-        {"theme", required_argument, 0, OPT_THEME},
-        {"depth", required_argument, 0, OPT_DEPTH},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"keys", required_argument, 0, OPT_KEYS},
-        {"help", no_argument, 0, OPT_HELP},
-        {0, 0, 0, 0},
-    };
-    struct cli_common cc;
-    cli_common_defaults(&cc);
+    struct snapshot_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_snapshot, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    struct cli_common cc = a.c;
     struct ui_options uo;
     ui_options_default(&uo);
-    int w = 120, h = 40;
-    const char *out = 0, *view = 0, *keys = 0;
-    long long impacts = SNAP_DEFAULT_IMPACTS;
-    int depth = 256;
-    int opt;
-    opterr = 0;
-    while ((opt = getopt_long(argc, argv, "+", longopts, 0)) != -1 || optind < argc) {
-        if (opt == -1) { /* a positional word: the view */
-            if (view)
-                return cli_stray_argument(cmd, argv[optind]);
-            view = argv[optind++];
-            continue;
-        }
-        int rc = cli_common_option(cmd, &cc, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1)
-            continue;
-        long long x;
-        switch (opt) {
-        case OPT_SIZE:
-            if (parse_size(cmd, optarg, &w, &h))
-                return 2;
-            break;
-        case OPT_OUT:
-            out = optarg;
-            break;
-        case OPT_IMPACTS:
-            if (cli_parse_count(cmd, "impacts", optarg, 0, 100000000LL, &impacts))
-                return 2;
-            break;
-        case OPT_ASCII:
-            uo.ascii = 1;
-            break;
-        case OPT_THEME:
-            if (!strcmp(optarg, "light"))
-                uo.light = 1;
-            else if (!strcmp(optarg, "dark"))
-                uo.light = 0;
-            else
-                return cli_bad(cmd, "--theme '%s': unknown theme (allowed: dark, light)", optarg);
-            break;
-        case OPT_DEPTH:
-            if (!strcmp(optarg, "256"))
-                depth = 256;
-            else if (!strcmp(optarg, "8"))
-                depth = 8;
-            else if (!strcmp(optarg, "none") || !strcmp(optarg, "0"))
-                depth = 0;
-            else
-                return cli_bad(cmd, "--depth '%s': unknown depth (allowed: 256, 8, none)", optarg);
-            break;
-        case OPT_THREADS:
-            if (cli_parse_count(cmd, "threads", optarg, 0, 256, &x))
-                return 2;
-            uo.threads = (int)x;
-            break;
-        case OPT_KEYS:
-            keys = optarg;
-            break;
-        case OPT_HELP:
-            usage(stdout);
-            return 0;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
+    uo.ascii = a.ascii;
+    uo.light = a.light;
+    uo.threads = (int)a.threads;
+    int w = a.size[0], h = a.size[1], depth = a.depth;
+    const char *out = a.out, *view = pr.noperands ? pr.operands[0] : 0, *keys = a.keys;
+    long long impacts = a.impacts;
     if (!view)
         return cli_bad(cmd, "missing VIEW (dashboard or a view name; see rattle snapshot --help)");
     if (strcmp(view, "dashboard") && ui_view_find(view) < 0)
         return cli_bad(cmd, "unknown view '%s' (see rattle snapshot --help)", view);
     if (!out)
-        return cli_bad(cmd, "missing --out FILE (.txt, .ans or .svg)");
-    int fmt = canvas_format_from_path(out);
+        return cli_bad(cmd, "missing --out FILE (.txt, .ans or .svg, or - for stdout)");
+    int fmt = a.format;
     if (fmt < 0)
-        return cli_bad(cmd, "--out '%s': unknown format (allowed: .txt, .ans, .svg)", out);
+        fmt = strcmp(out, "-") ? canvas_format_from_path(out) : CANVAS_FMT_TXT;
+    if (fmt < 0)
+        return cli_bad(cmd, "--out '%s': unknown format (allowed: .txt, .ans, .svg, or --format)",
+                       out);
 
     struct engine_config cfg;
     engine_default_config(&cfg);
@@ -226,11 +213,9 @@ int cli_snapshot_main(int argc, char **argv)
     }
     ui_finish_jobs(u);
     ui_render(u, c, w, h);
-    int rc = canvas_export_path(c, out, (enum canvas_format)fmt);
-    if (rc)
-        perror("rattle snapshot: writing the output");
+    int rc = write_picture(cmd, c, out, (enum canvas_format)fmt);
     canvas_free(c);
     ui_free(u);
     engine_view_free(&ev);
-    return rc ? 1 : 0;
+    return cli_finish(cmd, rc ? 1 : 0);
 }

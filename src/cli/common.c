@@ -1,7 +1,9 @@
-/* common.c: option parsing and JSON helpers shared by the subcommands. */
+/* common.c: number parsing, messages, the final flush and the JSON writers
+ * shared by the subcommands. */
 #include "cli.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdlib.h>
@@ -28,15 +30,91 @@ int cli_bad(const char *cmd, const char *fmt, ...)
     return 2;
 }
 
+int cli_finish(const char *cmd, int status)
+{
+    errno = 0;
+    if (fflush(stdout) != 0 || ferror(stdout)) {
+        int e = errno ? errno : EIO;
+        clearerr(stdout);
+        if (status != 0)
+            return status; /* the failure was reported already */
+        fprintf(stderr, "rattle%s%s: cannot write to stdout: %s\n", cmd ? " " : "",
+                cmd ? cmd : "", strerror(e));
+        return 1;
+    }
+    return status;
+}
+
+/* Number syntax shared by the command line and the files we read: strtod's
+ * syntax without leading blanks (strtod skips them, strtoll must agree),
+ * finite, and no underflow (strtod sets ERANGE for a result that rounds to
+ * zero or to a subnormal: 1e-999 is not silently 0). */
+static int real_syntax(const char *s, double *out, int *underflow)
+{
+    char *end = 0;
+    *underflow = 0;
+    if (!s || !*s || (*s != '-' && *s != '+' && *s != '.' && (*s < '0' || *s > '9')))
+        return -1;
+    errno = 0;
+    double x = strtod(s, &end);
+    if (end == s || *end != '\0')
+        return -1;
+    if (errno == ERANGE && fabs(x) < DBL_MIN) {
+        *underflow = 1;
+        return -1;
+    }
+    *out = x;
+    return 0;
+}
+
+int cli_num_real(const char *s, double *out)
+{
+    double x;
+    int uf;
+    if (real_syntax(s, &x, &uf) != 0 || !isfinite(x))
+        return -1;
+    *out = x;
+    return 0;
+}
+
+int cli_num_count(const char *s, long long lo, long long hi, long long *out)
+{
+    if (!s || !((*s >= '0' && *s <= '9') || (*s == '-' && s[1] >= '0' && s[1] <= '9')))
+        return -1;
+    char *end = 0;
+    errno = 0;
+    long long x = strtoll(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE || x < lo || x > hi)
+        return -1;
+    *out = x;
+    return 0;
+}
+
+int cli_num_u64(const char *s, uint64_t *out)
+{
+    if (!s || *s < '0' || *s > '9')
+        return -1;
+    char *end = 0;
+    errno = 0;
+    unsigned long long x = strtoull(s, &end, 10);
+    if (*end != '\0' || errno == ERANGE)
+        return -1;
+    *out = (uint64_t)x;
+    return 0;
+}
+
 int cli_parse_double(const char *cmd, const char *opt, const char *arg, double lo,
                      double hi, int lo_open, int hi_open, const char *allowed,
                      double *out)
 {
-    char *end = 0;
-    errno = 0;
-    double x = arg && *arg ? strtod(arg, &end) : ((double)NAN);
-    if (!arg || !*arg || end == arg || *end != '\0')
+    double x = 0;
+    int uf = 0;
+    if (real_syntax(arg, &x, &uf) != 0) {
+        if (uf)
+            return cli_bad(cmd, "--%s '%s': too close to 0, below the smallest normal double "
+                           "(allowed: %s)", opt, arg, allowed);
         return cli_bad(cmd, "--%s '%s': not a number (allowed: %s)", opt, arg ? arg : "", allowed);
+    }
     if (!isfinite(x))
         return cli_bad(cmd, "--%s '%s': not a finite number (allowed: %s)", opt, arg, allowed);
     if ((lo_open ? !(x > lo) : !(x >= lo)) || (hi_open ? !(x < hi) : !(x <= hi)))
@@ -90,15 +168,18 @@ int cli_parse_u64(const char *cmd, const char *opt, const char *arg, uint64_t *o
 int cli_parse_range(const char *cmd, const char *opt, const char *arg, double lim, double *lo, double *hi)
 {
     const char *colon = arg ? strchr(arg, ':') : 0;
-    char *end;
     if (!colon)
         return cli_bad(cmd, "--%s '%s': not a range (allowed: LO:HI with LO < HI)", opt,
                        arg ? arg : "");
-    errno = 0;
-    double a = strtod(arg, &end);
-    int ok = end != arg && end == colon;
-    double b = ok ? strtod(colon + 1, &end) : 0;
-    ok = ok && end != colon + 1 && *end == '\0';
+    char left[64];
+    size_t l = (size_t)(colon - arg);
+    double a = 0, b = 0;
+    int uf = 0, ok = l > 0 && l < sizeof left;
+    if (ok) {
+        memcpy(left, arg, l);
+        left[l] = 0;
+        ok = real_syntax(left, &a, &uf) == 0 && real_syntax(colon + 1, &b, &uf) == 0;
+    }
     if (!ok)
         return cli_bad(cmd, "--%s '%s': not a range of two numbers (allowed: LO:HI with LO < HI)",
                        opt, arg);
@@ -112,61 +193,29 @@ int cli_parse_range(const char *cmd, const char *opt, const char *arg, double li
     return 0;
 }
 
-int cli_common_option(const char *cmd, struct cli_common *c, int opt, const char *arg)
+/* Shortest round trip.  %.17g always reads back as the same double (IEEE
+ * binary64 needs at most 17 significant digits).  If some shorter decimal
+ * d of at most 15 digits reads back as x, then %.15g prints d: x is within
+ * half an ulp (a relative 1.1e-16) of d, well inside half a unit of the
+ * 15th digit, so rounding x to 15 digits gives d again and %g drops the
+ * trailing zeros.  So the first of 15, 16, 17 digits that reads back is the
+ * shortest text. */
+const char *cli_shortest(char *buf, size_t n, double x)
 {
-    int rc;
-    switch (opt) {
-    case CLI_OPT_ALPHA:
-        rc = cli_parse_double(cmd, "alpha", arg, 0, 1e6, 0, 0, "0 <= alpha <= 1e6", &c->p.alpha);
-        break;
-    case CLI_OPT_BETA:
-        rc = cli_parse_double(cmd, "beta", arg, 0, 1e3, 1, 0, "0 < beta <= 1000", &c->p.beta);
-        break;
-    case CLI_OPT_GAMMA:
-        rc = cli_parse_double(cmd, "gamma", arg, -1e6, 1e6, 0, 0, "-1e6 <= gamma <= 1e6", &c->p.gamma);
-        break;
-    case CLI_OPT_R:
-        rc = cli_parse_double(cmd, "r", arg, 0, 1, 1, 1, "0 < r < 1", &c->p.r);
-        break;
-    case CLI_OPT_SIGMA:
-        rc = cli_parse_double(cmd, "sigma", arg, 0, 1, 0, 1, "0 <= sigma < 1", &c->sigma);
-        break;
-    case CLI_OPT_SEED:
-        rc = cli_parse_u64(cmd, "seed", arg, &c->seed);
-        break;
-    case CLI_OPT_S0:
-        rc = cli_parse_double(cmd, "s0", arg, -1, 0, 0, 0, "-1 <= s0 <= 0", &c->s0);
-        break;
-    case CLI_OPT_V0:
-        rc = cli_parse_double(cmd, "v0", arg, -1e6, 1e6, 0, 0, "-1e6 <= v0 <= 1e6", &c->v0);
-        break;
-    case CLI_OPT_TAU0:
-        rc = cli_parse_double(cmd, "tau0", arg, -1e9, 1e9, 0, 0, "-1e9 <= tau0 <= 1e9", &c->tau0);
-        break;
-    default:
-        return 0;
+    for (int prec = 15; prec < 17; prec++) {
+        snprintf(buf, n, "%.*g", prec, x);
+        if (strtod(buf, 0) == x)
+            return buf;
     }
-    return rc ? 2 : 1;
-}
-
-int cli_unknown_option(const char *cmd, int argc, char **argv)
-{
-    /* optind has moved past the offending word */
-    const char *w = (optind - 1 >= 0 && optind - 1 < argc) ? argv[optind - 1] : "?";
-    if (optopt && optopt < 256)
-        return cli_bad(cmd, "unknown or incomplete option '-%c' (see rattle %s --help)", optopt, cmd);
-    return cli_bad(cmd, "unknown option or missing value: '%s' (see rattle %s --help)", w, cmd);
-}
-
-int cli_stray_argument(const char *cmd, const char *arg)
-{
-    return cli_bad(cmd, "unexpected argument '%s' (see rattle %s --help)", arg, cmd);
+    snprintf(buf, n, "%.17g", x);
+    return buf;
 }
 
 void cli_json_double(FILE *f, double x)
 {
+    char buf[40];
     if (isfinite(x))
-        fprintf(f, "%.17g", x);
+        fputs(cli_shortest(buf, sizeof buf, x), f);
     else
         fputs("null", f);
 }
@@ -178,7 +227,7 @@ void cli_json_string(FILE *f, const char *s)
         unsigned char ch = (unsigned char)*s;
         if (ch == '"' || ch == '\\')
             fprintf(f, "\\%c", ch);
-        else if (ch < 0x20)
+        else if (ch < 0x20 || ch == 0x7f)
             fprintf(f, "\\u%04x", ch);
         else
             fputc(ch, f);
@@ -206,11 +255,4 @@ void cli_json_params(FILE *f, const struct cli_common *c)
     fputs(",\"tau0\":", f);
     cli_json_double(f, c->tau0);
     fputc('}', f);
-}
-
-void cli_getopt_reset(void)
-{
-    optind = 1;
-    opterr = 0;
-    optopt = 0;
 }

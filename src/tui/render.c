@@ -12,6 +12,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "outfile.h"
 #include "tui.h"
 #include "tui_presets.h"
 #include "tui_view.h"
@@ -399,7 +400,14 @@ int ui_snapshot_files(const struct canvas *c, const char *dir, char *name, size_
     for (int i = 0; i < 3; i++) {
         char path[4200];
         snprintf(path, sizeof path, "%s.%s", base, ext[i]);
-        if (canvas_export_path(c, path, fmt[i]))
+        struct outfile o;
+        if (outfile_open(&o, path) != 0)
+            return -1;
+        if (canvas_export(c, o.f, fmt[i]) != 0) {
+            outfile_abort(&o);
+            return -1;
+        }
+        if (outfile_commit(&o) != 0)
             return -1;
     }
     const char *shown = base;

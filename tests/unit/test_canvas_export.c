@@ -211,78 +211,12 @@ TEST(canvas_export_svg)
     canvas_free(c);
 }
 
-static int count_entries(const char *dir)
+TEST(canvas_export_bad_format)
 {
-    DIR *d = opendir(dir);
-    if (!d)
-        return -1;
-    int n = 0;
-    struct dirent *e;
-    while ((e = readdir(d)))
-        if (strcmp(e->d_name, ".") && strcmp(e->d_name, ".."))
-            n++;
-    closedir(d);
-    return n;
-}
-
-TEST(canvas_export_path_atomic)
-{
-    char dir[] = "/tmp/rattle-canvas-XXXXXX";
-    CHECK(mkdtemp(dir) != NULL);
     struct canvas *c = sample(CANVAS_DEPTH_256);
-    char path[256];
-
-    /* Success: the file has the txt content, no temporary is left. */
-    snprintf(path, sizeof path, "%s/shot.txt", dir);
-    CHECK_INT(canvas_export_path(c, path, CANVAS_FMT_TXT), 0);
-    FILE *f = fopen(path, "r");
-    CHECK(f != NULL);
-    if (f) {
-        char buf[64] = "";
-        size_t n = fread(buf, 1, sizeof buf - 1, f);
-        buf[n] = 0;
-        fclose(f);
-        CHECK(strcmp(buf, "a&<>\n\xe2\xa0\x81" "B\n") == 0);
-    }
-    CHECK_INT(count_entries(dir), 1);
-    /* Overwrite in place. */
-    CHECK_INT(canvas_export_path(c, path, CANVAS_FMT_SVG), 0);
-    CHECK_INT(count_entries(dir), 1);
-
-    /* Missing directory: -1, ENOENT. */
-    snprintf(path, sizeof path, "%s/no/such/dir/x.txt", dir);
     errno = 0;
-    CHECK_INT(canvas_export_path(c, path, CANVAS_FMT_TXT), -1);
-    CHECK_INT(errno, ENOENT);
-    CHECK_INT(count_entries(dir), 1);
-
-    /* The rename fails (the target is a non-empty directory): the temp
-     * file, which did get written, must be removed. */
-    snprintf(path, sizeof path, "%s/sub", dir);
-    CHECK_INT(mkdir(path, 0700), 0);
-    char inner[300];
-    snprintf(inner, sizeof inner, "%s/keep", path);
-    f = fopen(inner, "w");
-    if (f)
-        fclose(f);
-    errno = 0;
-    CHECK_INT(canvas_export_path(c, path, CANVAS_FMT_ANSI), -1);
-    CHECK(errno != 0);
-    CHECK_INT(count_entries(dir), 2); /* shot.txt and sub only */
-    CHECK_INT(count_entries(path), 1);
-
-    /* Bad format or path. */
-    errno = 0;
-    CHECK_INT(canvas_export_path(c, path, (enum canvas_format)9), -1);
-    CHECK_INT(errno, EINVAL);
-    CHECK_INT(canvas_export_path(c, "", CANVAS_FMT_TXT), -1);
     CHECK_INT(canvas_export(c, stdout, (enum canvas_format)9), -1);
-
-    unlink(inner);
-    rmdir(path);
-    snprintf(path, sizeof path, "%s/shot.txt", dir);
-    unlink(path);
-    CHECK_INT(rmdir(dir), 0);
+    CHECK_INT(errno, EINVAL);
     canvas_free(c);
 }
 

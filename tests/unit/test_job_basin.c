@@ -10,6 +10,7 @@
 
 #include "attr.h"
 #include "basin.h"
+#include "../../src/cli/basin_files.h" /* the tile file: CLI-private */
 #include "testlib.h"
 
 /* ---- synthetic classifiers ------------------------------------------------ */

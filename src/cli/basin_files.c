@@ -1,6 +1,6 @@
-/* basin_io.c: basin maps to files (Netpbm images, CSV, tile files) and the
- * write-whole-or-not-at-all output files; formats in include/basin.h. */
-#include "basin.h"
+/* basin_files.c: basin maps to files (Netpbm images, CSV, JSON, tile
+ * files) and back; formats in basin_files.h. */
+#include "basin_files.h"
 
 #include <errno.h>
 #include <inttypes.h>
@@ -11,6 +11,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "cli.h"
 #include "xalloc.h"
 
 /* ---- colours ------------------------------------------------------------
@@ -159,222 +160,225 @@ static int read_line(FILE *f, char *buf, size_t n)
     return 0;
 }
 
-static int parse_double(const char *s, double *out)
-{
-    char *end;
-    errno = 0;
-    double x = strtod(s, &end);
-    if (end == s || *end || !isfinite(x))
-        return -1;
-    *out = x;
-    return 0;
-}
-
 static int tile_fail(char *err, size_t n, const char *what, int line)
 {
     snprintf(err, n, "%s (line %d)", what, line);
     return -1;
 }
 
-int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, size_t errlen)
+/* The command line's rule for a model parameter (cli_common_opts). */
+static int common_rule(const char *name, const char *s, double *out)
 {
-    char buf[512], key[32], a[160], b[160];
-    int line = 0;
-    memset(m, 0, sizeof *m);
+    for (const struct cli_opt *o = cli_common_opts; o->name; o++) {
+        if (strcmp(o->name, name))
+            continue;
+        double x;
+        if (cli_num_real(s, &x) != 0)
+            return -1;
+        int lo_ok = (o->flags & CLI_LO_OPEN) ? x > o->lo : x >= o->lo;
+        int hi_ok = (o->flags & CLI_HI_OPEN) ? x < o->hi : x <= o->hi;
+        if (!lo_ok || !hi_ok)
+            return -1;
+        *out = x;
+        return 0;
+    }
+    return -1;
+}
+
+static int int_rule(const char *s, long long lo, long long hi, int *out)
+{
+    long long x;
+    if (cli_num_count(s, lo, hi, &x) != 0)
+        return -1;
+    *out = (int)x;
+    return 0;
+}
+
+/* LO HI with |x| <= lim and LO < HI, as --v0 LO:HI / --tau0 LO:HI. */
+static int range_rule(const char *a, const char *b, double lim, double *lo, double *hi)
+{
+    if (cli_num_real(a, lo) != 0 || cli_num_real(b, hi) != 0)
+        return -1;
+    return fabs(*lo) <= lim && fabs(*hi) <= lim && *lo < *hi ? 0 : -1;
+}
+
+/* Labels as attr_find writes them: A, B, ... Z, then AA, AB ... */
+static int label_ok(const char *s, int index)
+{
+    char want[4];
+    if (index < 26)
+        snprintf(want, sizeof want, "%c", 'A' + index);
+    else
+        snprintf(want, sizeof want, "%c%c", 'A' + index / 26 - 1, 'A' + index % 26);
+    return strcmp(s, want) == 0;
+}
+
+/* Ids as basin_meta_from_set writes them: "q=.. m=.. v=.. phase=.. s=..",
+ * numbers only. */
+static int id_ok(const char *s)
+{
+    if (strncmp(s, "q=", 2) != 0)
+        return 0;
+    for (; *s; s++)
+        if (!strchr("0123456789qmvphasein=.+- ", *s))
+            return 0;
+    return 1;
+}
+
+/* One "CODE:IMPACTS" token ending at sep; advances *p. */
+static int cell_token(const char **p, int sep, int nattr, int8_t *code, int32_t *imp)
+{
+    const char *s = *p;
+    char tok[32];
+    const char *colon = strchr(s, ':');
+    if (!colon || (size_t)(colon - s) >= sizeof tok)
+        return -1;
+    memcpy(tok, s, (size_t)(colon - s));
+    tok[colon - s] = 0;
+    long long c, n;
+    if (cli_num_count(tok, ATTR_FAILED, nattr - 1, &c) != 0)
+        return -1;
+    const char *t = colon + 1;
+    const char *e = t;
+    while (*e >= '0' && *e <= '9')
+        e++;
+    if (e == t || (size_t)(e - t) >= sizeof tok || *e != sep)
+        return -1;
+    memcpy(tok, t, (size_t)(e - t));
+    tok[e - t] = 0;
+    if (cli_num_count(tok, 0, INT32_MAX, &n) != 0)
+        return -1;
+    *code = (int8_t)c;
+    *imp = (int32_t)n;
+    *p = e + 1;
+    return 0;
+}
+
+/* The header up to "cells" (tile_read below): 0, or -1 with err. */
+static int tile_header(FILE *f, struct basin_map *m, int *k, int *n, int *line, char *err,
+                       size_t errlen)
+{
+    char buf[512], key[32], a[160], b[160], extra[8];
     struct basin_spec *s = &m->spec;
     struct basin_meta *t = &m->meta;
-#define NEXT(want)                                                                         \
+    int nf = 0;
+#define NEXT(want, fields)                                                                 \
     do {                                                                                   \
-        line++;                                                                            \
+        ++*line;                                                                           \
         if (read_line(f, buf, sizeof buf) != 0)                                            \
-            return tile_fail(err, errlen, "truncated or overlong header", line);           \
+            return tile_fail(err, errlen, "truncated or overlong header", *line);          \
         a[0] = b[0] = 0;                                                                   \
-        if (sscanf(buf, "%31s %159s %159s", key, a, b) < 2 || strcmp(key, want) != 0)      \
-            return tile_fail(err, errlen, "expected '" want " ...'", line);                \
+        nf = sscanf(buf, "%31s %159s %159s %7s", key, a, b, extra);                        \
+        if (strcmp(key, want) != 0 || nf < 1)                                              \
+            return tile_fail(err, errlen, "expected '" want " ...'", *line);               \
+        if ((fields) >= 0 && nf != (fields) + 1)                                           \
+            return tile_fail(err, errlen, "wrong number of values after '" want "'", *line); \
     } while (0)
-#define DBL(str, dst)                                                                      \
-    do {                                                                                   \
-        if (parse_double(str, dst) != 0)                                                   \
-            return tile_fail(err, errlen, "bad number", line);                             \
-    } while (0)
-    line++;
+#define BAD(what) return tile_fail(err, errlen, what, *line)
+    ++*line;
     if (read_line(f, buf, sizeof buf) != 0 || strcmp(buf, TILE_MAGIC) != 0)
-        return tile_fail(err, errlen, "not a rattle basin tile (first line is not '" TILE_MAGIC "')", line);
-    NEXT("alpha"); DBL(a, &t->p.alpha);
-    NEXT("beta"); DBL(a, &t->p.beta);
-    NEXT("gamma"); DBL(a, &t->p.gamma);
-    NEXT("r"); DBL(a, &t->p.r);
-    double x;
-    NEXT("width"); DBL(a, &x); s->width = (int)x;
-    if (x != s->width) return tile_fail(err, errlen, "bad width", line);
-    NEXT("height"); DBL(a, &x); s->height = (int)x;
-    if (x != s->height) return tile_fail(err, errlen, "bad height", line);
-    NEXT("v0"); DBL(a, &s->v0_lo); DBL(b, &s->v0_hi);
-    NEXT("tau0"); DBL(a, &s->tau0_lo); DBL(b, &s->tau0_hi);
-    NEXT("s0"); DBL(a, &s->s0);
-    NEXT("max_impacts"); DBL(a, &x); s->max_impacts = (int)x;
-    if (x != s->max_impacts) return tile_fail(err, errlen, "bad max_impacts", line);
-    NEXT("attr_samples"); DBL(a, &x); t->attr_samples = (int)x;
-    NEXT("attr_seed");
-    {
-        char *end;
-        errno = 0;
-        t->attr_seed = strtoull(a, &end, 10);
-        if (*end || errno)
-            return tile_fail(err, errlen, "bad attr_seed", line);
-    }
-    const char *why;
+        BAD("not a rattle basin tile (first line is not '" TILE_MAGIC "')");
+    NEXT("alpha", 1);
+    if (common_rule("alpha", a, &t->p.alpha)) BAD("bad alpha (allowed as --alpha)");
+    NEXT("beta", 1);
+    if (common_rule("beta", a, &t->p.beta)) BAD("bad beta (allowed as --beta)");
+    NEXT("gamma", 1);
+    if (common_rule("gamma", a, &t->p.gamma)) BAD("bad gamma (allowed as --gamma)");
+    NEXT("r", 1);
+    if (common_rule("r", a, &t->p.r)) BAD("bad r (allowed as --r)");
+    const char *why = 0;
+    if (model_params_check(&t->p, &why) != 0)
+        BAD(why ? why : "bad parameters");
+    NEXT("width", 1);
+    if (int_rule(a, 1, BASIN_MAX_SIDE, &s->width)) BAD("bad width (allowed as --width)");
+    NEXT("height", 1);
+    if (int_rule(a, 1, BASIN_MAX_SIDE, &s->height)) BAD("bad height (allowed as --height)");
+    NEXT("v0", 2);
+    if (range_rule(a, b, 1e6, &s->v0_lo, &s->v0_hi)) BAD("bad v0 range (allowed as --v0)");
+    NEXT("tau0", 2);
+    if (range_rule(a, b, 1e9, &s->tau0_lo, &s->tau0_hi)) BAD("bad tau0 range (allowed as --tau0)");
+    NEXT("s0", 1);
+    if (common_rule("s0", a, &s->s0)) BAD("bad s0 (allowed as --s0)");
+    NEXT("max_impacts", 1);
+    if (int_rule(a, 1, BASIN_MAX_IMPACTS, &s->max_impacts))
+        BAD("bad max_impacts (allowed as --max-impacts)");
+    NEXT("attr_samples", 1);
+    if (int_rule(a, 1, BASIN_MAX_ATTR_SAMPLES, &t->attr_samples))
+        BAD("bad attr_samples (allowed as --attr-samples)");
+    NEXT("attr_seed", 1);
+    if (cli_num_u64(a, &t->attr_seed)) BAD("bad attr_seed (allowed as --seed)");
     if (basin_spec_check(s, &why) != 0)
-        return tile_fail(err, errlen, why, line);
-    NEXT("attractors"); DBL(a, &x);
-    if (x < 0 || x > ATTR_MAX || x != (int)x)
-        return tile_fail(err, errlen, "bad attractor count", line);
-    t->nattr = (int)x;
+        BAD(why);
+    NEXT("attractors", 1);
+    if (int_rule(a, 0, ATTR_MAX, &t->nattr)) BAD("bad attractor count");
     for (int q = 0; q < t->nattr; q++) {
-        NEXT("attractor");
-        /* a label longer than the field is cut (labels are "A", "chaotic"...) */
-        snprintf(t->attr_label[q], sizeof t->attr_label[0], "%.*s",
-                 (int)sizeof t->attr_label[0] - 1, a);
-        const char *id = strstr(buf + strlen("attractor "), " ");
-        snprintf(t->attr_id[q], sizeof t->attr_id[0], "%s", id ? id + 1 : "");
+        NEXT("attractor", -1);
+        if (nf < 3 || !label_ok(a, q))
+            BAD("bad attractor label (allowed: A, B, ... in order)");
+        snprintf(t->attr_label[q], sizeof t->attr_label[0], "%s", a);
+        const char *id = buf + strlen("attractor ") + strlen(a) + 1;
+        if (strlen(id) >= sizeof t->attr_id[0] || !id_ok(id))
+            BAD("bad attractor id");
+        snprintf(t->attr_id[q], sizeof t->attr_id[0], "%s", id);
     }
-    NEXT("tile"); DBL(a, &x); *k = (int)x;
-    DBL(b, &x); *n = (int)x;
+    NEXT("tile", 2);
+    if (int_rule(a, 1, s->height, k) || int_rule(b, 1, s->height, n) || *k > *n)
+        BAD("bad tile K N (allowed: 1 <= K <= N <= height)");
     int row0, rows;
     if (basin_tile_rows(s->height, *k, *n, &row0, &rows) != 0)
-        return tile_fail(err, errlen, "bad tile K N", line);
-    NEXT("rows"); DBL(a, &x); m->row0 = (int)x;
-    DBL(b, &x); m->rows = (int)x;
-    if (m->row0 != row0 || m->rows != rows)
-        return tile_fail(err, errlen, "rows do not match tile K of N", line);
-    NEXT("seconds"); DBL(a, &m->seconds);
-    line++;
+        BAD("bad tile K N");
+    NEXT("rows", 2);
+    if (int_rule(a, 0, s->height, &m->row0) || int_rule(b, 0, s->height, &m->rows) ||
+        m->row0 != row0 || m->rows != rows)
+        BAD("rows do not match tile K of N");
+    NEXT("seconds", 1);
+    if (cli_num_real(a, &m->seconds) || m->seconds < 0) BAD("bad seconds");
+    ++*line;
     if (read_line(f, buf, sizeof buf) != 0 || strcmp(buf, "cells") != 0)
-        return tile_fail(err, errlen, "expected 'cells'", line);
+        BAD("expected 'cells'");
 #undef NEXT
-#undef DBL
-    struct basin_spec spec = *s;
-    struct basin_meta meta = *t;
-    double secs = m->seconds;
-    basin_map_alloc(m, &spec, row0, rows);
-    m->meta = meta;
-    m->seconds = secs;
-    int W = spec.width;
-    for (int jr = 0; jr < rows; jr++) {
+#undef BAD
+    return 0;
+}
+
+int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, size_t errlen)
+{
+    int line = 0;
+    struct basin_map h;
+    memset(&h, 0, sizeof h);
+    memset(m, 0, sizeof *m);
+    if (tile_header(f, &h, k, n, &line, err, errlen) != 0)
+        return -1;
+    basin_map_alloc(m, &h.spec, h.row0, h.rows);
+    m->meta = h.meta;
+    m->seconds = h.seconds;
+    int W = h.spec.width;
+    char *buf = 0;
+    size_t cap = 0;
+    for (int jr = 0; jr < h.rows; jr++) {
         line++;
-        for (int i = 0; i < W; i++) {
-            int code;
-            long imp;
-            int sep = i + 1 < W ? ' ' : '\n';
-            if (fscanf(f, "%d:%ld", &code, &imp) != 2 || fgetc(f) != sep) {
-                basin_map_free(m);
-                return tile_fail(err, errlen, "bad or missing cell", line);
-            }
-            if (code < ATTR_FAILED || code >= t->nattr || imp < 0 || imp > INT32_MAX) {
-                basin_map_free(m);
-                return tile_fail(err, errlen, "cell value out of range", line);
-            }
+        ssize_t len = getline(&buf, &cap, f);
+        const char *p = buf;
+        int ok = len > 0 && buf[len - 1] == '\n' && (size_t)len == strlen(buf);
+        for (int i = 0; ok && i < W; i++) {
             size_t c = (size_t)jr * (size_t)W + (size_t)i;
-            m->code[c] = (int8_t)code;
-            m->impacts[c] = (int32_t)imp;
+            ok = cell_token(&p, i + 1 < W ? ' ' : '\n', h.meta.nattr, &m->code[c],
+                            &m->impacts[c]) == 0;
+        }
+        if (!ok || *p) {
+            free(buf);
+            basin_map_free(m);
+            return tile_fail(err, errlen, "bad or missing cell", line);
         }
     }
+    free(buf);
+    char tail[8];
     line++;
-    if (read_line(f, buf, sizeof buf) != 0 || strcmp(buf, "end") != 0 || fgetc(f) != EOF) {
+    if (read_line(f, tail, sizeof tail) != 0 || strcmp(tail, "end") != 0 || fgetc(f) != EOF) {
         basin_map_free(m);
         return tile_fail(err, errlen, "expected 'end' and the end of the file", line);
     }
     return 0;
-}
-
-/* ---- whole-or-nothing output files ------------------------------------------ */
-
-int basin_out_open(struct basin_out *o, const char *path)
-{
-    memset(o, 0, sizeof *o);
-    if (strcmp(path, "-") == 0) {
-        o->path = xstrdup(path);
-        o->f = stdout;
-        return 0;
-    }
-    const char *slash = strrchr(path, '/');
-    size_t dirlen = slash ? (size_t)(slash - path) + 1 : 0;
-    const char *base = slash ? slash + 1 : path;
-    struct stat st;
-    if (!*base || (stat(path, &st) == 0 && S_ISDIR(st.st_mode))) {
-        errno = EISDIR;
-        return -1;
-    }
-    size_t n = dirlen + strlen(base) + 16;
-    char *tmp = xmalloc(n);
-    snprintf(tmp, n, "%.*s.%s.tmp.XXXXXX", (int)dirlen, path, base);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(tmp);
-        errno = e;
-        return -1;
-    }
-    /* mkstemp makes the file 0600: give it the usual 0666 & ~umask */
-    mode_t um = umask(0);
-    umask(um);
-    if (fchmod(fd, 0666 & ~um) != 0) {
-        /* not fatal: the file stays private */
-    }
-    FILE *f = fdopen(fd, "w");
-    if (!f) {
-        int e = errno;
-        close(fd);
-        unlink(tmp);
-        free(tmp);
-        errno = e;
-        return -1;
-    }
-    o->path = xstrdup(path);
-    o->tmp = tmp;
-    o->f = f;
-    return 0;
-}
-
-int basin_out_commit(struct basin_out *o)
-{
-    int rc = 0;
-    if (!o->f)
-        return -1;
-    if (!o->tmp) { /* stdout */
-        rc = fflush(o->f) == 0 && !ferror(o->f) ? 0 : -1;
-        o->f = 0;
-        free(o->path);
-        o->path = 0;
-        return rc;
-    }
-    int bad = fflush(o->f) != 0 || ferror(o->f);
-    if (!bad && fsync(fileno(o->f)) != 0 && errno != EINVAL)
-        bad = 1;
-    int e = errno;
-    if (fclose(o->f) != 0)
-        bad = 1, e = errno;
-    o->f = 0;
-    if (!bad && rename(o->tmp, o->path) != 0)
-        bad = 1, e = errno;
-    if (bad)
-        unlink(o->tmp);
-    free(o->tmp);
-    free(o->path);
-    o->tmp = o->path = 0;
-    errno = e;
-    return bad ? -1 : 0;
-}
-
-void basin_out_abort(struct basin_out *o)
-{
-    if (o->f && o->tmp) {
-        fclose(o->f);
-        unlink(o->tmp);
-    }
-    free(o->tmp);
-    free(o->path);
-    memset(o, 0, sizeof *o);
 }
 
 /* ---- the outputs of a map ---------------------------------------------------- */
@@ -392,15 +396,6 @@ int basin_image_format(const char *path)
     return -1;
 }
 
-static void json_double(FILE *f, double x)
-{
-    if (isfinite(x))
-        fprintf(f, "%.17g", x);
-    else
-        fputs("null", f);
-}
-
-/* Labels are "A".."P" (attr.h), no escaping needed; quoted as they are. */
 int basin_write_json(FILE *f, const struct basin_map *m, int box)
 {
     const struct basin_spec *s = &m->spec;
@@ -412,54 +407,55 @@ int basin_write_json(FILE *f, const struct basin_map *m, int box)
         basin_entropy(m->code, s->width, s->height, box, &sb, &sbb);
     double n = c.cells ? (double)c.cells : 1;
     fputs("{\"params\":{\"alpha\":", f);
-    json_double(f, t->p.alpha);
+    cli_json_double(f, t->p.alpha);
     fputs(",\"beta\":", f);
-    json_double(f, t->p.beta);
+    cli_json_double(f, t->p.beta);
     fputs(",\"gamma\":", f);
-    json_double(f, t->p.gamma);
+    cli_json_double(f, t->p.gamma);
     fputs(",\"r\":", f);
-    json_double(f, t->p.r);
+    cli_json_double(f, t->p.r);
     fprintf(f, ",\"max_impacts\":%d,\"attr_samples\":%d,\"attr_seed\":%" PRIu64 "}", s->max_impacts,
             t->attr_samples, t->attr_seed);
     fprintf(f, ",\"grid\":{\"width\":%d,\"height\":%d,\"v0\":[", s->width, s->height);
-    json_double(f, s->v0_lo);
+    cli_json_double(f, s->v0_lo);
     fputc(',', f);
-    json_double(f, s->v0_hi);
+    cli_json_double(f, s->v0_hi);
     fputs("],\"tau0\":[", f);
-    json_double(f, s->tau0_lo);
+    cli_json_double(f, s->tau0_lo);
     fputc(',', f);
-    json_double(f, s->tau0_hi);
+    cli_json_double(f, s->tau0_hi);
     fputs("],\"s0\":", f);
-    json_double(f, s->s0);
+    cli_json_double(f, s->s0);
     fputs("},\"fractions\":{", f);
     for (int k = 0; k < t->nattr; k++) {
-        fprintf(f, "\"%s\":", t->attr_label[k]);
-        json_double(f, (double)c.attr[k] / n);
+        cli_json_string(f, t->attr_label[k]);
+        fputc(':', f);
+        cli_json_double(f, (double)c.attr[k] / n);
         fputc(',', f);
     }
     if (c.other) {
         fputs("\"other\":", f);
-        json_double(f, (double)c.other / n);
+        cli_json_double(f, (double)c.other / n);
         fputc(',', f);
     }
     if (c.chaotic) {
         fputs("\"chaotic\":", f);
-        json_double(f, (double)c.chaotic / n);
+        cli_json_double(f, (double)c.chaotic / n);
         fputc(',', f);
     }
     if (c.failed) {
         fputs("\"failed\":", f);
-        json_double(f, (double)c.failed / n);
+        cli_json_double(f, (double)c.failed / n);
         fputc(',', f);
     }
     fputs("\"unresolved\":", f);
-    json_double(f, (double)(c.unresolved + c.pending) / n);
+    cli_json_double(f, (double)(c.unresolved + c.pending) / n);
     fputs("},\"entropy\":{\"basin\":", f);
-    json_double(f, sb);
+    cli_json_double(f, sb);
     fputs(",\"boundary\":", f);
-    json_double(f, sbb);
+    cli_json_double(f, sbb);
     fprintf(f, "},\"impacts\":%" PRIu64 ",\"seconds\":", c.impacts);
-    json_double(f, m->seconds);
+    cli_json_double(f, m->seconds);
     fputs("}\n", f);
     return ferror(f) ? -1 : 0;
 }
@@ -468,13 +464,13 @@ int basin_outputs_open(struct basin_outputs *o, char *err, size_t errlen)
 {
     memset(&o->img_o, 0, sizeof o->img_o);
     memset(&o->csv_o, 0, sizeof o->csv_o);
-    if (o->image && basin_out_open(&o->img_o, o->image) != 0) {
-        snprintf(err, errlen, "cannot write '%s': %s", o->image, strerror(errno));
+    if (o->image && outfile_open(&o->img_o, o->image) != 0) {
+        snprintf(err, errlen, "--out '%s': cannot write: %s", o->image, strerror(errno));
         return -1;
     }
-    if (o->csv && basin_out_open(&o->csv_o, o->csv) != 0) {
-        snprintf(err, errlen, "cannot write '%s': %s", o->csv, strerror(errno));
-        basin_out_abort(&o->img_o);
+    if (o->csv && outfile_open(&o->csv_o, o->csv) != 0) {
+        snprintf(err, errlen, "--csv '%s': cannot write: %s", o->csv, strerror(errno));
+        outfile_abort(&o->img_o);
         return -1;
     }
     return 0;
@@ -482,8 +478,8 @@ int basin_outputs_open(struct basin_outputs *o, char *err, size_t errlen)
 
 void basin_outputs_abort(struct basin_outputs *o)
 {
-    basin_out_abort(&o->img_o);
-    basin_out_abort(&o->csv_o);
+    outfile_abort(&o->img_o);
+    outfile_abort(&o->csv_o);
 }
 
 int basin_outputs_write(struct basin_outputs *o, const struct basin_map *m, int box,
@@ -500,12 +496,16 @@ int basin_outputs_write(struct basin_outputs *o, const struct basin_map *m, int 
         failed = o->csv;
     /* commit the files first, the JSON on stdout last (all or nothing as
      * far as the files go) */
-    if (!failed && o->image && basin_out_commit(&o->img_o) != 0)
+    if (!failed && o->image && outfile_commit(&o->img_o) != 0)
         failed = o->image;
-    if (!failed && o->csv && basin_out_commit(&o->csv_o) != 0) {
+    if (!failed && o->csv && outfile_commit(&o->csv_o) != 0) {
         failed = o->csv;
-        if (o->image && strcmp(o->image, "-") != 0)
-            unlink(o->image); /* the pair is written whole or not at all */
+        /* the pair is written whole or not at all: a regular image file
+         * just renamed into place goes again */
+        struct stat st;
+        if (o->image && strcmp(o->image, "-") != 0 && stat(o->image, &st) == 0 &&
+            S_ISREG(st.st_mode))
+            unlink(o->image);
     }
     if (failed) {
         snprintf(err, errlen, "cannot write '%s': %s", failed, strerror(errno));
@@ -513,6 +513,7 @@ int basin_outputs_write(struct basin_outputs *o, const struct basin_map *m, int 
         return -1;
     }
     if (o->json && (basin_write_json(stdout, m, box) != 0 || fflush(stdout) != 0)) {
+        clearerr(stdout);
         snprintf(err, errlen, "cannot write the summary to stdout: %s", strerror(errno));
         return -1;
     }
