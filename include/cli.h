@@ -26,6 +26,7 @@
  *     const struct cli_command cli_cmd_orbit = {
  *         .name = "orbit", .summary = "one trajectory, CSV per impact",
  *         .synopsis = "[options]", .description = "...", .opts = opts,
+ *         .size = sizeof(struct orbit_args),
  *         .common = CLI_COMMON_ALL, .common_off = offsetof(struct orbit_args, c),
  *         .main = cli_orbit_main,
  *     };
@@ -141,6 +142,7 @@ struct cli_command {
     const char *synopsis;    /* after "rattle NAME ": "[--json] [options]" */
     const char *description; /* paragraphs, lines <= 78 columns, '\n' separated */
     const struct cli_opt *opts; /* own options, {0}-terminated (may be NULL) */
+    size_t size;             /* sizeof the argument struct (cli_parse zeroes it first) */
     unsigned common;         /* CLI_C_* bits */
     size_t common_off;       /* offset of struct cli_common in the argument struct */
     int operands_max;        /* positional arguments allowed (0: none, -1: any) */
@@ -168,7 +170,8 @@ struct cli_parsed {
 #define CLI_CONTINUE (-1)
 
 /* Parses argv (argv[0] = the command name) into the argument struct args:
- * first every default (and environment variable) of the table, then argv.
+ * it is zeroed (cmd->size bytes), then gets every default (and environment
+ * variable) of the table, then argv.
  * Returns CLI_CONTINUE when the command should run, 0 after printing --help
  * (checked write), 2 after printing a one-line message for bad input.
  * After the options: output paths (CLI_OUTPUT) are checked to be writable

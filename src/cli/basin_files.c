@@ -4,6 +4,7 @@
 
 #include <errno.h>
 #include <inttypes.h>
+#include <limits.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -237,7 +238,7 @@ static int cell_token(const char **p, int sep, int nattr, int8_t *code, int32_t 
     tok[colon - s] = 0;
     long long c, n;
     if (cli_num_count(tok, ATTR_FAILED, nattr - 1, &c) != 0)
-        return -1;
+        return cli_num_count(tok, LLONG_MIN, LLONG_MAX, &c) == 0 ? -2 : -1;
     const char *t = colon + 1;
     const char *e = t;
     while (*e >= '0' && *e <= '9')
@@ -247,7 +248,7 @@ static int cell_token(const char **p, int sep, int nattr, int8_t *code, int32_t 
     memcpy(tok, t, (size_t)(e - t));
     tok[e - t] = 0;
     if (cli_num_count(tok, 0, INT32_MAX, &n) != 0)
-        return -1;
+        return -2;
     *code = (int8_t)c;
     *imp = (int32_t)n;
     *p = e + 1;
@@ -359,16 +360,21 @@ int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, siz
         line++;
         ssize_t len = getline(&buf, &cap, f);
         const char *p = buf;
-        int ok = len > 0 && buf[len - 1] == '\n' && (size_t)len == strlen(buf);
+        int ok = len > 0 && buf[len - 1] == '\n' && (size_t)len == strlen(buf), rc = 0;
         for (int i = 0; ok && i < W; i++) {
             size_t c = (size_t)jr * (size_t)W + (size_t)i;
-            ok = cell_token(&p, i + 1 < W ? ' ' : '\n', h.meta.nattr, &m->code[c],
-                            &m->impacts[c]) == 0;
+            rc = cell_token(&p, i + 1 < W ? ' ' : '\n', h.meta.nattr, &m->code[c],
+                            &m->impacts[c]);
+            ok = rc == 0;
         }
         if (!ok || *p) {
             free(buf);
             basin_map_free(m);
-            return tile_fail(err, errlen, "bad or missing cell", line);
+            return tile_fail(err, errlen,
+                             rc == -2 ? "cell value out of range (allowed: codes -4 .. "
+                                        "attractors-1, impacts 0 .. 2147483647)"
+                                      : "bad or missing cell",
+                             line);
         }
     }
     free(buf);

@@ -90,6 +90,7 @@ const struct cli_command cli_cmd_attractors = {
     .opts = opts,
     .common = CLI_COMMON_MODEL | CLI_C_SEED | CLI_C_S0,
     .common_off = offsetof(struct attractors_args, c),
+    .size = sizeof(struct attractors_args),
     .notes = "--s0 is the section, --seed seeds the sampled initial conditions; --v0 and\n"
              "--tau0 do not apply (the initial conditions are sampled).\n",
     .exit_status = "0 ok; 2 bad input; 128+N signal N.",

@@ -92,6 +92,7 @@ const struct cli_command cli_cmd_basin = {
     .opts = opts,
     .common = CLI_COMMON_MODEL | CLI_C_SIGMA | CLI_C_SEED | CLI_C_S0,
     .common_off = offsetof(struct basin_args, c),
+    .size = sizeof(struct basin_args),
     .notes = "--sigma must be 0 (basins are noiseless); --s0 is the section.\n",
     .examples = "  rattle basin --width 300 --height 300 --out basin.ppm --json\n"
                 "  rattle basin --tile 2/16 --out tile-2.txt --quiet\n",

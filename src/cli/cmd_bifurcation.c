@@ -77,6 +77,7 @@ const struct cli_command cli_cmd_bifurcation = {
     .opts = opts,
     .common = CLI_COMMON_ALL & ~CLI_C_ALPHA,
     .common_off = offsetof(struct bifurcation_args, c),
+    .size = sizeof(struct bifurcation_args),
     .notes = "(--alpha is not used here: the range is --alpha-min .. --alpha-max.)\n",
     .exit_status = "0 ok (columns whose orbit ended early, stuck on a wall or at the\n"
                    "finder's work bound, keep the points computed and are named on stderr);\n"

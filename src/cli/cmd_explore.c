@@ -78,6 +78,7 @@ const struct cli_command cli_cmd_explore = {
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct explore_args, c),
+    .size = sizeof(struct explore_args),
     .exit_status = "0 ok; 1 the terminal could not be set up; 2 bad input; 128+N signal N.",
     .main = cli_explore_main,
 };

@@ -62,6 +62,7 @@ const struct cli_command cli_cmd_flow = {
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct flow_args, c),
+    .size = sizeof(struct flow_args),
     .exit_status = "0 ok; 1 the orbit ended early (what was computed is kept); 2 bad input;\n"
                    "128+N signal N.",
     .examples = "  rattle flow --alpha 1.985 --transient 2000 --impacts 5 --per-period 400\n"

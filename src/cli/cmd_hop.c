@@ -76,6 +76,7 @@ const struct cli_command cli_cmd_hop = {
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct hop_args, c),
+    .size = sizeof(struct hop_args),
     .notes =
         "A stay on X: K consecutive impacts within T of X's cycle; it ends after K\n"
         "impacts away.  A hop: a stay on an attractor other than the previous stay's.\n"

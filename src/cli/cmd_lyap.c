@@ -64,6 +64,7 @@ const struct cli_command cli_cmd_lyap = {
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct lyap_args, c),
+    .size = sizeof(struct lyap_args),
     .exit_status = "0 ok; 1 the orbit ended early, or no step could be counted; 2 bad input;\n"
                    "128+N signal N.",
     .examples = "  rattle lyap --alpha 1.95 --json                 (chaotic: lambda1 > 0)\n"

@@ -18,6 +18,7 @@ const struct cli_command cli_cmd_manpage = {
     .synopsis = "",
     .description = "Writes the manual page rattle(1) (roff) to stdout, generated from the\n"
                    "same tables as every --help.  View it with: rattle manpage | man -l -\n",
+    .size = sizeof(int),
     .exit_status = "0 ok; 1 stdout could not be written; 2 bad input.",
     .main = cli_manpage_main,
     .hidden = 1,
@@ -35,6 +36,7 @@ const struct cli_command cli_cmd_completion = {
                    "same tables as every --help.  bash: source it, or install it as\n"
                    "/usr/share/bash-completion/completions/rattle; zsh: install it as _rattle\n"
                    "in a directory of $fpath.\n",
+    .size = sizeof(struct completion_args),
     .operands_max = 1,
     .operands = "SHELL",
     .exit_status = "0 ok; 1 stdout could not be written; 2 bad input.",

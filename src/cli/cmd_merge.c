@@ -43,6 +43,7 @@ const struct cli_command cli_cmd_merge = {
         "the parameters and the attractors, and cover the grid exactly once.  Every\n"
         "value of a tile is checked with the rules of the command line that wrote it.\n",
     .opts = opts,
+    .size = sizeof(struct merge_args),
     .operands_max = -1,
     .operands = "TILE...",
     .examples = "  rattle merge tile-*.txt --out basin.ppm --csv basin.csv --json > basin.json\n",

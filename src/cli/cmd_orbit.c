@@ -53,6 +53,7 @@ const struct cli_command cli_cmd_orbit = {
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct orbit_args, c),
+    .size = sizeof(struct orbit_args),
     .exit_status = "0 ok; 1 the orbit ended early (stuck forever, or the finder's work\n"
                    "bound was hit): the rows computed are kept; 2 bad input; 128+N signal N.",
     .examples = "  rattle orbit --alpha 1.985 --sigma 0.02 --seed 7 --transient 1000 --impacts 500\n",

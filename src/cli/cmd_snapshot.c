@@ -82,6 +82,7 @@ const struct cli_command cli_cmd_snapshot = {
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct snapshot_args, c),
+    .size = sizeof(struct snapshot_args),
     .operands_max = 1,
     .operands = "VIEW",
     .examples = "  rattle snapshot dashboard --size 160x48 --sigma 0.01 --out shot.svg\n"

@@ -73,6 +73,7 @@ const struct cli_command cli_cmd_uncertainty = {
     .opts = opts,
     .common = CLI_COMMON_MODEL | CLI_C_SIGMA | CLI_C_SEED | CLI_C_S0,
     .common_off = offsetof(struct unc_args, c),
+    .size = sizeof(struct unc_args),
     .notes = "--sigma must be 0; --seed seeds the samples, the bootstrap and the attractor\n"
              "search; --s0 is the section.\n",
     .examples = "  rattle uncertainty --samples 2000 --json\n",

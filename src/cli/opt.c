@@ -266,6 +266,8 @@ int cli_parse(const struct cli_command *cmd, int argc, char **argv, void *args,
     char *base = args;
     int nown = count_opts(cmd->opts);
     memset(pr, 0, sizeof *pr);
+    if (cmd->size)
+        memset(args, 0, cmd->size);
     if (nown > CLI_MAX_OPTS)
         return cli_bad(cmd->name, "too many options in the table");
     if (cmd->common)

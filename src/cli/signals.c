@@ -52,7 +52,9 @@ void cli_sig_catch(void (*cancel)(void *ctx), void *ctx)
     g_cancel = cancel;
     for (int i = 0; i < N_STOP; i++) {
         sigaction(stop_signals[i], 0, &old_actions[i]);
-        if (old_actions[i].sa_handler != SIG_IGN) /* nohup's SIGHUP stays ignored */
+        /* nohup's SIGHUP stays ignored; INT and QUIT are caught even when a
+         * shell started us in the background with them ignored, as before */
+        if (!(stop_signals[i] == SIGHUP && old_actions[i].sa_handler == SIG_IGN))
             sigaction(stop_signals[i], &sa, 0);
     }
     sigset_t s;

@@ -119,8 +119,8 @@ for B in "$RATTLE" "$ASAN_RATTLE"; do
     bad "$B" "--tile 1/30 rows" basin --height 20 --tile 1/30 --out "$O/x.tile"
     bad "$B" "--tile --out" basin --tile 1/2
     bad "$B" "unknown image format" basin --width 4 --height 4 --out "$O/x.png"
-    bad "$B" "cannot write /nonexistent" basin --width 4 --height 4 --out /nonexistent/dir/x.pgm
-    bad "$B" "cannot write" basin --width 4 --height 4 --csv /nonexistent/x.csv
+    bad "$B" "--out /nonexistent no such directory" basin --width 4 --height 4 --out /nonexistent/dir/x.pgm
+    bad "$B" "--csv /nonexistent no such directory" basin --width 4 --height 4 --csv /nonexistent/x.csv
     bad "$B" "--box 9 larger" basin --width 8 --height 8 --box 9 --json
     bad "$B" "--threads -1" basin --threads -1 --json
     bad "$B" "--sigma" basin --sigma 0.01 --json

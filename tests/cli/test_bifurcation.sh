@@ -66,7 +66,7 @@ bad "--columns 0" --columns 0
 bad "--columns abc" --columns abc
 bad "--points 0" --points 0
 bad "--transient -1" --transient -1
-bad "--threads 0" --threads 0
+bad "--threads 257" --threads 257
 bad "--alpha-max below --alpha-min" --alpha-min 2 --alpha-max 1.9
 bad "--alpha-min -1" --alpha-min -1
 bad "--alpha (not used here)" --alpha 2

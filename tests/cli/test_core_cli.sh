@@ -275,8 +275,9 @@ check "lyap --series: header and 20 rows n = 250, 500, ..., 5000" \
 tail -n 1 "$T/out" | cut -d, -f2,3 >"$T/series_last"
 "$R" lyap --alpha 1.95 --json --impacts 5000 --transient 500 >"$T/sj"
 set -- $(jlyap "$T/sj")
-check "lyap --series: last row = the --json exponents, digit for digit" \
-    sh -c '[ "$(cat "$1")" = "$2,$3" ]' sh "$T/series_last" "$1" "$2"
+# the CSV has %.17g, the JSON the shortest text of the same double: equal as doubles
+check "lyap --series: last row = the --json exponents, the same doubles" \
+    awk -F, -v a="$1" -v b="$2" '{ exit !($1 == a + 0 && $2 == b + 0) }' "$T/series_last"
 run "$R" lyap --impacts 5000
 check "lyap (text): lambda1, lambda2, sum, identity, mean_flight, sticking" \
     sh -c '[ '"$ST"' -eq 0 ] && for k in lambda1 lambda2 sum identity mean_flight sticking; do

@@ -74,7 +74,7 @@ bad "junk.tile not a rattle basin tile" merge "$T/junk.tile" --out "$O/x.pgm"
 bad "cannot read" merge "$T/nope.tile" --out "$O/x.pgm"
 bad "no tile files" merge --out "$O/x.pgm"
 bad "unknown image format" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --out "$O/x.gif"
-bad "cannot write" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --out /nonexistent/x.pgm
+bad "--out /nonexistent no such directory" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --out /nonexistent/x.pgm
 bad "--box" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --box 0
 bad "unknown option" merge "$T/t1.tile" --frobnicate
 finish

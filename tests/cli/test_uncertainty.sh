@@ -35,8 +35,8 @@ U="--samples 40 --eps-count 4 --eps-min 1e-8 --eps-max 1e-2 --bootstrap 20 --qui
 $RATTLE uncertainty $U --json --threads 1 >"$TMPD/j1" 2>"$TMPD/e1"
 check "uncertainty --json exits 0" [ $? -eq 0 ]
 check "--quiet: nothing on stderr" [ ! -s "$TMPD/e1" ]
-check "JSON has exactly the issue's keys" \
-    grep -Eq '^\{"exponent":[-0-9.e]+,"stderr":[-0-9.e]+,"bootstrap_err":[-0-9.e]+,"eps":\[1e-08,[-0-9.e,]+,0\.01\],"fraction":\[[-0-9.e,]+\],"samples":40\}$' "$TMPD/j1"
+check "JSON has exactly the documented keys (a params block first)" \
+    grep -Eq '^\{"params":\{"alpha":1\.985,"beta":0\.1,"gamma":0\.1,"r":0\.95,"seed":1,"s0":-0\.5,"v0":\[-3,3\],"tau0":\[0,6\.283185307179586\],"max_impacts":20000,"attr_samples":400,"bootstrap":20\},"exponent":[-0-9.e]+,"stderr":[-0-9.e]+,"bootstrap_err":[-0-9.e]+,"eps":\[1e-08,[-0-9.e,]+,0\.01\],"fraction":\[[-0-9.e,]+\],"samples":40\}$' "$TMPD/j1"
 $RATTLE uncertainty $U --json --threads 2 >"$TMPD/j2"
 check "1 thread and 2 threads: identical JSON" cmp -s "$TMPD/j1" "$TMPD/j2"
 if command -v python3 >/dev/null 2>&1; then
@@ -76,7 +76,7 @@ bad "--v0 2:1" uncertainty --v0 2:1
 bad "--tau0 1:1" uncertainty --tau0 1:1
 bad "--threads 999" uncertainty --threads 999
 bad "--sigma" uncertainty --sigma 0.1
-bad "cannot write" uncertainty --csv /nonexistent/u.csv
+bad "--csv /nonexistent no such directory" uncertainty --csv /nonexistent/u.csv
 bad "stdout" uncertainty --json --csv -
 bad "unknown option" uncertainty --nope
 bad "unexpected argument" uncertainty extra
