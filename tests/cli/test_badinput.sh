@@ -37,10 +37,14 @@ bad() {
         set -- "$@" "$a"
         i=$((i + 1))
     done
+    # the explorer rows under a timeout, in case one reached the terminal
     if [ -n "$envset" ]; then
         env "$envset" timeout 20 "$BIN" "$@" >"$TMPD/out" 2>"$TMPD/err" </dev/null
     else
-        timeout 20 "$BIN" "$@" >"$TMPD/out" 2>"$TMPD/err" </dev/null
+        case $1 in
+        explore | -*) timeout 20 "$BIN" "$@" >"$TMPD/out" 2>"$TMPD/err" </dev/null ;;
+        *) "$BIN" "$@" >"$TMPD/out" 2>"$TMPD/err" </dev/null ;;
+        esac
     fi
     st=$?
     why=""
