@@ -37,7 +37,7 @@ TSAN_DIR := build/tsan
 
 objs = $(patsubst %.c,$(1)/%.o,$(2))
 
-.PHONY: all run test bench screenshots readme clean deps unit asan tsan
+.PHONY: all run test bench screenshots readme clean deps unit asan tsan fuzz-libfuzzer
 all: ./rattle
 
 # --- prerequisites: fail early with a message a person can act on ---------
@@ -72,7 +72,7 @@ build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
 	$(Q)$(CC) $(CFLAGS_ALL) $^ -o $@ $(LDLIBS_ALL)
 
 # --- ASan + UBSan ----------------------------------------------------------
-ASAN_FLAGS := -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer
+ASAN_FLAGS := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC asan $<")
@@ -83,6 +83,17 @@ $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
 $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+
+# --- fuzz targets (tests/fuzz): the tile parser and the ':' prompt ----------
+# $(ASAN_DIR)/fuzz_NAME: a bounded random-mutation driver, run by the CLI
+# tests; make fuzz-libfuzzer: the same targets under clang's libFuzzer.
+FUZZ_NAMES := tile prompt
+$(ASAN_DIR)/fuzz_%: $(ASAN_DIR)/tests/fuzz/fuzz_%.o $(ASAN_DIR)/tests/fuzz/driver.o $(call objs,$(ASAN_DIR),$(LIB_SRC))
+	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $^ -o $@ $(LDLIBS_ALL)
+fuzz-libfuzzer: $(foreach n,$(FUZZ_NAMES),build/libfuzzer/fuzz_$(n))
+build/libfuzzer/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC)
+	@mkdir -p $(dir $@)
+	$(Q)clang $(STD) -O1 -g $(DEFS) -Iinclude $(CURSES_CFLAGS) -fsanitize=fuzzer,address,undefined,float-cast-overflow $^ -o $@ $(LDLIBS_ALL)
 
 # --- TSan (threads: engine, jobs) --------------------------------------------
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
@@ -98,7 +109,8 @@ $(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(LIB_SRC) $(TEST_SRC))
 run: ./rattle
 	./rattle
 
-test: ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle $(TSAN_DIR)/test_unit
+test: ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle $(TSAN_DIR)/test_unit \
+      $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/fuzz_$(n))
 	@sh tests/run.sh
 
 bench: ./rattle build/bench

@@ -316,8 +316,12 @@ static int tile_header(FILE *f, struct basin_map *m, int *k, int *n, int *line, 
         NEXT("attractor", -1);
         if (nf < 3 || !label_ok(a, q))
             BAD("bad attractor label (allowed: A, B, ... in order)");
-        snprintf(t->attr_label[q], sizeof t->attr_label[0], "%s", a);
-        const char *id = buf + strlen("attractor ") + strlen(a) + 1;
+        size_t ll = strlen(a), kl = strlen("attractor ");
+        if (strncmp(buf + kl, a, ll) != 0 || buf[kl + ll] != ' ')
+            BAD("bad attractor line (allowed: 'attractor LABEL ID', single spaces)");
+        snprintf(t->attr_label[q], sizeof t->attr_label[0], "%.*s",
+                 (int)sizeof t->attr_label[0] - 1, a);
+        const char *id = buf + kl + ll + 1;
         if (strlen(id) >= sizeof t->attr_id[0] || !id_ok(id))
             BAD("bad attractor id");
         snprintf(t->attr_id[q], sizeof t->attr_id[0], "%s", id);
@@ -342,6 +346,8 @@ static int tile_header(FILE *f, struct basin_map *m, int *k, int *n, int *line, 
     return 0;
 }
 
+/* The cells are read into arrays grown as rows arrive, so a header that
+ * claims a huge grid costs memory only for the rows the file really has. */
 int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, size_t errlen)
 {
     int line = 0;
@@ -350,40 +356,48 @@ int basin_tile_read(FILE *f, struct basin_map *m, int *k, int *n, char *err, siz
     memset(m, 0, sizeof *m);
     if (tile_header(f, &h, k, n, &line, err, errlen) != 0)
         return -1;
-    basin_map_alloc(m, &h.spec, h.row0, h.rows);
-    m->meta = h.meta;
-    m->seconds = h.seconds;
-    int W = h.spec.width;
+    size_t W = (size_t)h.spec.width;
+    int cap = 0;
+    int8_t *code = 0;
+    int32_t *imp = 0;
     char *buf = 0;
-    size_t cap = 0;
-    for (int jr = 0; jr < h.rows; jr++) {
+    size_t bufcap = 0;
+    const char *why = 0;
+    for (int jr = 0; jr < h.rows && !why; jr++) {
         line++;
-        ssize_t len = getline(&buf, &cap, f);
+        if (jr == cap) {
+            cap = cap ? (cap > h.rows / 2 ? h.rows : 2 * cap) : (h.rows < 16 ? h.rows : 16);
+            code = xrealloc(code, (size_t)cap * W);
+            imp = xrealloc(imp, (size_t)cap * W * sizeof *imp);
+        }
+        ssize_t len = getline(&buf, &bufcap, f);
         const char *p = buf;
         int ok = len > 0 && buf[len - 1] == '\n' && (size_t)len == strlen(buf), rc = 0;
-        for (int i = 0; ok && i < W; i++) {
-            size_t c = (size_t)jr * (size_t)W + (size_t)i;
-            rc = cell_token(&p, i + 1 < W ? ' ' : '\n', h.meta.nattr, &m->code[c],
-                            &m->impacts[c]);
+        for (size_t i = 0; ok && i < W; i++) {
+            size_t c = (size_t)jr * W + i;
+            rc = cell_token(&p, i + 1 < W ? ' ' : '\n', h.meta.nattr, &code[c], &imp[c]);
             ok = rc == 0;
         }
-        if (!ok || *p) {
-            free(buf);
-            basin_map_free(m);
-            return tile_fail(err, errlen,
-                             rc == -2 ? "cell value out of range (allowed: codes -4 .. "
-                                        "attractors-1, impacts 0 .. 2147483647)"
-                                      : "bad or missing cell",
-                             line);
-        }
+        if (!ok || *p)
+            why = rc == -2 ? "cell value out of range (allowed: codes -4 .. attractors-1, "
+                             "impacts 0 .. 2147483647)"
+                           : "bad or missing cell";
     }
     free(buf);
     char tail[8];
-    line++;
-    if (read_line(f, tail, sizeof tail) != 0 || strcmp(tail, "end") != 0 || fgetc(f) != EOF) {
-        basin_map_free(m);
-        return tile_fail(err, errlen, "expected 'end' and the end of the file", line);
+    if (!why) {
+        line++;
+        if (read_line(f, tail, sizeof tail) != 0 || strcmp(tail, "end") != 0 || fgetc(f) != EOF)
+            why = "expected 'end' and the end of the file";
     }
+    if (why) {
+        free(code);
+        free(imp);
+        return tile_fail(err, errlen, why, line);
+    }
+    *m = h;
+    m->code = code ? code : xmalloc(1);
+    m->impacts = imp ? imp : xmalloc(sizeof *imp);
     return 0;
 }
 
