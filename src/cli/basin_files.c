@@ -255,6 +255,18 @@ static int cell_token(const char **p, int sep, int nattr, int8_t *code, int32_t 
     return 0;
 }
 
+/* 1 if line is exactly "key a" or "key a b" with single spaces (as written). */
+static int single_spaced(const char *line, const char *key, const char *a, const char *b)
+{
+    size_t kl = strlen(key), al = strlen(a);
+    if (strncmp(line, key, kl) || line[kl] != ' ' || strncmp(line + kl + 1, a, al))
+        return 0;
+    const char *rest = line + kl + 1 + al;
+    if (!b)
+        return *rest == 0;
+    return rest[0] == ' ' && !strcmp(rest + 1, b);
+}
+
 /* The header up to "cells" (tile_read below): 0, or -1 with err. */
 static int tile_header(FILE *f, struct basin_map *m, int *k, int *n, int *line, char *err,
                        size_t errlen)
@@ -274,6 +286,9 @@ static int tile_header(FILE *f, struct basin_map *m, int *k, int *n, int *line, 
             return tile_fail(err, errlen, "expected '" want " ...'", *line);               \
         if ((fields) >= 0 && nf != (fields) + 1)                                           \
             return tile_fail(err, errlen, "wrong number of values after '" want "'", *line); \
+        if ((fields) >= 0 && !single_spaced(buf, key, a, (fields) > 1 ? b : 0))            \
+            return tile_fail(err, errlen, "blanks other than one space after '" want "'",    \
+                             *line);                                                       \
     } while (0)
 #define BAD(what) return tile_fail(err, errlen, what, *line)
     ++*line;

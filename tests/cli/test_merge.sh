@@ -77,4 +77,48 @@ bad "unknown image format" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --out "$
 bad "--out /nonexistent no such directory" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --out /nonexistent/x.pgm
 bad "--box" merge "$T/t1.tile" "$T/t2.tile" "$T/t3.tile" --box 0
 bad "unknown option" merge "$T/t1.tile" --frobnicate
+
+# --- hostile tiles: every value is checked with the command line's rules ------------
+# each is tile 2/3 with one line changed; merged with the good 1/3 and 3/3 it
+# must be refused (status 2, one line naming the tile, no file written)
+ESC=$(printf '\033')
+BEL=$(printf '\007')
+hostile() { # hostile NAME NEEDLES SED-EXPRESSION
+    sed "$3" "$T/t2.tile" >"$T/h-$1.tile"
+    bad "h-$1.tile not a valid tile $2" merge "$T/t1.tile" "$T/h-$1.tile" "$T/t3.tile" --out "$O/x.pgm" --csv "$O/x.csv" --json
+}
+hostile json-label label 's/^attractor A /attractor A","x":{"y /'
+hostile csv-label label 's/^attractor A /attractor A,evil /'
+hostile esc-label label "s/^attractor A /attractor A$ESC[31m /"
+hostile bel-label label "s/^attractor A /attractor A$BEL /"
+hostile dup-label label 's/^attractor B /attractor A /'
+hostile id-quote id 's/^\(attractor A q=[^ ]*\) /\1"x /'
+hostile id-esc id "s/^\(attractor A q=[^ ]*\) /\1$ESC /"
+hostile code-2p32 "cell out of range" 's/^0:/4294967296:/'
+hostile code-nattr "cell out of range" 's/^0:/2:/'
+hostile code-minus5 "cell out of range" 's/^0:/-5:/'
+hostile impacts-2p31 "cell out of range" 's/^\([0-9-]*\):[0-9]*/\1:2147483648/'
+hostile impacts-neg "cell" 's/^\([0-9-]*\):[0-9]*/\1:-1/'
+hostile cell-blank "cell" 's/^\([0-9-]*\):/ \1:/'
+hostile seed-neg attr_seed 's/^attr_seed .*/attr_seed -1/'
+hostile seed-2p64 attr_seed 's/^attr_seed .*/attr_seed 18446744073709551616/'
+hostile samples-huge attr_samples 's/^attr_samples .*/attr_samples 1e300/'
+hostile samples-float attr_samples 's/^attr_samples .*/attr_samples 400.5/'
+hostile alpha-neg alpha 's/^alpha .*/alpha -5/'
+hostile alpha-nan alpha 's/^alpha .*/alpha nan/'
+hostile r-7 "bad r" 's/^r .*/r 7/'
+hostile beta-0 beta 's/^beta .*/beta 0/'
+hostile width-float width 's/^width .*/width 31.0/'
+hostile width-huge width 's/^width .*/width 1e300/'
+hostile height-blank height 's/^height .*/height  23/'
+hostile tile-float "tile K N" 's/^tile .*/tile 1.5 2/'
+hostile tile-extra "wrong number" 's/^tile .*/tile 2 3 4/'
+hostile v0-inverted v0 's/^v0 .*/v0 3 -3/'
+hostile s0-out s0 's/^s0 .*/s0 0.5/'
+hostile max-impacts-0 max_impacts 's/^max_impacts .*/max_impacts 0/'
+hostile seconds-neg seconds 's/^seconds .*/seconds -1/'
+hostile attractors-17 "attractor count" 's/^attractors .*/attractors 17/'
+# a tile claiming a huge grid with few rows is refused without the memory of the grid
+sed 's/^width .*/width 20000/; s/^height .*/height 2000/' "$T/t2.tile" >"$T/h-huge.tile"
+bad "h-huge.tile not a valid tile" merge "$T/h-huge.tile" --out "$O/x.pgm"
 finish

@@ -1,4 +1,4 @@
-/* Tests of the basin job (src/jobs/basin.c, basin_io.c): the grid, tiles,
+/* Tests of the basin job (src/jobs/basin.c, src/cli/basin_files.c): the grid, tiles,
  * thread independence, coarse-first order, cancel, reading while running,
  * basin entropy against hand-computed values, fractions against an
  * independent random sample, and the tile file round trip.  Names contain
