@@ -80,100 +80,85 @@ static int same_run(const struct basin_map *a, const struct basin_map *b, const 
 }
 
 
-int cli_merge_main(int argc, char **argv)
+/* Checks of the outputs against the tiles; 0 or 2 after the message. */
+static int check_outputs(const struct merge_args *a, char *const *files, int nfiles, int *json)
 {
-    struct merge_args a;
-    struct cli_parsed pr;
-    int prc = cli_parse(&cli_cmd_merge, argc, argv, &a, &pr);
-    if (prc != CLI_CONTINUE)
-        return prc;
-    const char *out = a.out, *csv = a.csv;
-    int json = a.json, box_given = cli_given(&cli_cmd_merge, &pr, "box");
-    long long box = a.box;
-    char *const *files = pr.operands;
-    int nfiles = pr.noperands;
-    int status = 2;
-    struct basin_map *tiles = 0;
-    int *tk = 0, nread = 0;
-    char err[512];
-    if (nfiles == 0) {
-        cli_bad(CMD, "no tile files given (see rattle merge --help)");
-        goto done;
-    }
+    const char *out = a->out, *csv = a->csv;
+    if (nfiles == 0)
+        return cli_bad(CMD, "no tile files given (see rattle merge --help)");
     for (int f = 0; f < nfiles; f++)
-        if (outfile_same(out, files[f]) || outfile_same(csv, files[f])) {
-            cli_bad(CMD, "--%s '%s': is the tile '%s' (allowed: an output apart from the tiles)",
-                    outfile_same(out, files[f]) ? "out" : "csv",
-                    outfile_same(out, files[f]) ? out : csv, files[f]);
-            goto done;
-        }
-    if (out && basin_image_format(out) < 0) {
-        cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
-        goto done;
-    }
-    if (csv && json && strcmp(csv, "-") == 0) {
-        cli_bad(CMD, "--csv - and --json both want stdout (choose one)");
-        goto done;
-    }
+        if (outfile_same(out, files[f]) || outfile_same(csv, files[f]))
+            return cli_bad(CMD, "--%s '%s': is the tile '%s' (allowed: an output apart from "
+                           "the tiles)", outfile_same(out, files[f]) ? "out" : "csv",
+                           outfile_same(out, files[f]) ? out : csv, files[f]);
+    if (out && basin_image_format(out) < 0)
+        return cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
+    *json = a->json;
+    if (csv && *json && strcmp(csv, "-") == 0)
+        return cli_bad(CMD, "--csv - and --json both want stdout (choose one)");
     if (!out && !csv)
-        json = 1;
-    tiles = xcalloc((size_t)nfiles, sizeof *tiles);
-    tk = xcalloc((size_t)nfiles, sizeof *tk);
-    int n0 = 0;
-    for (int f = 0; f < nfiles; f++) {
+        *json = 1;
+    return 0;
+}
+
+/* Reads every tile into tiles[] (*nread of them) and checks that they are
+ * of one run and cover its grid once; 0 or 2 after the message. */
+static int read_tiles(char *const *files, int nfiles, struct basin_map *tiles, int *nread)
+{
+    char err[512];
+    int *tk = xcalloc((size_t)nfiles, sizeof *tk);
+    int n0 = 0, rc = 0;
+    for (int f = 0; f < nfiles && !rc; f++) {
         FILE *fp = fopen(files[f], "r");
         if (!fp) {
-            cli_bad(CMD, "cannot read '%s': %s", files[f], strerror(errno));
-            goto done;
+            rc = cli_bad(CMD, "cannot read '%s': %s", files[f], strerror(errno));
+            break;
         }
         int k, n;
-        int rc = basin_tile_read(fp, &tiles[f], &k, &n, err, sizeof err);
+        int bad = basin_tile_read(fp, &tiles[f], &k, &n, err, sizeof err);
         fclose(fp);
-        if (rc != 0) {
-            cli_bad(CMD, "'%s': not a valid tile: %s", files[f], err);
-            goto done;
+        if (bad) {
+            rc = cli_bad(CMD, "'%s': not a valid tile: %s", files[f], err);
+            break;
         }
-        nread++;
+        ++*nread;
         tk[f] = k;
         const char *what;
-        if (f == 0) {
+        if (f == 0)
             n0 = n;
-        } else if (n != n0) {
-            cli_bad(CMD, "'%s' is a tile of %d, '%s' of %d", files[f], n, files[0], n0);
-            goto done;
-        } else if (same_run(&tiles[0], &tiles[f], &what) != 0) {
-            cli_bad(CMD, "'%s' and '%s' differ in their %s", files[0], files[f], what);
-            goto done;
-        }
-        for (int g = 0; g < f; g++)
-            if (tk[g] == k) {
-                cli_bad(CMD, "tile %d/%d given twice ('%s' and '%s')", k, n, files[g], files[f]);
-                goto done;
-            }
+        else if (n != n0)
+            rc = cli_bad(CMD, "'%s' is a tile of %d, '%s' of %d", files[f], n, files[0], n0);
+        else if (same_run(&tiles[0], &tiles[f], &what) != 0)
+            rc = cli_bad(CMD, "'%s' and '%s' differ in their %s", files[0], files[f], what);
+        for (int g = 0; g < f && !rc; g++)
+            if (tk[g] == k)
+                rc = cli_bad(CMD, "tile %d/%d given twice ('%s' and '%s')", k, n, files[g],
+                             files[f]);
     }
-    for (int k = 1; k <= n0; k++) {
+    for (int k = 1; k <= n0 && !rc; k++) {
         int found = 0;
         for (int f = 0; f < nfiles; f++)
             found |= tk[f] == k;
-        if (!found) {
-            cli_bad(CMD, "tile %d/%d is missing", k, n0);
-            goto done;
-        }
+        if (!found)
+            rc = cli_bad(CMD, "tile %d/%d is missing", k, n0);
     }
+    free(tk);
+    return rc;
+}
+
+/* The tiles joined into one map, written to the outputs; 0, 1 or 2. */
+static int write_merged(const struct merge_args *a, int json, const struct basin_map *tiles,
+                        int nfiles)
+{
+    char err[512];
     const struct basin_spec *spec = &tiles[0].spec;
-    if (box_given && (box > spec->width || box > spec->height)) {
-        cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", box,
-                spec->width < spec->height ? spec->width : spec->height);
-        goto done;
-    }
     /* the stop signals are held while the temporaries exist: they act
      * once the files are whole (or removed) */
     cli_sig_hold();
-    struct basin_outputs outs = {.image = out, .csv = csv, .json = json};
+    struct basin_outputs outs = {.image = a->out, .csv = a->csv, .json = json};
     if (basin_outputs_open(&outs, err, sizeof err) != 0) {
         cli_sig_release();
-        cli_bad(CMD, "%s", err);
-        goto done;
+        return cli_bad(CMD, "%s", err);
     }
     struct basin_map map;
     basin_map_alloc(&map, spec, 0, spec->height);
@@ -183,21 +168,43 @@ int cli_merge_main(int argc, char **argv)
     for (int f = 0; f < nfiles; f++) {
         const struct basin_map *t = &tiles[f];
         memcpy(map.code + (size_t)t->row0 * W, t->code, (size_t)t->rows * W);
-        memcpy(map.impacts + (size_t)t->row0 * W, t->impacts, (size_t)t->rows * W * sizeof *t->impacts);
+        memcpy(map.impacts + (size_t)t->row0 * W, t->impacts,
+               (size_t)t->rows * W * sizeof *t->impacts);
         map.seconds += t->seconds;
     }
-    if (basin_outputs_write(&outs, &map, (int)box, err, sizeof err) != 0) {
+    int status = 0;
+    if (basin_outputs_write(&outs, &map, (int)a->box, err, sizeof err) != 0) {
         fprintf(stderr, "rattle %s: %s\n", CMD, err);
         status = 1;
-    } else {
-        status = 0;
     }
     basin_map_free(&map);
     cli_sig_release();
-done:
+    return status;
+}
+
+int cli_merge_main(int argc, char **argv)
+{
+    struct merge_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_merge, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    char *const *files = pr.operands;
+    int nfiles = pr.noperands, json = 0, nread = 0;
+    if (check_outputs(&a, files, nfiles, &json))
+        return 2;
+    struct basin_map *tiles = xcalloc((size_t)nfiles, sizeof *tiles);
+    int status = read_tiles(files, nfiles, tiles, &nread);
+    if (status == 0) {
+        const struct basin_spec *spec = &tiles[0].spec;
+        if (cli_given(&cli_cmd_merge, &pr, "box") && (a.box > spec->width || a.box > spec->height))
+            status = cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", a.box,
+                             spec->width < spec->height ? spec->width : spec->height);
+        else
+            status = write_merged(&a, json, tiles, nfiles);
+    }
     for (int f = 0; f < nread; f++)
         basin_map_free(&tiles[f]);
     free(tiles);
-    free(tk);
     return cli_finish(CMD, status);
 }
