@@ -93,7 +93,7 @@ $(ASAN_DIR)/fuzz_%: $(ASAN_DIR)/tests/fuzz/fuzz_%.o $(ASAN_DIR)/tests/fuzz/drive
 fuzz-libfuzzer: $(foreach n,$(FUZZ_NAMES),build/libfuzzer/fuzz_$(n))
 build/libfuzzer/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC)
 	@mkdir -p $(dir $@)
-	$(Q)clang $(STD) -O1 -g $(DEFS) -Iinclude $(CURSES_CFLAGS) -fsanitize=fuzzer,address,undefined,float-cast-overflow $^ -o $@ $(LDLIBS_ALL)
+	$(Q)clang $(STD) -O1 -g $(DEFS) -Iinclude $(CURSES_CFLAGS) -fsanitize=fuzzer,address,undefined,float-cast-overflow -fno-sanitize-recover=all $^ -o $@ $(LDLIBS_ALL)
 
 # --- TSan (threads: engine, jobs) --------------------------------------------
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
