@@ -41,9 +41,15 @@
  *         return cli_finish(cmd, 0);  (checks the final flush of stdout)
  *     }
  *
- * and one line in src/main.c's command list.  `-h` and `--help` are added to
- * every command.  An own option named like a common one replaces it (basin's
- * --v0 is a range).
+ * plus an `extern` line below and one line in the table cli_commands
+ * (src/cli/commands.c).  `-h` and `--help` are added to every command.  An own
+ * option named like a common one replaces it (basin's --v0 is a range).
+ * Entries name their fields positionally up to .help and with designators
+ * after it (at least one, e.g. `.flags = 0`, keeps -Wmissing-field-
+ * initializers quiet).  Shared entries: CLI_OPT_THREADS, CLI_OPT_QUIET,
+ * CLI_OPT_THEME.  A long command that writes files uses outfile.h between
+ * cli_sig_hold and cli_sig_release, cancels its job through cli_sig_catch,
+ * and reports progress with src/cli/cli_progress.h.
  *
  * COMMON OPTIONS (struct cli_common): --alpha --beta --gamma --r --sigma
  * --seed --s0 --v0 --tau0, defaults the paper's (alpha 1.985, beta 0.1,
