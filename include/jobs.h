@@ -126,18 +126,4 @@ double job_seconds(const struct job *job);
  * count into the job's progress (after each batch of a few items).
  * Returns 0 when all ran, -1 if cancelled. */
 int job_for(struct job *job, uint64_t count, int threads, job_item_fn item, void *ctx);
-
-/* A progress sink for the command line: a bar with time left when stderr is
- * a terminal, plain lines "label: done/total (x%)" otherwise (every ~2 s),
- * nothing when quiet.  Initialise with jobs_cli_progress_init. */
-struct jobs_cli_progress {
-    const char *label;
-    int quiet, tty;
-    double start, last;
-};
-void jobs_cli_progress_init(struct jobs_cli_progress *p, const char *label, int quiet);
-void jobs_cli_progress_report(void *ctx, uint64_t done, uint64_t total);
-/* Ends the bar line (if any). */
-void jobs_cli_progress_done(struct jobs_cli_progress *p);
-
 #endif

@@ -1,30 +1,54 @@
 /* cmd_merge.c: `rattle merge TILE...`, joining basin tiles (rattle basin
  * --tile K/N) into exactly the outputs of a single run. */
 #include <errno.h>
-#include <signal.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "basin.h"
+#include "basin_files.h"
 #include "cli.h"
 #include "xalloc.h"
 
 static const char *const CMD = "merge";
 
-static void usage(void)
-{
-    printf("usage: rattle merge TILE... [options]\n"
-           "Joins the tile files of one basin grid (rattle basin --tile K/N --out TILE)\n"
-           "into the outputs a single run would have written, byte for byte (the JSON\n"
-           "\"seconds\" is the sum over the tiles).  The tiles must agree on the grid,\n"
-           "the parameters and the attractors, and cover the grid exactly once.\n\n"
-           "  --out F.pgm|F.ppm image, grey per label / one colour per attractor\n"
-           "  --csv FILE|-      per cell: v0,tau0,label,impacts\n"
-           "  --json            summary on stdout (the default when nothing else is asked)\n"
-           "  --box N           basin-entropy box side in cells (5)\n"
-           "  --quiet           accepted for symmetry with rattle basin\n");
-}
+struct merge_args {
+    const char *out, *csv;
+    int json, quiet;
+    long long box;
+};
+
+#define A(f) offsetof(struct merge_args, f)
+static const struct cli_opt opts[] = {
+    {"out", CLI_OUTPUT, A(out), "FILE", 0,
+     "image, .pgm grey per label / .ppm one colour per attractor", .flags = CLI_NO_STDOUT},
+    {"csv", CLI_OUTPUT, A(csv), "FILE", 0, "per cell: v0,tau0,label,impacts (- for stdout)", .flags = 0},
+    {"json", CLI_FLAG, A(json), 0, 0, "summary on stdout (the default when nothing else is asked)", .flags = 0},
+    {"box", CLI_COUNT, A(box), "N", "5", "basin-entropy box side in cells", .lo = 1,
+     .hi = BASIN_MAX_SIDE},
+    {"quiet", CLI_FLAG, A(quiet), 0, 0, "accepted for symmetry with rattle basin", .flags = 0},
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_merge = {
+    .name = "merge",
+    .summary = "join basin tiles into one map",
+    .synopsis = "TILE... [options]",
+    .description =
+        "Joins the tile files of one basin grid (rattle basin --tile K/N --out TILE)\n"
+        "into the outputs a single run would have written, byte for byte (the JSON\n"
+        "\"seconds\" is the sum over the tiles).  The tiles must agree on the grid,\n"
+        "the parameters and the attractors, and cover the grid exactly once.  Every\n"
+        "value of a tile is checked with the rules of the command line that wrote it.\n",
+    .opts = opts,
+    .size = sizeof(struct merge_args),
+    .operands_max = -1,
+    .operands = "TILE...",
+    .examples = "  rattle merge tile-*.txt --out basin.ppm --csv basin.csv --json > basin.json\n",
+    .main = cli_merge_main,
+};
 
 /* 0 when a and b are tiles of the same grid and run. */
 static int same_run(const struct basin_map *a, const struct basin_map *b, const char **what)
@@ -55,126 +79,86 @@ static int same_run(const struct basin_map *a, const struct basin_map *b, const 
     return 0;
 }
 
-enum { OPT_OUT = CLI_OPT_FIRST_FREE, OPT_CSV, OPT_JSON, OPT_BOX, OPT_QUIET, OPT_HELP };
 
-int cli_merge_main(int argc, char **argv)
+/* Checks of the outputs against the tiles; 0 or 2 after the message. */
+static int check_outputs(const struct merge_args *a, char *const *files, int nfiles, int *json)
 {
-    static const struct option longopts[] = {
-        {"out", required_argument, 0, OPT_OUT},
-        {"csv", required_argument, 0, OPT_CSV},
-        {"json", no_argument, 0, OPT_JSON},
-        {"box", required_argument, 0, OPT_BOX},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"help", no_argument, 0, OPT_HELP},
-        {0, 0, 0, 0},
-    };
-    const char *out = 0, *csv = 0;
-    int json = 0, box_given = 0;
-    long long box = BASIN_DEFAULT_BOX;
-    /* getopt_long permutes: options may come before or after the tiles,
-     * which are left in argv[optind..] */
-    const char **files = xcalloc((size_t)argc + 1, sizeof *files);
-    int nfiles = 0, opt;
-    while ((opt = getopt_long(argc, argv, ":", longopts, 0)) != -1) {
-        int rc = 0;
-        switch (opt) {
-        case OPT_OUT: out = optarg; break;
-        case OPT_CSV: csv = optarg; break;
-        case OPT_JSON: json = 1; break;
-        case OPT_BOX:
-            rc = cli_parse_count(CMD, "box", optarg, 1, BASIN_MAX_SIDE, &box);
-            box_given = 1;
-            break;
-        case OPT_QUIET: break;
-        case OPT_HELP: usage(); free(files); return 0;
-        default: free(files); return cli_unknown_option(CMD, argc, argv);
-        }
-        if (rc) {
-            free(files);
-            return 2;
-        }
-    }
-    while (optind < argc)
-        files[nfiles++] = argv[optind++];
-    int status = 2;
-    struct basin_map *tiles = 0;
-    int *tk = 0, nread = 0;
-    char err[512];
-    if (nfiles == 0) {
-        cli_bad(CMD, "no tile files given (see rattle merge --help)");
-        goto done;
-    }
-    if (out && basin_image_format(out) < 0) {
-        cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
-        goto done;
-    }
-    if (csv && json && strcmp(csv, "-") == 0) {
-        cli_bad(CMD, "--csv - and --json both want stdout (choose one)");
-        goto done;
-    }
+    const char *out = a->out, *csv = a->csv;
+    if (nfiles == 0)
+        return cli_bad(CMD, "no tile files given (see rattle merge --help)");
+    for (int f = 0; f < nfiles; f++)
+        if (outfile_same(out, files[f]) || outfile_same(csv, files[f]))
+            return cli_bad(CMD, "--%s '%s': is the tile '%s' (allowed: an output apart from "
+                           "the tiles)", outfile_same(out, files[f]) ? "out" : "csv",
+                           outfile_same(out, files[f]) ? out : csv, files[f]);
+    if (out && basin_image_format(out) < 0)
+        return cli_bad(CMD, "--out '%s': unknown image format (allowed: .pgm or .ppm)", out);
+    *json = a->json;
+    if (csv && *json && strcmp(csv, "-") == 0)
+        return cli_bad(CMD, "--csv - and --json both want stdout (choose one)");
     if (!out && !csv)
-        json = 1;
-    tiles = xcalloc((size_t)nfiles, sizeof *tiles);
-    tk = xcalloc((size_t)nfiles, sizeof *tk);
-    int n0 = 0;
-    for (int f = 0; f < nfiles; f++) {
+        *json = 1;
+    return 0;
+}
+
+/* Reads every tile into tiles[] (*nread of them) and checks that they are
+ * of one run and cover its grid once; 0 or 2 after the message. */
+static int read_tiles(char *const *files, int nfiles, struct basin_map *tiles, int *nread)
+{
+    char err[512];
+    int *tk = xcalloc((size_t)nfiles, sizeof *tk);
+    int n0 = 0, rc = 0;
+    for (int f = 0; f < nfiles && !rc; f++) {
         FILE *fp = fopen(files[f], "r");
         if (!fp) {
-            cli_bad(CMD, "cannot read '%s': %s", files[f], strerror(errno));
-            goto done;
+            rc = cli_bad(CMD, "cannot read '%s': %s", files[f], strerror(errno));
+            break;
         }
         int k, n;
-        int rc = basin_tile_read(fp, &tiles[f], &k, &n, err, sizeof err);
+        int bad = basin_tile_read(fp, &tiles[f], &k, &n, err, sizeof err);
         fclose(fp);
-        if (rc != 0) {
-            cli_bad(CMD, "'%s': not a valid tile: %s", files[f], err);
-            goto done;
+        if (bad) {
+            rc = cli_bad(CMD, "'%s': not a valid tile: %s", files[f], err);
+            break;
         }
-        nread++;
+        ++*nread;
         tk[f] = k;
         const char *what;
-        if (f == 0) {
+        if (f == 0)
             n0 = n;
-        } else if (n != n0) {
-            cli_bad(CMD, "'%s' is a tile of %d, '%s' of %d", files[f], n, files[0], n0);
-            goto done;
-        } else if (same_run(&tiles[0], &tiles[f], &what) != 0) {
-            cli_bad(CMD, "'%s' and '%s' differ in their %s", files[0], files[f], what);
-            goto done;
-        }
-        for (int g = 0; g < f; g++)
-            if (tk[g] == k) {
-                cli_bad(CMD, "tile %d/%d given twice ('%s' and '%s')", k, n, files[g], files[f]);
-                goto done;
-            }
+        else if (n != n0)
+            rc = cli_bad(CMD, "'%s' is a tile of %d, '%s' of %d", files[f], n, files[0], n0);
+        else if (same_run(&tiles[0], &tiles[f], &what) != 0)
+            rc = cli_bad(CMD, "'%s' and '%s' differ in their %s", files[0], files[f], what);
+        for (int g = 0; g < f && !rc; g++)
+            if (tk[g] == k)
+                rc = cli_bad(CMD, "tile %d/%d given twice ('%s' and '%s')", k, n, files[g],
+                             files[f]);
     }
-    for (int k = 1; k <= n0; k++) {
+    for (int k = 1; k <= n0 && !rc; k++) {
         int found = 0;
         for (int f = 0; f < nfiles; f++)
             found |= tk[f] == k;
-        if (!found) {
-            cli_bad(CMD, "tile %d/%d is missing", k, n0);
-            goto done;
-        }
+        if (!found)
+            rc = cli_bad(CMD, "tile %d/%d is missing", k, n0);
     }
+    free(tk);
+    return rc;
+}
+
+/* The tiles joined into one map, written to the outputs; 0, 1 or 2. */
+static int write_merged(const struct merge_args *a, int json, const struct basin_map *tiles,
+                        int nfiles)
+{
+    char err[512];
     const struct basin_spec *spec = &tiles[0].spec;
-    if (box_given && (box > spec->width || box > spec->height)) {
-        cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", box,
-                spec->width < spec->height ? spec->width : spec->height);
-        goto done;
-    }
-    /* Ctrl-C / SIGTERM are held while the temporaries exist: they act
+    /* the stop signals are held while the temporaries exist: they act
      * once the files are whole (or removed) */
-    sigset_t stop, oldmask;
-    sigemptyset(&stop);
-    sigaddset(&stop, SIGINT);
-    sigaddset(&stop, SIGTERM);
-    sigprocmask(SIG_BLOCK, &stop, &oldmask);
-    struct basin_outputs outs = {.image = out, .csv = csv, .json = json};
+    cli_sig_hold();
+    struct basin_outputs outs = {.image = a->out, .csv = a->csv, .json = json};
     if (basin_outputs_open(&outs, err, sizeof err) != 0) {
-        sigprocmask(SIG_SETMASK, &oldmask, 0);
-        cli_bad(CMD, "%s", err);
-        goto done;
+        cli_sig_release();
+        return cli_bad(CMD, "%s", err);
     }
     struct basin_map map;
     basin_map_alloc(&map, spec, 0, spec->height);
@@ -184,22 +168,43 @@ int cli_merge_main(int argc, char **argv)
     for (int f = 0; f < nfiles; f++) {
         const struct basin_map *t = &tiles[f];
         memcpy(map.code + (size_t)t->row0 * W, t->code, (size_t)t->rows * W);
-        memcpy(map.impacts + (size_t)t->row0 * W, t->impacts, (size_t)t->rows * W * sizeof *t->impacts);
+        memcpy(map.impacts + (size_t)t->row0 * W, t->impacts,
+               (size_t)t->rows * W * sizeof *t->impacts);
         map.seconds += t->seconds;
     }
-    if (basin_outputs_write(&outs, &map, (int)box, err, sizeof err) != 0) {
+    int status = 0;
+    if (basin_outputs_write(&outs, &map, (int)a->box, err, sizeof err) != 0) {
         fprintf(stderr, "rattle %s: %s\n", CMD, err);
         status = 1;
-    } else {
-        status = 0;
     }
     basin_map_free(&map);
-    sigprocmask(SIG_SETMASK, &oldmask, 0);
-done:
+    cli_sig_release();
+    return status;
+}
+
+int cli_merge_main(int argc, char **argv)
+{
+    struct merge_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_merge, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    char *const *files = pr.operands;
+    int nfiles = pr.noperands, json = 0, nread = 0;
+    if (check_outputs(&a, files, nfiles, &json))
+        return 2;
+    struct basin_map *tiles = xcalloc((size_t)nfiles, sizeof *tiles);
+    int status = read_tiles(files, nfiles, tiles, &nread);
+    if (status == 0) {
+        const struct basin_spec *spec = &tiles[0].spec;
+        if (cli_given(&cli_cmd_merge, &pr, "box") && (a.box > spec->width || a.box > spec->height))
+            status = cli_bad(CMD, "--box %lld: larger than the grid (allowed: 1 .. %d)", a.box,
+                             spec->width < spec->height ? spec->width : spec->height);
+        else
+            status = write_merged(&a, json, tiles, nfiles);
+    }
     for (int f = 0; f < nread; f++)
         basin_map_free(&tiles[f]);
     free(tiles);
-    free(tk);
-    free(files);
-    return status;
+    return cli_finish(CMD, status);
 }

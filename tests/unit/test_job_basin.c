@@ -1,4 +1,4 @@
-/* Tests of the basin job (src/jobs/basin.c, basin_io.c): the grid, tiles,
+/* Tests of the basin job (src/jobs/basin.c, src/cli/basin_files.c): the grid, tiles,
  * thread independence, coarse-first order, cancel, reading while running,
  * basin entropy against hand-computed values, fractions against an
  * independent random sample, and the tile file round trip.  Names contain
@@ -10,6 +10,7 @@
 
 #include "attr.h"
 #include "basin.h"
+#include "../../src/cli/basin_files.h" /* the tile file: CLI-private */
 #include "testlib.h"
 
 /* ---- synthetic classifiers ------------------------------------------------ */
