@@ -109,6 +109,7 @@ int cli_uncertainty_main(int argc, char **argv);
 int cli_merge_main(int argc, char **argv);
 int cli_hop_main(int argc, char **argv);
 int cli_bifurcation_main(int argc, char **argv);
+int cli_safe_main(int argc, char **argv);
 int cli_explore_main(int argc, char **argv); /* the ncurses explorer (no subcommand) */
 
 #endif

@@ -23,6 +23,7 @@ static const struct command commands[] = {
     {"merge", cli_merge_main, "join basin tiles into one map"},
     {"hop", cli_hop_main, "basin-hopping statistics against sigma"},
     {"bifurcation", cli_bifurcation_main, "bifurcation diagram: tau mod 2pi against alpha"},
+    {"safe", cli_safe_main, "the safe-noise limit: certified sigma_safe, witnessed sigma_hop"},
 };
 
 static void usage(FILE *f)

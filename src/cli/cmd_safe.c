@@ -1,0 +1,392 @@
+/* cmd_safe.c: `rattle safe`, the safe-noise bracket sigma_safe <= sigma* <=
+ * sigma_hop for every ordered pair of periodic attractors (safe.h), with
+ * the witness noise sequences written as `rattle orbit` CSV files, and the
+ * chart against alpha (--alpha LO:HI:N).
+ *
+ * Output: a table (one line per pair), or with --json
+ *   {"params":{...},"pairs":[{"from":"A","to":"B","sigma_safe":..,
+ *    "sigma_hop":..,"witness":"D/witness-A-B.csv","witness_impacts":N,
+ *    "grid":..,"seconds":..},...]}
+ * With --alpha LO:HI:N, a CSV "alpha,from,to,sigma_safe,sigma_hop,
+ * witness_impacts,grid,seconds" (one row per alpha and pair; an alpha where
+ * fewer than two periodic attractors exist gives one row with from/to
+ * empty), or with --json {"params":{...},"chart":[{"alpha":..,"pairs":
+ * [...]},...]}.  Progress on stderr unless --quiet. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "attr.h"
+#include "cli.h"
+#include "jobs.h"
+#include "map.h"
+#include "safe.h"
+#include "xalloc.h"
+
+#define CMD "safe"
+#define CHART_MAX 200
+
+enum {
+    OPT_GRID = CLI_OPT_FIRST_FREE, OPT_GRID_START, OPT_CONTROLS, OPT_THREADS, OPT_TIME,
+    OPT_WITDIR, OPT_JSON, OPT_QUIET, OPT_TARGET, OPT_HELP
+};
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: rattle safe [options]\n"
+            "The safe-noise limit: for every ordered pair of attractors X -> Y a bracket\n"
+            "sigma_safe <= sigma* <= sigma_hop, sigma* the smallest noise level at which\n"
+            "some noise sequence |u_n| <= sigma (alpha -> alpha (1 + u_n)) carries an orbit\n"
+            "from X's cycle into Y's basin.\n"
+            "  sigma_hop: a real witness sequence (written with --witness-dir D as\n"
+            "             D/witness-X-Y.csv, `rattle orbit` CSV, replay it with\n"
+            "             rattle orbit --replay FILE).\n"
+            "  sigma_safe: certified: a union of grid cells holding X's cycle, mapped into\n"
+            "             itself for every |u| <= sigma_safe by rigorous outer enclosures of\n"
+            "             the cells' images, holding no point of Y's basin.\n\n"
+            "  --grid N          finest grid, cells per 2 pi in phase (32768), 64 .. 262144\n"
+            "  --grid-start N    coarsest grid (4096, or N if smaller)\n"
+            "  --controls K      control values / subintervals per step (2), 1 .. 64\n"
+            "  --threads N       worker threads (0 = one per core)\n"
+            "  --time-limit S    seconds for the whole run, shared by the pairs (50)\n"
+            "  --target R        stop refining at sigma_safe / sigma_hop >= R (0.7)\n"
+            "  --witness-dir D   write D/witness-X-Y.csv (D must exist)\n"
+            "  --alpha LO:HI:N   chart: the brackets at N alpha values from LO to HI\n"
+            "                    (a single --alpha A is the usual parameter)\n"
+            "  --json            JSON instead of the table / CSV\n"
+            "  --quiet           no progress on stderr\n\n%s",
+            CLI_COMMON_HELP);
+}
+
+/* The witness rows, replayed from its start with the flown alphas: the
+ * exact rows `rattle orbit --replay` prints (0 on success, -1 if the replay
+ * leaves the stored path, which would be a bug). */
+static int write_witness(FILE *f, const struct model_params *p, const struct safe_result *r)
+{
+    struct map_state x = r->states[0];
+    x.periods = 0;
+    fprintf(f, "n,tau,tau_mod,v,wall,alpha_eff,stuck\n");
+    fprintf(f, "0,%.17g,%.17g,%.17g,%d,%.17g,0\n", map_tau(&x), x.phase, x.v,
+            map_wall_of(x.v), p->alpha);
+    for (int k = 0; k < r->witness_n; k++) {
+        struct map_state y;
+        struct map_step_info info;
+        enum map_status st = map_step(p, r->alpha_flown[k], &x, &y, &info);
+        if ((st != MAP_OK && st != MAP_STUCK) || y.phase != r->states[k + 1].phase ||
+            y.v != r->states[k + 1].v)
+            return -1;
+        fprintf(f, "%d,%.17g,%.17g,%.17g,%d,%.17g,%d\n", k + 1, map_tau(&y), y.phase, y.v,
+                map_wall_of(y.v), r->alpha_flown[k], st == MAP_STUCK);
+        x = y;
+    }
+    return 0;
+}
+
+struct note_ctx {
+    int quiet;
+};
+
+static void note_line(void *ctx, const char *line)
+{
+    const struct note_ctx *n = ctx;
+    if (!n->quiet)
+        fprintf(stderr, "rattle safe: %s\n", line);
+}
+
+struct pair_out {
+    char from[12], to[12];
+    struct safe_result r;
+    char witness[4096];
+};
+
+/* All ordered pairs at p; returns the count (0 if fewer than two periodic
+ * attractors), -1 on a failure to write a witness (message printed). */
+static int run_pairs(const struct model_params *p, const struct safe_config *cfg0,
+                     const char *witdir, int quiet, struct pair_out **outp)
+{
+    struct attr_set set;
+    struct attr_config ac = attr_default_config();
+    *outp = 0;
+    if (attr_find(p, &ac, &set) != 0)
+        return 0;
+    int per[ATTR_MAX], np = 0;
+    for (int i = 0; i < set.n; i++)
+        if (set.a[i].kind == ATTR_PERIODIC)
+            per[np++] = i;
+    if (np < 2)
+        return 0;
+    int npairs = np * (np - 1);
+    struct pair_out *out = xcalloc((size_t)npairs, sizeof *out);
+    struct safe_config cfg = *cfg0;
+    cfg.time_limit = cfg0->time_limit / npairs;
+    struct note_ctx nc = {quiet};
+    struct safe_sink sink = {note_line, &nc};
+    int k = 0;
+    for (int a = 0; a < np; a++)
+        for (int b = 0; b < np; b++) {
+            if (a == b)
+                continue;
+            struct pair_out *o = &out[k++];
+            snprintf(o->from, sizeof o->from, "%s", set.a[per[a]].label);
+            snprintf(o->to, sizeof o->to, "%s", set.a[per[b]].label);
+            safe_run(p, &set, per[a], per[b], &cfg, &sink, 0, &o->r);
+            if (witdir && o->r.witness_n > 0) {
+                snprintf(o->witness, sizeof o->witness, "%s/witness-%s-%s.csv", witdir, o->from,
+                         o->to);
+                char tmp[4200];
+                snprintf(tmp, sizeof tmp, "%s.tmp", o->witness);
+                FILE *f = fopen(tmp, "w");
+                int bad = !f;
+                if (f) {
+                    bad = write_witness(f, p, &o->r) != 0;
+                    bad |= fclose(f) != 0;
+                }
+                if (bad || rename(tmp, o->witness) != 0) {
+                    fprintf(stderr, "rattle safe: cannot write %s: %s\n", o->witness,
+                            f ? "replay mismatch or I/O error" : strerror(errno));
+                    remove(tmp);
+                    for (int i = 0; i < k; i++)
+                        safe_result_free(&out[i].r);
+                    free(out);
+                    return -1;
+                }
+            }
+        }
+    *outp = out;
+    return npairs;
+}
+
+static void json_pairs(FILE *f, const struct pair_out *o, int n)
+{
+    fputs("\"pairs\":[", f);
+    for (int i = 0; i < n; i++) {
+        fprintf(f, "%s{\"from\":", i ? "," : "");
+        cli_json_string(f, o[i].from);
+        fputs(",\"to\":", f);
+        cli_json_string(f, o[i].to);
+        fputs(",\"sigma_safe\":", f);
+        cli_json_double(f, o[i].r.sigma_safe);
+        fputs(",\"sigma_hop\":", f);
+        cli_json_double(f, o[i].r.sigma_hop);
+        fputs(",\"witness\":", f);
+        if (o[i].witness[0])
+            cli_json_string(f, o[i].witness);
+        else
+            fputs("null", f);
+        fprintf(f, ",\"witness_impacts\":%d,\"grid\":%d,\"seconds\":", o[i].r.witness_n,
+                o[i].r.grid);
+        cli_json_double(f, o[i].r.seconds);
+        fprintf(f, ",\"certificate_cells\":%ld,\"certificate_grid\":%d,\"certificate_limit\":",
+                o[i].r.cert_cells, o[i].r.cert_grid);
+        cli_json_string(f, o[i].r.cert_fail);
+        fputs(",\"stop\":", f);
+        cli_json_string(f, o[i].r.stop);
+        fputc('}', f);
+    }
+    fputc(']', f);
+}
+
+static int parse_chart(const char *arg, double *lo, double *hi, int *n)
+{
+    char buf[128];
+    const char *c1 = strchr(arg, ':');
+    const char *c2 = c1 ? strchr(c1 + 1, ':') : 0;
+    if (!c2 || strchr(c2 + 1, ':') || strlen(arg) >= sizeof buf)
+        return cli_bad(CMD, "--alpha '%s': a chart is LO:HI:N (allowed: 0 <= LO < HI <= 1e6, "
+                       "2 <= N <= %d)", arg, CHART_MAX);
+    memcpy(buf, arg, (size_t)(c2 - arg));
+    buf[c2 - arg] = 0;
+    if (cli_parse_range(CMD, "alpha", buf, 1e6, lo, hi))
+        return 2;
+    long long k;
+    if (cli_parse_count(CMD, "alpha", c2 + 1, 2, CHART_MAX, &k))
+        return 2;
+    if (*lo < 0)
+        return cli_bad(CMD, "--alpha '%s': LO must be >= 0", arg);
+    *n = (int)k;
+    return 0;
+}
+
+int cli_safe_main(int argc, char **argv)
+{
+    static const struct option longopts[] = {
+        CLI_COMMON_LONGOPTS,
+        {"grid", required_argument, 0, OPT_GRID},
+        {"grid-start", required_argument, 0, OPT_GRID_START},
+        {"controls", required_argument, 0, OPT_CONTROLS},
+        {"threads", required_argument, 0, OPT_THREADS},
+        {"time-limit", required_argument, 0, OPT_TIME},
+        {"target", required_argument, 0, OPT_TARGET},
+        {"witness-dir", required_argument, 0, OPT_WITDIR},
+        {"json", no_argument, 0, OPT_JSON},
+        {"quiet", no_argument, 0, OPT_QUIET},
+        {"help", no_argument, 0, OPT_HELP},
+        {0, 0, 0, 0},
+    };
+    struct cli_common c;
+    cli_common_defaults(&c);
+    struct safe_config cfg = safe_default_config();
+    cfg.time_limit = 50;
+    int json = 0, quiet = 0, chart = 0, chart_n = 0, grid_start = 0;
+    double chart_lo = 0, chart_hi = 0;
+    const char *witdir = 0;
+    long long ll;
+    int opt;
+    while ((opt = getopt_long(argc, argv, "h", longopts, 0)) != -1) {
+        switch (opt) {
+        case CLI_OPT_ALPHA:
+            if (strchr(optarg, ':')) {
+                if (parse_chart(optarg, &chart_lo, &chart_hi, &chart_n))
+                    return 2;
+                chart = 1;
+                continue;
+            }
+            break; /* a plain alpha: the common option */
+        case OPT_GRID:
+            if (cli_parse_count(CMD, "grid", optarg, 64, 262144, &ll))
+                return 2;
+            cfg.grid = (int)ll;
+            continue;
+        case OPT_GRID_START:
+            if (cli_parse_count(CMD, "grid-start", optarg, 64, 262144, &ll))
+                return 2;
+            grid_start = (int)ll;
+            continue;
+        case OPT_CONTROLS:
+            if (cli_parse_count(CMD, "controls", optarg, 1, 64, &ll))
+                return 2;
+            cfg.controls = (int)ll;
+            continue;
+        case OPT_THREADS:
+            if (cli_parse_count(CMD, "threads", optarg, 0, 256, &ll))
+                return 2;
+            cfg.threads = (int)ll;
+            continue;
+        case OPT_TIME:
+            if (cli_parse_double(CMD, "time-limit", optarg, 0, 1e6, 1, 0, "0 < seconds <= 1e6",
+                                 &cfg.time_limit))
+                return 2;
+            continue;
+        case OPT_TARGET:
+            if (cli_parse_double(CMD, "target", optarg, 0, 1, 1, 0, "0 < R <= 1",
+                                 &cfg.target_ratio))
+                return 2;
+            continue;
+        case OPT_WITDIR: {
+            struct stat sb;
+            if (stat(optarg, &sb) != 0 || !S_ISDIR(sb.st_mode))
+                return cli_bad(CMD, "--witness-dir '%s': not an existing directory", optarg);
+            witdir = optarg;
+            continue;
+        }
+        case OPT_JSON:
+            json = 1;
+            continue;
+        case OPT_QUIET:
+            quiet = 1;
+            continue;
+        case 'h':
+        case OPT_HELP:
+            usage(stdout);
+            return 0;
+        case '?':
+        case ':':
+            return cli_unknown_option(CMD, argc, argv);
+        default:
+            break;
+        }
+        int rc = cli_common_option(CMD, &c, opt, optarg);
+        if (rc == 2)
+            return 2;
+        if (rc == 0)
+            return cli_unknown_option(CMD, argc, argv);
+    }
+    if (optind < argc)
+        return cli_stray_argument(CMD, argv[optind]);
+    const char *why = 0;
+    if (model_params_check(&c.p, &why) != 0)
+        return cli_bad(CMD, "bad parameters: %s", why ? why : "see rattle safe --help");
+    cfg.grid_start = grid_start ? grid_start : (cfg.grid < 4096 ? cfg.grid : 4096);
+    if (cfg.grid_start > cfg.grid)
+        return cli_bad(CMD, "--grid-start %d: above --grid %d (allowed: grid-start <= grid)",
+                       cfg.grid_start, cfg.grid);
+
+    if (!chart) {
+        struct pair_out *o;
+        int n = run_pairs(&c.p, &cfg, witdir, quiet, &o);
+        if (n < 0)
+            return 1;
+        if (n == 0)
+            fprintf(stderr, "rattle safe: fewer than two periodic attractors at alpha %g: no "
+                    "pair to bound\n", c.p.alpha);
+        if (json) {
+            fputc('{', stdout);
+            cli_json_params(stdout, &c);
+            fputc(',', stdout);
+            json_pairs(stdout, o, n);
+            fputs("}\n", stdout);
+        } else {
+            printf("from to  sigma_safe    sigma_hop     ratio  witness_impacts  grid    seconds\n");
+            for (int i = 0; i < n; i++)
+                printf("%-4s %-3s %-13.6g %-13.6g %-6.3f %-16d %-7d %.1f\n", o[i].from, o[i].to,
+                       o[i].r.sigma_safe, o[i].r.sigma_hop,
+                       o[i].r.sigma_safe / o[i].r.sigma_hop, o[i].r.witness_n, o[i].r.grid,
+                       o[i].r.seconds);
+        }
+        for (int i = 0; i < n; i++) {
+            if (!quiet)
+                fprintf(stderr, "rattle safe: %s->%s: certificate %ld cells on grid %d; above "
+                        "it: %s; stopped: %s\n", o[i].from, o[i].to, o[i].r.cert_cells,
+                        o[i].r.cert_grid, o[i].r.cert_fail, o[i].r.stop);
+            safe_result_free(&o[i].r);
+        }
+        free(o);
+        return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+    }
+
+    /* the chart: each alpha gets time_limit / N */
+    struct safe_config ccfg = cfg;
+    ccfg.time_limit = cfg.time_limit / chart_n;
+    if (json) {
+        fputc('{', stdout);
+        cli_json_params(stdout, &c);
+        fputs(",\"chart\":[", stdout);
+    } else {
+        printf("alpha,from,to,sigma_safe,sigma_hop,witness_impacts,grid,seconds\n");
+    }
+    for (int k = 0; k < chart_n; k++) {
+        struct model_params p = c.p;
+        p.alpha = chart_lo + (chart_hi - chart_lo) * k / (chart_n - 1);
+        if (!quiet)
+            fprintf(stderr, "rattle safe: alpha %.6g (%d of %d)\n", p.alpha, k + 1, chart_n);
+        struct pair_out *o;
+        int n = run_pairs(&p, &ccfg, 0, quiet, &o);
+        if (n < 0)
+            return 1;
+        if (json) {
+            fprintf(stdout, "%s{\"alpha\":", k ? "," : "");
+            cli_json_double(stdout, p.alpha);
+            fputc(',', stdout);
+            json_pairs(stdout, o, n);
+            fputc('}', stdout);
+        } else if (n == 0) {
+            printf("%.17g,,,,,,,\n", p.alpha);
+        } else {
+            for (int i = 0; i < n; i++)
+                printf("%.17g,%s,%s,%.17g,%.17g,%d,%d,%.3f\n", p.alpha, o[i].from, o[i].to,
+                       o[i].r.sigma_safe, o[i].r.sigma_hop, o[i].r.witness_n, o[i].r.grid,
+                       o[i].r.seconds);
+        }
+        fflush(stdout);
+        for (int i = 0; i < n; i++)
+            safe_result_free(&o[i].r);
+        free(o);
+    }
+    if (json)
+        fputs("]}\n", stdout);
+    return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+}

@@ -1,0 +1,299 @@
+/* enclose.c: rigorous outer enclosures of impact-map images; the argument,
+ * its margins and what it assumes are in include/enclose.h. */
+#include "enclose.h"
+
+#include <math.h>
+
+#include "flight.h"
+#include "map.h"
+
+typedef struct enc_iv iv;
+
+#define REL 0x1p-50   /* outward widening, relative (>= 4 ulp) */
+#define ABS 0x1p-1000 /* ... and absolute (results near zero) */
+#define EXTREMUM_SLACK 1e-9
+
+static double dn(double x) { return x - (fabs(x) * REL + ABS); }
+static double up(double x) { return x + (fabs(x) * REL + ABS); }
+static iv mk(double lo, double hi) { return (iv){dn(lo), up(hi)}; }
+static iv pt(double x) { return (iv){x, x}; }
+static iv add(iv a, iv b) { return mk(a.lo + b.lo, a.hi + b.hi); }
+static iv sub(iv a, iv b) { return mk(a.lo - b.hi, a.hi - b.lo); }
+static iv neg(iv a) { return (iv){-a.hi, -a.lo}; }
+static iv mul(iv a, iv b)
+{
+    double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
+    double lo = fmin(fmin(p1, p2), fmin(p3, p4)), hi = fmax(fmax(p1, p2), fmax(p3, p4));
+    return mk(lo, hi);
+}
+/* a / b for b not containing 0 (the caller checks) */
+static iv divi(iv a, iv b)
+{
+    double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
+    double lo = fmin(fmin(p1, p2), fmin(p3, p4)), hi = fmax(fmax(p1, p2), fmax(p3, p4));
+    return mk(lo, hi);
+}
+static iv sym(double r) { return (iv){-r, r}; } /* [-r, r], r >= 0 exact */
+
+/* Is some x0 + 2 pi k within the slack of [a, b]? */
+static int has_point(double a, double b, double x0)
+{
+    double k = ceil((a - EXTREMUM_SLACK - x0) / MODEL_TWO_PI);
+    double x = x0 + k * MODEL_TWO_PI;
+    return x <= b + EXTREMUM_SLACK;
+}
+
+struct enc_iv enc_sin(struct enc_iv x)
+{
+    if (!(x.hi - x.lo < MODEL_TWO_PI))
+        return (iv){-1, 1};
+    double a = sin(x.lo), b = sin(x.hi);
+    iv r = mk(fmin(a, b), fmax(a, b));
+    if (has_point(x.lo, x.hi, 0.5 * M_PI))
+        r.hi = 1;
+    if (has_point(x.lo, x.hi, -0.5 * M_PI))
+        r.lo = -1;
+    r.lo = fmax(r.lo, -1);
+    r.hi = fmin(r.hi, 1);
+    return r;
+}
+
+struct enc_iv enc_cos(struct enc_iv x)
+{
+    if (!(x.hi - x.lo < MODEL_TWO_PI))
+        return (iv){-1, 1};
+    double a = cos(x.lo), b = cos(x.hi);
+    iv r = mk(fmin(a, b), fmax(a, b));
+    if (has_point(x.lo, x.hi, 0))
+        r.hi = 1;
+    if (has_point(x.lo, x.hi, M_PI))
+        r.lo = -1;
+    r.lo = fmax(r.lo, -1);
+    r.hi = fmin(r.hi, 1);
+    return r;
+}
+
+/* The flight and its first partial derivatives over a box: t in T and
+ * parameters (v0, theta0, alpha) in (V0, TH, AL), s0 fixed.  Naive interval
+ * evaluation of the formulas of flight.h and their derivatives:
+ *   c = v0 - alpha cos th - g/b,  E = e^{-b t},  phi = (1 - E)/b,
+ *   ds = alpha (sin(th+t) - sin th) + (g/b) t + c phi
+ *   v  = alpha cos(th+t) + g/b + c E,      acc = -alpha sin(th+t) - b c E
+ *   ds_v0 = phi,  ds_th = alpha (cos(th+t) - cos th) + alpha sin th phi,
+ *   ds_al = sin(th+t) - sin th - cos th phi
+ *   v_v0 = E,  v_th = -alpha sin(th+t) + alpha sin th E,
+ *   v_al = cos(th+t) - cos th E. */
+struct fbox {
+    iv ds, v, acc;
+    iv ds_i[3], v_i[3];
+};
+
+struct ctx {
+    double beta;
+    iv gob; /* gamma / beta */
+    double s0;
+};
+
+static void fbox_eval(const struct ctx *k, iv T, iv V0, iv TH, iv AL, struct fbox *o)
+{
+    iv st = enc_sin(TH), ct = enc_cos(TH);
+    iv ang = add(TH, T);
+    iv S = enc_sin(ang), C = enc_cos(ang);
+    /* E and phi are monotone in t (t >= 0) */
+    double bl = dn(k->beta * T.lo), bh = up(k->beta * T.hi);
+    double eml = expm1(-bh), emh = expm1(-bl); /* e^{-bt} - 1, increasing in -t */
+    iv EM = mk(eml, emh);
+    iv E = add(pt(1.0), EM);
+    iv PHI = divi(neg(EM), pt(k->beta));
+    iv c = sub(sub(V0, mul(AL, ct)), k->gob);
+    o->ds = add(add(mul(AL, sub(S, st)), mul(k->gob, T)), mul(c, PHI));
+    iv cE = mul(c, E);
+    o->v = add(add(mul(AL, C), k->gob), cE);
+    o->acc = sub(neg(mul(AL, S)), mul(pt(k->beta), cE));
+    o->ds_i[0] = PHI;
+    o->ds_i[1] = add(mul(AL, sub(C, ct)), mul(mul(AL, st), PHI));
+    o->ds_i[2] = sub(sub(S, st), mul(ct, PHI));
+    o->v_i[0] = E;
+    o->v_i[1] = add(neg(mul(AL, S)), mul(mul(AL, st), E));
+    o->v_i[2] = sub(C, mul(ct, E));
+}
+
+struct box {
+    iv P[3];      /* V0, TH, AL */
+    double c[3];  /* centre */
+    iv dP[3];     /* P - centre (symmetric, widened) */
+};
+
+/* s(T, P) - s0 by the mean-value form from the centre at t1 = T.lo */
+static iv s_slab(const struct ctx *k, const struct box *b, iv T)
+{
+    struct fbox fc, fb;
+    fbox_eval(k, pt(T.lo), pt(b->c[0]), pt(b->c[1]), pt(b->c[2]), &fc);
+    fbox_eval(k, T, b->P[0], b->P[1], b->P[2], &fb);
+    iv s = add(fc.ds, mul(fb.v, mk(0, T.hi - T.lo)));
+    for (int i = 0; i < 3; i++)
+        s = add(s, mul(fb.ds_i[i], b->dP[i]));
+    return s;
+}
+
+/* s(t, P) - s0 at one time t */
+static iv s_at(const struct ctx *k, const struct box *b, double t)
+{
+    struct fbox fc, fb;
+    fbox_eval(k, pt(t), pt(b->c[0]), pt(b->c[1]), pt(b->c[2]), &fc);
+    fbox_eval(k, pt(t), b->P[0], b->P[1], b->P[2], &fb);
+    iv s = fc.ds;
+    for (int i = 0; i < 3; i++)
+        s = add(s, mul(fb.ds_i[i], b->dP[i]));
+    return s;
+}
+
+/* strictly inside (-1, 0) with the margin, as absolute s = s0 + ds */
+static int clear_of_walls(double s0, iv ds)
+{
+    iv s = add(pt(s0), ds);
+    return s.lo > -1 + ENC_MARGIN && s.hi < -ENC_MARGIN;
+}
+
+enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
+                              struct enc_iv PH, struct enc_iv AL, struct enc_image *out)
+{
+    if (!(V.lo <= V.hi && PH.lo <= PH.hi && AL.lo <= AL.hi) || !isfinite(V.lo) ||
+        !isfinite(V.hi) || !isfinite(PH.lo) || !isfinite(PH.hi) || !isfinite(AL.lo) ||
+        !isfinite(AL.hi) || (V.lo < 0 && V.hi > 0) || model_params_check(p, 0) != 0)
+        return ENC_BAD;
+    double vmin_abs = fmin(fabs(V.lo), fabs(V.hi));
+    if (V.lo <= 0 && V.hi >= 0)
+        vmin_abs = 0;
+    if (!(vmin_abs >= ENC_VMIN))
+        return ENC_SLOW;
+    int w = V.hi > 0 ? 0 : -1;
+    const double r = p->r, beta = p->beta;
+    struct ctx k = {.beta = beta, .gob = divi(pt(p->gamma), pt(beta)), .s0 = (double)w};
+    struct box b;
+    b.P[0] = mul(pt(-r), V);
+    b.P[1] = PH;
+    b.P[2] = AL;
+    for (int i = 0; i < 3; i++) {
+        b.c[i] = 0.5 * (b.P[i].lo + b.P[i].hi);
+        double rad = fmax(up(b.c[i] - b.P[i].lo), up(b.P[i].hi - b.c[i]));
+        b.dP[i] = sym(rad);
+        /* the box actually used: centre +- rad (contains P) */
+        b.P[i] = mk(b.c[i] - rad, b.c[i] + rad);
+    }
+    /* (1) the Taylor start */
+    double v0max = fmax(fabs(b.P[0].lo), fabs(b.P[0].hi));
+    double v0min = r * vmin_abs * (1 - 1e-12);
+    double amax = fmax(fabs(AL.lo), fabs(AL.hi)) * (1 + 1e-12);
+    double cmax = (v0max + amax + fabs(p->gamma) / beta) * (1 + 1e-12);
+    double M = (amax + beta * cmax) * (1 + 1e-12);
+    double h0 = ENC_START_FRAC * v0min / M;
+    if (h0 * (v0max + M) > 0.5)
+        h0 = 0.5 / (v0max + M);
+    /* the centre's crossing (a guess, verified below) */
+    double tc, vc;
+    int wc, steps;
+    if (map_find_impact(p, b.c[2], b.c[1], (double)w, b.c[0], &tc, &vc, &wc, &steps) != MAP_OK ||
+        !(tc > h0) || tc > ENC_T_MAX)
+        return ENC_LONG;
+    struct flight f;
+    flight_init(&f, b.c[2], beta, p->gamma, b.c[1], (double)w, b.c[0]);
+    for (int it = 0; it < 3; it++) {
+        struct flight_point fp;
+        flight_eval(&f, tc, &fp);
+        if (fabs(fp.v) > 0)
+            tc -= ((double)w + fp.ds - (double)wc) / fp.v;
+    }
+    int sg = wc == 0 ? 1 : -1;
+    /* spread estimate of the crossing time over the box */
+    double d;
+    {
+        struct fbox fc;
+        fbox_eval(&k, pt(tc), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &fc);
+        double spread = 0;
+        for (int i = 0; i < 3; i++)
+            spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b.dP[i].hi;
+        double vabs = fmax(fabs(vc), ENC_VMIN);
+        d = 2 * spread / vabs + 1e-9;
+    }
+    int slabs = 0;
+    double t = h0, h = ENC_H_START;
+    double ta = 0;
+    for (int tries = 0; tries < ENC_ZONE_TRIES; tries++, d *= 2) {
+        double tz_lo = tc - d;
+        if (tz_lo < h0)
+            return ENC_GRAZE;
+        /* (2) march up to tz_lo (t only grows across tries) */
+        while (t < tz_lo) {
+            double hh = fmin(h, tz_lo - t);
+            iv ds = s_slab(&k, &b, (iv){t, t + hh});
+            slabs++;
+            if (clear_of_walls(k.s0, ds)) {
+                t += hh;
+                h = fmin(2 * hh, ENC_H_MAX);
+            } else {
+                h = 0.5 * hh;
+                if (h < ENC_H_MIN)
+                    return ENC_GRAZE;
+            }
+            if (slabs > 100000)
+                return ENC_GRAZE;
+        }
+        ta = t;
+        double tb = tc + d;
+        iv Tz = {ta, tb};
+        /* (3) the zone */
+        struct fbox fz, fca;
+        fbox_eval(&k, Tz, b.P[0], b.P[1], b.P[2], &fz);
+        fbox_eval(&k, pt(ta), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &fca);
+        iv vz = add(fca.v, mul(fz.acc, mk(0, tb - ta)));
+        for (int i = 0; i < 3; i++)
+            vz = add(vz, mul(fz.v_i[i], b.dP[i]));
+        iv svz = sg > 0 ? vz : neg(vz);
+        if (!(svz.lo > ENC_VMIN))
+            continue;
+        iv send = add(pt(k.s0), s_at(&k, &b, tb));
+        iv past = sg > 0 ? sub(send, pt(0.0)) : sub(pt(-1.0), send);
+        if (!(past.lo > ENC_MARGIN))
+            continue;
+        iv szone = add(pt(k.s0), s_slab(&k, &b, Tz));
+        if (sg > 0 ? !(szone.lo > -1 + ENC_MARGIN) : !(szone.hi < -ENC_MARGIN))
+            continue;
+        /* (4) the centre's crossing time */
+        double eps = 1e-11 / fmax(fabs(vc), ENC_VMIN) + 1e-13;
+        struct fbox f1, f2;
+        fbox_eval(&k, pt(tc - eps), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &f1);
+        fbox_eval(&k, pt(tc + eps), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &f2);
+        iv s1 = sub(add(pt(k.s0), f1.ds), pt((double)wc));
+        iv s2 = sub(add(pt(k.s0), f2.ds), pt((double)wc));
+        if (sg < 0) {
+            s1 = neg(s1);
+            s2 = neg(s2);
+        }
+        if (!(s1.hi < -ENC_MARGIN && s2.lo > ENC_MARGIN) || !(tc - eps > ta && tc + eps < tb))
+            continue;
+        iv Tc = {tc - eps, tc + eps};
+        /* (5) the image */
+        iv vimg, ph = add(pt(b.c[1]), Tc);
+        {
+            struct fbox fcc;
+            fbox_eval(&k, Tc, pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &fcc);
+            vimg = fcc.v;
+        }
+        for (int i = 0; i < 3; i++) {
+            iv ti = neg(divi(fz.ds_i[i], fz.v));
+            vimg = add(vimg, mul(add(fz.v_i[i], mul(fz.acc, ti)), b.dP[i]));
+            iv di = i == 1 ? add(pt(1.0), ti) : ti;
+            ph = add(ph, mul(di, b.dP[i]));
+        }
+        iv svi = sg > 0 ? vimg : neg(vimg);
+        if (!(svi.lo > ENC_VMIN))
+            return ENC_SLOW;
+        out->wall = wc;
+        out->v = (iv){vimg.lo - ENC_MARGIN, vimg.hi + ENC_MARGIN};
+        out->phase = (iv){ph.lo - ENC_MARGIN, ph.hi + ENC_MARGIN};
+        out->slabs = slabs;
+        return ENC_OK;
+    }
+    return ENC_GRAZE;
+}

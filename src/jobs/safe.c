@@ -1,0 +1,630 @@
+/* safe.c: the safe-noise bracket sigma_safe <= sigma* <= sigma_hop; the
+ * method, what is proven and what is assumed are in include/safe.h, the
+ * enclosure argument in include/enclose.h. */
+#include "safe.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <stdarg.h>
+#include <string.h>
+
+#include "enclose.h"
+#include "jobs.h"
+#include "xalloc.h"
+
+#define CYCLE_IN_CELL_SLACK 1e-9
+#define EDGE_SLACK 1e-9   /* a cycle point this close to a cell edge seeds both cells */
+#define BOX_WIDEN 1e-13   /* cells are mapped as boxes widened by this (corner rounding) */
+#define SAFE_WITNESS_SHARE 0.4 /* of the time limit, at most, for refining the witness */
+#define SAFE_COARSE_TRIES 2    /* certificate attempts on a grid that is not the finest */
+#define SAFE_FLOOR (1.0 / 32)  /* the lowest sigma tried: sigma_hop times this */
+#define SAFE_PROBE_EVERY 16  /* one cell in this many has its centre classified ... */
+#define SAFE_PROBE_BUDGET 1500 /* ... with this impact budget (early failure only) */
+
+/* ---- cells and a hash set of keys ----------------------------------------- */
+
+static double cell_hv(int n) { return 2.0 * SAFE_VMAX / n; }
+static double cell_hph(int n) { return MODEL_TWO_PI / n; }
+
+static uint64_t make_key(int wall, long iv, long ip)
+{
+    return ((uint64_t)(wall < 0) << 62) | ((uint64_t)iv << 31) | (uint64_t)ip;
+}
+
+uint64_t safe_cell_key(int n, const struct map_state *x)
+{
+    int w = x->v > 0 ? 0 : -1;
+    long iv = (long)floor(fabs(x->v) / cell_hv(n));
+    double ph = x->phase - MODEL_TWO_PI * floor(x->phase / MODEL_TWO_PI);
+    long ip = (long)floor(ph / cell_hph(n));
+    if (ip >= n)
+        ip = n - 1;
+    if (ip < 0)
+        ip = 0;
+    return make_key(w, iv, ip);
+}
+
+void safe_cell_box(int n, uint64_t key, int *wall, double *vlo, double *vhi, double *plo,
+                   double *phi)
+{
+    int w = (key >> 62) & 1 ? -1 : 0;
+    long iv = (long)((key >> 31) & 0x7fffffff), ip = (long)(key & 0x7fffffff);
+    double hv = cell_hv(n), hph = cell_hph(n);
+    *wall = w;
+    if (w == 0) {
+        *vlo = iv * hv;
+        *vhi = (iv + 1) * hv;
+    } else {
+        *vlo = -(iv + 1) * hv;
+        *vhi = -iv * hv;
+    }
+    *plo = ip * hph;
+    *phi = (ip + 1) * hph;
+}
+
+struct kset {
+    uint64_t *slot; /* key + 1, 0 = empty */
+    size_t cap, n;
+};
+
+static uint64_t mix(uint64_t x)
+{
+    x ^= x >> 33;
+    x *= 0xff51afd7ed558ccdULL;
+    x ^= x >> 33;
+    x *= 0xc4ceb9fe1a85ec53ULL;
+    return x ^ (x >> 33);
+}
+
+static void kset_init(struct kset *s)
+{
+    s->cap = 1024;
+    s->n = 0;
+    s->slot = xcalloc(s->cap, sizeof *s->slot);
+}
+
+static void kset_free(struct kset *s) { free(s->slot); }
+
+/* 1 if added, 0 if present */
+static int kset_add(struct kset *s, uint64_t k)
+{
+    if (2 * (s->n + 1) > s->cap) {
+        struct kset t = {xcalloc(2 * s->cap, sizeof(uint64_t)), 2 * s->cap, 0};
+        for (size_t i = 0; i < s->cap; i++)
+            if (s->slot[i])
+                kset_add(&t, s->slot[i] - 1);
+        free(s->slot);
+        *s = t;
+    }
+    size_t m = s->cap - 1, i = mix(k) & m;
+    while (s->slot[i]) {
+        if (s->slot[i] == k + 1)
+            return 0;
+        i = (i + 1) & m;
+    }
+    s->slot[i] = k + 1;
+    s->n++;
+    return 1;
+}
+
+/* ---- the certificate ---------------------------------------------------------- */
+
+struct cert_item {
+    int status;              /* enc_status, or -1 too wide / out of grid */
+    int ncells;
+    uint64_t cells[64];      /* inline up to 64; more go to extra */
+    uint64_t *extra;
+};
+
+struct cert_ctx {
+    const struct model_params *p;
+    const struct attr_set *set;
+    int to;
+    int n, controls;
+    double sigma;
+    const uint64_t *layer;
+    struct cert_item *items;
+};
+
+static void push_cell(struct cert_item *it, uint64_t k)
+{
+    if (it->ncells < 64) {
+        it->cells[it->ncells++] = k;
+        return;
+    }
+    if (!it->extra)
+        it->extra = xmalloc(sizeof(uint64_t) * SAFE_MAX_IMAGE_CELLS);
+    it->extra[it->ncells++ - 64] = k;
+}
+
+static uint64_t item_cell(const struct cert_item *it, int i)
+{
+    return i < 64 ? it->cells[i] : it->extra[i - 64];
+}
+
+/* The cells meeting an image box; -1 if too many or out of the grid. */
+static int image_cells(int n, const struct enc_image *im, struct cert_item *it)
+{
+    double hv = cell_hv(n), hph = cell_hph(n);
+    double a0 = fabs(im->v.lo), a1 = fabs(im->v.hi);
+    double vlo = fmin(a0, a1), vhi = fmax(a0, a1);
+    if (vhi > SAFE_VMAX)
+        return -1;
+    long i0 = (long)floor(vlo / hv), i1 = (long)floor(vhi / hv);
+    double k = floor(im->phase.lo / MODEL_TWO_PI);
+    double plo = im->phase.lo - k * MODEL_TWO_PI, phi = im->phase.hi - k * MODEL_TWO_PI;
+    if (!(phi - plo < MODEL_TWO_PI - hph))
+        return -1;
+    long j0 = (long)floor(plo / hph), j1 = (long)floor(phi / hph);
+    if ((i1 - i0 + 1) * (j1 - j0 + 1) + it->ncells > SAFE_MAX_IMAGE_CELLS)
+        return -1;
+    for (long i = i0; i <= i1; i++)
+        for (long j = j0; j <= j1; j++) {
+            long jj = ((j % n) + n) % n;
+            push_cell(it, make_key(im->wall, i, jj));
+        }
+    return 0;
+}
+
+static void cert_item_fn(void *vctx, uint64_t index, int worker)
+{
+    struct cert_ctx *c = vctx;
+    struct cert_item *it = &c->items[index];
+    it->status = 0;
+    it->ncells = 0;
+    it->extra = 0;
+    int w;
+    double vlo, vhi, plo, phi;
+    safe_cell_box(c->n, c->layer[index], &w, &vlo, &vhi, &plo, &phi);
+    struct enc_iv V = {vlo - BOX_WIDEN, vhi + BOX_WIDEN}, PH = {plo - BOX_WIDEN, phi + BOX_WIDEN};
+    if (w == 0 && V.lo < 0)
+        V.lo = 0;
+    if (w < 0 && V.hi > 0)
+        V.hi = 0;
+    if (mix(c->layer[index]) % SAFE_PROBE_EVERY == 0) {
+        /* an early guess, never part of a claim: a sampled cell centre in
+         * Y's basin means R cannot close (see safe.h) */
+        struct map_state x = {.phase = 0.5 * (plo + phi), .periods = 0, .s = w,
+                              .v = 0.5 * (vlo + vhi)};
+        if (attr_classify_state(c->set, &x, SAFE_PROBE_BUDGET, 0, 0, 0) == c->to) {
+            it->status = -2;
+            return;
+        }
+    }
+    for (int k = 0; k < c->controls; k++) {
+        double u0 = c->sigma * (-1.0 + 2.0 * k / c->controls);
+        double u1 = c->sigma * (-1.0 + 2.0 * (k + 1) / c->controls);
+        double a = c->p->alpha;
+        /* the alpha interval, widened so that it contains alpha (1 + u) exactly */
+        struct enc_iv AL = {a * (1 + u0), a * (1 + u1)};
+        AL.lo -= 4e-16 * fabs(AL.lo);
+        AL.hi += 4e-16 * fabs(AL.hi);
+        struct enc_image im;
+        int st = enc_image_box(c->p, V, PH, AL, &im);
+        if (st != ENC_OK) {
+            it->status = st;
+            return;
+        }
+        if (image_cells(c->n, &im, it) != 0) {
+            it->status = -1;
+            return;
+        }
+    }
+}
+
+static const char *enc_reason(int st)
+{
+    switch (st) {
+    case ENC_SLOW: return "a cell's flight may be slow enough to chatter or stick";
+    case ENC_GRAZE: return "a cell's image may graze a wall or cross early";
+    case ENC_LONG: return "a cell's flight is too long to enclose";
+    case ENC_BAD: return "a cell straddles v = 0";
+    case -2: return "a sampled cell centre lies in Y's basin";
+    default: return "an image leaves the grid or is too wide";
+    }
+}
+
+/* Does the cell hold (within slack) a point of cycle c? */
+static int cell_holds_cycle(int n, uint64_t key, const struct cycle *c)
+{
+    int w;
+    double vlo, vhi, plo, phi;
+    safe_cell_box(n, key, &w, &vlo, &vhi, &plo, &phi);
+    for (int i = 0; i < c->q; i++) {
+        const struct map_state *x = &c->pts[i];
+        int xw = x->v > 0 ? 0 : -1;
+        if (xw != w)
+            continue;
+        if (x->v >= vlo - CYCLE_IN_CELL_SLACK && x->v <= vhi + CYCLE_IN_CELL_SLACK &&
+            x->phase >= plo - CYCLE_IN_CELL_SLACK && x->phase <= phi + CYCLE_IN_CELL_SLACK)
+            return 1;
+    }
+    return 0;
+}
+
+/* The cells holding a point (both cells when it lies on an edge). */
+static void seed_cells(int n, const struct map_state *x, struct kset *R, uint64_t **q, long *nq,
+                       long *capq)
+{
+    double dv[3] = {0, EDGE_SLACK, -EDGE_SLACK}, dp[3] = {0, EDGE_SLACK, -EDGE_SLACK};
+    for (int a = 0; a < 3; a++)
+        for (int b = 0; b < 3; b++) {
+            struct map_state y = *x;
+            y.v += dv[a] * (x->v > 0 ? 1 : -1);
+            y.phase += dp[b];
+            if ((y.v > 0) != (x->v > 0))
+                continue;
+            uint64_t k = safe_cell_key(n, &y);
+            if (kset_add(R, k)) {
+                if (*nq == *capq) {
+                    *capq *= 2;
+                    *q = xrealloc(*q, sizeof(uint64_t) * (size_t)*capq);
+                }
+                (*q)[(*nq)++] = k;
+            }
+        }
+}
+
+int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                 double sigma, int n, int controls, int threads, long max_cells,
+                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+{
+    struct kset R;
+    kset_init(&R);
+    long cap = 1024, nall = 0;
+    uint64_t *all = xmalloc(sizeof(uint64_t) * (size_t)cap); /* R in order of addition */
+    const struct cycle *X = &set->a[from].cyc, *Y = &set->a[to].cyc;
+    for (int i = 0; i < X->q; i++)
+        seed_cells(n, &X->pts[i], &R, &all, &nall, &cap);
+    long done = 0;
+    int rc = 1;
+    snprintf(why, whylen, "closed");
+    for (long k = 0; k < nall; k++)
+        if (cell_holds_cycle(n, all[k], Y)) {
+            snprintf(why, whylen, "X's cells hold a point of Y's cycle");
+            rc = 0;
+        }
+    while (rc == 1 && done < nall) {
+        if (deadline > 0 && jobs_now() > deadline) {
+            snprintf(why, whylen, "time limit");
+            rc = -1;
+            break;
+        }
+        long count = nall - done;
+        struct cert_item *items = xmalloc(sizeof *items * (size_t)count);
+        struct cert_ctx c = {p, set, to, n, controls, sigma, all + done, items};
+        jobs_parallel_for((uint64_t)count, threads, cert_item_fn, &c, 0, 0);
+        long layer_end = nall;
+        for (long i = 0; i < count && rc == 1; i++) {
+            struct cert_item *it = &items[i];
+            if (it->status != 0) {
+                snprintf(why, whylen, "%s (sigma %.6g, grid %d)", enc_reason(it->status), sigma, n);
+                rc = 0;
+                break;
+            }
+            for (int j = 0; j < it->ncells; j++) {
+                uint64_t key = item_cell(it, j);
+                if (!kset_add(&R, key))
+                    continue;
+                if (cell_holds_cycle(n, key, Y)) {
+                    snprintf(why, whylen, "the region reaches Y's cycle (sigma %.6g, grid %d)",
+                             sigma, n);
+                    rc = 0;
+                    break;
+                }
+                if (nall == cap) {
+                    cap *= 2;
+                    all = xrealloc(all, sizeof(uint64_t) * (size_t)cap);
+                }
+                all[nall++] = key;
+                if (nall > max_cells) {
+                    snprintf(why, whylen, "the region exceeds %ld cells (sigma %.6g, grid %d)",
+                             max_cells, sigma, n);
+                    rc = 0;
+                    break;
+                }
+            }
+        }
+        for (long i = 0; i < count; i++)
+            free(items[i].extra);
+        free(items);
+        done = layer_end;
+    }
+    kset_free(&R);
+    if (rc == 1 && cells) {
+        *cells = all;
+        *ncells = nall;
+    } else {
+        free(all);
+        if (ncells)
+            *ncells = rc == 1 ? nall : 0;
+    }
+    return rc;
+}
+
+/* ---- the witness search ----------------------------------------------------- */
+
+struct wnode {
+    struct map_state st;
+    int parent;
+    double alpha;            /* alpha flown to reach it */
+};
+
+struct wit_ctx {
+    const struct model_params *p;
+    const struct attr_set *set;
+    int from, to;
+    int controls, budget;
+    double sigma;
+    const struct wnode *nodes;
+    const int *front;        /* node indices */
+    struct map_state *child; /* front * (controls + 1) */
+    int *child_ok;
+    const int *fresh;        /* node indices to label */
+    int *label;
+};
+
+static double control_value(double sigma, int k, int controls)
+{
+    return sigma * (-1.0 + 2.0 * k / controls);
+}
+
+static void wit_step_fn(void *vctx, uint64_t index, int worker)
+{
+    struct wit_ctx *c = vctx;
+    int nc = c->controls + 1;
+    const struct wnode *nd = &c->nodes[c->front[index / (uint64_t)nc]];
+    int k = (int)(index % (uint64_t)nc);
+    double a = c->p->alpha * (1.0 + control_value(c->sigma, k, c->controls));
+    struct map_step_info info;
+    enum map_status st = map_step(c->p, a, &nd->st, &c->child[index], &info);
+    c->child_ok[index] = st == MAP_OK;
+    c->child[index].periods = 0;
+}
+
+/* A quick label for the search: the noiseless orbit of x comes within
+ * QUICK_TOL of X's or Y's cycle for q + 1 impacts running (0 / 1), or
+ * neither within the budget (-1).  A node labelled Y is confirmed by
+ * attr_classify_state before it ends the search. */
+#define QUICK_TOL 1e-3
+static int quick_label(const struct model_params *p, const struct cycle *X,
+                       const struct cycle *Y, const struct map_state *x0, int budget)
+{
+    struct map_state x = *x0, y;
+    int sx = 0, sy = 0;
+    for (int k = 0; k < budget; k++) {
+        struct map_step_info info;
+        if (map_step(p, p->alpha, &x, &y, &info) != MAP_OK)
+            return -1;
+        y.periods = 0;
+        x = y;
+        sx = cycle_distance(X, &x) < QUICK_TOL ? sx + 1 : 0;
+        sy = cycle_distance(Y, &x) < QUICK_TOL ? sy + 1 : 0;
+        if (sx > X->q)
+            return 0;
+        if (sy > Y->q)
+            return 1;
+    }
+    return -1;
+}
+
+static void wit_label_fn(void *vctx, uint64_t index, int worker)
+{
+    struct wit_ctx *c = vctx;
+    const struct map_state *x = &c->nodes[c->fresh[index]].st;
+    int q = quick_label(c->p, &c->set->a[c->from].cyc, &c->set->a[c->to].cyc, x, c->budget);
+    c->label[index] = q == 1 && attr_classify_state(c->set, x, c->budget, 0, 0, 0) == c->to;
+}
+
+/* 1 found (witness stored in out), 0 exhausted / limit, -1 time-out. */
+static int witness_search(const struct model_params *p, const struct attr_set *set, int from,
+                          int to, double sigma, int n, const struct safe_config *cfg,
+                          double deadline, struct safe_result *out)
+{
+    const struct cycle *X = &set->a[from].cyc;
+    int ncap = 4096, nn = 0;
+    struct wnode *nodes = xmalloc(sizeof *nodes * (size_t)ncap);
+    struct kset seen;
+    kset_init(&seen);
+    int *front = xmalloc(sizeof(int) * (size_t)X->q), nfront = 0;
+    for (int i = 0; i < X->q; i++) {
+        nodes[nn] = (struct wnode){X->pts[i], -1, p->alpha};
+        nodes[nn].st.periods = 0;
+        kset_add(&seen, safe_cell_key(n, &nodes[nn].st));
+        front[nfront++] = nn++;
+    }
+    int nc = cfg->controls + 1, found = -1, rc = 0;
+    while (nfront > 0 && found < 0) {
+        if (deadline > 0 && jobs_now() > deadline) {
+            rc = -1;
+            break;
+        }
+        size_t nchild = (size_t)nfront * (size_t)nc;
+        struct wit_ctx c = {p, set, from, to, cfg->controls, cfg->classify_budget, sigma, nodes, front,
+                            xmalloc(sizeof(struct map_state) * nchild),
+                            xmalloc(sizeof(int) * nchild), 0, 0};
+        jobs_parallel_for(nchild, cfg->threads, wit_step_fn, &c, 0, 0);
+        int *fresh = xmalloc(sizeof(int) * nchild), nfresh = 0;
+        for (size_t i = 0; i < nchild && nn < SAFE_MAX_NODES; i++) {
+            if (!c.child_ok[i])
+                continue;
+            if (fabs(c.child[i].v) > SAFE_VMAX)
+                continue;
+            if (!kset_add(&seen, safe_cell_key(n, &c.child[i])))
+                continue;
+            if (nn == ncap) {
+                ncap *= 2;
+                nodes = xrealloc(nodes, sizeof *nodes * (size_t)ncap);
+            }
+            int par = front[i / (size_t)nc];
+            int k = (int)(i % (size_t)nc);
+            nodes[nn] = (struct wnode){c.child[i], par,
+                                       p->alpha * (1.0 + control_value(sigma, k, cfg->controls))};
+            fresh[nfresh++] = nn++;
+        }
+        free(c.child);
+        free(c.child_ok);
+        c.nodes = nodes;
+        c.fresh = fresh;
+        c.label = xmalloc(sizeof(int) * (size_t)(nfresh ? nfresh : 1));
+        jobs_parallel_for((uint64_t)nfresh, cfg->threads, wit_label_fn, &c, 0, 0);
+        for (int i = 0; i < nfresh; i++)
+            if (c.label[i]) {
+                found = fresh[i];
+                break;
+            }
+        free(c.label);
+        free(front);
+        front = fresh;
+        nfront = nfresh;
+        if (nn >= SAFE_MAX_NODES)
+            break;
+    }
+    if (found >= 0) {
+        int len = 0;
+        for (int k = found; nodes[k].parent >= 0; k = nodes[k].parent)
+            len++;
+        free(out->states);
+        free(out->alpha_flown);
+        out->witness_n = len;
+        out->states = xmalloc(sizeof(struct map_state) * (size_t)(len + 1));
+        out->alpha_flown = xmalloc(sizeof(double) * (size_t)(len ? len : 1));
+        int k = found;
+        for (int i = len; i >= 0; i--) {
+            out->states[i] = nodes[k].st;
+            if (i > 0)
+                out->alpha_flown[i - 1] = nodes[k].alpha;
+            k = nodes[k].parent;
+        }
+        out->witness_grid = n;
+        rc = 1;
+    }
+    free(front);
+    free(nodes);
+    kset_free(&seen);
+    return rc;
+}
+
+/* ---- the driver ------------------------------------------------------------- */
+
+struct safe_config safe_default_config(void)
+{
+    return (struct safe_config){.grid_start = 4096, .grid = 32768, .controls = 2, .threads = 0,
+                                .time_limit = 25, .target_ratio = 0.7, .max_cells = 300000,
+                                .classify_budget = 3000, .witness_grid = 8192};
+}
+
+void safe_result_free(struct safe_result *r)
+{
+    free(r->states);
+    free(r->alpha_flown);
+    r->states = 0;
+    r->alpha_flown = 0;
+}
+
+static void note(const struct safe_sink *s, const char *fmt, ...)
+    __attribute__((format(printf, 2, 3)));
+static void note(const struct safe_sink *s, const char *fmt, ...)
+{
+    if (!s || !s->note)
+        return;
+    char buf[256];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(buf, sizeof buf, fmt, ap);
+    va_end(ap);
+    s->note(s->ctx, buf);
+}
+
+static double mid(double lo, double hi) { return lo > 0 ? sqrt(lo * hi) : 0.5 * hi; }
+
+int safe_run(const struct model_params *p, const struct attr_set *set, int from, int to,
+             const struct safe_config *cfg, const struct safe_sink *sink,
+             atomic_int *cancel, struct safe_result *out)
+{
+    memset(out, 0, sizeof *out);
+    out->sigma_hop = INFINITY;
+    if (!set || from < 0 || to < 0 || from >= set->n || to >= set->n || from == to ||
+        set->a[from].kind != ATTR_PERIODIC || set->a[to].kind != ATTR_PERIODIC ||
+        cfg->grid_start < 8 || cfg->grid < cfg->grid_start || cfg->controls < 1)
+        return -1;
+    double t0 = jobs_now();
+    double deadline = t0 + cfg->time_limit;
+    snprintf(out->stop, sizeof out->stop, "grid");
+    snprintf(out->cert_fail, sizeof out->cert_fail, "none tried");
+    const char *xl = set->a[from].label, *yl = set->a[to].label;
+    int timed_out = 0;
+    double wit_deadline = t0 + SAFE_WITNESS_SHARE * cfg->time_limit;
+    for (int n = cfg->grid_start; n <= cfg->grid && !timed_out; n *= 2) {
+        out->grid = n;
+        int last = 2 * n > cfg->grid;
+        /* the witness: first an upper sigma, then bisection from sigma_safe */
+        double lo = out->sigma_safe, hi = out->sigma_hop;
+        if (!isfinite(hi)) {
+            for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
+                int rc = witness_search(p, set, from, to, s, n, cfg, deadline, out);
+                if (rc < 0 || (cancel && *cancel)) {
+                    timed_out = 1;
+                    break;
+                }
+                if (rc == 1) {
+                    hi = out->sigma_hop = s;
+                    break;
+                }
+                lo = s;
+            }
+            if (!isfinite(hi))
+                break;
+        }
+        int wit_more = n <= cfg->witness_grid && jobs_now() < wit_deadline;
+        while (wit_more && !timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
+            double s = mid(lo, hi);
+            int rc = witness_search(p, set, from, to, s, n, cfg, wit_deadline, out);
+            if (cancel && *cancel)
+                timed_out = 1;
+            else if (rc < 0)
+                break; /* the witness share of the time is used up */
+            else if (rc == 1)
+                hi = out->sigma_hop = s;
+            else
+                lo = s;
+        }
+        note(sink, "%s->%s grid %d: sigma_hop <= %.6g (witness of %d impacts), %.1f s", xl, yl,
+             n, out->sigma_hop, out->witness_n, jobs_now() - t0);
+        /* the certificate: bisection between sigma_safe (or a floor) and
+         * sigma_hop; a coarse grid gets SAFE_COARSE_TRIES attempts */
+        double clo = out->sigma_safe > 0 ? out->sigma_safe : out->sigma_hop * SAFE_FLOOR;
+        double chi = out->sigma_hop;
+        int tries = 0;
+        while (!timed_out && chi > clo * (1 + SAFE_BISECT_REL) &&
+               (last || tries < SAFE_COARSE_TRIES)) {
+            double s = sqrt(clo * chi);
+            long nc = 0;
+            char why[96];
+            tries++;
+            int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads,
+                                  cfg->max_cells, deadline, 0, &nc, why, sizeof why);
+            if (rc < 0 || (cancel && *cancel)) {
+                timed_out = 1;
+            } else if (rc == 1) {
+                clo = out->sigma_safe = s;
+                out->cert_cells = nc;
+                out->cert_grid = n;
+            } else {
+                chi = s;
+                snprintf(out->cert_fail, sizeof out->cert_fail, "%s", why);
+            }
+        }
+        note(sink, "%s->%s grid %d: sigma_safe >= %.6g (%ld cells), %.1f s", xl, yl, n,
+             out->sigma_safe, out->cert_cells, jobs_now() - t0);
+        if (out->sigma_safe >= cfg->target_ratio * out->sigma_hop) {
+            snprintf(out->stop, sizeof out->stop, "ratio");
+            break;
+        }
+    }
+    if (timed_out)
+        snprintf(out->stop, sizeof out->stop, "time");
+    out->seconds = jobs_now() - t0;
+    return 0;
+}
