@@ -1,0 +1,117 @@
+#!/bin/sh
+# rattle safe and rattle orbit --replay: the witnesses of both pairs checked
+# by a checker independent of the code that built them (awk over the
+# replayed CSV against `rattle attractors --json`): the replay reproduces
+# every row, |u| <= sigma_hop, row 0 is a point of X's cycle, the noiseless
+# continuation ends on Y's cycle.  Three deliberately broken witnesses must
+# each fail the checker.  Bad input: exit 2, one stderr line, no stdout.
+cd "$(dirname "$0")/../.." || exit 2
+. tests/cli/lib.sh
+SUITE=cli-safe
+
+bad() {
+    "$RATTLE" "$@" >"$TMPD/out" 2>"$TMPD/err"
+    st=$?
+    n=$(wc -l <"$TMPD/err")
+    if [ "$st" -eq 2 ] && [ "$n" -eq 1 ] && [ ! -s "$TMPD/out" ]; then
+        pass "bad input: $*"
+    else
+        fail "bad input: $* (status $st, $n stderr lines, $(wc -c <"$TMPD/out") stdout bytes)"
+        sed 's/^/    /' "$TMPD/err"
+    fi
+}
+bad safe --grid 10
+bad safe --grid x
+bad safe --controls 0
+bad safe --time-limit 0
+bad safe --target 1.5
+bad safe --witness-dir /nonexistent/dir
+bad safe --alpha 1.9:1.8:4
+bad safe --alpha 1.9:2.0:1
+bad safe --grid 1024 --grid-start 2048
+bad orbit --replay /nonexistent/file.csv
+printf 'a,b\n' >"$TMPD/junk.csv"
+bad orbit --replay "$TMPD/junk.csv"
+
+# the cycle points of attractor $1 as lines "phase v" (from attractors --json)
+"$RATTLE" attractors --json >"$TMPD/attr.json"
+cycle_of() {
+    tr '{' '\n' <"$TMPD/attr.json" | awk -v L="\"label\":\"$1\"" '
+        index($0, L) { on = 1; next }
+        /"label":/ { on = 0 }
+        on && /"tau":/ { gsub(/[",:a-z}\]]+/, " "); print $1, $2 }'
+}
+cycle_of A >"$TMPD/cyc-A"
+cycle_of B >"$TMPD/cyc-B"
+check "attractors A and B have 5 cycle points each" \
+    test "$(wc -l <"$TMPD/cyc-A")" -eq 5 -a "$(wc -l <"$TMPD/cyc-B")" -eq 5
+
+# check_witness FILE X Y SIGMA: 0 if the witness is sound
+check_witness() {
+    f=$1; x=$2; y=$3; s=$4
+    rows=$(($(wc -l <"$f") - 1))
+    "$RATTLE" orbit --replay "$f" --impacts 6000 >"$TMPD/rep.csv" 2>"$TMPD/rep.err" || {
+        echo "    replay failed: $(cat "$TMPD/rep.err")"; return 1; }
+    head -n $((rows + 1)) "$TMPD/rep.csv" | cmp -s - "$f" || { echo "    replay differs"; return 1; }
+    awk -F, -v s="$s" -v a=1.985 'NR > 2 { u = $6 / a - 1; if (u < 0) u = -u;
+        if (u > s * (1 + 1e-9)) { print "    |u| = " u " > " s " at row " $1; bad = 1 } }
+        END { exit bad }' "$f" || return 1
+    awk -F, -v cyc="$TMPD/cyc-$x" 'BEGIN { while ((getline l < cyc) > 0) { split(l, q, " ");
+            n++; P[n] = q[1]; V[n] = q[2] } }
+        NR == 2 { for (i = 1; i <= n; i++) { dp = $3 - P[i]; dv = $4 - V[i];
+            if (dp < 0) dp = -dp; if (dv < 0) dv = -dv; if (dp < 1e-9 && dv < 1e-9) ok = 1 } }
+        END { if (!ok) print "    row 0 is not on the cycle"; exit !ok }' "$f" || return 1
+    tail -n 10 "$TMPD/rep.csv" | awk -F, -v cyc="$TMPD/cyc-$y" '
+        BEGIN { while ((getline l < cyc) > 0) { split(l, q, " "); n++; P[n] = q[1]; V[n] = q[2] } }
+        { ok = 0; for (i = 1; i <= n; i++) { dp = $3 - P[i]; dv = $4 - V[i];
+            if (dp < 0) dp = -dp; if (dv < 0) dv = -dv; if (dp < 1e-6 && dv < 1e-6) ok = 1 }
+          if (!ok) bad = 1 }
+        END { if (bad) print "    the continuation does not end on the target cycle"; exit bad }' || return 1
+    return 0
+}
+
+mkdir -p "$TMPD/w"
+"$RATTLE" safe --grid 2048 --time-limit 20 --witness-dir "$TMPD/w" --json --quiet \
+    >"$TMPD/safe.json" 2>"$TMPD/safe.err"
+check "rattle safe exits 0" test $? -eq 0
+check "JSON has the issue's shape" grep -q \
+    '^{"params":{.*},"pairs":\[{"from":"A","to":"B","sigma_safe":[^,]*,"sigma_hop":[^,]*,"witness":"[^"]*witness-A-B.csv","witness_impacts":[0-9]*,"grid":2048,"seconds":' \
+    "$TMPD/safe.json"
+check "JSON has the pair B -> A" grep -q '"from":"B","to":"A"' "$TMPD/safe.json"
+hop_of() { tr '{' '\n' <"$TMPD/safe.json" | grep "\"from\":\"$1\"" |
+    sed 's/.*"sigma_hop":\([^,]*\),.*/\1/'; }
+safe_of() { tr '{' '\n' <"$TMPD/safe.json" | grep "\"from\":\"$1\"" |
+    sed 's/.*"sigma_safe":\([^,]*\),.*/\1/'; }
+sab=$(hop_of A); sba=$(hop_of B)
+check "sigma_hop A->B is a number below 0.01 ($sab)" awk -v s="$sab" 'BEGIN { exit !(s > 0 && s < 0.01) }'
+check "sigma_safe <= sigma_hop" awk -v a="$(safe_of A)" -v b="$sab" -v c="$(safe_of B)" -v d="$sba" \
+    'BEGIN { exit !(a <= b && c <= d) }'
+wab="$TMPD/w/witness-A-B.csv"; wba="$TMPD/w/witness-B-A.csv"
+check "witness A->B is sound" check_witness "$wab" A B "$sab"
+check "witness B->A is sound" check_witness "$wba" B A "$sba"
+
+# broken on purpose: each must fail the checker
+awk -F, -v OFS=, -v s="$sab" 'NR == 5 { $6 = sprintf("%.17g", 1.985 * (1 + 2 * s)) } { print }' \
+    "$wab" >"$TMPD/b1.csv"
+if check_witness "$TMPD/b1.csv" A B "$sab" >/dev/null; then fail "broken: |u| > sigma_hop passes"
+else pass "broken: a flight at 2 sigma_hop is rejected"; fi
+# rows 1.. renumbered: replays and ends on B, but does not start on A's cycle
+awk -F, -v OFS=, 'NR == 1 { print; next } NR > 2 { $1 = $1 - 1; print }' "$wab" >"$TMPD/b2.csv"
+if check_witness "$TMPD/b2.csv" A B "$sab" >/dev/null; then fail "broken: start off X's cycle passes"
+else pass "broken: a start off X's cycle is rejected"; fi
+# truncated after 2 flights: starts on A, respects sigma, but does not end on B
+head -n 4 "$wab" >"$TMPD/b3.csv"
+if check_witness "$TMPD/b3.csv" A B "$sab" >/dev/null; then fail "broken: a truncated witness passes"
+else pass "broken: a truncated witness (ends on A) is rejected"; fi
+# a tampered velocity: the replay itself must refuse it (exit 1)
+awk -F, -v OFS=, 'NR == 6 { $4 = $4 + 1e-9 } { print }' "$wab" >"$TMPD/b4.csv"
+"$RATTLE" orbit --replay "$TMPD/b4.csv" --impacts 10 >/dev/null 2>"$TMPD/err"
+check "replay of a tampered row exits 1 with one message" test $? -eq 1 -a "$(wc -l <"$TMPD/err")" -eq 1
+
+# a chart over alpha (CSV)
+"$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet >"$TMPD/chart.csv"
+check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
+    "alpha,from,to,sigma_safe,sigma_hop,witness_impacts,grid,seconds"
+check "chart has rows for both alphas" test "$(grep -c '^1\.9[89]' "$TMPD/chart.csv")" -ge 2
+
+finish
