@@ -110,6 +110,18 @@ int cli_merge_main(int argc, char **argv);
 int cli_hop_main(int argc, char **argv);
 int cli_bifurcation_main(int argc, char **argv);
 int cli_safe_main(int argc, char **argv);
+
+/* `rattle hop --rare` (src/cli/hop_rare.c): escape rates by AMS (rare.h),
+ * 3 doubles (rate, lo, hi) per sigma and attractor, row j at 3 j set->n
+ * (caller frees); its JSON fields "escape_rate", "escape_rate_ci" and CSV
+ * columns. */
+struct attr_set;
+double *cli_hop_rare(const struct attr_set *set, const struct model_params *p,
+                     const double *sig, int nsig, double tol, int confirm, uint64_t seed,
+                     int threads, int quiet);
+void cli_hop_rare_json(FILE *f, const struct attr_set *set, const double *row);
+void cli_hop_rare_csv(FILE *f, const struct attr_set *set, const double *row);
+void cli_hop_rare_csv_header(FILE *f, const struct attr_set *set);
 int cli_explore_main(int argc, char **argv); /* the ncurses explorer (no subcommand) */
 
 #endif

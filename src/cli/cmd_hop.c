@@ -21,7 +21,7 @@
 
 enum {
     OPT_SEEDS = CLI_OPT_FIRST_FREE, OPT_IMPACTS, OPT_START, OPT_THREADS, OPT_TOL,
-    OPT_CONFIRM, OPT_JSON, OPT_QUIET, OPT_NO_LYAP, OPT_HELP
+    OPT_CONFIRM, OPT_JSON, OPT_QUIET, OPT_NO_LYAP, OPT_HELP, OPT_RARE
 };
 
 static void usage(FILE *f)
@@ -40,6 +40,9 @@ static void usage(FILE *f)
             "  --confirm K     consecutive labelled impacts that confirm a stay, and\n"
             "                  unlabelled ones that end it (%d)\n"
             "  --no-lyapunov   skip the largest Lyapunov exponent (faster)\n"
+            "  --rare          also the escape rate per impact on X of leaving X for the other\n"
+            "                  attractor, by adaptive multilevel splitting, with its 95%%\n"
+            "                  interval (JSON escape_rate, escape_rate_ci; CSV columns)\n"
             "  --json          one JSON object instead of the CSV table\n"
             "  --quiet         no progress on stderr\n\n"
             "A stay on X: K consecutive impacts within T of X's cycle; it ends after K\n"
@@ -200,6 +203,7 @@ int cli_hop_main(int argc, char **argv)
         {"json", no_argument, 0, OPT_JSON},
         {"quiet", no_argument, 0, OPT_QUIET},
         {"no-lyapunov", no_argument, 0, OPT_NO_LYAP},
+        {"rare", no_argument, 0, OPT_RARE},
         {"help", no_argument, 0, OPT_HELP},
         {0, 0, 0, 0},
     };
@@ -209,7 +213,8 @@ int cli_hop_main(int argc, char **argv)
     hopsweep_default_config(&cfg);
     const char *sigma_arg = DEFAULT_SIGMA;
     char start[12] = "A";
-    int json = 0, quiet = 0;
+    int json = 0, quiet = 0, rare = 0;
+    double *rare_rows = 0;
     long long ll;
     int opt;
     while ((opt = getopt_long(argc, argv, "h", longopts, 0)) != -1) {
@@ -263,6 +268,9 @@ int cli_hop_main(int argc, char **argv)
             continue;
         case OPT_NO_LYAP:
             cfg.lyapunov = 0;
+            continue;
+        case OPT_RARE:
+            rare = 1;
             continue;
         case 'h':
         case OPT_HELP:
@@ -360,6 +368,9 @@ int cli_hop_main(int argc, char **argv)
         failed += pt[j].failed;
     }
     double onset = hopsweep_onset(hs);
+    if (rare)
+        rare_rows = cli_hop_rare(set, &c.p, sig, nsig, cfg.rule.tol, cfg.rule.confirm, c.seed,
+                                 cfg.threads, quiet);
     uint64_t total = cfg.impacts * (uint64_t)cfg.seeds;
     double upper0 = hop_poisson_upper95(0) / (double)total;
     int ia = periodic_index(set, "A"), ib = periodic_index(set, "B");
@@ -467,7 +478,10 @@ int cli_hop_main(int argc, char **argv)
             cli_json_double(stdout, pt[j].lyapunov_mean);
             printf(",\"lyapunov_err\":");
             cli_json_double(stdout, pt[j].lyapunov_err);
-            printf(",\"failed\":%d}", pt[j].failed);
+            printf(",\"failed\":%d", pt[j].failed);
+            if (rare_rows)
+                cli_hop_rare_json(stdout, set, rare_rows + 3 * j * set->n);
+            putchar('}');
         }
         printf("],\"onset_sigma\":");
         cli_json_double(stdout, onset);
@@ -477,7 +491,10 @@ int cli_hop_main(int argc, char **argv)
     } else {
         printf("sigma,seeds,impacts,hops,hop_rate,hop_rate_upper95,residences_A,residence_mean_A,"
                "residence_err_A,residences_B,residence_mean_B,residence_err_B,time_A,time_B,"
-               "time_transient,lyapunov_max,lyapunov_err\n");
+               "time_transient,lyapunov_max,lyapunov_err");
+        if (rare_rows)
+            cli_hop_rare_csv_header(stdout, set);
+        putchar('\n');
         for (int j = 0; j < nsig; j++) {
             const struct hop_stats *s = &pt[j].st;
             printf("%.6g,%d,%llu,%llu,", sig[j], pt[j].seeds_done,
@@ -506,6 +523,8 @@ int cli_hop_main(int argc, char **argv)
             fmt_g(stdout, pt[j].lyapunov_mean);
             putchar(',');
             fmt_g(stdout, pt[j].lyapunov_err);
+            if (rare_rows)
+                cli_hop_rare_csv(stdout, set, rare_rows + 3 * j * set->n);
             putchar('\n');
         }
         for (int j = 0; j < nsig; j++)
@@ -525,6 +544,7 @@ int cli_hop_main(int argc, char **argv)
     fflush(stdout);
     free(pt);
     free(sig);
+    free(rare_rows);
     hopsweep_destroy(hs);
     return ferror(stdout) ? 1 : 0;
 }
