@@ -1,0 +1,74 @@
+/* bench_safe.c: the seconds of `rattle safe` at the paper's parameters
+ * (both pairs, the command's defaults: 50 s shared by the pairs, grids
+ * 4096 .. 32768, 2 controls, one thread per core) with the bracket it
+ * reached, and of an AMS escape rate at sigma = 0.005 (rare.h defaults).
+ * Wall and CPU seconds: on a loaded machine the wall time limit leaves
+ * less CPU to the refinement, and the bracket is wider. */
+#include <math.h>
+#include <stdio.h>
+#include <time.h>
+
+#include "attr.h"
+#include "benchlib.h"
+#include "rare.h"
+#include "safe.h"
+
+static double cpu_now(void)
+{
+    struct timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+BENCH(bench_safe_paper)
+{
+    struct model_params p = model_paper_params();
+    struct attr_set set;
+    struct attr_config ac = attr_default_config();
+    if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
+        return;
+    struct safe_config cfg = safe_default_config();
+    cfg.time_limit = 25; /* per pair: the command's 50 s shared by two pairs */
+    double w0 = bench_now(), c0 = cpu_now();
+    for (int from = 0; from < 2; from++) {
+        struct safe_result r;
+        double w1 = bench_now(), c1 = cpu_now();
+        safe_run(&p, &set, from, 1 - from, &cfg, 0, 0, &r);
+        char note[200];
+        snprintf(note, sizeof note, "%s->%s: sigma_safe %.3g, sigma_hop %.3g (ratio %.2f), "
+                 "witness %d impacts, grid %d, %.1f CPU-s, stop %s", set.a[from].label,
+                 set.a[1 - from].label, r.sigma_safe, r.sigma_hop, r.sigma_safe / r.sigma_hop,
+                 r.witness_n, r.grid, cpu_now() - c1, r.stop);
+        bench_report(from == 0 ? "safe A->B (paper)" : "safe B->A (paper)", bench_now() - w1,
+                     "s", note);
+        safe_result_free(&r);
+    }
+    char note[80];
+    snprintf(note, sizeof note, "%.1f CPU-s (target: under 60 s on 2 cores)", cpu_now() - c0);
+    bench_report("safe both pairs (paper)", bench_now() - w0, "s", note);
+}
+
+BENCH(bench_rare_sigma_0005)
+{
+    struct model_params p = model_paper_params();
+    struct attr_set set;
+    struct attr_config ac = attr_default_config();
+    if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
+        return;
+    for (int from = 0; from < 2; from++) {
+        struct rare_gear g = {p, 0.005, &set.a[from].cyc, &set.a[1 - from].cyc, 0.1, 10};
+        struct rare_gear_state st;
+        struct rare_system sys;
+        rare_gear_system(&g, &st, &sys);
+        struct rare_config cfg = rare_default_config();
+        struct rare_result r;
+        double w = bench_now(), c = cpu_now();
+        rare_estimate(&sys, &cfg, &r);
+        char note[200];
+        snprintf(note, sizeof note, "rate %.3g [%.3g, %.3g] per impact, %d of %d replicas died "
+                 "out, %.1f CPU-s, %.3g impacts", r.rate, r.rate_lo, r.rate_hi, r.extinct,
+                 r.replicas, cpu_now() - c, (double)r.steps);
+        bench_report(from == 0 ? "AMS rate A->B at sigma 0.005" : "AMS rate B->A at sigma 0.005",
+                     bench_now() - w, "s", note);
+    }
+}
