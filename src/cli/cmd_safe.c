@@ -8,10 +8,13 @@
  *    "sigma_hop":..,"witness":"D/witness-A-B.csv","witness_impacts":N,
  *    "grid":..,"seconds":..},...]}
  * With --alpha LO:HI:N, a CSV "alpha,from,to,sigma_safe,sigma_hop,
- * witness_impacts,grid,seconds" (one row per alpha and pair; an alpha where
- * fewer than two periodic attractors exist gives one row with from/to
- * empty), or with --json {"params":{...},"chart":[{"alpha":..,"pairs":
- * [...]},...]}.  Progress on stderr unless --quiet. */
+ * sigma_rate_1e-6,sigma_rate_1e-9,witness_impacts,grid,seconds" (one row
+ * per alpha and pair; an alpha where fewer than two periodic attractors
+ * exist gives one row with from/to empty; the sigma_rate columns are the
+ * noise levels of an AMS escape rate of 1e-6 and 1e-9 per impact, empty
+ * when outside 1 .. 8 sigma_hop), or with --json {"params":{...},
+ * "chart":[{"alpha":..,"pairs":[...]},...]}.  Progress on stderr unless
+ * --quiet. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -23,6 +26,7 @@
 #include "cli.h"
 #include "jobs.h"
 #include "map.h"
+#include "rare.h"
 #include "safe.h"
 #include "xalloc.h"
 
@@ -101,12 +105,51 @@ struct pair_out {
     char from[12], to[12];
     struct safe_result r;
     char witness[4096];
+    double sigma_rate[2];  /* noise levels of rate 1e-6 and 1e-9 per impact (chart) */
 };
+
+/* The noise levels at which the AMS escape rate (rare.h) is 1e-6 and 1e-9
+ * per impact: rates at RATE_POINTS sigma values from RATE_LO to RATE_HI
+ * times sigma_hop (log spaced), log rate interpolated linearly in log
+ * sigma between the two points that bracket the level; NaN if none do. */
+#define RATE_POINTS 5
+#define RATE_LO 1.0
+#define RATE_HI 8.0
+static void rate_levels(const struct model_params *p, const struct attr_set *set, int x, int y,
+                        double sigma_hop, int threads, double out[2])
+{
+    double ls[RATE_POINTS], lr[RATE_POINTS];
+    const double level[2] = {1e-6, 1e-9};
+    out[0] = out[1] = NAN;
+    if (!isfinite(sigma_hop))
+        return;
+    for (int k = 0; k < RATE_POINTS; k++) {
+        double s = sigma_hop * RATE_LO * pow(RATE_HI / RATE_LO, (double)k / (RATE_POINTS - 1));
+        struct rare_gear g = {*p, s, &set->a[x].cyc, &set->a[y].cyc, 0.1, 10};
+        struct rare_gear_state st;
+        struct rare_system sys;
+        rare_gear_system(&g, &st, &sys);
+        struct rare_config cfg = rare_default_config();
+        cfg.threads = threads;
+        struct rare_result r;
+        ls[k] = log(s);
+        lr[k] = rare_estimate(&sys, &cfg, &r) == 0 && r.rate > 0 ? log(r.rate) : (double)NAN;
+    }
+    for (int m = 0; m < 2; m++) {
+        double L = log(level[m]);
+        for (int k = 0; k + 1 < RATE_POINTS; k++)
+            if (isfinite(lr[k]) && isfinite(lr[k + 1]) && (lr[k] - L) * (lr[k + 1] - L) <= 0 &&
+                lr[k] != lr[k + 1]) {
+                out[m] = exp(ls[k] + (L - lr[k]) * (ls[k + 1] - ls[k]) / (lr[k + 1] - lr[k]));
+                break;
+            }
+    }
+}
 
 /* All ordered pairs at p; returns the count (0 if fewer than two periodic
  * attractors), -1 on a failure to write a witness (message printed). */
 static int run_pairs(const struct model_params *p, const struct safe_config *cfg0,
-                     const char *witdir, int quiet, struct pair_out **outp)
+                     const char *witdir, int quiet, int rates, struct pair_out **outp)
 {
     struct attr_set set;
     struct attr_config ac = attr_default_config();
@@ -134,6 +177,9 @@ static int run_pairs(const struct model_params *p, const struct safe_config *cfg
             snprintf(o->from, sizeof o->from, "%s", set.a[per[a]].label);
             snprintf(o->to, sizeof o->to, "%s", set.a[per[b]].label);
             safe_run(p, &set, per[a], per[b], &cfg, &sink, 0, &o->r);
+            o->sigma_rate[0] = o->sigma_rate[1] = NAN;
+            if (rates)
+                rate_levels(p, &set, per[a], per[b], o->r.sigma_hop, cfg.threads, o->sigma_rate);
             if (witdir && o->r.witness_n > 0) {
                 snprintf(o->witness, sizeof o->witness, "%s/witness-%s-%s.csv", witdir, o->from,
                          o->to);
@@ -160,7 +206,7 @@ static int run_pairs(const struct model_params *p, const struct safe_config *cfg
     return npairs;
 }
 
-static void json_pairs(FILE *f, const struct pair_out *o, int n)
+static void json_pairs(FILE *f, const struct pair_out *o, int n, int chart)
 {
     fputs("\"pairs\":[", f);
     for (int i = 0; i < n; i++) {
@@ -172,6 +218,12 @@ static void json_pairs(FILE *f, const struct pair_out *o, int n)
         cli_json_double(f, o[i].r.sigma_safe);
         fputs(",\"sigma_hop\":", f);
         cli_json_double(f, o[i].r.sigma_hop);
+        if (chart) {
+            fputs(",\"sigma_rate_1e-6\":", f);
+            cli_json_double(f, o[i].sigma_rate[0]);
+            fputs(",\"sigma_rate_1e-9\":", f);
+            cli_json_double(f, o[i].sigma_rate[1]);
+        }
         fputs(",\"witness\":", f);
         if (o[i].witness[0])
             cli_json_string(f, o[i].witness);
@@ -317,7 +369,7 @@ int cli_safe_main(int argc, char **argv)
 
     if (!chart) {
         struct pair_out *o;
-        int n = run_pairs(&c.p, &cfg, witdir, quiet, &o);
+        int n = run_pairs(&c.p, &cfg, witdir, quiet, 0, &o);
         if (n < 0)
             return 1;
         if (n == 0)
@@ -327,7 +379,7 @@ int cli_safe_main(int argc, char **argv)
             fputc('{', stdout);
             cli_json_params(stdout, &c);
             fputc(',', stdout);
-            json_pairs(stdout, o, n);
+            json_pairs(stdout, o, n, 0);
             fputs("}\n", stdout);
         } else {
             printf("from to  sigma_safe    sigma_hop     ratio  witness_impacts  grid    seconds\n");
@@ -356,7 +408,8 @@ int cli_safe_main(int argc, char **argv)
         cli_json_params(stdout, &c);
         fputs(",\"chart\":[", stdout);
     } else {
-        printf("alpha,from,to,sigma_safe,sigma_hop,witness_impacts,grid,seconds\n");
+        printf("alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,"
+               "witness_impacts,grid,seconds\n");
     }
     for (int k = 0; k < chart_n; k++) {
         struct model_params p = c.p;
@@ -364,22 +417,28 @@ int cli_safe_main(int argc, char **argv)
         if (!quiet)
             fprintf(stderr, "rattle safe: alpha %.6g (%d of %d)\n", p.alpha, k + 1, chart_n);
         struct pair_out *o;
-        int n = run_pairs(&p, &ccfg, 0, quiet, &o);
+        int n = run_pairs(&p, &ccfg, 0, quiet, 1, &o);
         if (n < 0)
             return 1;
         if (json) {
             fprintf(stdout, "%s{\"alpha\":", k ? "," : "");
             cli_json_double(stdout, p.alpha);
             fputc(',', stdout);
-            json_pairs(stdout, o, n);
+            json_pairs(stdout, o, n, 1);
             fputc('}', stdout);
         } else if (n == 0) {
-            printf("%.17g,,,,,,,\n", p.alpha);
+            printf("%.17g,,,,,,,,,\n", p.alpha);
         } else {
-            for (int i = 0; i < n; i++)
-                printf("%.17g,%s,%s,%.17g,%.17g,%d,%d,%.3f\n", p.alpha, o[i].from, o[i].to,
-                       o[i].r.sigma_safe, o[i].r.sigma_hop, o[i].r.witness_n, o[i].r.grid,
-                       o[i].r.seconds);
+            for (int i = 0; i < n; i++) {
+                printf("%.17g,%s,%s,%.17g,%.17g,", p.alpha, o[i].from, o[i].to,
+                       o[i].r.sigma_safe, o[i].r.sigma_hop);
+                for (int m = 0; m < 2; m++)
+                    if (isfinite(o[i].sigma_rate[m]))
+                        printf("%.6g,", o[i].sigma_rate[m]);
+                    else
+                        printf(",");
+                printf("%d,%d,%.3f\n", o[i].r.witness_n, o[i].r.grid, o[i].r.seconds);
+            }
         }
         fflush(stdout);
         for (int i = 0; i < n; i++)

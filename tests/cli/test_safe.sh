@@ -111,7 +111,7 @@ check "replay of a tampered row exits 1 with one message" test $? -eq 1 -a "$(wc
 # a chart over alpha (CSV)
 "$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet >"$TMPD/chart.csv"
 check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
-    "alpha,from,to,sigma_safe,sigma_hop,witness_impacts,grid,seconds"
+    "alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,witness_impacts,grid,seconds"
 check "chart has rows for both alphas" test "$(grep -c '^1\.9[89]' "$TMPD/chart.csv")" -ge 2
 
 finish
