@@ -158,3 +158,22 @@ TEST(rare_gear_agrees_with_brute_force)
         CHECK(bf > 0 && r.rate > 0);
     }
 }
+
+/* The replicas run on the job pool: 1 and 2 threads give the same estimate
+ * bit for bit (and, under TSan, without a data race). */
+TEST(rare_job_threads_give_the_same_estimate)
+{
+    struct walk w = {12, 0.3};
+    int start = 0;
+    struct rare_system sys = {sizeof(int), walk_step, walk_score, walk_target, &w, &start};
+    struct rare_config cfg = rare_default_config();
+    cfg.za = 0.5 / w.L;
+    cfg.z0 = 1.0 / w.L;
+    cfg.phase1_steps = 20000;
+    struct rare_result a, b;
+    cfg.threads = 1;
+    CHECK(rare_estimate(&sys, &cfg, &a) == 0);
+    cfg.threads = 2;
+    CHECK(rare_estimate(&sys, &cfg, &b) == 0);
+    CHECK(a.rate == b.rate && a.p_se == b.p_se && a.steps == b.steps);
+}

@@ -220,3 +220,42 @@ TEST(safe_finer_grid_never_widens_the_bracket)
     safe_result_free(&coarse);
     safe_result_free(&fine);
 }
+
+/* Thread-count independence (and, under TSan, data-race freedom) of the
+ * certificate growth and the witness search: 1 and 2 threads give the same
+ * region, cell for cell, and the same witness. */
+TEST(safe_job_threads_give_the_same_result)
+{
+    const struct attr_set *set = paper_set();
+    struct model_params p = model_paper_params();
+    uint64_t *c1 = 0, *c2 = 0;
+    long n1 = 0, n2 = 0;
+    char why[96];
+    int r1 = safe_certify(&p, set, 1, 0, 1e-4, 8192, 2, 1, 100000, 0, &c1, &n1, why, sizeof why);
+    int r2 = safe_certify(&p, set, 1, 0, 1e-4, 8192, 2, 2, 100000, 0, &c2, &n2, why, sizeof why);
+    CHECK(r1 == 1 && r2 == 1 && n1 == n2);
+    if (r1 == 1 && r2 == 1 && n1 == n2) {
+        qsort(c1, (size_t)n1, sizeof *c1, cmp_u64);
+        qsort(c2, (size_t)n2, sizeof *c2, cmp_u64);
+        long diff = 0;
+        for (long i = 0; i < n1; i++)
+            diff += c1[i] != c2[i];
+        CHECK(diff == 0);
+    }
+    free(c1);
+    free(c2);
+    struct safe_config cfg = safe_default_config();
+    cfg.grid_start = cfg.grid = 512;
+    cfg.time_limit = 60;
+    struct safe_result a, b;
+    cfg.threads = 1;
+    safe_run(&p, set, 1, 0, &cfg, 0, 0, &a);
+    cfg.threads = 2;
+    safe_run(&p, set, 1, 0, &cfg, 0, 0, &b);
+    CHECK(a.sigma_hop == b.sigma_hop && a.sigma_safe == b.sigma_safe);
+    CHECK(a.witness_n == b.witness_n && a.witness_n > 0);
+    for (int k = 0; k < a.witness_n && k < b.witness_n; k++)
+        CHECK(a.alpha_flown[k] == b.alpha_flown[k]);
+    safe_result_free(&a);
+    safe_result_free(&b);
+}
