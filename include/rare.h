@@ -32,8 +32,9 @@
  * replica (each died out: all its particles tied below T) the rate is
  * reported as 0 with the interval [0, INFINITY]: no bound follows.  The
  * variance of p_hat grows as the level crossings get harder (near sigma*
- * the escape needs one particular noise sequence and replicas die out);
- * more particles then help.
+ * the escape needs one particular noise sequence and replicas die out,
+ * and the typical p_hat falls below its mean): so while some replica died
+ * out, phase 2 is run again with 4 x the particles, up to particles_max.
  *
  * Thread safety: rare_estimate runs the replicas on jobs_parallel_for;
  * results do not depend on the thread count.
@@ -64,6 +65,7 @@ struct rare_system {
 
 struct rare_config {
     int particles;         /* N (default 100) */
+    int particles_max;     /* while a replica dies out, N x 4 up to this (1600) */
     int replicas;          /* R (default 10) */
     uint64_t phase1_steps; /* length of the flux run (default 200000) */
     double za, z0;         /* levels; negative: from phase 1 (quantiles 0.5 and 0.95 of xi) */
@@ -78,7 +80,8 @@ struct rare_result {
     double flux, p, p_se;            /* Phi, mean p_hat, its standard error */
     double za, z0;                   /* the levels used */
     uint64_t crossings, phase1_steps, phase1_hits;
-    int replicas, extinct;           /* replicas, of which with p_hat = 0 */
+    int replicas, extinct;           /* replicas, of which with p_hat = 0 (last pass) */
+    int particles;                   /* N of the last pass */
     uint64_t steps;                  /* all steps simulated (cost) */
 };
 

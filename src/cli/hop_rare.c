@@ -51,7 +51,7 @@ double *cli_hop_rare(const struct attr_set *set, const struct model_params *p,
                         "[%.3g, %.3g] (flux %.3g x p %.3g +- %.2g; %d replicas x %d particles, "
                         "%d died out; %.1f s)\n", sig[j], set->a[i].label, set->a[y].label,
                         r.rate, r.rate_lo, r.rate_hi, r.flux, r.p, r.p_se, r.replicas,
-                        cfg.particles, r.extinct, jobs_now() - t0);
+                        r.particles, r.extinct, jobs_now() - t0);
         }
     return out;
 }

@@ -17,7 +17,7 @@
 
 struct rare_config rare_default_config(void)
 {
-    return (struct rare_config){.particles = 100, .replicas = 10, .phase1_steps = 200000,
+    return (struct rare_config){.particles = 100, .particles_max = 1600, .replicas = 10, .phase1_steps = 200000,
                                 .za = -1, .z0 = -1, .max_path = 1000000, .max_iter = 200000,
                                 .seed = 1, .threads = 0};
 }
@@ -280,18 +280,28 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
         return -1;
     }
     out->flux = (double)crossings / (double)counted;
-    /* phase 2: the replicas */
+    /* phase 2: the replicas; again with 4 x the particles while some
+     * replica died out (up to particles_max) */
     int R = cfg->replicas;
     double *ph = xcalloc((size_t)R, sizeof *ph);
     uint64_t *st = xcalloc((size_t)R, sizeof *st);
-    struct rep_ctx c = {sys, cfg, za, z0, pool, npool, ph, st};
-    jobs_parallel_for((uint64_t)R, cfg->threads, replica_fn, &c, 0, 0);
-    double sum = 0, sum2 = 0;
-    for (int r = 0; r < R; r++) {
-        sum += ph[r];
-        out->extinct += ph[r] == 0;
-        out->steps += st[r];
+    struct rare_config c2 = *cfg;
+    for (;;) {
+        struct rep_ctx c = {sys, &c2, za, z0, pool, npool, ph, st};
+        jobs_parallel_for((uint64_t)R, cfg->threads, replica_fn, &c, 0, 0);
+        out->extinct = 0;
+        for (int r = 0; r < R; r++) {
+            out->extinct += ph[r] == 0;
+            out->steps += st[r];
+        }
+        if (out->extinct == 0 || 4 * c2.particles > cfg->particles_max)
+            break;
+        c2.particles *= 4;
     }
+    out->particles = c2.particles;
+    double sum = 0, sum2 = 0;
+    for (int r = 0; r < R; r++)
+        sum += ph[r];
     double mean = sum / R;
     for (int r = 0; r < R; r++)
         sum2 += (ph[r] - mean) * (ph[r] - mean);

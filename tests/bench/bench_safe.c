@@ -65,9 +65,9 @@ BENCH(bench_rare_sigma_0005)
         double w = bench_now(), c = cpu_now();
         rare_estimate(&sys, &cfg, &r);
         char note[200];
-        snprintf(note, sizeof note, "rate %.3g [%.3g, %.3g] per impact, %d of %d replicas died "
-                 "out, %.1f CPU-s, %.3g impacts", r.rate, r.rate_lo, r.rate_hi, r.extinct,
-                 r.replicas, cpu_now() - c, (double)r.steps);
+        snprintf(note, sizeof note, "rate %.3g [%.3g, %.3g] per impact, %d x %d particles "
+                 "(%d died out), %.1f CPU-s, %.3g impacts", r.rate, r.rate_lo, r.rate_hi,
+                 r.replicas, r.particles, r.extinct, cpu_now() - c, (double)r.steps);
         bench_report(from == 0 ? "AMS rate A->B at sigma 0.005" : "AMS rate B->A at sigma 0.005",
                      bench_now() - w, "s", note);
     }
