@@ -252,13 +252,20 @@ static int parse_chart(const char *arg, double *lo, double *hi, int *n)
                        "2 <= N <= %d)", arg, CHART_MAX);
     memcpy(buf, arg, (size_t)(c2 - arg));
     buf[c2 - arg] = 0;
-    if (cli_parse_range(CMD, "alpha", buf, 1e6, lo, hi))
-        return 2;
-    long long k;
-    if (cli_parse_count(CMD, "alpha", c2 + 1, 2, CHART_MAX, &k))
-        return 2;
-    if (*lo < 0)
-        return cli_bad(CMD, "--alpha '%s': LO must be >= 0", arg);
+    char *e1, *e2;
+    *lo = strtod(buf, &e1);
+    int ok = e1 != buf && *e1 == ':';
+    if (ok) {
+        *hi = strtod(e1 + 1, &e2);
+        ok = e2 != e1 + 1 && *e2 == 0;
+    }
+    char *e3;
+    long long k = strtoll(c2 + 1, &e3, 10);
+    ok = ok && c2[1] && *e3 == 0 && isfinite(*lo) && isfinite(*hi) && *lo >= 0 && *lo < *hi &&
+         *hi <= 1e6 && k >= 2 && k <= CHART_MAX;
+    if (!ok)
+        return cli_bad(CMD, "--alpha '%s': a chart is LO:HI:N (allowed: 0 <= LO < HI <= 1e6, "
+                       "2 <= N <= %d)", arg, CHART_MAX);
     *n = (int)k;
     return 0;
 }
