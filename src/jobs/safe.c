@@ -506,6 +506,69 @@ static int witness_search(const struct model_params *p, const struct attr_set *s
     return rc;
 }
 
+/* ---- polishing a witness ------------------------------------------------------ */
+
+/* The witness's noise scaled by lambda (u_k -> lambda u_k) from the same
+ * start, into xs (n + 1 states) and as (n alphas): 1 if the scaled orbit
+ * still ends in Y's basin, else 0.  w is not changed. */
+static int try_scaled(const struct model_params *p, const struct attr_set *set, int to,
+                      const struct safe_config *cfg, double lambda, const struct safe_result *w,
+                      struct map_state *xs, double *as)
+{
+    xs[0] = w->states[0];
+    for (int k = 0; k < w->witness_n; k++) {
+        double u = w->alpha_flown[k] / p->alpha - 1.0;
+        as[k] = p->alpha * (1.0 + lambda * u);
+        struct map_step_info info;
+        if (map_step(p, as[k], &xs[k], &xs[k + 1], &info) != MAP_OK)
+            return 0;
+        xs[k + 1].periods = 0;
+    }
+    return attr_classify_state(set, &xs[w->witness_n], cfg->classify_budget, 0, 0, 0) == to;
+}
+
+/* The largest |u| of the witness, as its rows will show it. */
+static double witness_sigma(const struct model_params *p, const struct safe_result *w)
+{
+    double m = 0;
+    for (int k = 0; k < w->witness_n; k++)
+        m = fmax(m, fabs(w->alpha_flown[k] / p->alpha - 1.0));
+    return m;
+}
+
+/* Scans lambda = 1 - POLISH_STEP, 1 - 2 POLISH_STEP, ... down to POLISH_MIN
+ * (the set of working lambda is not an interval: the basins interleave),
+ * keeps the smallest that still ends in Y's basin as the witness, and
+ * returns the witness's sigma. */
+#define POLISH_STEP 0.005
+#define POLISH_MIN 0.6
+static double polish_witness(const struct model_params *p, const struct attr_set *set, int to,
+                             const struct safe_config *cfg, struct safe_result *w)
+{
+    size_t ns = sizeof(struct map_state) * (size_t)(w->witness_n + 1);
+    size_t na = sizeof(double) * (size_t)(w->witness_n ? w->witness_n : 1);
+    struct map_state *xs = xmalloc(ns), *bx = 0;
+    double *as = xmalloc(na), *ba = 0;
+    for (double lam = 1 - POLISH_STEP; lam >= POLISH_MIN - 1e-12; lam -= POLISH_STEP)
+        if (try_scaled(p, set, to, cfg, lam, w, xs, as)) {
+            if (!bx) {
+                bx = xmalloc(ns);
+                ba = xmalloc(na);
+            }
+            memcpy(bx, xs, ns);
+            memcpy(ba, as, na);
+        }
+    free(xs);
+    free(as);
+    if (bx) {
+        free(w->states);
+        free(w->alpha_flown);
+        w->states = bx;
+        w->alpha_flown = ba;
+    }
+    return witness_sigma(p, w);
+}
+
 /* ---- the driver ------------------------------------------------------------- */
 
 struct safe_config safe_default_config(void)
@@ -590,6 +653,9 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
             else
                 lo = s;
         }
+        /* the witness found last (at sigma_hop) with its noise scaled down */
+        if (out->witness_n > 0 && out->witness_grid == n)
+            out->sigma_hop = fmin(out->sigma_hop, polish_witness(p, set, to, cfg, out));
         note(sink, "%s->%s grid %d: sigma_hop <= %.6g (witness of %d impacts), %.1f s", xl, yl,
              n, out->sigma_hop, out->witness_n, jobs_now() - t0);
         /* the certificate: bisection between sigma_safe (or a floor) and
