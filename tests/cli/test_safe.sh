@@ -108,6 +108,23 @@ awk -F, -v OFS=, 'NR == 6 { $4 = $4 + 1e-9 } { print }' "$wab" >"$TMPD/b4.csv"
 "$RATTLE" orbit --replay "$TMPD/b4.csv" --impacts 10 >/dev/null 2>"$TMPD/err"
 check "replay of a tampered row exits 1 with one message" test $? -eq 1 -a "$(wc -l <"$TMPD/err")" -eq 1
 
+# rattle hop --rare: the two fields of the issue, by label, in every run
+"$RATTLE" hop --rare --sigma 0.035 --seeds 1 --impacts 20000 --json --quiet >"$TMPD/rare.json" 2>/dev/null
+check "hop --rare exits 0" test $? -eq 0
+check "hop --rare: escape_rate and escape_rate_ci for A and B" grep -q \
+    '"escape_rate":{"A":[0-9.e-]*,"B":[0-9.e-]*},"escape_rate_ci":{"A":\[[0-9.e-]*,[0-9.e-]*\],"B":\[[0-9.e-]*,[0-9.e-]*\]}}' \
+    "$TMPD/rare.json"
+# the A rate lies inside its interval, and within a factor 2 of the brute-force hop rate
+check "hop --rare: A's rate inside its interval, near the hop rate" awk '
+    { match($0, /"hop_rate":[0-9.e-]*/); h = substr($0, RSTART + 11, RLENGTH - 11) + 0
+      match($0, /"escape_rate":\{"A":[0-9.e-]*/); r = substr($0, RSTART + 19, RLENGTH - 19) + 0
+      match($0, /"escape_rate_ci":\{"A":\[[0-9.e-]*,[0-9.e-]*/); c = substr($0, RSTART + 23, RLENGTH - 23)
+      split(c, q, ","); exit !(h > 0 && q[1] + 0 <= r && r <= q[2] + 0 && r <= q[2] && r > h / 2 && r < 2 * h) }' "$TMPD/rare.json"
+"$RATTLE" hop --rare --sigma 0.035 --seeds 1 --impacts 20000 --quiet >"$TMPD/rare.csv" 2>/dev/null
+check "hop --rare CSV has the escape-rate columns" grep -q \
+    ',escape_rate_A,escape_rate_A_lo,escape_rate_A_hi,escape_rate_B,escape_rate_B_lo,escape_rate_B_hi$' \
+    "$TMPD/rare.csv"
+
 # a chart over alpha (CSV)
 "$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet >"$TMPD/chart.csv"
 check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
