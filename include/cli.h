@@ -278,10 +278,24 @@ int cli_bifurcation_main(int argc, char **argv);
 int cli_continue_main(int argc, char **argv);
 int cli_saddle_main(int argc, char **argv);
 int cli_crisis_main(int argc, char **argv);
+int cli_safe_main(int argc, char **argv);
 int cli_explore_main(int argc, char **argv); /* the ncurses explorer (no subcommand) */
 
 extern const struct cli_command cli_cmd_orbit, cli_cmd_flow, cli_cmd_attractors,
     cli_cmd_lyap, cli_cmd_snapshot, cli_cmd_basin, cli_cmd_uncertainty, cli_cmd_merge,
-    cli_cmd_hop, cli_cmd_bifurcation, cli_cmd_manpage, cli_cmd_completion;
+    cli_cmd_hop, cli_cmd_bifurcation, cli_cmd_manpage, cli_cmd_completion, cli_cmd_continue,
+    cli_cmd_saddle, cli_cmd_crisis, cli_cmd_safe;
+
+/* `rattle hop --rare` (src/cli/hop_rare.c): escape rates by AMS (rare.h),
+ * 3 doubles (rate, lo, hi) per sigma and attractor, row j at 3 j set->n
+ * (caller frees); its JSON fields "escape_rate", "escape_rate_ci" and CSV
+ * columns. */
+struct attr_set;
+double *cli_hop_rare(const struct attr_set *set, const struct model_params *p,
+                     const double *sig, int nsig, double tol, int confirm, uint64_t seed,
+                     int threads, int quiet);
+void cli_hop_rare_json(FILE *f, const struct attr_set *set, const double *row);
+void cli_hop_rare_csv(FILE *f, const struct attr_set *set, const double *row);
+void cli_hop_rare_csv_header(FILE *f, const struct attr_set *set);
 
 #endif

@@ -11,9 +11,11 @@
  *        "branch":[{"segment","param","q","m","stable","multipliers":[[re,im],[re,im]],
  *                   "min_v","min_gap","impacts":[{"tau","v","wall"}]}],
  *        "events":[{"type","param","bracket","segment","multipliers","detail","impacts"}]}.
- * All option handling is in parse_options (one table, one switch).
+ * The options are the table opts (cli.h); parse_options adds the checks
+ * that relate two of them.
  */
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -27,168 +29,113 @@
 #define IC_DETECT_TOL 1e-8   /* cycle detection on the settled trajectory */
 #define IC_HIST 128          /* states kept for detection (2 CYCLE_MAX_Q) */
 
-enum {
-    OPT_FROM = CLI_OPT_FIRST_FREE, OPT_PARAM, OPT_TO, OPT_STEP, OPT_MAX_STEP, OPT_MAX_POINTS,
-    OPT_NO_SWITCH, OPT_JSON, OPT_TRANSIENT
-};
-
 struct cont_opts {
     struct cli_common c;
-    char from[4];           /* "A".."P", or "IC" */
-    enum cont_param param;
+    const char *from;       /* "A".."P", or "IC" */
+    int param;              /* enum cont_param */
     double to;
-    int have_to;
-    struct cont_config cfg;
-    long long transient;
-    int json;
+    double step, step_max;
+    long long max_points, transient;
+    int no_switch, json;
+    struct cont_config cfg; /* filled from the above after parsing */
 };
 
-static void usage(FILE *f)
+static const struct cli_choice param_choices[] = {
+    {"alpha", CONT_ALPHA}, {"beta", CONT_BETA}, {"gamma", CONT_GAMMA}, {"r", CONT_R}, {0, 0}};
+
+static int parse_from(const char *cmd, const char *arg, void *dst)
 {
-    fputs("usage: rattle continue --to X [--from A|B|IC] [--param alpha|beta|gamma|r] [options]\n"
-          "\n"
-          "Follows a periodic orbit of the noiseless map in one parameter by\n"
-          "pseudo-arclength continuation (Newton on the analytic Jacobian), stable and\n"
-          "unstable parts alike, from the start parameters (the model options) towards\n"
-          "--to, and locates on the way (parameter bracketed within 1e-11):\n"
-          "  fold             a multiplier crosses +1 (the branch turns back);\n"
-          "  period_doubling  a multiplier crosses -1; the doubled orbit is then\n"
-          "                   continued as a new segment (unless --no-switch);\n"
-          "  neimark_sacker   a complex pair crosses the unit circle (impossible here:\n"
-          "                   det M = r^(2q) exp(-2 pi m beta) < 1 on every orbit);\n"
-          "  grazing          an impact velocity reaches 0, or a flight touches a wall;\n"
-          "  sticking         an impact velocity reaches 0 where the tooth then sticks.\n"
-          "Grazing and sticking end smooth continuation: the segment stops and says why.\n"
-          "A segment also stops at --to, or when it leaves the interval between the\n"
-          "start value and --to (after a fold the unstable half is followed back).\n"
-          "\n"
-          "CSV to stdout, one row per branch point:\n"
-          "  segment,param,q,m,stable,mu1_re,mu1_im,mu2_re,mu2_im,min_v,min_gap,\n"
-          "  tau_1,v_1,...,tau_Q,v_Q\n"
-          "(min_v: smallest |impact velocity|; min_gap: smallest distance of a flight's\n"
-          "turning point to a wall, -1 if no flight turns; impacts in orbit order, tau mod\n"
-          "2pi, wall = sign of v).\n"
-          "Events and stop reasons go to stderr, one line each.  --json prints\n"
-          "{\"params\",\"continued\",\"from\",\"to\",\"segments\",\"branch\",\"events\"} instead.\n"
-          "\n"
-          "Options:\n"
-          "  --from A|B|IC   the start orbit (A): an attractor of rattle attractors at the\n"
-          "                  start parameters, by label (A .. P), or IC: the cycle the\n"
-          "                  trajectory from --s0 --v0 --tau0 settles on\n"
-          "  --param P       alpha (default), beta, gamma or r\n"
-          "  --to X          the target value of the parameter (required)\n"
-          "  --step H        first arclength step (1e-3), 1e-9 .. 0.1\n"
-          "  --max-step H    largest arclength step (5e-3), 1e-9 .. 0.5, >= --step\n"
-          "  --max-points N  points per segment (5000), 2 .. 1e6\n"
-          "  --no-switch     do not follow doubled branches at period doublings\n"
-          "  --transient N   --from IC: impacts allowed to settle (20000), 100 .. 1e8\n"
-          "  --json          JSON instead of CSV\n"
-          "  -h, --help      this text\n"
-          "\n" CLI_COMMON_HELP
-          "\n"
-          "Exit status: 0 ok (a grazing or sticking stop is a result, not an error);\n"
-          "1 no start orbit (no such attractor, or the IC does not settle on a cycle);\n"
-          "2 bad input.\n"
-          "\n"
-          "Example (the birth of A, continued down from the paper's alpha):\n"
-          "  rattle continue --from A --param alpha --to 1.9\n",
-          f);
+    if (strcmp(arg, "IC") && !(strlen(arg) == 1 && arg[0] >= 'A' && arg[0] < 'A' + ATTR_MAX))
+        return cli_bad(cmd, "--from '%s': not a start orbit (allowed: A .. P, or IC)", arg);
+    *(const char **)dst = arg;
+    return 0;
 }
 
-/* Every option of the command: 0 ok, 1 --help printed, 2 bad input. */
+#define O(f) offsetof(struct cont_opts, f)
+static const struct cli_opt opts[] = {
+    {"from", CLI_CUSTOM, O(from), "A|B|IC", "A",
+     "the start orbit: an attractor of rattle attractors by label, or IC (--s0 --v0 --tau0)",
+     .allowed = "A .. P, or IC", .parse = parse_from},
+    {"param", CLI_CHOICE, O(param), "P", "alpha", "the parameter continued",
+     .choices = param_choices},
+    {"to", CLI_REAL, O(to), "X", 0, "the target value of the parameter (required)", .lo = -1e6,
+     .hi = 1e6, .allowed = "-1e6 <= X <= 1e6"},
+    {"step", CLI_REAL, O(step), "H", "1e-3", "first arclength step", .lo = 1e-9, .hi = 0.1,
+     .allowed = "1e-9 <= H <= 0.1"},
+    {"max-step", CLI_REAL, O(step_max), "H", "5e-3", "largest arclength step, >= --step",
+     .lo = 1e-9, .hi = 0.5, .allowed = "1e-9 <= H <= 0.5"},
+    {"max-points", CLI_COUNT, O(max_points), "N", "5000", "points per segment", .lo = 2,
+     .hi = 1e6},
+    {"no-switch", CLI_FLAG, O(no_switch), 0, 0,
+     "do not follow doubled branches at period doublings", .flags = 0},
+    {"transient", CLI_COUNT, O(transient), "N", "20000",
+     "--from IC: impacts allowed to settle", .lo = 100, .hi = IC_TRANSIENT_MAX},
+    {"json", CLI_FLAG, O(json), 0, 0, "JSON instead of CSV", .flags = 0},
+    {0},
+};
+#undef O
+
+const struct cli_command cli_cmd_continue = {
+    .name = "continue",
+    .summary = "continuation of a periodic orbit in one parameter",
+    .synopsis = "--to X [--from A|B|IC] [--param alpha|beta|gamma|r] [options]",
+    .description =
+        "Follows a periodic orbit of the noiseless map in one parameter by\n"
+        "pseudo-arclength continuation (Newton on the analytic Jacobian), stable and\n"
+        "unstable parts alike, from the start parameters (the model options) towards\n"
+        "--to, and locates on the way (parameter bracketed within 1e-11):\n"
+        "  fold             a multiplier crosses +1 (the branch turns back);\n"
+        "  period_doubling  a multiplier crosses -1; the doubled orbit is then\n"
+        "                   continued as a new segment (unless --no-switch);\n"
+        "  neimark_sacker   a complex pair crosses the unit circle (impossible here:\n"
+        "                   det M = r^(2q) exp(-2 pi m beta) < 1 on every orbit);\n"
+        "  grazing          an impact velocity reaches 0, or a flight touches a wall;\n"
+        "  sticking         an impact velocity reaches 0 where the tooth then sticks.\n"
+        "Grazing and sticking end smooth continuation: the segment stops and says why.\n"
+        "A segment also stops at --to, or when it leaves the interval between the\n"
+        "start value and --to (after a fold the unstable half is followed back).\n"
+        "\n"
+        "CSV to stdout, one row per branch point:\n"
+        "  segment,param,q,m,stable,mu1_re,mu1_im,mu2_re,mu2_im,min_v,min_gap,\n"
+        "  tau_1,v_1,...,tau_Q,v_Q\n"
+        "(min_v: smallest |impact velocity|; min_gap: smallest distance of a flight's\n"
+        "turning point to a wall, -1 if no flight turns; impacts in orbit order, tau mod\n"
+        "2pi, wall = sign of v).\n"
+        "Events and stop reasons go to stderr, one line each.  --json prints\n"
+        "{\"params\",\"continued\",\"from\",\"to\",\"segments\",\"branch\",\"events\"} instead.\n",
+    .opts = opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct cont_opts, c),
+    .size = sizeof(struct cont_opts),
+    .exit_status = "0 ok (a grazing or sticking stop is a result, not an error);\n"
+                   "1 no start orbit (no such attractor, or the IC does not settle on a cycle);\n"
+                   "2 bad input; 128+N signal N.",
+    .examples = "  rattle continue --from A --param alpha --to 1.9   (the birth of A, continued "
+                "down)\n",
+    .main = cli_continue_main,
+};
+
+/* Every option of the command: CLI_CONTINUE to run, else the exit status
+ * (0 after --help, 2 bad input). */
 static int parse_options(int argc, char **argv, struct cont_opts *o)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"from", required_argument, 0, OPT_FROM},
-        {"param", required_argument, 0, OPT_PARAM},
-        {"to", required_argument, 0, OPT_TO},
-        {"step", required_argument, 0, OPT_STEP},
-        {"max-step", required_argument, 0, OPT_MAX_STEP},
-        {"max-points", required_argument, 0, OPT_MAX_POINTS},
-        {"no-switch", no_argument, 0, OPT_NO_SWITCH},
-        {"transient", required_argument, 0, OPT_TRANSIENT},
-        {"json", no_argument, 0, OPT_JSON},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    memset(o, 0, sizeof *o);
-    cli_common_defaults(&o->c);
-    strcpy(o->from, "A");
-    o->param = CONT_ALPHA;
-    o->cfg = cont_default_config(CONT_ALPHA, 0);
-    o->transient = 20000;
-    long long n;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        int rc = cli_common_option(cmd, &o->c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1)
-            continue;
-        switch (opt) {
-        case 'h':
-            usage(stdout);
-            return 1;
-        case OPT_FROM:
-            if (!strcmp(optarg, "IC") || (strlen(optarg) == 1 && optarg[0] >= 'A' &&
-                                          optarg[0] < 'A' + ATTR_MAX))
-                snprintf(o->from, sizeof o->from, "%s", optarg);
-            else
-                return cli_bad(cmd, "--from '%s': not a start orbit (allowed: A .. P, or IC)",
-                               optarg);
-            break;
-        case OPT_PARAM:
-            if (cont_param_parse(optarg, &o->param) != 0)
-                return cli_bad(cmd, "--param '%s': not a parameter (allowed: alpha, beta, gamma, r)",
-                               optarg);
-            break;
-        case OPT_TO:
-            if (cli_parse_double(cmd, "to", optarg, -1e6, 1e6, 0, 0, "-1e6 <= X <= 1e6", &o->to))
-                return 2;
-            o->have_to = 1;
-            break;
-        case OPT_STEP:
-            if (cli_parse_double(cmd, "step", optarg, 1e-9, 0.1, 0, 0, "1e-9 <= H <= 0.1",
-                                 &o->cfg.step))
-                return 2;
-            break;
-        case OPT_MAX_STEP:
-            if (cli_parse_double(cmd, "max-step", optarg, 1e-9, 0.5, 0, 0, "1e-9 <= H <= 0.5",
-                                 &o->cfg.step_max))
-                return 2;
-            break;
-        case OPT_MAX_POINTS:
-            if (cli_parse_count(cmd, "max-points", optarg, 2, 1000000, &n))
-                return 2;
-            o->cfg.max_points = (int)n;
-            break;
-        case OPT_NO_SWITCH:
-            o->cfg.switch_branches = 0;
-            break;
-        case OPT_TRANSIENT:
-            if (cli_parse_count(cmd, "transient", optarg, 100, IC_TRANSIENT_MAX, &o->transient))
-                return 2;
-            break;
-        case OPT_JSON:
-            o->json = 1;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
-    if (!o->have_to)
+    const char *cmd = "continue";
+    struct cli_parsed pr;
+    int rc = cli_parse(&cli_cmd_continue, argc, argv, o, &pr);
+    if (rc != CLI_CONTINUE)
+        return rc;
+    if (!cli_given(&cli_cmd_continue, &pr, "to"))
         return cli_bad(cmd, "--to: missing (allowed: the target value of --param, e.g. --to 1.9)");
-    if (o->cfg.step_max < o->cfg.step)
+    if (o->step_max < o->step)
         return cli_bad(cmd, "--max-step %.17g: below --step %.17g (allowed: max-step >= step)",
-                       o->cfg.step_max, o->cfg.step);
-    o->cfg.param = o->param;
-    o->cfg.target = o->to;
+                       o->step_max, o->step);
+    o->cfg = cont_default_config((enum cont_param)o->param, o->to);
+    o->cfg.step = o->step;
+    o->cfg.step_max = o->step_max;
+    o->cfg.max_points = (int)o->max_points;
+    o->cfg.switch_branches = !o->no_switch;
     o->cfg.step_min = fmin(1e-10, 0.01 * o->cfg.step);
-    return 0;
+    return CLI_CONTINUE;
 }
 
 /* The start orbit: 0, or 1 with a message. */
@@ -230,7 +177,7 @@ static int start_orbit(const struct cont_opts *o, struct cont_orbit *out)
     int i = attr_by_label(&set, o->from);
     if (i < 0 || set.a[i].kind != ATTR_PERIODIC) {
         fprintf(stderr, "rattle %s: no periodic attractor %s at %s = %.10g (see rattle attractors)\n",
-                cmd, o->from, cont_param_name(o->param), cont_param_get(&o->c.p, o->param));
+                cmd, o->from, cont_param_name((enum cont_param)o->param), cont_param_get(&o->c.p, (enum cont_param)o->param));
         return 1;
     }
     if (cont_orbit_solve(&o->c.p, &set.a[i].cyc.pts[0], set.a[i].cyc.q, out) != 0) {
@@ -266,7 +213,7 @@ static void print_json(const struct cont_opts *o, const struct cont_result *r)
     FILE *f = stdout;
     fputc('{', f);
     cli_json_params(f, &o->c);
-    fprintf(f, ",\"continued\":\"%s\",\"from\":\"%s\",\"to\":", cont_param_name(o->param), o->from);
+    fprintf(f, ",\"continued\":\"%s\",\"from\":\"%s\",\"to\":", cont_param_name((enum cont_param)o->param), o->from);
     cli_json_double(f, o->to);
     fputs(",\"segments\":[", f);
     for (int s = 0; s < r->nseg; s++) {
@@ -349,13 +296,11 @@ static void print_events(const char *cmd, const struct cont_result *r)
 
 int cli_continue_main(int argc, char **argv)
 {
-    const char *cmd = argv[0];
+    const char *cmd = "continue";
     static struct cont_opts o;
     int rc = parse_options(argc, argv, &o);
-    if (rc == 1)
-        return 0;
-    if (rc)
-        return 2;
+    if (rc != CLI_CONTINUE)
+        return rc;
     const char *why = 0;
     if (model_params_check(&o.c.p, &why) != 0)
         return cli_bad(cmd, "bad parameters: %s", why ? why : "see rattle continue --help");
@@ -373,9 +318,5 @@ int cli_continue_main(int argc, char **argv)
         print_csv(&r);
     print_events(cmd, &r);
     cont_result_free(&r);
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "rattle %s: write error on stdout\n", cmd);
-        return 1;
-    }
-    return 0;
+    return cli_finish(cmd, 0);
 }

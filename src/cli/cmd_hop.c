@@ -25,7 +25,7 @@ struct hop_args {
     const char *sigma, *start;
     long long seeds, impacts, threads, confirm;
     double tol;
-    int json, quiet, no_lyapunov;
+    int json, quiet, no_lyapunov, rare;
 };
 
 static int parse_start(const char *cmd, const char *arg, void *dst)
@@ -59,6 +59,9 @@ static const struct cli_opt opts[] = {
      "consecutive labelled impacts that confirm a stay, and unlabelled ones that end it",
      .lo = 1, .hi = 1e6},
     {"no-lyapunov", CLI_FLAG, A(no_lyapunov), 0, 0, "skip the largest Lyapunov exponent (faster)", .flags = 0},
+    {"rare", CLI_FLAG, A(rare), 0, 0,
+     "also the escape rate per impact of each attractor, by adaptive multilevel splitting",
+     .flags = 0},
     {"json", CLI_FLAG, A(json), 0, 0, "one JSON object instead of the CSV table", .flags = 0},
     CLI_OPT_QUIET(A(quiet)),
     {0},
@@ -82,7 +85,11 @@ const struct cli_command cli_cmd_hop = {
         "impacts away.  A hop: a stay on an attractor other than the previous stay's.\n"
         "Residence: from the first stay on X after a hop to the last before the next.\n"
         "onset_sigma: the smallest sigma with a hop within the budget; with no hop in\n"
-        "N impacts the hop rate is below 3/N (95%).\n",
+        "N impacts the hop rate is below 3/N (95%).\n"
+        "--rare: also the escape rate per impact on X of leaving X for the other\n"
+        "attractor, by adaptive multilevel splitting, with its 95% interval (JSON\n"
+        "escape_rate, escape_rate_ci; CSV columns escape_rate_X, escape_rate_X_lo,\n"
+        "escape_rate_X_hi).\n",
     .examples = "  rattle hop --sigma 0.003:0.04:12 --seeds 5 --impacts 50000\n"
                 "  rattle hop --sigma 0.005,0.008 --json\n",
     .main = cli_hop_main,
@@ -236,6 +243,7 @@ struct hop_result {
     struct hopsweep_point *pt;   /* nsig points */
     double onset;
     int quiet_above;             /* sigma values above the onset without a hop */
+    double *rare;                /* --rare: 3 set->n doubles per sigma (cli_hop_rare), or NULL */
     char statement[320];
 };
 
@@ -391,7 +399,10 @@ static void json_run(FILE *f, const struct hop_result *r, int j)
     cli_json_double(f, r->pt[j].lyapunov_mean);
     fputs(",\"lyapunov_err\":", f);
     cli_json_double(f, r->pt[j].lyapunov_err);
-    fprintf(f, ",\"failed\":%d}", r->pt[j].failed);
+    fprintf(f, ",\"failed\":%d", r->pt[j].failed);
+    if (r->rare)
+        cli_hop_rare_json(f, r->set, r->rare + 3 * j * r->set->n);
+    fputc('}', f);
 }
 
 static void print_json(FILE *f, const struct hop_result *r)
@@ -414,7 +425,10 @@ static void print_csv(FILE *f, const struct hop_result *r)
     int ia = periodic_index(set, "A"), ib = periodic_index(set, "B");
     fputs("sigma,seeds,impacts,hops,hop_rate,hop_rate_upper95,residences_A,residence_mean_A,"
           "residence_err_A,residences_B,residence_mean_B,residence_err_B,time_A,time_B,"
-          "time_transient,lyapunov_max,lyapunov_err\n", f);
+          "time_transient,lyapunov_max,lyapunov_err", f);
+    if (r->rare)
+        cli_hop_rare_csv_header(f, set);
+    fputc('\n', f);
     for (int j = 0; j < r->nsig; j++) {
         const struct hop_stats *s = &r->pt[j].st;
         fprintf(f, "%.6g,%d,%llu,%llu,", r->sig[j], r->pt[j].seeds_done,
@@ -443,6 +457,8 @@ static void print_csv(FILE *f, const struct hop_result *r)
         fmt_g(f, r->pt[j].lyapunov_mean);
         fputc(',', f);
         fmt_g(f, r->pt[j].lyapunov_err);
+        if (r->rare)
+            cli_hop_rare_csv(f, set, r->rare + 3 * j * set->n);
         fputc('\n', f);
     }
     for (int j = 0; j < r->nsig; j++)
@@ -538,6 +554,9 @@ int cli_hop_main(int argc, char **argv)
         failed += r.pt[j].failed;
     }
     r.onset = hopsweep_onset(hs);
+    if (a.rare)
+        r.rare = cli_hop_rare(set, &a.c.p, sig, nsig, cfg.rule.tol, cfg.rule.confirm, a.c.seed,
+                              cfg.threads, a.quiet);
     onset_statement(&r);
     if (a.json)
         print_json(stdout, &r);
@@ -547,6 +566,7 @@ int cli_hop_main(int argc, char **argv)
         fprintf(stderr, "rattle hop: warning: %d run(s) ended early (the orbit stalled or "
                 "stuck); their statistics cover the impacts before\n", failed);
     free(r.pt);
+    free(r.rare);
     free(sig);
     hopsweep_destroy(hs);
     return cli_finish(CMD, 0);

@@ -16,8 +16,10 @@
  * forever, or the finder's work bound hit) keeps the rows computed so far
  * and exits 1 with a one-line message on stderr.
  */
+#include <math.h>
 #include <stddef.h>
 #include <stdio.h>
+#include <string.h>
 
 #include "cli.h"
 #include "orbit.h"
@@ -27,6 +29,7 @@
 struct orbit_args {
     struct cli_common c;
     long long impacts, transient;
+    const char *replay;
 };
 
 #define A(f) offsetof(struct orbit_args, f)
@@ -34,6 +37,9 @@ static const struct cli_opt opts[] = {
     {"impacts", CLI_COUNT, A(impacts), "N", "1000", "rows to print", .lo = 1, .hi = ORBIT_MAX_COUNT},
     {"transient", CLI_COUNT, A(transient), "N", "0", "impacts computed but not printed first",
      .lo = 0, .hi = ORBIT_MAX_COUNT},
+    {"replay", CLI_STRING, A(replay), "FILE", 0,
+     "replay a CSV of this format (e.g. a rattle safe witness), then --impacts noiseless",
+     .allowed = "a readable orbit CSV"},
     {0},
 };
 #undef A
@@ -49,14 +55,20 @@ const struct cli_command cli_cmd_orbit = {
         "n: impact number (1 = first impact after the initial condition); tau: absolute\n"
         "time; tau_mod: tau mod 2pi in [0, 2pi); v: velocity just before the impact;\n"
         "wall: 0 or -1; alpha_eff: alpha of the flight ending there; stuck: 1 if that\n"
-        "flight began with a sticking phase.  Reals are printed with %.17g (exact).\n",
+        "flight began with a sticking phase.  Reals are printed with %.17g (exact).\n"
+        "\n"
+        "With --replay FILE (a CSV of this format, e.g. a `rattle safe` witness): row 0\n"
+        "is the start (a pre-impact state), row k flies with its alpha_eff; every row\n"
+        "is recomputed and must match the file (exit 1 at the first that does not),\n"
+        "then --impacts more impacts follow without noise at --alpha.\n",
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct orbit_args, c),
     .size = sizeof(struct orbit_args),
     .exit_status = "0 ok; 1 the orbit ended early (stuck forever, or the finder's work\n"
                    "bound was hit): the rows computed are kept; 2 bad input; 128+N signal N.",
-    .examples = "  rattle orbit --alpha 1.985 --sigma 0.02 --seed 7 --transient 1000 --impacts 500\n",
+    .examples = "  rattle orbit --alpha 1.985 --sigma 0.02 --seed 7 --transient 1000 --impacts 500\n"
+                "  rattle orbit --replay witness-A-B.csv --impacts 6000\n",
     .main = cli_orbit_main,
 };
 
@@ -68,6 +80,82 @@ static void report_end(const char *cmd, enum map_status st, unsigned long long n
                       : st == MAP_STALLED ? "the impact finder hit its work bound (stalled flight)"
                                           : "the map reported bad input";
     fprintf(stderr, "rattle %s: the orbit ended after impact %llu: %s\n", cmd, n, why);
+}
+
+/* --replay: the rows of FILE recomputed from its row 0 with each row's
+ * alpha_eff (printed, and compared bit for bit with the file), then
+ * `impacts` noiseless impacts at alpha.  Returns the exit status. */
+static int replay(const char *cmd, const char *path, const struct model_params *p,
+                  long long impacts)
+{
+    FILE *f = fopen(path, "r");
+    if (!f)
+        return cli_bad(cmd, "--replay '%s': cannot open it (allowed: a readable orbit CSV)", path);
+    char line[512];
+    if (!fgets(line, sizeof line, f) || strcmp(line, "n,tau,tau_mod,v,wall,alpha_eff,stuck\n")) {
+        fclose(f);
+        return cli_bad(cmd, "--replay '%s': not a rattle orbit CSV (allowed: the header "
+                       "n,tau,tau_mod,v,wall,alpha_eff,stuck)", path);
+    }
+    struct map_state x = {0};
+    long long row = 0, n;
+    double tau, ph, v, a;
+    int wall, stuck, bad = 0;
+    printf("n,tau,tau_mod,v,wall,alpha_eff,stuck\n");
+    while (fgets(line, sizeof line, f)) {
+        if (sscanf(line, "%lld,%lf,%lf,%lf,%d,%lf,%d", &n, &tau, &ph, &v, &wall, &a, &stuck) != 7 ||
+            n != row || !isfinite(ph) || !isfinite(v) || !isfinite(a) || (wall != 0 && wall != -1)) {
+            fprintf(stderr, "rattle %s: --replay '%s': bad row %lld\n", cmd, path, row);
+            bad = 1;
+            break;
+        }
+        if (row == 0) {
+            x.phase = ph;
+            x.periods = llround((tau - ph) / MODEL_TWO_PI);
+            x.s = wall;
+            x.v = v;
+            printf("0,%.17g,%.17g,%.17g,%d,%.17g,0\n", map_tau(&x), x.phase, x.v, wall, a);
+        } else {
+            struct map_state y;
+            struct map_step_info info;
+            enum map_status st = map_step(p, a, &x, &y, &info);
+            if (st != MAP_OK && st != MAP_STUCK) {
+                report_end(cmd, st, (unsigned long long)row - 1);
+                bad = 1;
+                break;
+            }
+            printf("%lld,%.17g,%.17g,%.17g,%d,%.17g,%d\n", row, map_tau(&y), y.phase, y.v,
+                   map_wall_of(y.v), a, st == MAP_STUCK);
+            if (y.phase != ph || y.v != v || map_wall_of(y.v) != wall) {
+                fprintf(stderr, "rattle %s: --replay '%s': row %lld does not reproduce (file "
+                        "tau_mod %.17g v %.17g, replay %.17g %.17g)\n", cmd, path, row, ph, v,
+                        y.phase, y.v);
+                bad = 1;
+                break;
+            }
+            x = y;
+        }
+        row++;
+    }
+    fclose(f);
+    if (!bad && row == 0) {
+        fprintf(stderr, "rattle %s: --replay '%s': no rows\n", cmd, path);
+        bad = 1;
+    }
+    for (long long k = 0; !bad && k < impacts; k++) {
+        struct map_state y;
+        struct map_step_info info;
+        enum map_status st = map_step(p, p->alpha, &x, &y, &info);
+        if (st != MAP_OK && st != MAP_STUCK) {
+            report_end(cmd, st, (unsigned long long)(row + k - 1));
+            bad = 1;
+            break;
+        }
+        printf("%lld,%.17g,%.17g,%.17g,%d,%.17g,%d\n", row + k, map_tau(&y), y.phase, y.v,
+               map_wall_of(y.v), p->alpha, st == MAP_STUCK);
+        x = y;
+    }
+    return cli_finish(cmd, bad);
 }
 
 int cli_orbit_main(int argc, char **argv)
@@ -85,6 +173,8 @@ int cli_orbit_main(int argc, char **argv)
     const char *why = 0;
     if (model_params_check(&c.p, &why) != 0)
         return cli_bad(cmd, "bad parameters: %s", why ? why : "see rattle orbit --help");
+    if (a.replay)
+        return replay(cmd, a.replay, &c.p, impacts);
     if (orbit_init(&o, &c.p, c.sigma, c.seed, 0, c.s0, c.v0, c.tau0, 0) != 0)
         return cli_bad(cmd, "bad initial condition (s0 %g, v0 %g, tau0 %g)", c.s0, c.v0, c.tau0);
 

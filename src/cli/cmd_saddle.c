@@ -3,39 +3,38 @@
  * Kantz-Grassberger dimension) and `rattle crisis` (the birth of an orbit
  * by a fold and the divergence of the chaotic transient lifetime there, two
  * estimates of the crisis parameter).  Methods in saddle.h and cont.h.
- * Option handling of both is in parse_options (one table, one switch).
+ * The options are the tables saddle_opts and crisis_opts (cli.h);
+ * parse_options adds the checks that relate two of them.
  */
+#include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "attr.h"
 #include "cli.h"
+#include "cli_progress.h"
 #include "cont.h"
+#include "outfile.h"
 #include "saddle.h"
 #include "saddlejob.h"
 
 #define MAX_OFFSETS 32
 #define BOX_SIZES 5   /* box sizes of the information dimension, eps = 0.2 / 2^k */
 
-enum {
-    OPT_SAMPLES = CLI_OPT_FIRST_FREE, OPT_MAX_IMPACTS, OPT_FAR, OPT_CAPTURE, OPT_EDGE, OPT_T0,
-    OPT_POINTS, OPT_THREADS, OPT_QUIET, OPT_JSON, OPT_VMIN, OPT_VMAX, OPT_FROM, OPT_TO,
-    OPT_EPS_MIN, OPT_EPS_MAX, OPT_EPS_COUNT, OPT_LAM_RADIUS, OPT_LAM_RUNS, OPT_LAM_IMPACTS,
-    OPT_LAM_MIN
-};
-
 struct sad_opts {
     struct cli_common c;
     int crisis;                  /* which command */
     long long samples, threads;
+    long long max_impacts, edge; /* into cfg after parsing */
     struct saddle_config cfg;
     long long t0;
     const char *points;          /* saddle points CSV (saddle) */
     int quiet, json;
     double vmin, vmax;
-    char from[2];                /* crisis: the orbit born at the fold */
+    const char *from;            /* crisis: the orbit born at the fold */
     double to;                   /* crisis: continue down to here */
     double eps_min, eps_max;
     long long eps_count;
@@ -43,252 +42,145 @@ struct sad_opts {
     long long lam_runs, lam_impacts, lam_min;
 };
 
-static void usage_saddle(FILE *f)
+static int parse_label(const char *cmd, const char *arg, void *dst)
 {
-    fputs("usage: rattle saddle [options]\n"
-          "\n"
-          "The chaotic saddle of the noiseless map at the model parameters: initial\n"
-          "conditions on the section s = s0 (v0 uniform in [vmin, vmax], tau0 uniform in\n"
-          "[0, 2pi), sample i from stream i of --seed) are iterated until captured by a\n"
-          "periodic attractor (rattle attractors); the lifetime T of each is 1 + the last\n"
-          "impact farther than --far from every attractor point.  Reports:\n"
-          "  kappa     escape rate, P(T > t) ~ exp(-kappa t): censored maximum likelihood\n"
-          "            on the lifetimes T >= --t0, with its standard error;\n"
-          "  lambda1,2 the saddle's Lyapunov exponents per impact: QR exponents over the\n"
-          "            windows [edge, T - edge) of the runs (sprinkler), with the identity\n"
-          "            lambda1 + lambda2 = 2 ln r - beta <Delta>;\n"
-          "  D1        Kantz-Grassberger: (1 - kappa/lambda1) + (lambda1 - kappa)/|lambda2|,\n"
-          "            beside D1 by box counting of the window points (v, tau).\n"
-          "\n"
-          "Options:\n"
-          "  --samples N       initial conditions (20000), 1 .. 1e7\n"
-          "  --max-impacts N   budget per run (100000), 100 .. 1e8; runs past it are censored\n"
-          "  --far R           transient radius (0.05), 1e-6 .. 1\n"
-          "  --capture R       capture radius (1e-5), 1e-12 .. 0.1, below --far\n"
-          "  --edge N          impacts cut at both ends of a saddle window (30), 1 .. 1e6\n"
-          "  --t0 N            escape-rate cutoff (60), 0 .. 1e8\n"
-          "  --vmin V --vmax V the v0 range (-3, 3)\n"
-          "  --points FILE     write the window points (saddle measure) as CSV tau,v,wall\n"
-          "  --threads N       worker threads (0 = one per core)\n"
-          "  --quiet           no progress on stderr\n"
-          "  --json            one JSON object instead of the text report\n"
-          "  -h, --help        this text\n"
-          "\n" CLI_COMMON_HELP
-          "\n"
-          "Exit status: 0 ok; 1 no periodic attractor, or no run escaped past --t0; 2 bad input.\n"
-          "\n"
-          "Example: rattle saddle --alpha 1.985 --samples 20000 --points saddle.csv\n",
-          f);
+    if (strlen(arg) != 1 || arg[0] < 'A' || arg[0] >= 'A' + ATTR_MAX)
+        return cli_bad(cmd, "--from '%s': not an attractor label (allowed: A .. P)", arg);
+    *(const char **)dst = arg;
+    return 0;
 }
 
-static void usage_crisis(FILE *f)
-{
-    fputs("usage: rattle crisis [options]\n"
-          "\n"
-          "Locates the crisis at which the birth of a periodic orbit destroys a chaotic\n"
-          "attractor, by three methods:\n"
-          "  fold       the orbit --from (an attractor at the model parameters) is\n"
-          "             continued down to --to (rattle continue); its first fold is\n"
-          "             where it is born (bracket 1e-11);\n"
-          "  lifetimes  at alpha_fold + eps for --eps-count offsets eps log-spaced in\n"
-          "             [--eps-min, --eps-max], the mean chaotic transient lifetime <T>\n"
-          "             of --samples initial conditions (as in rattle saddle, the\n"
-          "             targets the continued orbit at that alpha) is fitted by\n"
-          "             <T> = C (alpha - alpha_c)^(-g) with alpha_c free (chi^2 profile\n"
-          "             error); 1/kappa is printed beside <T>;\n"
-          "  laminar    at alpha_fold - eps, the mean length <L> of the laminar phases of\n"
-          "             the chaotic attractor near the ghost of the orbit (type-I\n"
-          "             intermittency) is fitted by <L> = C (alpha_c - alpha)^(-g).\n"
-          "A fit whose chi^2 exceeds its degrees of freedom has its errors widened by\n"
-          "sqrt(chi^2/dof).  The defaults take a few minutes on two cores.\n"
-          "The crisis is located when the alpha_c agree within their errors.\n"
-          "\n"
-          "Options:\n"
-          "  --from A|B..      the orbit (A)\n"
-          "  --to X            continue down to this alpha (1.9)\n"
-          "  --eps-min E       smallest offset (1e-8), 1e-9 .. 1\n"
-          "  --eps-max E       largest offset (1e-4), 1e-9 .. 1, above --eps-min\n"
-          "  --eps-count N     offsets (5), 3 .. 32\n"
-          "  --samples N       initial conditions per offset (2000), 1 .. 1e7\n"
-          "  --max-impacts N   budget per run (200000), 100 .. 1e8\n"
-          "  --far R --capture R --edge N --t0 N --vmin V --vmax V  as in rattle saddle\n"
-          "  --lam-radius R    laminar phases: within R of the orbit at the fold (0.02)\n"
-          "  --lam-runs N      laminar phases: trajectories per offset (16), 1 .. 1e5\n"
-          "  --lam-impacts N   laminar phases: impacts per trajectory (1e6), 1000 .. 1e9\n"
-          "  --lam-min N       laminar phases: shortest counted (25 impacts), 1 .. 1e6\n"
-          "  --threads N       worker threads (0 = one per core)\n"
-          "  --quiet           no progress on stderr\n"
-          "  --json            one JSON object instead of the text report\n"
-          "  -h, --help        this text\n"
-          "\n" CLI_COMMON_HELP
-          "\n"
-          "Exit status: 0 ok; 1 no fold found or a fit failed; 2 bad input.\n"
-          "\n"
-          "Example: rattle crisis --alpha 1.985 --from A --samples 2000\n",
-          f);
-}
+#define O(f) offsetof(struct sad_opts, f)
+/* The options both commands share after --samples and --max-impacts. */
+#define SAD_SHARED_OPTS                                                                     \
+    {"far", CLI_REAL, O(cfg.far_radius), "R", "0.05", "transient radius", .lo = 1e-6,      \
+     .hi = 1, .allowed = "1e-6 <= R <= 1"},                                                 \
+    {"capture", CLI_REAL, O(cfg.capture_radius), "R", "1e-5", "capture radius, below --far", \
+     .lo = 1e-12, .hi = 0.1, .allowed = "1e-12 <= R <= 0.1"},                               \
+    {"edge", CLI_COUNT, O(edge), "N", "30", "impacts cut at both ends of a saddle window",  \
+     .lo = 1, .hi = 1e6},                                                                   \
+    {"t0", CLI_COUNT, O(t0), "N", "60", "escape-rate cutoff", .lo = 0, .hi = 1e8},          \
+    {"vmin", CLI_REAL, O(vmin), "V", "-3", "the v0 range: lowest", .lo = -1e6, .hi = 1e6,   \
+     .allowed = "-1e6 <= V <= 1e6"},                                                        \
+    {"vmax", CLI_REAL, O(vmax), "V", "3", "the v0 range: highest", .lo = -1e6, .hi = 1e6,   \
+     .allowed = "-1e6 <= V <= 1e6"},                                                        \
+    CLI_OPT_THREADS(O(threads)),                                                            \
+    CLI_OPT_QUIET(O(quiet)),                                                                \
+    {"json", CLI_FLAG, O(json), 0, 0, "one JSON object instead of the text report", .flags = 0}
 
-/* Every option of both commands: 0 ok, 1 help printed, 2 bad input. */
+static const struct cli_opt saddle_opts[] = {
+    {"samples", CLI_COUNT, O(samples), "N", "20000", "initial conditions", .lo = 1, .hi = 1e7},
+    {"max-impacts", CLI_COUNT, O(max_impacts), "N", "100000",
+     "budget per run; runs past it are censored", .lo = 100, .hi = 1e8},
+    SAD_SHARED_OPTS,
+    {"points", CLI_OUTPUT, O(points), "FILE", 0,
+     "write the window points (saddle measure) as CSV tau,v,wall", .flags = CLI_NO_STDOUT},
+    {0},
+};
+
+static const struct cli_opt crisis_opts[] = {
+    {"from", CLI_CUSTOM, O(from), "A|B..", "A", "the orbit born at the fold",
+     .allowed = "A .. P", .parse = parse_label},
+    {"to", CLI_REAL, O(to), "X", "1.9", "continue down to this alpha, below --alpha", .lo = 0,
+     .hi = 1e6, .allowed = "0 <= X <= 1e6"},
+    {"eps-min", CLI_REAL, O(eps_min), "E", "1e-8", "smallest offset", .lo = 1e-9, .hi = 1,
+     .allowed = "1e-9 <= E <= 1"},
+    {"eps-max", CLI_REAL, O(eps_max), "E", "1e-4", "largest offset, above --eps-min",
+     .lo = 1e-9, .hi = 1, .allowed = "1e-9 <= E <= 1"},
+    {"eps-count", CLI_COUNT, O(eps_count), "N", "5", "offsets", .lo = 3, .hi = MAX_OFFSETS},
+    {"samples", CLI_COUNT, O(samples), "N", "2000", "initial conditions per offset", .lo = 1,
+     .hi = 1e7},
+    {"max-impacts", CLI_COUNT, O(max_impacts), "N", "200000", "budget per run", .lo = 100,
+     .hi = 1e8},
+    SAD_SHARED_OPTS,
+    {"lam-radius", CLI_REAL, O(lam_radius), "R", "0.02",
+     "laminar phases: within R of the orbit at the fold", .lo = 1e-6, .hi = 1,
+     .allowed = "1e-6 <= R <= 1"},
+    {"lam-runs", CLI_COUNT, O(lam_runs), "N", "16", "laminar phases: trajectories per offset",
+     .lo = 1, .hi = 1e5},
+    {"lam-impacts", CLI_COUNT, O(lam_impacts), "N", "1000000",
+     "laminar phases: impacts per trajectory", .lo = 1000, .hi = 1e9},
+    {"lam-min", CLI_COUNT, O(lam_min), "N", "25", "laminar phases: shortest counted (impacts)",
+     .lo = 1, .hi = 1e6},
+    {0},
+};
+#undef O
+
+const struct cli_command cli_cmd_saddle = {
+    .name = "saddle",
+    .summary = "the chaotic saddle: escape rate, Lyapunov exponents, dimension",
+    .synopsis = "[options]",
+    .description =
+        "The chaotic saddle of the noiseless map at the model parameters: initial\n"
+        "conditions on the section s = s0 (v0 uniform in [vmin, vmax], tau0 uniform in\n"
+        "[0, 2pi), sample i from stream i of --seed) are iterated until captured by a\n"
+        "periodic attractor (rattle attractors); the lifetime T of each is 1 + the last\n"
+        "impact farther than --far from every attractor point.  Reports:\n"
+        "  kappa     escape rate, P(T > t) ~ exp(-kappa t): censored maximum likelihood\n"
+        "            on the lifetimes T >= --t0, with its standard error;\n"
+        "  lambda1,2 the saddle's Lyapunov exponents per impact: QR exponents over the\n"
+        "            windows [edge, T - edge) of the runs (sprinkler), with the identity\n"
+        "            lambda1 + lambda2 = 2 ln r - beta <Delta>;\n"
+        "  D1        Kantz-Grassberger: (1 - kappa/lambda1) + (lambda1 - kappa)/|lambda2|,\n"
+        "            beside D1 by box counting of the window points (v, tau).\n",
+    .opts = saddle_opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct sad_opts, c),
+    .size = sizeof(struct sad_opts),
+    .exit_status = "0 ok; 1 no periodic attractor, or no run escaped past --t0; 2 bad input;\n"
+                   "128+N signal N.",
+    .examples = "  rattle saddle --alpha 1.985 --samples 20000 --points saddle.csv\n",
+    .main = cli_saddle_main,
+};
+
+const struct cli_command cli_cmd_crisis = {
+    .name = "crisis",
+    .summary = "the crisis at the birth of an orbit: fold, lifetimes, laminar phases",
+    .synopsis = "[options]",
+    .description =
+        "Locates the crisis at which the birth of a periodic orbit destroys a chaotic\n"
+        "attractor, by three methods:\n"
+        "  fold       the orbit --from (an attractor at the model parameters) is\n"
+        "             continued down to --to (rattle continue); its first fold is\n"
+        "             where it is born (bracket 1e-11);\n"
+        "  lifetimes  at alpha_fold + eps for --eps-count offsets eps log-spaced in\n"
+        "             [--eps-min, --eps-max], the mean chaotic transient lifetime <T>\n"
+        "             of --samples initial conditions (as in rattle saddle, the\n"
+        "             targets the continued orbit at that alpha) is fitted by\n"
+        "             <T> = C (alpha - alpha_c)^(-g) with alpha_c free (chi^2 profile\n"
+        "             error); 1/kappa is printed beside <T>;\n"
+        "  laminar    at alpha_fold - eps, the mean length <L> of the laminar phases of\n"
+        "             the chaotic attractor near the ghost of the orbit (type-I\n"
+        "             intermittency) is fitted by <L> = C (alpha_c - alpha)^(-g).\n"
+        "A fit whose chi^2 exceeds its degrees of freedom has its errors widened by\n"
+        "sqrt(chi^2/dof).  The defaults take a few minutes on two cores.\n"
+        "The crisis is located when the alpha_c agree within their errors.\n"
+        "--far, --capture, --edge, --t0, --vmin, --vmax are as in rattle saddle.\n",
+    .opts = crisis_opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct sad_opts, c),
+    .size = sizeof(struct sad_opts),
+    .exit_status = "0 ok; 1 no fold found or a fit failed; 2 bad input; 128+N signal N.",
+    .examples = "  rattle crisis --alpha 1.985 --from A --samples 2000\n",
+    .main = cli_crisis_main,
+};
+
+/* Every option of both commands: CLI_CONTINUE to run, else the exit status
+ * (0 after --help, 2 bad input).  Each command's table holds only its own
+ * options, so one of the other command is an unknown option. */
 static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
 {
-    const char *cmd = argv[0];
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"samples", required_argument, 0, OPT_SAMPLES},
-        {"max-impacts", required_argument, 0, OPT_MAX_IMPACTS},
-        {"far", required_argument, 0, OPT_FAR},
-        {"capture", required_argument, 0, OPT_CAPTURE},
-        {"edge", required_argument, 0, OPT_EDGE},
-        {"t0", required_argument, 0, OPT_T0},
-        {"points", required_argument, 0, OPT_POINTS},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"json", no_argument, 0, OPT_JSON},
-        {"vmin", required_argument, 0, OPT_VMIN},
-        {"vmax", required_argument, 0, OPT_VMAX},
-        {"from", required_argument, 0, OPT_FROM},
-        {"to", required_argument, 0, OPT_TO},
-        {"eps-min", required_argument, 0, OPT_EPS_MIN},
-        {"eps-max", required_argument, 0, OPT_EPS_MAX},
-        {"eps-count", required_argument, 0, OPT_EPS_COUNT},
-        {"lam-radius", required_argument, 0, OPT_LAM_RADIUS},
-        {"lam-runs", required_argument, 0, OPT_LAM_RUNS},
-        {"lam-impacts", required_argument, 0, OPT_LAM_IMPACTS},
-        {"lam-min", required_argument, 0, OPT_LAM_MIN},
-        {"help", no_argument, 0, 'h'},
-        {0, 0, 0, 0},
-    };
-    memset(o, 0, sizeof *o);
-    cli_common_defaults(&o->c);
+    const struct cli_command *cc = crisis ? &cli_cmd_crisis : &cli_cmd_saddle;
+    const char *cmd = cc->name;
+    struct cli_parsed pr;
+    int rc = cli_parse(cc, argc, argv, o, &pr);
+    if (rc != CLI_CONTINUE)
+        return rc;
     o->crisis = crisis;
-    o->cfg = saddle_default_config();
-    o->samples = crisis ? 2000 : 20000;
-    o->cfg.max_impacts = crisis ? 200000 : 100000;
-    o->t0 = 60;
-    o->vmin = -3;
-    o->vmax = 3;
-    strcpy(o->from, "A");
-    o->to = 1.9;
-    o->eps_min = 1e-8;
-    o->eps_max = 1e-4;
-    o->eps_count = 5;
-    o->lam_radius = 0.02;
-    o->lam_runs = 16;
-    o->lam_impacts = 1000000;
-    o->lam_min = 25;
-    long long n;
-    int opt;
-    while ((opt = getopt_long(argc, argv, ":h", longopts, 0)) != -1) {
-        int rc = cli_common_option(cmd, &o->c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 1)
-            continue;
-        /* options of the other command are refused */
-        int crisis_only = opt == OPT_FROM || opt == OPT_TO || opt == OPT_EPS_MIN ||
-                          opt == OPT_EPS_MAX || opt == OPT_EPS_COUNT || opt == OPT_LAM_RADIUS ||
-                          opt == OPT_LAM_RUNS || opt == OPT_LAM_IMPACTS || opt == OPT_LAM_MIN;
-        if ((crisis_only && !crisis) || (opt == OPT_POINTS && crisis))
-            return cli_bad(cmd, "unknown option '%s' (see rattle %s --help)", argv[optind - 1],
-                           cmd);
-        switch (opt) {
-        case 'h':
-            (crisis ? usage_crisis : usage_saddle)(stdout);
-            return 1;
-        case OPT_SAMPLES:
-            if (cli_parse_count(cmd, "samples", optarg, 1, 10000000, &o->samples))
-                return 2;
-            break;
-        case OPT_MAX_IMPACTS:
-            if (cli_parse_count(cmd, "max-impacts", optarg, 100, 100000000, &n))
-                return 2;
-            o->cfg.max_impacts = (int)n;
-            break;
-        case OPT_FAR:
-            if (cli_parse_double(cmd, "far", optarg, 1e-6, 1, 0, 0, "1e-6 <= R <= 1",
-                                 &o->cfg.far_radius))
-                return 2;
-            break;
-        case OPT_CAPTURE:
-            if (cli_parse_double(cmd, "capture", optarg, 1e-12, 0.1, 0, 0, "1e-12 <= R <= 0.1",
-                                 &o->cfg.capture_radius))
-                return 2;
-            break;
-        case OPT_EDGE:
-            if (cli_parse_count(cmd, "edge", optarg, 1, 1000000, &n))
-                return 2;
-            o->cfg.edge = (int)n;
-            break;
-        case OPT_T0:
-            if (cli_parse_count(cmd, "t0", optarg, 0, 100000000, &o->t0))
-                return 2;
-            break;
-        case OPT_POINTS:
-            o->points = optarg;
-            break;
-        case OPT_THREADS:
-            if (cli_parse_count(cmd, "threads", optarg, 0, 256, &o->threads))
-                return 2;
-            break;
-        case OPT_QUIET:
-            o->quiet = 1;
-            break;
-        case OPT_JSON:
-            o->json = 1;
-            break;
-        case OPT_VMIN:
-            if (cli_parse_double(cmd, "vmin", optarg, -1e6, 1e6, 0, 0, "-1e6 <= V <= 1e6", &o->vmin))
-                return 2;
-            break;
-        case OPT_VMAX:
-            if (cli_parse_double(cmd, "vmax", optarg, -1e6, 1e6, 0, 0, "-1e6 <= V <= 1e6", &o->vmax))
-                return 2;
-            break;
-        case OPT_FROM:
-            if (strlen(optarg) != 1 || optarg[0] < 'A' || optarg[0] >= 'A' + ATTR_MAX)
-                return cli_bad(cmd, "--from '%s': not an attractor label (allowed: A .. P)", optarg);
-            o->from[0] = optarg[0];
-            o->from[1] = 0;
-            break;
-        case OPT_TO:
-            if (cli_parse_double(cmd, "to", optarg, 0, 1e6, 0, 0, "0 <= X <= 1e6", &o->to))
-                return 2;
-            break;
-        case OPT_EPS_MIN:
-            if (cli_parse_double(cmd, "eps-min", optarg, 1e-9, 1, 0, 0, "1e-9 <= E <= 1", &o->eps_min))
-                return 2;
-            break;
-        case OPT_EPS_MAX:
-            if (cli_parse_double(cmd, "eps-max", optarg, 1e-9, 1, 0, 0, "1e-9 <= E <= 1", &o->eps_max))
-                return 2;
-            break;
-        case OPT_EPS_COUNT:
-            if (cli_parse_count(cmd, "eps-count", optarg, 3, MAX_OFFSETS, &o->eps_count))
-                return 2;
-            break;
-        case OPT_LAM_RADIUS:
-            if (cli_parse_double(cmd, "lam-radius", optarg, 1e-6, 1, 0, 0, "1e-6 <= R <= 1",
-                                 &o->lam_radius))
-                return 2;
-            break;
-        case OPT_LAM_RUNS:
-            if (cli_parse_count(cmd, "lam-runs", optarg, 1, 100000, &o->lam_runs))
-                return 2;
-            break;
-        case OPT_LAM_IMPACTS:
-            if (cli_parse_count(cmd, "lam-impacts", optarg, 1000, 1000000000, &o->lam_impacts))
-                return 2;
-            break;
-        case OPT_LAM_MIN:
-            if (cli_parse_count(cmd, "lam-min", optarg, 1, 1000000, &o->lam_min))
-                return 2;
-            break;
-        default:
-            return cli_unknown_option(cmd, argc, argv);
-        }
-    }
-    if (optind < argc)
-        return cli_stray_argument(cmd, argv[optind]);
+    struct saddle_config def = saddle_default_config();
+    o->cfg.point_stride = def.point_stride;
+    o->cfg.max_impacts = (int)o->max_impacts;
+    o->cfg.edge = (int)o->edge;
     if (!(o->vmin < o->vmax))
         return cli_bad(cmd, "--vmin %.17g, --vmax %.17g: empty range (allowed: vmin < vmax)",
                        o->vmin, o->vmax);
@@ -301,17 +193,17 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
     if (crisis && !(o->to < o->c.p.alpha))
         return cli_bad(cmd, "--to %.17g: not below --alpha %.17g (allowed: to < alpha)", o->to,
                        o->c.p.alpha);
-    return 0;
+    return CLI_CONTINUE;
 }
 
 /* Runs one job with a progress bar; 0 or -1. */
 static int run_job(const struct sad_opts *o, struct saddle_job *j, const char *label)
 {
-    struct jobs_cli_progress prog;
-    jobs_cli_progress_init(&prog, label, o->quiet);
-    struct job_sink sink = {jobs_cli_progress_report, &prog};
+    struct cli_progress prog;
+    cli_progress_init(&prog, label, o->quiet);
+    struct job_sink sink = {cli_progress_report, &prog};
     int rc = saddle_job_run(j, (int)o->threads, &sink, 0);
-    jobs_cli_progress_done(&prog);
+    cli_progress_done(&prog);
     return rc;
 }
 
@@ -387,18 +279,23 @@ static int saddle_main(const char *cmd, const struct sad_opts *o)
         eps[b] = 0.2 / (double)(1 << b);
     double Dbox = np > 1 ? saddle_info_dimension(all, (int)np, eps, BOX_SIZES, &derr) : (double)NAN;
     if (o->points) {
-        FILE *f = fopen(o->points, "w");
-        if (!f) {
-            fprintf(stderr, "rattle %s: cannot write %s\n", cmd, o->points);
-            free(all);
-            saddle_job_free(&j);
-            return 1;
+        struct outfile of;
+        cli_sig_hold();
+        int bad = outfile_open(&of, o->points) != 0;
+        if (bad) {
+            fprintf(stderr, "rattle %s: cannot write %s: %s\n", cmd, o->points, strerror(errno));
+        } else {
+            fprintf(of.f, "tau,v,wall\n");
+            for (long long i = 0; i < np; i++)
+                fprintf(of.f, "%.17g,%.17g,%d\n", all[i].phase, all[i].v, map_wall_of(all[i].v));
+            if (outfile_commit(&of) != 0) {
+                fprintf(stderr, "rattle %s: write error on %s: %s\n", cmd, o->points,
+                        strerror(errno));
+                bad = 1;
+            }
         }
-        fprintf(f, "tau,v,wall\n");
-        for (long long i = 0; i < np; i++)
-            fprintf(f, "%.17g,%.17g,%d\n", all[i].phase, all[i].v, map_wall_of(all[i].v));
-        if (fclose(f) != 0) {
-            fprintf(stderr, "rattle %s: write error on %s\n", cmd, o->points);
+        cli_sig_release();
+        if (bad) {
             free(all);
             saddle_job_free(&j);
             return 1;
@@ -572,15 +469,15 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
         la[e] = af - eps;
         struct model_params p = o->c.p;
         p.alpha = la[e];
-        struct jobs_cli_progress prog;
+        struct cli_progress prog;
         char label[48];
         snprintf(label, sizeof label, "laminar %d/%d", e + 1, ne);
-        jobs_cli_progress_init(&prog, label, o->quiet);
-        struct job_sink sink = {jobs_cli_progress_report, &prog};
+        cli_progress_init(&prog, label, o->quiet);
+        struct job_sink sink = {cli_progress_report, &prog};
         int rc = saddle_job_laminar(&p, &ghost, o->lam_radius, (int)o->lam_min, (int)o->lam_runs,
                                     o->c.seed, o->c.s0, o->vmin, o->vmax, 1000, o->lam_impacts,
                                     (int)o->threads, &sink, 0, lr);
-        jobs_cli_progress_done(&prog);
+        cli_progress_done(&prog);
         if (rc != 0) {
             lam_ok = 0;
             break;
@@ -736,19 +633,14 @@ static int common_main(int argc, char **argv, int crisis)
 {
     static struct sad_opts o;
     int rc = parse_options(argc, argv, crisis, &o);
-    if (rc == 1)
-        return 0;
-    if (rc)
-        return 2;
+    if (rc != CLI_CONTINUE)
+        return rc;
     const char *why = 0;
     if (model_params_check(&o.c.p, &why) != 0)
-        return cli_bad(argv[0], "bad parameters: %s", why ? why : "see --help");
-    rc = crisis ? crisis_main(argv[0], &o) : saddle_main(argv[0], &o);
-    if (fflush(stdout) != 0 || ferror(stdout)) {
-        fprintf(stderr, "rattle %s: write error on stdout\n", argv[0]);
-        return 1;
-    }
-    return rc;
+        return cli_bad(crisis ? "crisis" : "saddle", "bad parameters: %s", why ? why : "see --help");
+    const char *cmd = crisis ? "crisis" : "saddle";
+    rc = crisis ? crisis_main(cmd, &o) : saddle_main(cmd, &o);
+    return cli_finish(cmd, rc);
 }
 
 int cli_saddle_main(int argc, char **argv) { return common_main(argc, argv, 0); }

@@ -20,12 +20,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
-#include <sys/stat.h>
 
 #include "attr.h"
 #include "cli.h"
 #include "jobs.h"
 #include "map.h"
+#include "outfile.h"
 #include "rare.h"
 #include "safe.h"
 #include "xalloc.h"
@@ -33,38 +33,89 @@
 #define CMD "safe"
 #define CHART_MAX 200
 
-enum {
-    OPT_GRID = CLI_OPT_FIRST_FREE, OPT_GRID_START, OPT_CONTROLS, OPT_THREADS, OPT_TIME,
-    OPT_WITDIR, OPT_JSON, OPT_QUIET, OPT_TARGET, OPT_HELP
+/* --alpha: a plain value (the model's alpha) or a chart LO:HI:N. */
+struct safe_alpha {
+    int chart, plain_given, n;
+    double lo, hi, plain;
 };
 
-static void usage(FILE *f)
+struct safe_args {
+    struct cli_common c;
+    struct safe_alpha alpha;
+    long long grid, grid_start, controls, threads;
+    double time_limit, target;
+    const char *witdir;
+    int json, quiet;
+};
+
+static int parse_chart(const char *arg, double *lo, double *hi, int *n);
+
+static int parse_alpha(const char *cmd, const char *arg, void *dst)
 {
-    fprintf(f,
-            "usage: rattle safe [options]\n"
-            "The safe-noise limit: for every ordered pair of attractors X -> Y a bracket\n"
-            "sigma_safe <= sigma* <= sigma_hop, sigma* the smallest noise level at which\n"
-            "some noise sequence |u_n| <= sigma (alpha -> alpha (1 + u_n)) carries an orbit\n"
-            "from X's cycle into Y's basin.\n"
-            "  sigma_hop: a real witness sequence (written with --witness-dir D as\n"
-            "             D/witness-X-Y.csv, `rattle orbit` CSV, replay it with\n"
-            "             rattle orbit --replay FILE).\n"
-            "  sigma_safe: certified: a union of grid cells holding X's cycle, mapped into\n"
-            "             itself for every |u| <= sigma_safe by rigorous outer enclosures of\n"
-            "             the cells' images, holding no point of Y's basin.\n\n"
-            "  --grid N          finest grid, cells per 2 pi in phase (32768), 64 .. 262144\n"
-            "  --grid-start N    coarsest grid (4096, or N if smaller)\n"
-            "  --controls K      control values / subintervals per step (2), 1 .. 64\n"
-            "  --threads N       worker threads (0 = one per core)\n"
-            "  --time-limit S    seconds for the whole run, shared by the pairs (50)\n"
-            "  --target R        stop refining at sigma_safe / sigma_hop >= R (0.7)\n"
-            "  --witness-dir D   write D/witness-X-Y.csv (D must exist)\n"
-            "  --alpha LO:HI:N   chart: the brackets at N alpha values from LO to HI\n"
-            "                    (a single --alpha A is the usual parameter)\n"
-            "  --json            JSON instead of the table / CSV\n"
-            "  --quiet           no progress on stderr\n\n%s",
-            CLI_COMMON_HELP);
+    struct safe_alpha *a = dst;
+    if (strchr(arg, ':')) {
+        if (parse_chart(arg, &a->lo, &a->hi, &a->n))
+            return 2;
+        a->chart = 1;
+        return 0;
+    }
+    if (cli_parse_double(cmd, "alpha", arg, 0, 1e6, 0, 0, "0 <= alpha <= 1e6, or LO:HI:N",
+                         &a->plain))
+        return 2;
+    a->plain_given = 1;
+    a->chart = 0;
+    return 0;
 }
+
+#define A(f) offsetof(struct safe_args, f)
+static const struct cli_opt opts[] = {
+    {"alpha", CLI_CUSTOM, A(alpha), "A|LO:HI:N", 0,
+     "driving amplitude (1.985), or a chart: the brackets at N alpha values from LO to HI",
+     .allowed = "0 <= alpha <= 1e6, or LO:HI:N", .parse = parse_alpha},
+    {"grid", CLI_COUNT, A(grid), "N", "32768", "finest grid, cells per 2 pi in phase",
+     .lo = 64, .hi = 262144},
+    {"grid-start", CLI_COUNT, A(grid_start), "N", 0, "coarsest grid (4096, or --grid if smaller)",
+     .lo = 64, .hi = 262144},
+    {"controls", CLI_COUNT, A(controls), "K", "2", "control values / subintervals per step",
+     .lo = 1, .hi = 64},
+    CLI_OPT_THREADS(A(threads)),
+    {"time-limit", CLI_REAL, A(time_limit), "S", "50", "seconds for the whole run, shared by the pairs",
+     .lo = 0, .hi = 1e6, .flags = CLI_LO_OPEN, .allowed = "0 < seconds <= 1e6"},
+    {"target", CLI_REAL, A(target), "R", "0.7", "stop refining at sigma_safe / sigma_hop >= R",
+     .lo = 0, .hi = 1, .flags = CLI_LO_OPEN, .allowed = "0 < R <= 1"},
+    {"witness-dir", CLI_DIR, A(witdir), "D", 0, "write D/witness-X-Y.csv (D must exist)",
+     .flags = 0},
+    {"json", CLI_FLAG, A(json), 0, 0, "JSON instead of the table / CSV", .flags = 0},
+    CLI_OPT_QUIET(A(quiet)),
+    {0},
+};
+#undef A
+
+const struct cli_command cli_cmd_safe = {
+    .name = "safe",
+    .summary = "the safe-noise limit: sigma_safe <= sigma* <= sigma_hop per pair",
+    .synopsis = "[--json] [--alpha LO:HI:N] [options]",
+    .description =
+        "The safe-noise limit: for every ordered pair of attractors X -> Y a bracket\n"
+        "sigma_safe <= sigma* <= sigma_hop, sigma* the smallest noise level at which\n"
+        "some noise sequence |u_n| <= sigma (alpha -> alpha (1 + u_n)) carries an orbit\n"
+        "from X's cycle into Y's basin.\n"
+        "  sigma_hop: a real witness sequence (written with --witness-dir D as\n"
+        "             D/witness-X-Y.csv, `rattle orbit` CSV, replay it with\n"
+        "             rattle orbit --replay FILE).\n"
+        "  sigma_safe: certified: a union of grid cells holding X's cycle, mapped into\n"
+        "             itself for every |u| <= sigma_safe by rigorous outer enclosures of\n"
+        "             the cells' images, holding no point of Y's basin.\n"
+        "With --alpha LO:HI:N, a CSV chart against alpha (a single --alpha A is the\n"
+        "usual parameter).\n",
+    .opts = opts,
+    .common = CLI_COMMON_ALL,
+    .common_off = offsetof(struct safe_args, c),
+    .size = sizeof(struct safe_args),
+    .examples = "  rattle safe --witness-dir . --json\n"
+                "  rattle safe --alpha 1.98:1.99:3 --grid 4096\n",
+    .main = cli_safe_main,
+};
 
 /* The witness rows, replayed from its start with the flown alphas: the
  * exact rows `rattle orbit --replay` prints (0 on success, -1 if the replay
@@ -183,18 +234,24 @@ static int run_pairs(const struct model_params *p, const struct safe_config *cfg
             if (witdir && o->r.witness_n > 0) {
                 snprintf(o->witness, sizeof o->witness, "%s/witness-%s-%s.csv", witdir, o->from,
                          o->to);
-                char tmp[4200];
-                snprintf(tmp, sizeof tmp, "%s.tmp", o->witness);
-                FILE *f = fopen(tmp, "w");
-                int bad = !f;
-                if (f) {
-                    bad = write_witness(f, p, &o->r) != 0;
-                    bad |= fclose(f) != 0;
+                struct outfile of;
+                cli_sig_hold();
+                int opened = outfile_open(&of, o->witness) == 0;
+                int err = errno, bad = !opened, mismatch = 0;
+                if (opened) {
+                    mismatch = write_witness(of.f, p, &o->r) != 0;
+                    if (mismatch) {
+                        outfile_abort(&of);
+                        bad = 1;
+                    } else if (outfile_commit(&of) != 0) {
+                        err = errno;
+                        bad = 1;
+                    }
                 }
-                if (bad || rename(tmp, o->witness) != 0) {
+                cli_sig_release();
+                if (bad) {
                     fprintf(stderr, "rattle safe: cannot write %s: %s\n", o->witness,
-                            f ? "replay mismatch or I/O error" : strerror(errno));
-                    remove(tmp);
+                            mismatch ? "the replay left the stored path" : strerror(err));
                     for (int i = 0; i < k; i++)
                         safe_result_free(&out[i].r);
                     free(out);
@@ -272,100 +329,24 @@ static int parse_chart(const char *arg, double *lo, double *hi, int *n)
 
 int cli_safe_main(int argc, char **argv)
 {
-    static const struct option longopts[] = {
-        CLI_COMMON_LONGOPTS,
-        {"grid", required_argument, 0, OPT_GRID},
-        {"grid-start", required_argument, 0, OPT_GRID_START},
-        {"controls", required_argument, 0, OPT_CONTROLS},
-        {"threads", required_argument, 0, OPT_THREADS},
-        {"time-limit", required_argument, 0, OPT_TIME},
-        {"target", required_argument, 0, OPT_TARGET},
-        {"witness-dir", required_argument, 0, OPT_WITDIR},
-        {"json", no_argument, 0, OPT_JSON},
-        {"quiet", no_argument, 0, OPT_QUIET},
-        {"help", no_argument, 0, OPT_HELP},
-        {0, 0, 0, 0},
-    };
-    struct cli_common c;
-    cli_common_defaults(&c);
+    struct safe_args a;
+    struct cli_parsed pr;
+    int prc = cli_parse(&cli_cmd_safe, argc, argv, &a, &pr);
+    if (prc != CLI_CONTINUE)
+        return prc;
+    struct cli_common c = a.c;
+    if (a.alpha.plain_given && !a.alpha.chart)
+        c.p.alpha = a.alpha.plain;
     struct safe_config cfg = safe_default_config();
-    cfg.time_limit = 50;
-    int json = 0, quiet = 0, chart = 0, chart_n = 0, grid_start = 0;
-    double chart_lo = 0, chart_hi = 0;
-    const char *witdir = 0;
-    long long ll;
-    int opt;
-    while ((opt = getopt_long(argc, argv, "h", longopts, 0)) != -1) {
-        switch (opt) {
-        case CLI_OPT_ALPHA:
-            if (strchr(optarg, ':')) {
-                if (parse_chart(optarg, &chart_lo, &chart_hi, &chart_n))
-                    return 2;
-                chart = 1;
-                continue;
-            }
-            break; /* a plain alpha: the common option */
-        case OPT_GRID:
-            if (cli_parse_count(CMD, "grid", optarg, 64, 262144, &ll))
-                return 2;
-            cfg.grid = (int)ll;
-            continue;
-        case OPT_GRID_START:
-            if (cli_parse_count(CMD, "grid-start", optarg, 64, 262144, &ll))
-                return 2;
-            grid_start = (int)ll;
-            continue;
-        case OPT_CONTROLS:
-            if (cli_parse_count(CMD, "controls", optarg, 1, 64, &ll))
-                return 2;
-            cfg.controls = (int)ll;
-            continue;
-        case OPT_THREADS:
-            if (cli_parse_count(CMD, "threads", optarg, 0, 256, &ll))
-                return 2;
-            cfg.threads = (int)ll;
-            continue;
-        case OPT_TIME:
-            if (cli_parse_double(CMD, "time-limit", optarg, 0, 1e6, 1, 0, "0 < seconds <= 1e6",
-                                 &cfg.time_limit))
-                return 2;
-            continue;
-        case OPT_TARGET:
-            if (cli_parse_double(CMD, "target", optarg, 0, 1, 1, 0, "0 < R <= 1",
-                                 &cfg.target_ratio))
-                return 2;
-            continue;
-        case OPT_WITDIR: {
-            struct stat sb;
-            if (stat(optarg, &sb) != 0 || !S_ISDIR(sb.st_mode))
-                return cli_bad(CMD, "--witness-dir '%s': not an existing directory", optarg);
-            witdir = optarg;
-            continue;
-        }
-        case OPT_JSON:
-            json = 1;
-            continue;
-        case OPT_QUIET:
-            quiet = 1;
-            continue;
-        case 'h':
-        case OPT_HELP:
-            usage(stdout);
-            return 0;
-        case '?':
-        case ':':
-            return cli_unknown_option(CMD, argc, argv);
-        default:
-            break;
-        }
-        int rc = cli_common_option(CMD, &c, opt, optarg);
-        if (rc == 2)
-            return 2;
-        if (rc == 0)
-            return cli_unknown_option(CMD, argc, argv);
-    }
-    if (optind < argc)
-        return cli_stray_argument(CMD, argv[optind]);
+    cfg.grid = (int)a.grid;
+    cfg.controls = (int)a.controls;
+    cfg.threads = (int)a.threads;
+    cfg.time_limit = a.time_limit;
+    cfg.target_ratio = a.target;
+    int json = a.json, quiet = a.quiet, chart = a.alpha.chart, chart_n = a.alpha.n;
+    int grid_start = (int)a.grid_start;
+    double chart_lo = a.alpha.lo, chart_hi = a.alpha.hi;
+    const char *witdir = a.witdir;
     const char *why = 0;
     if (model_params_check(&c.p, &why) != 0)
         return cli_bad(CMD, "bad parameters: %s", why ? why : "see rattle safe --help");
@@ -404,7 +385,7 @@ int cli_safe_main(int argc, char **argv)
             safe_result_free(&o[i].r);
         }
         free(o);
-        return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+        return cli_finish(CMD, 0);
     }
 
     /* the chart: each alpha gets time_limit / N */
@@ -454,5 +435,5 @@ int cli_safe_main(int argc, char **argv)
     }
     if (json)
         fputs("]}\n", stdout);
-    return fflush(stdout) == 0 && !ferror(stdout) ? 0 : 1;
+    return cli_finish(CMD, 0);
 }

@@ -8,7 +8,8 @@
 const struct cli_command *const cli_commands[] = {
     &cli_cmd_explore,     &cli_cmd_orbit,       &cli_cmd_flow,  &cli_cmd_attractors,
     &cli_cmd_lyap,        &cli_cmd_snapshot,    &cli_cmd_basin, &cli_cmd_uncertainty,
-    &cli_cmd_merge,       &cli_cmd_hop,         &cli_cmd_bifurcation,
+    &cli_cmd_merge,       &cli_cmd_hop,         &cli_cmd_bifurcation, &cli_cmd_continue,
+    &cli_cmd_saddle,      &cli_cmd_crisis,      &cli_cmd_safe,
     &cli_cmd_manpage,     &cli_cmd_completion,  0,
 };
 
