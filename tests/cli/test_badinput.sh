@@ -133,6 +133,8 @@ ROWS
 # (through a file, not a pipe: the counters live in this shell)
 common_rows orbit flow attractors lyap >"$TMPD/rows"
 table <"$TMPD/rows"
+common_rows continue saddle crisis safe >"$TMPD/rows"
+table <"$TMPD/rows"
 common_rows basin uncertainty hop explore snapshot |
     sed 's/|extra|$/|extra|two|/; s/^extra|snapshot|extra|two|$/two|snapshot|one|two|/' >"$TMPD/rows"
 table <"$TMPD/rows"
@@ -280,6 +282,51 @@ json|hop|--json=1|
 too much work|hop|--seeds|1000|--impacts|10000000000|
 default start A no periodic attractor IC|hop|--gamma|10|--impacts|100|--seeds|1|--sigma|0.01|
 start B no periodic attractor|hop|--alpha|0.05|--start|B|--impacts|100|--seeds|1|--sigma|0.01|
+hop rare|hop|--rare=1|
+# --- orbit --replay ------------------------------------------------------------------
+replay /nonexistent/r.csv cannot open allowed|orbit|--replay|/nonexistent/r.csv|
+replay /etc/hostname not a rattle orbit CSV allowed|orbit|--replay|/etc/hostname|
+replay|orbit|--replay|
+# --- continue, saddle, crisis ----------------------------------------------------------
+to missing allowed|continue|--from|A|
+to abc allowed|continue|--to|abc|
+to 1e7 allowed|continue|--to|1e7|
+param delta allowed alpha beta gamma r|continue|--param|delta|--to|1|
+from Z allowed IC|continue|--from|Z|--to|1.9|
+from AB allowed IC|continue|--from|AB|--to|1.9|
+step 0 allowed|continue|--to|1.9|--step|0|
+max-step 1 allowed|continue|--to|1.9|--max-step|1|
+max-step step allowed|continue|--to|1.9|--step|0.01|--max-step|0.001|
+max-points 1 allowed|continue|--to|1.9|--max-points|1|
+transient 99 allowed|continue|--to|1.9|--transient|99|
+no-switch|continue|--to|1.9|--no-switch=1|
+samples 0 allowed|saddle|--samples|0|
+max-impacts 99 allowed|saddle|--max-impacts|99|
+far 2 allowed|saddle|--far|2|
+capture far allowed|saddle|--capture|0.1|--far|0.01|
+vmin vmax allowed|saddle|--vmin|3|
+eps-min|saddle|--eps-min|1e-5|
+points - file|saddle|--points|-|
+points /nonexistent/p.csv no such directory|saddle|--points|/nonexistent/p.csv|
+points|crisis|--points|{O}/p.csv|
+from Z allowed|crisis|--from|Z|
+to alpha allowed|crisis|--to|2.5|
+eps-min eps-max allowed|crisis|--eps-min|1e-4|--eps-max|1e-5|
+eps-count 2 allowed|crisis|--eps-count|2|
+eps-count 33 allowed|crisis|--eps-count|33|
+lam-impacts 999 allowed|crisis|--lam-impacts|999|
+# --- safe ------------------------------------------------------------------------------
+grid 10 allowed|safe|--grid|10|
+grid x allowed|safe|--grid|x|
+grid-start grid allowed|safe|--grid|1024|--grid-start|2048|
+controls 0 allowed|safe|--controls|0|
+time-limit 0 allowed|safe|--time-limit|0|
+target 1.5 allowed|safe|--target|1.5|
+witness-dir /nonexistent no such directory|safe|--witness-dir|/nonexistent|
+witness-dir /etc/hostname not a directory|safe|--witness-dir|/etc/hostname|
+alpha 1.9:1.8:4 LO:HI:N allowed|safe|--alpha|1.9:1.8:4|
+alpha 1.9:2.0:1 LO:HI:N allowed|safe|--alpha|1.9:2.0:1|
+alpha 1.9:2.0 LO:HI:N allowed|safe|--alpha|1.9:2.0|
 # --- bifurcation ---------------------------------------------------------------------
 alpha alpha-min alpha-max|bifurcation|--alpha|2|
 alpha-min -1 allowed|bifurcation|--alpha-min|-1|

@@ -182,7 +182,7 @@ elif command -v groff >/dev/null 2>&1; then
 else
     echo "skip man page lint: neither man nor groff"
 fi
-for c in orbit flow attractors lyap snapshot basin uncertainty merge hop bifurcation; do
+for c in orbit flow attractors lyap snapshot basin uncertainty merge hop bifurcation continue saddle crisis safe; do
     check "manpage: a section for $c" grep -q "^\.SS \"rattle $c" "$TMPD/rattle.1"
     # every option of --help is in the man page and in both completions
     # (in roff every '-' of an option is written \-)
@@ -212,7 +212,7 @@ check "completion bash: basin --t offers --tau0 --threads --tile" \
 check "completion bash: --theme values" \
     sh -c '[ "$(bash -c ". \"\$1\"; COMP_WORDS=(rattle --theme \"\"); COMP_CWORD=2; _rattle; printf \"%s\\n\" \"\${COMPREPLY[@]}\"" sh "$1" | tr "\n" " ")" = "dark light " ]' sh "$TMPD/rattle.bash"
 missing=""
-for c in orbit flow attractors lyap snapshot basin uncertainty merge hop bifurcation explore; do
+for c in orbit flow attractors lyap snapshot basin uncertainty merge hop bifurcation continue saddle crisis safe explore; do
     for o in $("$R" $c --help | sed -n 's/^  --\([a-z0-9-]*\).*/\1/p'); do
         grep -q -- "--$o" "$TMPD/rattle.bash" || missing="$missing $c:$o"
     done
