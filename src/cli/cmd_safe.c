@@ -171,7 +171,7 @@ static void rate_levels(const struct model_params *p, const struct attr_set *set
 {
     double ls[RATE_POINTS], lr[RATE_POINTS];
     const double level[2] = {1e-6, 1e-9};
-    out[0] = out[1] = NAN;
+    out[0] = out[1] = (double)NAN;
     if (!isfinite(sigma_hop))
         return;
     for (int k = 0; k < RATE_POINTS; k++) {
@@ -228,7 +228,7 @@ static int run_pairs(const struct model_params *p, const struct safe_config *cfg
             snprintf(o->from, sizeof o->from, "%s", set.a[per[a]].label);
             snprintf(o->to, sizeof o->to, "%s", set.a[per[b]].label);
             safe_run(p, &set, per[a], per[b], &cfg, &sink, 0, &o->r);
-            o->sigma_rate[0] = o->sigma_rate[1] = NAN;
+            o->sigma_rate[0] = o->sigma_rate[1] = (double)NAN;
             if (rates)
                 rate_levels(p, &set, per[a], per[b], o->r.sigma_hop, cfg.threads, o->sigma_rate);
             if (witdir && o->r.witness_n > 0) {

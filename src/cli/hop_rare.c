@@ -28,7 +28,7 @@ double *cli_hop_rare(const struct attr_set *set, const struct model_params *p,
     for (int j = 0; j < nsig; j++)
         for (int i = 0; i < set->n; i++) {
             double *c = out + 3 * (j * set->n + i);
-            c[0] = c[1] = c[2] = NAN;
+            c[0] = c[1] = c[2] = (double)NAN;
             int y = set->a[i].kind == ATTR_PERIODIC ? other_of(set, i) : -1;
             if (y < 0)
                 continue;

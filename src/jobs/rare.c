@@ -30,7 +30,7 @@ static double t975(int dof)
                                2.093, 2.086, 2.080, 2.074, 2.069, 2.064, 2.060, 2.056, 2.052,
                                2.048, 2.045, 2.042};
     if (dof < 1)
-        return NAN;
+        return (double)NAN;
     if (dof <= 30)
         return t[dof - 1];
     return 1.96 + 2.4 / dof;
@@ -199,7 +199,7 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
                   struct rare_result *out)
 {
     memset(out, 0, sizeof *out);
-    out->rate = out->rate_lo = out->rate_hi = NAN;
+    out->rate = out->rate_lo = out->rate_hi = (double)NAN;
     if (!sys || !sys->step || !sys->score || !sys->in_target || !sys->start ||
         sys->state_size == 0 || cfg->particles < 2 || cfg->replicas < 2 ||
         cfg->phase1_steps < 1)
@@ -318,7 +318,7 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
         /* every replica died out: no upper bound follows (an extinct
          * replica is not R N failed tries of plain Monte Carlo) */
         out->rate_lo = 0;
-        out->rate_hi = INFINITY;
+        out->rate_hi = (double)INFINITY;
     }
     free(ph);
     free(st);

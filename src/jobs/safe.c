@@ -607,7 +607,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
              atomic_int *cancel, struct safe_result *out)
 {
     memset(out, 0, sizeof *out);
-    out->sigma_hop = INFINITY;
+    out->sigma_hop = (double)INFINITY;
     if (!set || from < 0 || to < 0 || from >= set->n || to >= set->n || from == to ||
         set->a[from].kind != ATTR_PERIODIC || set->a[to].kind != ATTR_PERIODIC ||
         cfg->grid_start < 8 || cfg->grid < cfg->grid_start || cfg->controls < 1)
