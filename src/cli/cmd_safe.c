@@ -17,6 +17,7 @@
  * --quiet. */
 #include <errno.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -197,6 +198,23 @@ static void rate_levels(const struct model_params *p, const struct attr_set *set
     }
 }
 
+/* Set by a signal (cli_sig_catch): safe_run stops as at its time limit,
+ * and no further pair or alpha is started. */
+static atomic_int safe_cancel;
+
+static void cancel_safe(void *ctx)
+{
+    atomic_store((atomic_int *)ctx, 1);
+}
+
+/* A signal ended the run: the handlers restored, the message, 128 + N. */
+static int interrupted(void)
+{
+    int sig = cli_sig_uncatch();
+    fprintf(stderr, "rattle %s: interrupted\n", CMD);
+    return 128 + (sig ? sig : 2);
+}
+
 /* All ordered pairs at p; returns the count (0 if fewer than two periodic
  * attractors), -1 on a failure to write a witness (message printed). */
 static int run_pairs(const struct model_params *p, const struct safe_config *cfg0,
@@ -227,11 +245,13 @@ static int run_pairs(const struct model_params *p, const struct safe_config *cfg
             struct pair_out *o = &out[k++];
             snprintf(o->from, sizeof o->from, "%s", set.a[per[a]].label);
             snprintf(o->to, sizeof o->to, "%s", set.a[per[b]].label);
-            safe_run(p, &set, per[a], per[b], &cfg, &sink, 0, &o->r);
+            if (atomic_load(&safe_cancel))
+                continue; /* interrupted: the caller frees and reports */
+            safe_run(p, &set, per[a], per[b], &cfg, &sink, &safe_cancel, &o->r);
             o->sigma_rate[0] = o->sigma_rate[1] = (double)NAN;
             if (rates)
                 rate_levels(p, &set, per[a], per[b], o->r.sigma_hop, cfg.threads, o->sigma_rate);
-            if (witdir && o->r.witness_n > 0) {
+            if (witdir && o->r.witness_n > 0 && !atomic_load(&safe_cancel)) {
                 snprintf(o->witness, sizeof o->witness, "%s/witness-%s-%s.csv", witdir, o->from,
                          o->to);
                 struct outfile of;
@@ -357,9 +377,19 @@ int cli_safe_main(int argc, char **argv)
 
     if (!chart) {
         struct pair_out *o;
+        cli_sig_catch(cancel_safe, &safe_cancel);
         int n = run_pairs(&c.p, &cfg, witdir, quiet, 0, &o);
-        if (n < 0)
+        if (n < 0) {
+            cli_sig_uncatch();
             return 1;
+        }
+        if (atomic_load(&safe_cancel)) {
+            for (int i = 0; i < n; i++)
+                safe_result_free(&o[i].r);
+            free(o);
+            return interrupted();
+        }
+        cli_sig_uncatch();
         if (n == 0)
             fprintf(stderr, "rattle safe: fewer than two periodic attractors at alpha %g: no "
                     "pair to bound\n", c.p.alpha);
@@ -405,9 +435,19 @@ int cli_safe_main(int argc, char **argv)
         if (!quiet)
             fprintf(stderr, "rattle safe: alpha %.6g (%d of %d)\n", p.alpha, k + 1, chart_n);
         struct pair_out *o;
+        cli_sig_catch(cancel_safe, &safe_cancel);
         int n = run_pairs(&p, &ccfg, 0, quiet, 1, &o);
-        if (n < 0)
+        if (n < 0) {
+            cli_sig_uncatch();
             return 1;
+        }
+        if (atomic_load(&safe_cancel)) {
+            for (int i = 0; i < n; i++)
+                safe_result_free(&o[i].r);
+            free(o);
+            return interrupted();
+        }
+        cli_sig_uncatch();
         if (json) {
             fprintf(stdout, "%s{\"alpha\":", k ? "," : "");
             cli_json_double(stdout, p.alpha);
