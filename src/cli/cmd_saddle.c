@@ -8,6 +8,7 @@
  */
 #include <errno.h>
 #include <math.h>
+#include <stdatomic.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -196,14 +197,28 @@ static int parse_options(int argc, char **argv, int crisis, struct sad_opts *o)
     return CLI_CONTINUE;
 }
 
-/* Runs one job with a progress bar; 0 or -1. */
+/* A signal (cli_sig_catch) cancels the running job; sad_signal says which,
+ * and the command then exits 128 + N without output. */
+static atomic_int sad_cancel;
+static int sad_signal;
+
+static void cancel_job(void *ctx)
+{
+    atomic_store((atomic_int *)ctx, 1);
+}
+
+/* Runs one job with a progress bar; 0 or -1 (also when interrupted). */
 static int run_job(const struct sad_opts *o, struct saddle_job *j, const char *label)
 {
     struct cli_progress prog;
     cli_progress_init(&prog, label, o->quiet);
     struct job_sink sink = {cli_progress_report, &prog};
-    int rc = saddle_job_run(j, (int)o->threads, &sink, 0);
+    cli_sig_catch(cancel_job, &sad_cancel);
+    int rc = saddle_job_run(j, (int)o->threads, &sink, &sad_cancel);
+    sad_signal = cli_sig_uncatch();
     cli_progress_done(&prog);
+    if (sad_signal)
+        return -1;
     return rc;
 }
 
@@ -474,11 +489,13 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
         snprintf(label, sizeof label, "laminar %d/%d", e + 1, ne);
         cli_progress_init(&prog, label, o->quiet);
         struct job_sink sink = {cli_progress_report, &prog};
+        cli_sig_catch(cancel_job, &sad_cancel);
         int rc = saddle_job_laminar(&p, &ghost, o->lam_radius, (int)o->lam_min, (int)o->lam_runs,
                                     o->c.seed, o->c.s0, o->vmin, o->vmax, 1000, o->lam_impacts,
-                                    (int)o->threads, &sink, 0, lr);
+                                    (int)o->threads, &sink, &sad_cancel, lr);
+        sad_signal = cli_sig_uncatch();
         cli_progress_done(&prog);
-        if (rc != 0) {
+        if (rc != 0 || sad_signal) {
             lam_ok = 0;
             break;
         }
@@ -496,6 +513,10 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
             lam_ok = 0;
     }
     free(lr);
+    if (sad_signal) {
+        cont_result_free(&r);
+        return 1;
+    }
     struct saddle_power pl;
     int lfit_ok = lam_ok && saddle_power_fit(la, lm, lerr, ne, af - o->eps_min * (1 - 1e-3),
                                              af + 10 * o->eps_max, &pl) == 0;
@@ -640,6 +661,10 @@ static int common_main(int argc, char **argv, int crisis)
         return cli_bad(crisis ? "crisis" : "saddle", "bad parameters: %s", why ? why : "see --help");
     const char *cmd = crisis ? "crisis" : "saddle";
     rc = crisis ? crisis_main(cmd, &o) : saddle_main(cmd, &o);
+    if (sad_signal) {
+        fprintf(stderr, "rattle %s: interrupted\n", cmd);
+        return 128 + sad_signal;
+    }
     return cli_finish(cmd, rc);
 }
 
