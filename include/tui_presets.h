@@ -1,5 +1,4 @@
-/* tui_presets: classroom presets, the tour and the sigma ramp key
- * (issue 5).  Pure: no curses, no engine calls; keys queue engine commands
+/* tui_presets: classroom presets, the tour and the sigma ramp key.  Pure: no curses, no engine calls; keys queue engine commands
  * on the ui_state (ui_state_send) and pick views through the view table.
  *
  * PRESETS.  One per figure of the paper (shared/MODEL.md "The paper's
@@ -7,6 +6,14 @@
  * initial condition (which restarts the trajectory: a new epoch), clears
  * the plots, resumes, maximises the figure's view and puts a one-line
  * caption in the message row; the caption stays until the next key.
+ * Each also sets a SPEED (impacts per second): a watchable pace where a
+ * person watches the orbit hop (Fig. 6: 2k/s at sigma 0.005 and 0.010,
+ * 5k/s at 0.008, 1k/s at 0.035, so that hops come a few seconds apart;
+ * the caption then says how to go flat out), flat out where the picture
+ * only sharpens with more impacts.  Only what differs from the wanted
+ * state is sent (an unchanged alpha or sigma starts no epoch).
+ * Captions are UTF-8 with Greek letters, spelt out (tau, sigma, l1) when
+ * st->ascii.
  * Pressing the same figure again steps through its panels: Fig. 3 A then
  * B; Fig. 6 sigma = 0.005, 0.008, 0.010, 0.035; Fig. 7 sigma = 0.005 then
  * 0.035 (then around again).  Figs. 4 and 5 select the views "basins" and
@@ -14,7 +21,8 @@
  *
  * KEYS.  F2..F8 (UI_KEY_FN(k)), or `g` followed by the digit (terminals
  * without function keys); `t` steps the tour: every panel of Figs. 2..8 in
- * order, then around again; `S` starts a sigma ramp (engine.h "SIGMA RAMP")
+ * order, then the answer (the hop statistics view 8 and the onset view 9
+ * at sigma 0.010), then around again; `S` starts a sigma ramp (engine.h "SIGMA RAMP")
  * at st->ramp_rate per impact up to st->ramp_ceiling (0: the engine's
  * defaults), a second `S` stops it; `:ramp RATE [CEILING]`, `:ramp off`.
  * These keys are tried before the view keys (so `g 8` is Fig. 8, not view 8).
@@ -45,6 +53,9 @@ const char *ui_preset_caption(int fig, int panel);
  * queues the engine commands, selects and maximises the view, sets the
  * caption.  Returns 0, or -1 for an unknown figure (st untouched). */
 int ui_preset_apply(struct ui_state *st, int fig, int panel);
+
+/* Steps of the tour before it wraps (the figures' panels + the answer). */
+int ui_tour_length(void);
 
 /* The preset, tour and ramp keys (and the caption's clearing: any key
  * clears a caption first).  ev (may be NULL) is the UI's copy of the

@@ -18,10 +18,28 @@
 static const double IC_A[3] = {-0.5, 0.5, 1.0};
 static const double IC_B[3] = {-0.5, -0.3, 0.5};
 
+/* Watchable paces, impacts per second (the engine paces itself to them).
+ * Measured with `rattle hop --seeds 4 --impacts 200000` at alpha 1.985
+ * from A: the hop rate is 5.9e-5 per impact at sigma 0.008, 4.3e-4 at
+ * 0.010 and 2.6e-3 at 0.035.  A hop every 2-4 s is what a class can
+ * follow, and the time series (a window of 4000 impacts) then holds one
+ * or two residences:
+ *   PACE_SLOW  1000/s: sigma 0.035, about 2.6 hops per second
+ *   PACE_CALM  2000/s: sigma 0.005 (no hop) and 0.010, 0.9 hops per second
+ *   PACE_RARE  5000/s: sigma 0.008, a hop every 3.4 s on average
+ * ENGINE_SPEED_MAX where nothing moves (sigma 0: the pictures only sharpen
+ * with more impacts) and for the noisy sections (clouds fill in). */
+#define PACE_SLOW 1000.0
+#define PACE_CALM 2000.0
+#define PACE_RARE 5000.0
+#define PACE_FAST 10000.0 /* the hop view: statistics accumulate, the strip still reads */
+#define PACE_MAX ENGINE_SPEED_MAX
+
 struct panel {
     double alpha, sigma;
     const double *ic;
     const char *view;       /* view name in the table */
+    double speed;           /* impacts per second, PACE_MAX: flat out */
     const char *caption;
 };
 
@@ -31,41 +49,47 @@ struct figure {
     struct panel p[4];
 };
 
+/* Captions are UTF-8 with Greek letters; in ASCII mode they are spelt out
+ * (ascii_caption).  Each ends with what pressing again does; the paced
+ * ones say how to go flat out. */
+#define FLAT "; > faster, :speed max flat out"
 static const struct figure figures[] = {
-    {2, 1, {{FIG_ALPHA, 0, IC_A, "bifurcation",
-             "Fig. 2: tau mod 2pi vs alpha, sigma 0: chaotic bands, periodic windows; the crisis "
-             "near alpha 1.96 ends the chaotic band (dashed: alpha now)"}}},
-    {3, 2, {{FIG_ALPHA, 0, IC_A, "phase",
-             "Fig. 3a: phase portrait (s, v) of A at alpha 1.985, 5 impacts per period; "
-             "l1 = l2 < 0 in the status line (again: B)"},
-            {FIG_ALPHA, 0, IC_B, "phase",
+    {2, 1, {{FIG_ALPHA, 0, IC_A, "bifurcation", PACE_MAX,
+             "Fig. 2: τ mod 2π vs α, σ 0: chaotic bands, periodic windows; the crisis "
+             "near α 1.96 ends the chaotic band (dashed: α now)"}}},
+    {3, 2, {{FIG_ALPHA, 0, IC_A, "phase", PACE_MAX,
+             "Fig. 3a: phase portrait (s, v) of A at α 1.985, 5 impacts per period; "
+             "λ1 = λ2 < 0 in the status line (again: B)"},
+            {FIG_ALPHA, 0, IC_B, "phase", PACE_MAX,
              "Fig. 3b: phase portrait (s, v) of B, the other period-1 motion; "
-             "l1 = l2 < 0 in the status line (again: A)"}}},
-    {4, 1, {{FIG_ALPHA, 0, IC_A, "basins",
+             "λ1 = λ2 < 0 in the status line (again: A)"}}},
+    {4, 1, {{FIG_ALPHA, 0, IC_A, "basins", PACE_MAX,
              "Fig. 4: basins of A and B on s0 = -0.5, intertwined at every scale; "
              "zoom into a box for the magnified view"}}},
-    {5, 1, {{FIG_ALPHA, 0, IC_A, "uncertainty",
-             "Fig. 5: uncertain fraction f(eps) vs eps, log-log: the slope, the uncertainty "
+    {5, 1, {{FIG_ALPHA, 0, IC_A, "uncertainty", PACE_MAX,
+             "Fig. 5: uncertain fraction f(ε) vs ε, log-log: the slope, the uncertainty "
              "exponent, is near 0 (fractal boundary)"}}},
-    {6, 4, {{FIG_ALPHA, 0.005, IC_A, "timeseries",
-             "Fig. 6a: tau_n from A at sigma 0.005: the orbit stays on A (colour: residence; "
-             "again: 0.008)"},
-            {FIG_ALPHA, 0.008, IC_A, "timeseries",
-             "Fig. 6b: sigma 0.008: first hops between A and B (again: 0.010)"},
-            {FIG_ALPHA, 0.010, IC_A, "timeseries",
-             "Fig. 6c: sigma 0.010: clear alternation of A and B, shorter residences (again: 0.035)"},
-            {FIG_ALPHA, 0.035, IC_A, "timeseries",
-             "Fig. 6d: sigma 0.035: looks chaotic, a noise-sustained chaotic transient "
+    {6, 4, {{FIG_ALPHA, 0.005, IC_A, "timeseries", PACE_CALM,
+             "Fig. 6a: τ_n from A at σ 0.005, 2k impacts/s: the orbit stays on A "
+             "(colour: residence; again: 0.008)" FLAT},
+            {FIG_ALPHA, 0.008, IC_A, "timeseries", PACE_RARE,
+             "Fig. 6b: σ 0.008, 5k impacts/s: first hops between A and B, a few seconds "
+             "apart (again: 0.010)" FLAT},
+            {FIG_ALPHA, 0.010, IC_A, "timeseries", PACE_CALM,
+             "Fig. 6c: σ 0.010, 2k impacts/s: clear alternation of A and B, shorter "
+             "residences (again: 0.035)" FLAT},
+            {FIG_ALPHA, 0.035, IC_A, "timeseries", PACE_SLOW,
+             "Fig. 6d: σ 0.035, 1k impacts/s: looks chaotic, a noise-sustained chaotic "
+             "transient (again: 0.005)" FLAT}}},
+    {7, 2, {{FIG_ALPHA, 0.005, IC_A, "section", PACE_MAX,
+             "Fig. 7a: impact section (τ, v) of A at σ 0.005: five small clouds; "
+             "λ1 < 0 in the status line (again: 0.035)"},
+            {FIG_ALPHA, 0.035, IC_A, "section", PACE_MAX,
+             "Fig. 7b: σ 0.035: the clouds merge into a chaotic-looking set; λ1 > 0 "
              "(again: 0.005)"}}},
-    {7, 2, {{FIG_ALPHA, 0.005, IC_A, "section",
-             "Fig. 7a: impact section (tau, v) of A at sigma 0.005: five small clouds; "
-             "l1 < 0 in the status line (again: 0.035)"},
-            {FIG_ALPHA, 0.035, IC_A, "section",
-             "Fig. 7b: sigma 0.035: the clouds merge into a chaotic-looking set; l1 > 0 "
-             "(again: 0.005)"}}},
-    {8, 1, {{FIG_ALPHA_CHAOS, 0, IC_A, "section",
-             "Fig. 8: the chaotic attractor at alpha 1.95, sigma 0, before the crisis; "
-             "l1 > 0 in the status line"}}},
+    {8, 1, {{FIG_ALPHA_CHAOS, 0, IC_A, "section", PACE_MAX,
+             "Fig. 8: the chaotic attractor at α 1.95, σ 0, before the crisis; "
+             "λ1 > 0 in the status line"}}},
 };
 enum { N_FIGURES = sizeof figures / sizeof figures[0] };
 
@@ -97,10 +121,99 @@ static void send_x(struct ui_state *st, enum engine_cmd_kind k, double x0, doubl
     ui_state_send(st, &c);
 }
 
+
+/* The end of the tour: the answer to "at which noise level does the
+ * hopping start?", after the figures.  Only the tour reaches these. */
+static const struct panel answers[] = {
+    {FIG_ALPHA, 0.010, IC_A, "hop", PACE_FAST,
+     "The answer, 1/2: hop statistics at σ 0.010, 10k impacts/s: hops, residence times "
+     "and their histogram, the strip of A and B" FLAT},
+    {FIG_ALPHA, 0.010, IC_A, "onset", PACE_CALM,
+     "The answer, 2/2: hop rate and mean residence against σ; the onset is the smallest σ "
+     "with a hop (t: the tour again)"},
+};
+enum { N_ANSWERS = sizeof answers / sizeof answers[0] };
+
+/* Spells out the Greek of a caption for ASCII terminals: τ tau, σ sigma,
+ * λ l, π pi, α alpha, ε eps; any other non-ASCII character becomes '?'. */
+static void ascii_caption(const char *in, char *out, size_t cap)
+{
+    static const struct {
+        const char *utf8, *ascii;
+    } greek[] = {{"τ", "tau"}, {"σ", "sigma"}, {"λ", "l"}, {"π", "pi"},
+                 {"α", "alpha"}, {"ε", "eps"}};
+    size_t k = 0;
+    while (*in && k + 1 < cap) {
+        const char *rep = NULL;
+        size_t skip = 1;
+        if ((unsigned char)*in >= 0x80) {
+            rep = "?";
+            for (size_t g = 0; g < sizeof greek / sizeof greek[0]; g++)
+                if (!strncmp(in, greek[g].utf8, strlen(greek[g].utf8))) {
+                    rep = greek[g].ascii;
+                    skip = strlen(greek[g].utf8);
+                    break;
+                }
+            if (rep[0] == '?') /* skip the rest of an unknown sequence */
+                while ((unsigned char)in[skip] >= 0x80 && (unsigned char)in[skip] < 0xC0)
+                    skip++;
+        }
+        if (rep) {
+            size_t n = strlen(rep);
+            if (k + n >= cap)
+                break;
+            memcpy(out + k, rep, n);
+            k += n;
+        } else {
+            out[k++] = *in;
+        }
+        in += skip;
+    }
+    out[k] = '\0';
+}
+
 static void caption(struct ui_state *st, const char *text)
 {
-    ui_state_message(st, 0, "%s", text);
+    if (st->ascii) {
+        char t[UI_MESSAGE_MAX];
+        ascii_caption(text, t, sizeof t);
+        ui_state_message(st, 0, "%s", t);
+    } else {
+        ui_state_message(st, 0, "%s", text);
+    }
     st->caption = 1;
+}
+
+/* Sends only what differs from what the engine was last asked for, so a
+ * preset starts as few epochs as it can; the initial condition is always
+ * sent, since it restarts the trajectory there. */
+static void apply_panel(struct ui_state *st, const struct panel *p, const char *what)
+{
+    int ramped = st->ramp_on || st->ramp_sent > 0; /* a ramp moved sigma */
+    if (st->ramp_on) {
+        send_x(st, ENGINE_SET_RAMP, 0, 0, 0);
+        st->ramp_on = 0;
+    }
+    if (st->want.p.alpha != p->alpha)
+        send_x(st, ENGINE_SET_ALPHA, p->alpha, 0, 0);
+    if (ramped || st->want.sigma != p->sigma)
+        send_x(st, ENGINE_SET_SIGMA, p->sigma, 0, 0);
+    send_x(st, ENGINE_SET_IC, p->ic[0], p->ic[1], p->ic[2]); /* restarts there */
+    send_x(st, ENGINE_CLEAR, 0, 0, 0);
+    if (st->want.speed != p->speed)
+        send_x(st, ENGINE_SET_SPEED, p->speed, 0, 0);
+    if (st->want.paused)
+        send_x(st, ENGINE_RESUME, 0, 0, 0);
+    int v = ui_view_find(p->view);
+    if (v >= 0) {
+        st->focus = v;
+        st->maximised = 1;
+        caption(st, p->caption);
+    } else {
+        char t[UI_MESSAGE_MAX];
+        snprintf(t, sizeof t, "%s: this build has no '%s' view (parameters set)", what, p->view);
+        caption(st, t);
+    }
 }
 
 int ui_preset_apply(struct ui_state *st, int fig, int panel)
@@ -111,43 +224,37 @@ int ui_preset_apply(struct ui_state *st, int fig, int panel)
     panel %= f->npanels;
     if (panel < 0)
         panel += f->npanels;
-    const struct panel *p = &f->p[panel];
-    if (st->ramp_on) {
-        send_x(st, ENGINE_SET_RAMP, 0, 0, 0);
-        st->ramp_on = 0;
-    }
-    send_x(st, ENGINE_SET_ALPHA, p->alpha, 0, 0);
-    send_x(st, ENGINE_SET_SIGMA, p->sigma, 0, 0);
-    send_x(st, ENGINE_SET_IC, p->ic[0], p->ic[1], p->ic[2]); /* restarts there */
-    send_x(st, ENGINE_CLEAR, 0, 0, 0);
-    send_x(st, ENGINE_RESUME, 0, 0, 0);
+    char what[16];
+    snprintf(what, sizeof what, "Fig. %d", fig);
+    apply_panel(st, &f->p[panel], what);
     st->preset_fig = fig;
     st->preset_panel = panel;
-    int v = ui_view_find(p->view);
-    if (v >= 0) {
-        st->focus = v;
-        st->maximised = 1;
-        caption(st, p->caption);
-    } else {
-        char t[UI_MESSAGE_MAX];
-        snprintf(t, sizeof t, "Fig. %d: this build has no '%s' view (parameters set)", fig, p->view);
-        caption(st, t);
-    }
     return 0;
 }
 
-/* The tour: every panel of every figure, in order. */
-static void tour_step(struct ui_state *st)
+int ui_tour_length(void)
 {
-    int total = 0;
+    int total = N_ANSWERS;
     for (int i = 0; i < N_FIGURES; i++)
         total += figures[i].npanels;
+    return total;
+}
+
+/* The tour: every panel of every figure, in order, then the answers. */
+static void tour_step(struct ui_state *st)
+{
+    int total = ui_tour_length();
     int k = st->tour % total, i = 0;
-    while (k >= figures[i].npanels) {
+    while (i < N_FIGURES && k >= figures[i].npanels) {
         k -= figures[i].npanels;
         i++;
     }
-    ui_preset_apply(st, figures[i].fig, k);
+    if (i < N_FIGURES) {
+        ui_preset_apply(st, figures[i].fig, k);
+    } else {
+        apply_panel(st, &answers[k], "tour");
+        st->preset_fig = 0;
+    }
     char t[UI_MESSAGE_MAX + 16];
     snprintf(t, sizeof t, "tour %d/%d  %s", st->tour % total + 1, total, st->message);
     ui_state_message(st, 0, "%.*s", UI_MESSAGE_MAX - 1, t);

@@ -1,7 +1,9 @@
 /* status.c: the status line (include/tui.h).
  *
  * Fields, in display order, each with a priority (lower = dropped last):
- *   α β γ r σ seed | n=<count> impacts/s | label λ1 λ2 | stick | epoch | state
+ *   α β γ r σ seed | v0 τ0 (the initial condition) | n=<impacts this epoch>
+ *   total=<impacts since the start> impacts/s | label hops λ1 λ2 | stick |
+ *   epoch | state
  * They are packed left to right into rows of the terminal width, at most
  * UI_MAX_STATUS_ROWS rows; while they do not fit, the field with the worst
  * priority is dropped.  n=, α and σ are never dropped (tests and users read
@@ -135,10 +137,17 @@ int ui_status_format(const struct engine_view *ev, const struct ui_state *st, in
         add(f, &n, 0, ascii ? "RAMP->%g(+%.2g/impact)" : "RAMP→%g(+%.2g/impact)", ev->ramp_ceiling,
             ev->ramp_rate);
     add(f, &n, 4, "seed=%llu", (unsigned long long)ev->seed);
+    char v0[32], t0[32];
+    num(v0, sizeof v0, ev->v0);
+    num(t0, sizeof t0, ev->tau0);
+    add(f, &n, 2, ascii ? "v0=%s tau0=%s" : "v0=%s τ0=%s", v0, t0);
     add(f, &n, 0, "n=%llu", (unsigned long long)ev->n);
+    add(f, &n, 3, "total=%llu", (unsigned long long)ev->total);
     add(f, &n, 3, "%s/s", ips);
     add(f, &n, 1, "label=%s", ui_label_name(ev, ev->count > 0 ? ev->current_label
                                                               : ENGINE_LABEL_UNKNOWN));
+    if (ev->hop_ready) /* this epoch's hops (the hop view has the rest) */
+        add(f, &n, 1, "hops=%llu", (unsigned long long)ev->hop.hops);
     add(f, &n, 2, ascii ? "l1=%s" : "λ1=%s", l1);
     add(f, &n, 2, ascii ? "l2=%s" : "λ2=%s", l2);
     add(f, &n, 4, "stick=%llu", (unsigned long long)ev->stick_count);

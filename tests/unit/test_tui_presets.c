@@ -50,6 +50,57 @@ TEST(tui_presets_set_parameters_views_and_captions)
     CHECK_INT(ui_preset_panels(6), 4);
 }
 
+/* Count of the commands of one kind queued since the state was last emptied. */
+static int queued(const struct ui_state *st, enum engine_cmd_kind k)
+{
+    int n = 0;
+    for (int i = 0; i < st->ncmds; i++)
+        n += st->cmds[i].kind == k;
+    return n;
+}
+
+/* The pace: the Fig. 6 panels set a paced speed from which the hops at
+ * the measured hop rates (rattle hop at alpha 1.985: 5.9e-5 per impact at
+ * sigma 0.008, 4.3e-4 at 0.010, 2.6e-3 at 0.035) come 0.3 to 3 per
+ * second; the figures without noise go flat out.  The caption says how to
+ * go flat out.  An unchanged alpha or sigma is not sent again. */
+TEST(tui_presets_watchable_pace)
+{
+    static struct ui_state st;
+    fresh(&st);
+    static const double rate[4] = {0, 5.9e-5, 4.3e-4, 2.6e-3};
+    for (int k = 0; k < 4; k++) {
+        st.ncmds = 0;
+        ui_presets_key(&st, NULL, UI_KEY_FN(6));
+        double speed = st.want.speed;
+        CHECK_MSG(speed >= 500 && speed <= 20000, "Fig. 6 panel %d: speed %g", k, speed);
+        if (rate[k] > 0) {
+            double hops_per_s = rate[k] * speed;
+            CHECK_MSG(hops_per_s >= 0.2 && hops_per_s <= 3.0, "panel %d: %g hops/s", k, hops_per_s);
+        }
+        CHECK(strstr(st.message, ":speed max") != NULL);
+        CHECK(strstr(st.message, "σ") != NULL);
+        CHECK_INT(queued(&st, ENGINE_SET_ALPHA), 0); /* alpha stays 1.985 */
+        CHECK_INT(queued(&st, ENGINE_SET_SIGMA), 1);
+        CHECK_INT(queued(&st, ENGINE_SET_IC), 1);
+    }
+    st.ncmds = 0;
+    ui_presets_key(&st, NULL, UI_KEY_FN(2));
+    CHECK(st.want.speed == ENGINE_SPEED_MAX);
+    CHECK_INT(queued(&st, ENGINE_SET_SPEED), 1);
+    /* the same preset again sends no sigma, alpha or speed */
+    st.ncmds = 0;
+    ui_presets_key(&st, NULL, UI_KEY_FN(2));
+    CHECK_INT(queued(&st, ENGINE_SET_SIGMA) + queued(&st, ENGINE_SET_ALPHA) +
+                  queued(&st, ENGINE_SET_SPEED), 0);
+    /* ASCII: the Greek spelt out */
+    st.ascii = 1;
+    ui_presets_key(&st, NULL, UI_KEY_FN(6));
+    for (const char *p = st.message; *p; p++)
+        CHECK((unsigned char)*p < 128);
+    CHECK(strstr(st.message, "tau_n") != NULL && strstr(st.message, "sigma 0.005") != NULL);
+}
+
 TEST(tui_presets_tour_and_ramp_key)
 {
     static struct ui_state st;
@@ -58,14 +109,24 @@ TEST(tui_presets_tour_and_ramp_key)
     for (int f = UI_PRESET_FIRST; f <= UI_PRESET_LAST; f++)
         total += ui_preset_panels(f);
     CHECK_INT(total, 12);
+    /* the figures' panels, then the answer: views 8 and 9 */
+    CHECK_INT(ui_tour_length(), 14);
     ui_presets_key(&st, NULL, 't');
-    CHECK(strstr(st.message, "tour 1/12  Fig. 2") != NULL);
-    for (int k = 1; k < total; k++)
+    CHECK(strstr(st.message, "tour 1/14  Fig. 2") != NULL);
+    for (int k = 1; k < 12; k++)
         ui_presets_key(&st, NULL, 't');
-    CHECK(strstr(st.message, "tour 12/12  Fig. 8") != NULL);
+    CHECK(strstr(st.message, "tour 12/14  Fig. 8") != NULL);
     CHECK_NEAR(st.want.p.alpha, 1.95, 0);
     ui_presets_key(&st, NULL, 't');
-    CHECK(strstr(st.message, "tour 1/12") != NULL);
+    CHECK(strstr(st.message, "tour 13/14") != NULL);
+    CHECK_INT(st.focus, ui_view_find("hop"));
+    CHECK_NEAR(st.want.p.alpha, 1.985, 0);
+    CHECK_NEAR(st.want.sigma, 0.010, 0);
+    ui_presets_key(&st, NULL, 't');
+    CHECK(strstr(st.message, "tour 14/14") != NULL);
+    CHECK_INT(st.focus, ui_view_find("onset"));
+    ui_presets_key(&st, NULL, 't');
+    CHECK(strstr(st.message, "tour 1/14") != NULL);
     /* S starts a ramp command, S again stops it */
     st.ncmds = 0;
     ui_presets_key(&st, NULL, 'S');
