@@ -49,7 +49,11 @@ enum {
     UI_KEY_RIGHT,
     UI_KEY_BTAB,  /* shift-Tab */
     UI_KEY_RESIZE,
-    UI_KEY_F1
+    UI_KEY_F1,
+    UI_KEY_PGUP,  /* page keys: scroll the help */
+    UI_KEY_PGDN,
+    UI_KEY_HOME,
+    UI_KEY_END
 };
 
 /* What a key (or mouse event) handler asks the loop to do.  Larger values
@@ -249,7 +253,10 @@ const char *ui_label_name(const struct engine_view *ev, int label);
 /* ------------------------------------------------------------------- help */
 
 /* The help text: lines "  KEY   what it does", every global key and the
- * view keys of the table.  Same text for --help and the ? overlay.
+ * view keys of the table, the last line saying where else the keys are
+ * listed.  Same text for `rattle explore --help` and the ? overlay (which
+ * wraps lines wider than the screen and scrolls: up/down, PgUp/PgDn,
+ * space, Home/End; q, Esc, ? or F1 close it, q does not quit there).
  * Returns the number of lines; line i via ui_help_line. */
 int ui_help_count(void);
 const char *ui_help_line(int i);

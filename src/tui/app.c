@@ -198,6 +198,10 @@ static int translate(int r, wint_t wc)
     case KEY_DC: return UI_KEY_BACKSPACE;
     case KEY_RESIZE: return UI_KEY_RESIZE;
     case KEY_F(1): return UI_KEY_F1;
+    case KEY_PPAGE: return UI_KEY_PGUP;
+    case KEY_NPAGE: return UI_KEY_PGDN;
+    case KEY_HOME: return UI_KEY_HOME;
+    case KEY_END: return UI_KEY_END;
     default: /* F2..F12: the figure presets (tui_presets.h) */
         return wc >= KEY_F(2) && wc <= KEY_F(12) ? UI_KEY_FN((int)(wc - KEY_F0)) : UI_KEY_NONE;
     }

@@ -1,6 +1,8 @@
-/* help.c: the key list, shared by `rattle --help` and the ? overlay, so the
- * two never disagree.  Global keys first (the contract of issue 3), then
- * each view's own keys from the view table. */
+/* help.c: the key list, shared by `rattle explore --help` and the ?
+ * overlay, so the two never disagree.  Global keys first, then each
+ * view's own keys from the view table, then where else they are listed.
+ * Lines are at most UI_HELP_WIDTH cells (the overlay wraps longer view
+ * lines); ASCII only, since --help goes to any terminal. */
 #include "tui.h"
 #include "tui_view.h"
 
@@ -15,33 +17,40 @@ static const char *const global_help[] = {
     "  :           prompt: :alpha 1.985  :beta B  :gamma G  :r R  :sigma 0.008",
     "              :seed 7  :ic -0.5 0.3 1.0 (s0 v0 tau0)  :speed 200|max",
     "              :view NAME  :pause  :resume  :reset  :clear  :quit",
-    "  arrows      nudge the initial condition: up/down v0 +-0.05, left/right tau0 -+0.05",
+    "  arrows      initial condition: up/down v0 +-0.05, left/right tau0 -+0.05",
     "  space       pause / resume",
     "  .           one impact (pauses)",
     "  r           reset the trajectory to the initial condition",
     "  c           clear the plots",
     "  n           new noise seed",
-    "  < >         slower / faster (1 impact/s ... flat out)",
+    "  < >         slower / faster (1 impact/s ... flat out; :speed max)",
     "  Tab S-Tab   next / previous view",
     "  1-9         select a view (see below)",
     "  z           maximise the focused view / back to the dashboard",
     "  p           snapshot of the screen: rattle-snap-N.txt, .ans and .svg",
-    "  ? F1        this help (any key closes it)",
-    "  F2-F8       the paper's Figs. 2-8 (presets with a caption); again: the next panel",
-    "              (Fig. 3: A / B; Fig. 6: sigma 0.005 0.008 0.010 0.035; Fig. 7: 0.005 / 0.035)",
+    "  ? F1        this help; up/down, PgUp/PgDn, Home/End scroll; q Esc ? close",
+    "  F2-F8       the paper's Figs. 2-8 at a watchable pace, with a caption;",
+    "              again: the next panel (Fig. 3: A / B; Fig. 6: sigma 0.005",
+    "              0.008 0.010 0.035; Fig. 7: 0.005 / 0.035)",
     "  g 2-8       the same, for terminals without function keys",
-    "  t           tour: every panel of Figs. 2-8 in order, one per press",
-    "  S           sigma ramp: slow rise per impact to a ceiling / stop (one epoch)",
-    "              :ramp RATE [CEIL] (default 1e-8 per impact up to 0.04)  :ramp off",
+    "  t           tour: every panel of Figs. 2-8, then views 8 and 9",
+    "  S           sigma ramp: slow rise to a ceiling (one epoch) / stop",
+    "              :ramp RATE [CEIL] (default 1e-8 per impact up to 0.04)",
+    "              :ramp off",
     "  Esc         cancel the prompt, dismiss a message",
     "  q           quit",
     "Mouse:",
-    "  click in the impact section: start the trajectory there (v0, tau0; s0 stays)",
+    "  click in the impact section: start the trajectory there (v0, tau0)",
     "  drag a box in the bifurcation diagram: zoom into it",
-    "  click in the basin map: start the trajectory there; drag a box: zoom into it",
-    "  (the basin map 6 takes the arrows for its cursor and Enter to start there)",
+    "  click in the basin map: start there; drag a box: zoom into it",
+    "  (the basin map 6 takes the arrows for its cursor, Enter starts there)",
 };
 enum { N_GLOBAL = sizeof global_help / sizeof global_help[0] };
+
+static const char *const tail_help[] = {
+    "Also listed by: rattle explore --help, man rattle, README.md 'The explorer'",
+};
+enum { N_TAIL = sizeof tail_help / sizeof tail_help[0] };
 
 static char view_lines[UI_MAX_VIEWS * 6][128];
 static int n_view_lines = -1;
@@ -66,7 +75,7 @@ static void build(void)
 int ui_help_count(void)
 {
     build();
-    return N_GLOBAL + n_view_lines;
+    return N_GLOBAL + n_view_lines + N_TAIL;
 }
 
 const char *ui_help_line(int i)
@@ -77,5 +86,8 @@ const char *ui_help_line(int i)
     if (i < N_GLOBAL)
         return global_help[i];
     i -= N_GLOBAL;
-    return i < n_view_lines ? view_lines[i] : "";
+    if (i < n_view_lines)
+        return view_lines[i];
+    i -= n_view_lines;
+    return i < N_TAIL ? tail_help[i] : "";
 }

@@ -29,6 +29,9 @@ struct ui {
     int dash[UI_MAX_PANES];
     int ndash;
     struct ui_layout layout;
+    int help_top;   /* first help row shown */
+    int help_page;  /* help rows visible (from the last render) */
+    int msg_rows;   /* rows of the message (1, or 2 for a long caption) */
 };
 
 struct ui *ui_create(const struct engine_config *cfg, const struct ui_options *opt,
@@ -170,17 +173,31 @@ static void rules(struct ui *u, struct canvas *c)
     }
 }
 
+/* Advances over n code points of UTF-8 s (or to its end). */
+static const char *skip_cells(const char *s, int n)
+{
+    while (*s && n > 0) {
+        s++;
+        while ((*s & 0xC0) == 0x80)
+            s++;
+        n--;
+    }
+    return s;
+}
+
 static void status_area(struct ui *u, struct canvas *c,
                         char rows[UI_MAX_STATUS_ROWS][UI_STATUS_ROW_MAX], int nrows)
 {
     const struct canvas_rect *s = &u->layout.status;
-    for (int i = 0; i < nrows && i < s->h - 1; i++) {
+    int mrows = u->msg_rows > 1 && s->h >= nrows + 2 ? 2 : 1;
+    for (int i = 0; i < nrows && i < s->h - mrows; i++) {
         fill_row(c, 0, s->y + i, s->w);
         canvas_text(c, 0, s->y + i, rows[i], s->w, u->theme.fg, CANVAS_COLOR_DEFAULT,
                     i == 0 ? CANVAS_ATTR_BOLD : 0);
     }
-    int y = s->y + s->h - 1;
-    fill_row(c, 0, y, s->w);
+    int y = s->y + s->h - mrows;
+    for (int i = 0; i < mrows; i++)
+        fill_row(c, 0, y + i, s->w);
     struct ui_state *st = &u->st;
     if (st->prompt_active) {
         char line[UI_PROMPT_MAX + 4];
@@ -190,8 +207,24 @@ static void status_area(struct ui *u, struct canvas *c,
         canvas_text(c, 0, y, line + skip, s->w, u->theme.fg, CANVAS_COLOR_DEFAULT,
                     CANVAS_ATTR_BOLD);
     } else if (st->message[0]) {
-        canvas_text(c, 0, y, st->message, s->w, st->message_error ? u->theme.error : u->theme.message,
-                    CANVAS_COLOR_DEFAULT, st->message_error ? CANVAS_ATTR_BOLD : 0);
+        int col = st->message_error ? u->theme.error : u->theme.message;
+        unsigned attr = st->message_error ? CANVAS_ATTR_BOLD : 0;
+        const char *m = st->message;
+        int take = s->w;
+        if (mrows == 2) { /* break the first row at a blank */
+            const char *cut = skip_cells(m, s->w), *q = cut;
+            while (q > m && *q != ' ')
+                q--;
+            if (q > m)
+                take = canvas_utf8_len(m) - canvas_utf8_len(q);
+        }
+        canvas_text(c, 0, y, m, take, col, CANVAS_COLOR_DEFAULT, attr);
+        if (mrows == 2) {
+            m = skip_cells(m, take);
+            while (*m == ' ')
+                m++;
+            canvas_text(c, 0, y + 1, m, s->w, col, CANVAS_COLOR_DEFAULT, attr);
+        }
     } else {
         const char *hint = s->w >= 100
                                ? "? help  q quit  space pause  [ ] alpha  - + sigma  : prompt  "
@@ -201,6 +234,58 @@ static void status_area(struct ui *u, struct canvas *c,
     }
 }
 
+/* One row of the help as shown: a piece of a help line. */
+struct help_row {
+    const char *text;  /* start inside the line */
+    int cells;         /* cells of it on this row */
+    int indent;        /* blank cells before it (continuations) */
+    int heading;
+};
+
+/* Wraps the help lines to iw cells: a line wider than that continues on
+ * the next rows, broken at a blank, indented two past the line's own
+ * indent.  Fills at most cap rows; returns how many there are. */
+static int help_rows(int iw, struct help_row *out, int cap)
+{
+    int n = ui_help_count(), k = 0;
+    if (iw < 8)
+        iw = 8;
+    for (int i = 0; i < n; i++) {
+        const char *line = ui_help_line(i);
+        int lead = 0;
+        while (line[lead] == ' ')
+            lead++;
+        int indent = 0, heading = line[0] != ' ';
+        const char *p = line;
+        do {
+            int room = iw - indent, len = canvas_utf8_len(p), take = len;
+            if (len > room) {
+                take = room;
+                const char *cut = skip_cells(p, room);
+                const char *q = cut;
+                int back = 0;
+                while (q > p && *q != ' ' && back < room / 2) {
+                    q--;
+                    back++;
+                }
+                if (q > p && *q == ' ')
+                    take = room - back;
+            }
+            if (k < cap)
+                out[k] = (struct help_row){p, take, indent, heading};
+            k++;
+            p = skip_cells(p, take);
+            while (*p == ' ')
+                p++;
+            indent = lead + 2 < iw / 2 ? lead + 2 : 2;
+        } while (*p);
+    }
+    return k;
+}
+
+/* The help box: as wide as the longest line allows, as tall as the screen
+ * allows; what does not fit scrolls (u->help_top, clamped here; the page
+ * height is kept for the page keys). */
 static void help_overlay(struct ui *u, struct canvas *c, int w, int h)
 {
     int n = ui_help_count();
@@ -210,17 +295,26 @@ static void help_overlay(struct ui *u, struct canvas *c, int w, int h)
         if (l > maxlen)
             maxlen = l;
     }
-    int bw = maxlen + 4, cols = 1;
-    if (n + 2 > h - 2 && 2 * bw + 1 <= w - 2) { /* two columns if that fits and helps */
-        cols = 2;
-    }
-    int per = (n + cols - 1) / cols;
-    int boxw = cols * (maxlen + 2) + 2 + (cols - 1) * 2;
+    int boxw = maxlen + 4;
     if (boxw > w - 2)
         boxw = w - 2;
-    int boxh = per + 3;
-    if (boxh > h - 1)
-        boxh = h - 1;
+    int iw = boxw - 4;
+    enum { HELP_ROWS_MAX = 512 };
+    static struct help_row rowv[HELP_ROWS_MAX];
+    int nr = help_rows(iw, rowv, HELP_ROWS_MAX);
+    if (nr > HELP_ROWS_MAX)
+        nr = HELP_ROWS_MAX;
+    int boxh = nr + 3; /* top border, rows, footer, bottom border */
+    if (boxh > h - 2)
+        boxh = h - 2;
+    int page = boxh - 3;
+    if (page < 1)
+        page = 1;
+    u->help_page = page;
+    if (u->help_top > nr - page)
+        u->help_top = nr - page;
+    if (u->help_top < 0)
+        u->help_top = 0;
     int bx = (w - boxw) / 2, by = (h - boxh) / 2;
     struct canvas_rect r = {bx, by, boxw, boxh};
     canvas_clear_rect(c, &r);
@@ -239,23 +333,22 @@ static void help_overlay(struct ui *u, struct canvas *c, int w, int h)
     canvas_set_cell(c, bx, by + boxh - 1, bra ? 0x2514 : '+', dim, CANVAS_COLOR_DEFAULT, 0);
     canvas_set_cell(c, bx + boxw - 1, by + boxh - 1, bra ? 0x2518 : '+', dim,
                     CANVAS_COLOR_DEFAULT, 0);
-    canvas_text(c, bx + 2, by, " rattle keys (any key closes) ", boxw - 4, u->theme.focus,
-                CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
-    int rows = boxh - 3;
-    int colw = (boxw - 2) / cols;
-    for (int i = 0; i < n; i++) {
-        int col = i / per, row = i % per;
-        if (row >= rows) {
-            if (row == rows)
-                canvas_text(c, bx + 2 + col * colw, by + 1 + rows, "... (all: rattle --help)",
-                            colw - 1, dim, CANVAS_COLOR_DEFAULT, 0);
-            continue;
-        }
-        const char *line = ui_help_line(i);
-        int heading = line[0] != ' ';
-        canvas_text(c, bx + 2 + col * colw, by + 1 + row, line, colw - 1, heading ? u->theme.focus : fg,
-                    CANVAS_COLOR_DEFAULT, heading ? CANVAS_ATTR_BOLD : 0);
+    canvas_text(c, bx + 2, by, " rattle keys ", boxw - 4, u->theme.focus, CANVAS_COLOR_DEFAULT,
+                CANVAS_ATTR_BOLD);
+    for (int k = 0; k < page && u->help_top + k < nr; k++) {
+        const struct help_row *hr = &rowv[u->help_top + k];
+        canvas_text(c, bx + 2 + hr->indent, by + 1 + k, hr->text, hr->cells,
+                    hr->heading ? u->theme.focus : fg, CANVAS_COLOR_DEFAULT,
+                    hr->heading ? CANVAS_ATTR_BOLD : 0);
     }
+    char foot[128];
+    if (nr > page)
+        snprintf(foot, sizeof foot, "lines %d-%d of %d  %s PgUp PgDn Home End: scroll  q Esc: close",
+                 u->help_top + 1, u->help_top + page < nr ? u->help_top + page : nr, nr,
+                 bra ? "↑↓" : "up/down");
+    else
+        snprintf(foot, sizeof foot, "q, Esc or ?: close");
+    canvas_text(c, bx + 2, by + boxh - 2, foot, iw, dim, CANVAS_COLOR_DEFAULT, 0);
 }
 
 /* Light theme: the whole screen black on white, whatever the terminal's
@@ -293,7 +386,12 @@ void ui_render(struct ui *u, struct canvas *c, int w, int h)
     int nrows = ui_status_format(u->ev, &u->st, w, rows);
     if (u->st.focus < 0 || u->st.focus >= u->nviews)
         u->st.focus = 0;
-    ui_layout_compute(w, h, nrows, u->dash, u->ndash, u->st.focus, u->st.maximised, &u->layout);
+    /* a message wider than the screen (a preset's caption) gets a second
+     * row when the status leaves one */
+    u->msg_rows = !u->st.prompt_active && canvas_utf8_len(u->st.message) > w &&
+                          nrows < UI_MAX_STATUS_ROWS ? 2 : 1;
+    ui_layout_compute(w, h, nrows + u->msg_rows - 1, u->dash, u->ndash, u->st.focus,
+                      u->st.maximised, &u->layout);
     for (int i = 0; i < u->layout.npanes; i++) {
         const struct ui_pane *pn = &u->layout.panes[i];
         struct view_ctx *x = &u->ctx[pn->view];
@@ -322,7 +420,47 @@ static int pane_visible(const struct ui *u, int view)
     return 0;
 }
 
+/* Keys while the help is shown: scrolling, and closing it (q closes the
+ * help; it does not quit).  Any other key closes it too and does nothing
+ * else. */
+static enum ui_result ui_key_dispatch(struct ui *u, int key);
+
+static enum ui_result help_key(struct ui *u, int key)
+{
+    int page = u->help_page > 1 ? u->help_page : 1;
+    switch (key) {
+    case UI_KEY_UP: case 'k': u->help_top--; return UI_REDRAW;
+    case UI_KEY_DOWN: case 'j': case UI_KEY_ENTER: u->help_top++; return UI_REDRAW;
+    case UI_KEY_PGUP: case 'b': u->help_top -= page; return UI_REDRAW;
+    case UI_KEY_PGDN: case ' ': u->help_top += page; return UI_REDRAW;
+    case UI_KEY_HOME: u->help_top = 0; return UI_REDRAW;
+    case UI_KEY_END: u->help_top = 1 << 20; return UI_REDRAW;
+    case UI_KEY_RESIZE: return UI_RELAYOUT;
+    default:
+        u->st.help = 0;
+        return UI_REDRAW;
+    }
+}
+
 enum ui_result ui_key(struct ui *u, int key)
+{
+    struct ui_state *st = &u->st;
+    if (st->help && !st->prompt_active)
+        return help_key(u, key);
+    int was_help = st->help;
+    int focus = st->focus, maxi = st->maximised;
+    enum ui_result r = ui_key_dispatch(u, key);
+    if (st->help && !was_help)
+        u->help_top = 0; /* a fresh help starts at the top */
+    /* a message (the echo of a prompt, a view's note) belongs to the view
+     * it was given in: moving to another view drops it, a caption stays */
+    if ((st->focus != focus || st->maximised != maxi) && !st->caption && !st->message_error &&
+        !st->prompt_active)
+        st->message[0] = '\0';
+    return r;
+}
+
+static enum ui_result ui_key_dispatch(struct ui *u, int key)
 {
     struct ui_state *st = &u->st;
     enum ui_result pr = ui_presets_key(st, u->ev, key); /* presets, tour, ramp (issue 5) */

@@ -144,3 +144,115 @@ TEST(tui_presets_tour_and_ramp_key)
     CHECK_INT(ui_prompt_parse(&st, "ramp 1e-7 2", err, sizeof err), -1);
     CHECK_INT(ui_prompt_parse(&st, "ramp off", err, sizeof err), 0);
 }
+
+/* The help overlay read off the screen (ASCII mode, so the box is + - |)
+ * page by page: the text of every row inside the box, blanks removed, in
+ * acc; returns the number of pages, or -1 if no box was found. */
+static int help_read(struct ui *u, struct canvas *c, int w, int h, char *acc, size_t cap)
+{
+    size_t k = 0;
+    int pages = 0, last = 0;
+    acc[0] = '\0';
+    for (int guard = 0; guard < 100; guard++) {
+        ui_render(u, c, w, h);
+        char row[4096];
+        int y0 = -1, bx = -1;
+        for (int y = 0; y < h && y0 < 0; y++) {
+            canvas_row_utf8(c, y, row, sizeof row);
+            char *t = strstr(row, " rattle keys ");
+            if (t) {
+                y0 = y;
+                bx = (int)(t - row) - 2;
+            }
+        }
+        if (y0 < 0)
+            return -1;
+        int bx1 = bx + 1;
+        while (bx1 < w && canvas_cell(c, bx1, y0)->glyph != '+')
+            bx1++;
+        int y1 = y0 + 1;
+        while (y1 < h && canvas_cell(c, bx, y1)->glyph != '+')
+            y1++;
+        /* footer: the row above the bottom border */
+        canvas_row_utf8(c, y1 - 1, row, sizeof row);
+        int a = 1, b = y1 - 1 - (y0 + 1), n = b;
+        char *f = strstr(row, "lines ");
+        if (f && sscanf(f, "lines %d-%d of %d", &a, &b, &n) != 3)
+            return -1;
+        for (int y = y0 + 1; y < y1 - 1; y++) {
+            int line = a + (y - (y0 + 1));
+            if (line <= last)
+                continue;
+            last = line;
+            for (int x = bx + 1; x < bx1; x++) {
+                uint32_t g = canvas_cell(c, x, y)->glyph;
+                if (g != ' ' && k + 1 < cap)
+                    acc[k++] = (char)g;
+            }
+        }
+        acc[k] = '\0';
+        pages++;
+        if (b >= n)
+            return pages;
+        ui_key(u, UI_KEY_PGDN);
+    }
+    return -1;
+}
+
+/* Help fits and scrolls at 80x24 and 100x30: paging through it shows every
+ * character of every help line (checked against ui_help_line, blanks
+ * removed), nothing cut at the right edge; q closes the help without
+ * quitting; the last line says where else the keys are listed. */
+TEST(tui_help_fits_scrolls_and_q_closes)
+{
+    struct engine_config cfg;
+    engine_default_config(&cfg);
+    struct engine_view ev;
+    engine_view_init(&ev, 16);
+    ev.p = cfg.p;
+    struct ui_options uo;
+    ui_options_default(&uo);
+    uo.threads = 1;
+    static char want[1 << 14], got[1 << 14];
+    size_t k = 0;
+    for (int i = 0; i < ui_help_count(); i++)
+        for (const char *p = ui_help_line(i); *p; p++)
+            if (*p != ' ' && k + 1 < sizeof want)
+                want[k++] = *p;
+    want[k] = '\0';
+    CHECK(strstr(ui_help_line(ui_help_count() - 1), "rattle explore --help") != NULL);
+    static const int sizes[][2] = {{80, 24}, {100, 30}, {160, 48}};
+    for (size_t s = 0; s < sizeof sizes / sizeof sizes[0]; s++) {
+        struct ui *u = ui_create(&cfg, &uo, CANVAS_ASCII, CANVAS_DEPTH_NONE, &ev);
+        struct canvas *c = canvas_create(1, 1, CANVAS_ASCII);
+        ui_key(u, '?');
+        int pages = help_read(u, c, sizes[s][0], sizes[s][1], got, sizeof got);
+        CHECK_MSG(pages >= 1, "%dx%d: no help box", sizes[s][0], sizes[s][1]);
+        CHECK_MSG(!strcmp(got, want), "%dx%d: the help shown differs from the help text",
+                  sizes[s][0], sizes[s][1]);
+        if (sizes[s][1] <= 30)
+            CHECK_MSG(pages > 1, "%dx%d: help should need paging", sizes[s][0], sizes[s][1]);
+        /* q closes the help, the explorer goes on */
+        CHECK(ui_key(u, 'q') != UI_QUIT);
+        CHECK(!ui_get_state(u)->help);
+        /* and q then quits */
+        CHECK(ui_key(u, 'q') == UI_QUIT);
+        /* a fresh help starts at the top again */
+        ui_key(u, '?');
+        ui_key(u, UI_KEY_END);
+        ui_key(u, UI_KEY_ESC);
+        ui_key(u, '?');
+        ui_render(u, c, sizes[s][0], sizes[s][1]);
+        char row[4096];
+        int top = 0;
+        for (int y = 0; y < sizes[s][1]; y++) {
+            canvas_row_utf8(c, y, row, sizeof row);
+            if (strstr(row, "Keys (everywhere):"))
+                top = 1;
+        }
+        CHECK(top);
+        ui_free(u);
+        canvas_free(c);
+    }
+    engine_view_free(&ev);
+}
