@@ -18,14 +18,30 @@
  * UI_RATE_BURST s): a frame that overspends delays the next one.  Key
  * presses are answered at once regardless.
  *
- * TERMINAL RESTORE.  Normal quit, SIGINT, SIGTERM, SIGHUP: the loop ends,
- * endwin() runs, then the signal is re-raised with its default action (so
- * the shell sees the usual status).  Crash signals (SIGSEGV, SIGBUS,
- * SIGFPE, SIGILL, SIGABRT): the handler writes the terminfo strings that
- * leave the alternate screen, show the cursor, reset attributes and turn
- * the mouse off, restores the saved termios with tcsetattr (both
+ * TERMINAL RESTORE.  Normal quit and every signal whose default action
+ * ends the process (TERM_SIGNALS: INT, TERM, HUP, QUIT, USR1, USR2, ALRM,
+ * VTALRM, PROF, XCPU, XFSZ): the handler only sets a flag and pokes the
+ * self-pipe; the loop ends, endwin() runs, the mouse-off and keypad-off
+ * (rmkx) strings are written once more, the engine stops, then the
+ * signal is re-raised with its default action, so the parent sees the
+ * process killed by it and a shell reports 128 + its number.  A second
+ * such signal during that cleanup restores the terminal at once (as for
+ * a crash) and _exits with 128 + its number.  Crash signals (SIGSEGV,
+ * SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGSYS, SIGTRAP): the handler writes
+ * the terminfo strings that turn the mouse off, leave keypad-transmit
+ * mode (rmkx), reset attributes, show the cursor and leave the alternate
+ * screen, restores the saved termios with tcsetattr (both
  * async-signal-safe), then re-raises.  Out of memory: the xalloc fatal
  * hook calls endwin() before the message is printed.
+ *
+ * STOP AND CONTINUE.  SIGTSTP (Ctrl-Z) is ours, not ncurses' (installed
+ * before initscr, which then keeps it): the loop gives the terminal back
+ * (endwin, mouse and keypad off), stops itself with the default action,
+ * and when continued (fg) takes the terminal again, switches keypad
+ * transmit mode back on (smkx: without it the terminal sends ESC [ A for
+ * Up, which would arrive as Esc, [ and A) and the mouse, and repaints
+ * everything.  A SIGCONT after a stop by someone else (kill -STOP) does
+ * the second half.
  */
 #include <curses.h>
 #include <errno.h>
@@ -34,6 +50,7 @@
 #include <locale.h>
 #include <math.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -55,6 +72,7 @@
 
 static volatile sig_atomic_t got_signal;
 static volatile sig_atomic_t got_winch;
+static volatile sig_atomic_t got_tstp, got_cont;
 static volatile sig_atomic_t curses_on;
 static int sig_pipe[2] = {-1, -1};
 static struct termios saved_tio;
@@ -78,9 +96,29 @@ static void poke(void)
     }
 }
 
+static void restore_raw(void);
+
 static void on_term(int sig)
 {
+    if (got_signal) { /* a second one: the cleanup is stuck, leave now */
+        restore_raw();
+        _exit(128 + sig);
+    }
     got_signal = sig;
+    poke();
+}
+
+static void on_tstp(int sig)
+{
+    (void)sig;
+    got_tstp = 1;
+    poke();
+}
+
+static void on_cont(int sig)
+{
+    (void)sig;
+    got_cont = 1;
     poke();
 }
 
@@ -132,12 +170,29 @@ static void add_cap(const char *name)
     }
 }
 
+/* Mouse reporting off: SGR extended, button-event, normal tracking. */
+static const char mouse_off[] = "\033[?1006l\033[?1002l\033[?1000l";
+
+/* What endwin() may leave on: the mouse and keypad transmit mode (and the
+ * cursor, should a view have hidden it again).  After endwin only. */
+static void restore_extras(void)
+{
+    fputs(mouse_off, stdout);
+    const char *caps[] = {"rmkx", "cnorm"};
+    for (size_t i = 0; i < sizeof caps / sizeof caps[0]; i++) {
+        char *s = tigetstr((char *)(uintptr_t)caps[i]);
+        if (s && s != (char *)-1)
+            fputs(s, stdout);
+    }
+    fflush(stdout);
+}
+
 static void prepare_restore(void)
 {
-    static const char mouse_off[] = "\033[?1006l\033[?1002l\033[?1000l";
     restore_len = 0;
     memcpy(restore_seq, mouse_off, sizeof mouse_off - 1);
     restore_len = sizeof mouse_off - 1;
+    add_cap("rmkx");
     add_cap("sgr0");
     add_cap("cnorm");
     add_cap("rmcup");
@@ -147,20 +202,34 @@ static void prepare_restore(void)
     }
 }
 
-static void install_signals(void)
+/* Signals whose default action ends the process (terminate or core),
+ * besides the crash signals: they end the loop. */
+static const int term_signals[] = {SIGINT,  SIGTERM,   SIGHUP,  SIGQUIT, SIGUSR1, SIGUSR2,
+                                   SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ};
+
+static void set_handler(int sig, void (*fn)(int))
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);
-    sa.sa_handler = on_term;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
-    sa.sa_handler = on_winch;
-    sigaction(SIGWINCH, &sa, NULL); /* before initscr: ncurses keeps ours */
+    sa.sa_handler = fn;
+    sigaction(sig, &sa, NULL);
+}
+
+static void install_signals(void)
+{
+    struct sigaction sa;
+    for (size_t i = 0; i < sizeof term_signals / sizeof term_signals[0]; i++)
+        set_handler(term_signals[i], on_term);
+    /* before initscr: ncurses keeps handlers it finds installed */
+    set_handler(SIGWINCH, on_winch);
+    set_handler(SIGTSTP, on_tstp);
+    set_handler(SIGCONT, on_cont);
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
     sa.sa_handler = on_crash;
     sa.sa_flags = SA_RESETHAND | SA_NODEFER;
-    static const int crash[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+    static const int crash[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGSYS, SIGTRAP};
     for (size_t i = 0; i < sizeof crash / sizeof crash[0]; i++)
         sigaction(crash[i], &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
@@ -205,6 +274,24 @@ static int translate(int r, wint_t wc)
     default: /* F2..F12: the figure presets (tui_presets.h) */
         return wc >= KEY_F(2) && wc <= KEY_F(12) ? UI_KEY_FN((int)(wc - KEY_F0)) : UI_KEY_NONE;
     }
+}
+
+/* The modes the explorer needs from the terminal, at start and after a
+ * stop: keypad transmit (sent explicitly: keypad() only sends smkx when
+ * ncurses thinks it is off, which it does not after endwin on every
+ * version), the cursor hidden, the mouse. */
+static void take_terminal(const struct ui_options *opt)
+{
+    keypad(stdscr, TRUE);
+    char *smkx = tigetstr((char *)(uintptr_t)"smkx");
+    if (smkx && smkx != (char *)-1)
+        putp(smkx);
+    curs_set(0);
+    if (opt->mouse) {
+        mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED, NULL);
+        mouseinterval(0);
+    }
+    fflush(stdout);
 }
 
 static enum canvas_depth pick_depth(const struct ui_options *opt)
@@ -260,21 +347,16 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     cbreak();
     noecho();
     nonl();
-    keypad(stdscr, TRUE);
     nodelay(stdscr, TRUE);
     set_escdelay(25);
-    curs_set(0);
     leaveok(stdscr, TRUE);
+    take_terminal(opt);
     enum canvas_depth depth = CANVAS_DEPTH_NONE;
     if (!getenv("NO_COLOR") && has_colors()) {
         start_color();
         use_default_colors();
     }
     depth = pick_depth(opt);
-    if (opt->mouse) {
-        mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED, NULL);
-        mouseinterval(0);
-    }
 
     struct ui *u = ui_create(cfg, opt, mode, depth, &ev);
     struct ui_state *st = ui_get_state(u);
@@ -316,6 +398,27 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
         }
         if (got_signal)
             break;
+        if (got_tstp) { /* Ctrl-Z: give the terminal back, stop, take it again */
+            got_tstp = 0;
+            endwin();
+            curses_on = 0;
+            restore_extras();
+            set_handler(SIGTSTP, SIG_DFL);
+            raise(SIGTSTP); /* stops here until SIGCONT */
+            set_handler(SIGTSTP, on_tstp);
+            got_cont = 1;
+        }
+        if (got_cont) { /* continued: the terminal may be in any state */
+            got_cont = 0;
+            reset_prog_mode();
+            curses_on = 1;
+            take_terminal(opt);
+            clearok(curscr, TRUE);
+            ui_blit_invalidate(blit);
+            dirty = 1;
+            next_frame = 0;
+            got_winch = 1; /* the size may have changed meanwhile */
+        }
         if (got_winch) {
             got_winch = 0;
             struct winsize ws;
@@ -417,6 +520,7 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
 
     endwin();
     curses_on = 0;
+    restore_extras();
     canvas_free(cur);
     ui_blit_free(blit);
     ui_free(u);
@@ -424,9 +528,14 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     engine_view_free(&ev);
     if (got_signal) {
         int sig = got_signal;
+        fflush(NULL);
         signal(sig, SIG_DFL);
+        sigset_t one;
+        sigemptyset(&one);
+        sigaddset(&one, sig);
+        pthread_sigmask(SIG_UNBLOCK, &one, NULL);
         raise(sig);
-        return 128 + sig;
+        return 128 + sig; /* a signal whose default was changed before we ran */
     }
     return 0;
 }
