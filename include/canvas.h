@@ -311,6 +311,17 @@ int canvas_tick_label(double v, double step, char *buf, size_t cap);
 #define CANVAS_AXES_YTITLE  0x20u
 #define CANVAS_AXES_BOX     0x40u /* top and right lines (only if .box) */
 
+/* Axis scales (struct canvas_axes.scale).  LOG: the data coordinates of
+ * that axis are log10 of the values (the caller plots log10(v)); ticks sit
+ * at m 10^k (m from 1..9, 1 2 5, 1 3 or 1, whichever is the richest that
+ * fits; every few decades on a wide range; linear nice values on a range
+ * narrower than one step) and are labelled with the VALUE ("0.003", "0.01",
+ * "1e-05"), not its log.  INT: only whole-number ticks (counts). */
+#define CANVAS_SCALE_LOG_X 0x01u
+#define CANVAS_SCALE_LOG_Y 0x02u
+#define CANVAS_SCALE_INT_X 0x04u
+#define CANVAS_SCALE_INT_Y 0x08u
+
 /* Axes: fill the inputs, call canvas_axes_layout, then canvas_axes_draw;
  * plot into .map.  Layout: optional title row (plot title centred, y title
  * at the left of the same row), the plot area, the x axis line, x tick
@@ -328,12 +339,13 @@ struct canvas_axes {
     int fg;          /* colour of frame, ticks and labels */
     unsigned hide;   /* CANVAS_AXES_* bits the caller does not want */
     int box;         /* non-zero: also draw the top and right lines */
+    unsigned scale;  /* CANVAS_SCALE_* bits (0: linear axes) */
     /* outputs of canvas_axes_layout */
     struct canvas_map map; /* plot area and data range */
     unsigned shown;        /* CANVAS_AXES_* bits that will be drawn */
     int nx, ny;            /* number of ticks */
-    double xticks[CANVAS_MAX_TICKS], yticks[CANVAS_MAX_TICKS];
-    double xstep, ystep;
+    double xticks[CANVAS_MAX_TICKS], yticks[CANVAS_MAX_TICKS]; /* data coordinates */
+    double xstep, ystep;   /* label steps (0 on a log axis) */
 };
 
 /* Computes map, shown and ticks from outer, ranges, titles and hide.  Never

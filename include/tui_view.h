@@ -76,6 +76,11 @@ int ui_epoch_first(const struct engine_view *ev);
 void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r,
              double x0, double x1, double y0, double y1, const char *x_title,
              const char *y_title, struct canvas_axes *ax);
+/* The same with axis scales (canvas.h CANVAS_SCALE_*: log axes labelled
+ * with values, whole-number ticks for counts). */
+void ui_axes_scaled(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r,
+                    double x0, double x1, double y0, double y1, const char *x_title,
+                    const char *y_title, unsigned scale, struct canvas_axes *ax);
 /* "tau mod 2pi" style texts: utf8 when the canvas is braille, else ascii. */
 const char *ui_txt(const struct view_ctx *ctx, const char *utf8, const char *ascii);
 /* A stable auto range: grows to include [lo, hi] (padded 5%), shrinks only

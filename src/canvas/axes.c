@@ -137,6 +137,110 @@ static int map_col(const struct canvas_map *m, double x, int *col)
     return canvas_map_cell(m, x, a, col, NULL);
 }
 
+/* ------------------------------------------------------- axis scales */
+
+/* Log ticks over [lo, hi] in log10 units: the values m 10^k inside the
+ * range for the richest mantissa set that gives at most max_ticks ticks
+ * (all of 1..9, then 1 2 5, then 1 3, then 1), then every 2nd, 5th, 10th
+ * ... decade.  A range too narrow for two of them gets linear nice ticks
+ * of the values themselves (canvas_ticks on 10^lo .. 10^hi), returned as
+ * their log10.  Returns the count written to out (at most cap). */
+static int log_ticks(double lo, double hi, int max_ticks, double *out, int cap)
+{
+    if (lo > hi) {
+        double t = lo;
+        lo = hi;
+        hi = t;
+    }
+    if (max_ticks < 1 || !isfinite(lo) || !isfinite(hi) || hi - lo > 600)
+        return 0;
+    static const int sets[4][10] = {{1, 2, 3, 4, 5, 6, 7, 8, 9, 0}, {1, 2, 5, 0}, {1, 3, 0}, {1, 0}};
+    int k0 = (int)floor(lo) - 1, k1 = (int)ceil(hi) + 1;
+    int stride = 1;
+    for (int set = 0; stride <= 1000;) {
+        double t[CANVAS_MAX_TICKS];
+        int n = 0, over = 0;
+        for (int k = k0; k <= k1 && !over; k++) {
+            if (((k % stride) + stride) % stride)
+                continue;
+            for (int j = 0; sets[set][j]; j++) {
+                double v = k + log10((double)sets[set][j]);
+                if (v < lo - TICK_EPS || v > hi + TICK_EPS)
+                    continue;
+                if (n >= max_ticks || n >= CANVAS_MAX_TICKS) {
+                    over = 1;
+                    break;
+                }
+                t[n++] = v;
+            }
+        }
+        if (!over) {
+            if (n < 2 && set == 0) {
+                /* narrower than one mantissa step: linear ticks of the values */
+                double lin[CANVAS_MAX_TICKS], st = 0;
+                int m = canvas_ticks(pow(10, lo), pow(10, hi), max_ticks, lin, CANVAS_MAX_TICKS, &st);
+                if (m > n) {
+                    int w = 0;
+                    for (int i = 0; i < m && w < cap; i++)
+                        if (lin[i] > 0)
+                            out[w++] = log10(lin[i]);
+                    return w;
+                }
+            }
+            if (n > cap)
+                n = cap;
+            memcpy(out, t, (size_t)n * sizeof t[0]);
+            return n;
+        }
+        if (set < 3)
+            set++;
+        else
+            stride = stride == 1 ? 2 : stride == 2 ? 5 : stride * 2;
+    }
+    return 0;
+}
+
+/* Ticks of one axis (y: 1 for the y axis) for at most n ticks, by its
+ * scale; *s is the step for the labels (0 on a log axis: each label is
+ * formatted for its own value). */
+static int axis_ticks(const struct canvas_axes *ax, int y, int n, double *t, double *s)
+{
+    double lo = y ? ax->y_min : ax->x_min, hi = y ? ax->y_max : ax->x_max;
+    unsigned log = y ? CANVAS_SCALE_LOG_Y : CANVAS_SCALE_LOG_X;
+    unsigned integer = y ? CANVAS_SCALE_INT_Y : CANVAS_SCALE_INT_X;
+    if (ax->scale & log) {
+        *s = 0;
+        return log_ticks(lo, hi, n, t, CANVAS_MAX_TICKS);
+    }
+    int got = canvas_ticks(lo, hi, n, t, CANVAS_MAX_TICKS, s);
+    if ((ax->scale & integer) && got > 0 && *s < 1) {
+        int w = 0; /* keep the whole numbers only */
+        for (int i = 0; i < got; i++)
+            if (fabs(t[i] - round(t[i])) < TICK_EPS)
+                t[w++] = round(t[i]);
+        got = w;
+        *s = 1;
+    }
+    return got;
+}
+
+/* Label of tick v of one axis (its value 10^v on a log axis). */
+static int axis_label(const struct canvas_axes *ax, int y, double v, double s, char *buf,
+                      size_t cap)
+{
+    if (ax->scale & (y ? CANVAS_SCALE_LOG_Y : CANVAS_SCALE_LOG_X)) {
+        double x = pow(10, v);
+        double e = floor(log10(x) + TICK_EPS);
+        /* the step of the value's own last digit: 0.003 -> 0.001, 20 -> 10,
+         * 0.0025 (a linear tick) -> 0.0001 */
+        double step = pow(10, e);
+        for (int i = 0; i < 6 && fabs(x / step - round(x / step)) > 1e-6 * (x / step); i++)
+            step /= 10;
+        return canvas_tick_label(x, step, buf, cap);
+    }
+    return canvas_tick_label(v, s, buf, cap);
+}
+
 /* ------------------------------------------------------------ layout */
 
 static int has_text(const char *s) { return s && *s; }
@@ -153,7 +257,7 @@ static void choose_yticks(struct canvas_axes *ax)
         hi = CANVAS_MAX_TICKS;
     for (int n = hi; n >= 1; n--) {
         double t[CANVAS_MAX_TICKS], s = 0.0;
-        int got = canvas_ticks(ax->y_min, ax->y_max, n, t, CANVAS_MAX_TICKS, &s);
+        int got = axis_ticks(ax, 1, n, t, &s);
         int ok = got > 0, prev = 0, first = 1;
         for (int i = 0; i < got && ok; i++) {
             int row;
@@ -188,13 +292,13 @@ static int choose_xticks(struct canvas_axes *ax)
     long left = ax->outer.x, right = (long)ax->outer.x + ax->outer.w;
     for (int n = hi; n >= 1; n--) {
         double t[CANVAS_MAX_TICKS], s = 0.0;
-        int got = canvas_ticks(ax->x_min, ax->x_max, n, t, CANVAS_MAX_TICKS, &s);
+        int got = axis_ticks(ax, 0, n, t, &s);
         int ok = got > 0;
         long prev_end = left - 1;
         int kept = 0;
         for (int i = 0; i < got && ok; i++) {
             char lab[LABEL_MAX];
-            int col, len = canvas_tick_label(t[i], s, lab, sizeof lab);
+            int col, len = axis_label(ax, 0, t[i], s, lab, sizeof lab);
             if (!map_col(m, t[i], &col)) {
                 ok = 0;
                 break;
@@ -246,7 +350,7 @@ static enum fit try_layout(struct canvas_axes *ax, unsigned sh)
     if (sh & CANVAS_AXES_YLABELS)
         for (int i = 0; i < ax->ny; i++) {
             char lab[LABEL_MAX];
-            int len = canvas_tick_label(ax->yticks[i], ax->ystep, lab, sizeof lab);
+            int len = axis_label(ax, 1, ax->yticks[i], ax->ystep, lab, sizeof lab);
             if (len > lw)
                 lw = len;
         }
@@ -407,7 +511,7 @@ void canvas_axes_draw(struct canvas *c, const struct canvas_axes *ax)
     if (sh & CANVAS_AXES_XLABELS) {
         for (int i = 0; i < ax->nx; i++) {
             char lab[LABEL_MAX];
-            int col, len = canvas_tick_label(ax->xticks[i], ax->xstep, lab, sizeof lab);
+            int col, len = axis_label(ax, 0, ax->xticks[i], ax->xstep, lab, sizeof lab);
             if (map_col(m, ax->xticks[i], &col))
                 text_clip(c, o, col - len / 2, below, lab, (long)o->x + o->w, fg, 0);
         }
@@ -417,7 +521,7 @@ void canvas_axes_draw(struct canvas *c, const struct canvas_axes *ax)
         long right = px - ((sh & CANVAS_AXES_FRAME) ? 1 : 0);
         for (int i = 0; i < ax->ny; i++) {
             char lab[LABEL_MAX];
-            int row, len = canvas_tick_label(ax->yticks[i], ax->ystep, lab, sizeof lab);
+            int row, len = axis_label(ax, 1, ax->yticks[i], ax->ystep, lab, sizeof lab);
             if (map_row(m, ax->yticks[i], &row))
                 text_clip(c, o, right - len, row, lab, right, fg, 0);
         }

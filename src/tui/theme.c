@@ -4,7 +4,8 @@
  * colours or drops them at lower depths (canvas_color_at_depth), so one
  * table serves every terminal.  The light theme paints the whole screen
  * black on white (ui_render post-pass), so it reads the same on a
- * projector whatever the terminal's own background. */
+ * projector whatever the terminal's own background; its colours all keep
+ * at least 3:1 contrast against that white. */
 #include "tui.h"
 
 #include <string.h>
@@ -35,7 +36,13 @@ void ui_theme_init(struct ui_theme *t, int light)
         memcpy(t->ramp, ramp, sizeof ramp);
         t->n_ramp = (int)(sizeof ramp / sizeof ramp[0]);
     } else {
-        static const int ramp[] = {153, 117, 75, 33, 27, 21, 20, 19, 18, 17, 54, 16};
+        /* sparse -> dense: blue, violet, magenta, rose, red, dark red, black.
+         * Every step at least 3.5:1 against the white background (WCAG
+         * contrast of its xterm RGB; the old light blues 153 and 117 were
+         * 1.5:1, invisible on a projector), luminance falling step by step
+         * so density still reads as darkness, hue turning so neighbouring
+         * levels stay apart. */
+        static const int ramp[] = {33, 99, 164, 162, 161, 125, 124, 88, 52, 16};
         static const int lab[UI_N_LABEL_COLORS] = {160, 25, 28, 91, 130, 30};
         t->fg = 16;
         t->bg = 231;

@@ -36,7 +36,15 @@ void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, doubl
              double x1, double y0, double y1, const char *x_title, const char *y_title,
              struct canvas_axes *ax)
 {
+    ui_axes_scaled(ctx, c, r, x0, x1, y0, y1, x_title, y_title, 0, ax);
+}
+
+void ui_axes_scaled(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, double x0,
+                    double x1, double y0, double y1, const char *x_title, const char *y_title,
+                    unsigned scale, struct canvas_axes *ax)
+{
     memset(ax, 0, sizeof *ax);
+    ax->scale = scale;
     ax->outer = r;
     ax->x_min = x0;
     ax->x_max = x1;

@@ -5,6 +5,7 @@
 #include "testlib.h"
 
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 static void row_is(const struct canvas *c, int y, const char *want, int line)
@@ -386,4 +387,92 @@ TEST(canvas_lines_far_off_grid_are_cheap_and_safe)
         for (int x = 0; x < 8; x++)
             CHECK(canvas_cell(c, x, y)->glyph == ' '); /* all off-grid */
     canvas_free(c);
+}
+
+/* The x tick labels of a drawn axis, read back off the grid (the row
+ * below the axis line), parsed as numbers. */
+static int read_xlabels(const struct canvas *c, const struct canvas_axes *ax, double *v, int cap)
+{
+    char buf[1024];
+    canvas_row_utf8(c, ax->map.area.y + ax->map.area.h + 1, buf, sizeof buf);
+    int n = 0;
+    for (char *p = buf; *p && n < cap;) {
+        char *end;
+        double x = strtod(p, &end);
+        if (end == p) {
+            p++;
+            continue;
+        }
+        v[n++] = x;
+        p = end;
+    }
+    return n;
+}
+
+/* Log axes: the labels are the values (not their log10), each of the form
+ * m 10^k with m a whole number 1..9 (checked by arithmetic on the parsed
+ * label), increasing, inside the range, and at the column where log10 of
+ * the label maps; on the onset view's range 0.0025 .. 0.04 the decades
+ * 0.01 and the 1-2-5 values in between appear. */
+TEST(canvas_axes_log_scale_labels_are_values)
+{
+    struct canvas *c = canvas_create(70, 12, CANVAS_ASCII);
+    struct canvas_axes ax = {.outer = {0, 0, 70, 12},
+                             .x_min = log10(0.0025), .x_max = log10(0.04),
+                             .y_min = -5, .y_max = -2,
+                             .scale = CANVAS_SCALE_LOG_X | CANVAS_SCALE_LOG_Y};
+    canvas_axes_layout(&ax);
+    canvas_axes_draw(c, &ax);
+    double v[CANVAS_MAX_TICKS];
+    int n = read_xlabels(c, &ax, v, CANVAS_MAX_TICKS);
+    CHECK_MSG(n >= 3, "%d labels", n);
+    int has_001 = 0;
+    for (int i = 0; i < n; i++) {
+        CHECK(v[i] >= 0.0025 * (1 - 1e-9) && v[i] <= 0.04 * (1 + 1e-9));
+        if (i)
+            CHECK(v[i] > v[i - 1]);
+        double e = floor(log10(v[i]) + 1e-9), m = v[i] / pow(10, e);
+        CHECK_MSG(fabs(m - round(m)) < 1e-6 && m >= 1 && m <= 9, "label %g", v[i]);
+        has_001 |= fabs(v[i] - 0.01) < 1e-12;
+        int col;
+        CHECK(canvas_map_cell(&ax.map, log10(v[i]), ax.map.y0, &col, NULL));
+    }
+    CHECK(has_001);
+    CHECK_INT(n, ax.nx);
+    /* the y ticks: whole decades 1e-05 .. 0.01 (labels in exponent form below 1e-4 steps) */
+    for (int i = 0; i < ax.ny; i++) {
+        double e = ax.yticks[i], x = pow(10, e);
+        double m = x / pow(10, floor(e + 1e-9));
+        CHECK(fabs(m - round(m)) < 1e-6);
+    }
+    /* a range narrower than one mantissa step (0.010 .. 0.012) still gets
+     * ticks, at nice linear values */
+    struct canvas_axes nar = {.outer = {0, 0, 70, 12}, .x_min = log10(0.010), .x_max = log10(0.012),
+                              .y_min = 0, .y_max = 1, .scale = CANVAS_SCALE_LOG_X};
+    canvas_clear(c);
+    canvas_axes_layout(&nar);
+    canvas_axes_draw(c, &nar);
+    n = read_xlabels(c, &nar, v, CANVAS_MAX_TICKS);
+    CHECK_MSG(n >= 2, "narrow log range: %d labels", n);
+    for (int i = 0; i < n; i++)
+        CHECK(v[i] >= 0.010 - 1e-12 && v[i] <= 0.012 + 1e-12);
+    canvas_free(c);
+}
+
+/* Whole-number ticks for counts: a y range 0 .. 2.2 on a tall plot would
+ * get ticks every 0.5; with CANVAS_SCALE_INT_Y only 0, 1, 2. */
+TEST(canvas_axes_integer_ticks)
+{
+    struct canvas_axes ax = {.outer = {0, 0, 40, 30}, .x_min = 0, .x_max = 8, .y_min = 0,
+                             .y_max = 2.2};
+    canvas_axes_layout(&ax);
+    int frac = 0;
+    for (int i = 0; i < ax.ny; i++)
+        frac |= ax.yticks[i] != round(ax.yticks[i]);
+    CHECK(frac); /* the linear axis does use fractions here */
+    ax.scale = CANVAS_SCALE_INT_Y;
+    canvas_axes_layout(&ax);
+    CHECK_INT(ax.ny, 3);
+    for (int i = 0; i < ax.ny; i++)
+        CHECK_NEAR(ax.yticks[i], (double)i, 0);
 }

@@ -1,5 +1,7 @@
 /* test_tui_presets.c: figure presets, the tour and the ramp key
  * (include/tui_presets.h), without a terminal or an engine. */
+#include <math.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "testlib.h"
@@ -255,4 +257,45 @@ TEST(tui_help_fits_scrolls_and_q_closes)
         canvas_free(c);
     }
     engine_view_free(&ev);
+}
+
+/* WCAG 2 relative luminance of an xterm-256 colour, from its RGB
+ * (canvas_color_rgb): the sRGB transfer curve, then 0.2126 R + 0.7152 G +
+ * 0.0722 B.  Independent of the theme's own reasoning. */
+static double luminance(int color)
+{
+    uint8_t rgb[3];
+    if (canvas_color_rgb(color, rgb) != 0)
+        return -1;
+    double l[3];
+    for (int i = 0; i < 3; i++) {
+        double c = rgb[i] / 255.0;
+        l[i] = c <= 0.04045 ? c / 12.92 : pow((c + 0.055) / 1.055, 2.4);
+    }
+    return 0.2126 * l[0] + 0.7152 * l[1] + 0.0722 * l[2];
+}
+
+static double contrast(int a, int b)
+{
+    double la = luminance(a), lb = luminance(b);
+    double hi = la > lb ? la : lb, lo = la > lb ? lb : la;
+    return (hi + 0.05) / (lo + 0.05);
+}
+
+/* The light (projector) theme: the density ramp and the attractor colours
+ * stand out from the white background by at least 3:1 (WCAG's minimum for
+ * graphics), and the ramp darkens monotonically from sparse to dense. */
+TEST(tui_theme_light_readable_on_a_projector)
+{
+    struct ui_theme t;
+    ui_theme_init(&t, 1);
+    CHECK(t.n_ramp >= 8);
+    for (int i = 0; i < t.n_ramp; i++) {
+        CHECK_MSG(contrast(t.ramp[i], t.bg) >= 3.0, "ramp %d (colour %d): contrast %.2f", i,
+                  t.ramp[i], contrast(t.ramp[i], t.bg));
+        if (i)
+            CHECK_MSG(luminance(t.ramp[i]) <= luminance(t.ramp[i - 1]), "ramp %d brighter", i);
+    }
+    for (int i = 0; i < 2; i++)
+        CHECK_MSG(contrast(t.label[i], t.bg) >= 3.0, "label %d: %.2f", i, contrast(t.label[i], t.bg));
 }

@@ -76,7 +76,7 @@ static void strip(struct view_ctx *ctx, struct canvas *c, int x0, int y, int w)
                 best = j;
         int res = best < HOP_MAX_ATTR ? best : best == HOP_MAX_ATTR ? HOP_NONE : ENGINE_LABEL_UNKNOWN;
         uint32_t g;
-        if (!bra)
+        if (!bra || ctx->depth != CANVAS_DEPTH_256) /* letters when colour cannot carry it */
             g = res >= 0 ? (uint32_t)att_name(ev, res)[0] : res == HOP_NONE ? '~' : '?';
         else
             g = res >= 0 ? 0x2588 : res == HOP_NONE ? 0x2592 : 0x2591;
@@ -107,9 +107,9 @@ static void histogram(struct view_ctx *ctx, struct canvas *c, struct canvas_rect
     if (xhi < 8)
         xhi = 8;
     struct canvas_axes ax;
-    ui_axes(ctx, c, r, 0, xhi, 0, cmax > 0 ? (double)cmax * 1.1 : 1,
-            ui_txt(ctx, "log₂ residence time (impacts)", "log2 residence time (impacts)"),
-            "residences", &ax);
+    ui_axes_scaled(ctx, c, r, 0, xhi, 0, cmax > 0 ? (double)cmax * 1.1 : 1,
+                   ui_txt(ctx, "log₂ residence time (impacts)", "log2 residence time (impacts)"),
+                   "residences", CANVAS_SCALE_INT_Y, &ax);
     if (cmax == 0) {
         canvas_text(c, ax.map.area.x + 1, ax.map.area.y, "no completed residence yet",
                     ax.map.area.w - 1, ctx->theme->dim, CANVAS_COLOR_DEFAULT, 0);
@@ -149,10 +149,10 @@ static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
              ev->ramp_active ? "  [ramp]" : "");
     line(ctx, c, r, 0, t, fg);
     if (st->hops > 0)
-        snprintf(t, sizeof t, "hops %llu  returns %llu  hop rate %.3g per impact",
+        snprintf(t, sizeof t, "hops %llu  returns %llu (left, came back)  hop rate %.3g per impact",
                  (unsigned long long)st->hops, (unsigned long long)st->returns, st->hop_rate);
     else
-        snprintf(t, sizeof t, "hops 0  returns %llu  hop rate < %.3g per impact (95%%, %llu impacts)",
+        snprintf(t, sizeof t, "hops 0  returns %llu (left, came back)  hop rate < %.3g per impact (95%%, %llu impacts)",
                  (unsigned long long)st->returns, st->hop_rate_upper95,
                  (unsigned long long)st->impacts);
     line(ctx, c, r, 1, t, fg);

@@ -273,10 +273,12 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         rmin -= 0.5;
         rmax += 0.5;
     }
-    const char *xt = ui_txt(ctx, "log₁₀ σ", "log10 sigma");
+    /* log axes labelled with the values of sigma, rate, residence */
+    const char *xt = ui_txt(ctx, "σ (log scale)", "sigma (log scale)");
+    const unsigned loglog = CANVAS_SCALE_LOG_X | CANVAS_SCALE_LOG_Y;
     struct canvas_axes ax;
-    ui_axes(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt,
-            ui_txt(ctx, "log₁₀ hop rate /impact", "log10 hop rate /impact"), &ax);
+    ui_axes_scaled(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt, "hop rate per impact",
+                   loglog, &ax);
     struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
     double px = NAN, py = NAN;
     for (int j = 0; j < npt; j++) {
@@ -308,8 +310,8 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         tmin -= 0.5;
         tmax += 0.5;
     }
-    ui_axes(ctx, c, bot, x0, x1, tmin - 0.1, tmax + 0.1, xt,
-            ui_txt(ctx, "log₁₀ mean residence", "log10 mean residence"), &ax);
+    ui_axes_scaled(ctx, c, bot, x0, x1, tmin - 0.1, tmax + 0.1, xt,
+                   "mean residence (impacts)", loglog, &ax);
     p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
     const struct attr_set *set = hopsweep_attrs(s->hs);
     for (int a = 0; a < set->n && a < 2; a++) {
