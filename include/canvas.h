@@ -271,6 +271,18 @@ void canvas_plot_render(const struct canvas_plot *p, struct canvas *c);
 void canvas_plot_render_density(const struct canvas_plot *p, struct canvas *c,
                                 enum canvas_ramp ramp, unsigned flags);
 
+/* The key to density shading on row y from x: "sparse ", steps swatches
+ * (2..16) for the levels t = 1/steps .. 1, " dense" -- in all
+ * 7 + steps + 6 cells, or nothing (returns 0) if max_cells is fewer.
+ * With colour (depth not none, ncolors > 0): full cells (U+28FF, '#' in
+ * ASCII) in colors[] spread over the swatches (the colours a caller's
+ * density uses, sparse first).  Depth none: the glyph
+ * canvas_plot_render_density gives a cell of uniform level t (the
+ * dither pattern in braille, canvas_density_ascii in ASCII).  Text in fg.
+ * Returns the cells drawn. */
+int canvas_density_key(struct canvas *c, int x, int y, int max_cells,
+                       const int *colors, int ncolors, int steps, int fg);
+
 /* ASCII fallbacks, documented here because tests and users rely on them.
  * Braille bits -> by number of dots set: 0 ' ', 1 '.', 2 ':', 3-5 '*',
  * 6-8 '#'. */

@@ -32,10 +32,18 @@ struct view_ctx {
     void *state;                   /* the view's own, from create */
     /* draw may fill this with a short note; the header shows it on the right */
     char note[96];
-    int legend;                    /* draw may set: the header shows the label colours */
+    int legend;                    /* draw may set UI_LEGEND_* bits: the header shows keys */
     /* the plot area of the last draw (views set it; used for mouse hits) */
     struct canvas_map last_map;
 };
+
+/* What the header's key explains (struct view_ctx.legend bits).  Where
+ * colour cannot carry a meaning (no colour) a colour key is not shown;
+ * views then show letters or patterns and say so with UI_LEGEND_LETTERS. */
+#define UI_LEGEND_LABELS 1   /* colour = attractor label: A, B, ..., none */
+#define UI_LEGEND_LETTERS 2  /* labels also drawn as letters (A, B; ~ transient) */
+#define UI_LEGEND_DENSITY 4  /* density shading, sparse -> dense (the theme's ramp) */
+#define UI_LEGEND_BIF 8      /* bifurcation colours: A, B, other periodic, chaotic */
 
 /* A mouse gesture inside the view's pane (cell coordinates of the screen). */
 struct ui_mouse {

@@ -524,3 +524,45 @@ void canvas_plot_render_density(const struct canvas_plot *p, struct canvas *c,
                 canvas_set_cell(c, gx, gy, 0x2584, bot, old->bg, 0);
         }
 }
+
+/* ------------------------------------------------------------ the key */
+
+int canvas_density_key(struct canvas *c, int x, int y, int max_cells, const int *colors,
+                       int ncolors, int steps, int fg)
+{
+    if (!c || max_cells <= 0)
+        return 0;
+    if (steps < 2)
+        steps = 2;
+    if (steps > 16)
+        steps = 16;
+    int need = 7 + steps + 6; /* "sparse " swatches " dense" */
+    if (need > max_cells)
+        return 0;
+    int ascii = canvas_mode(c) == CANVAS_ASCII;
+    int colour = canvas_depth(c) != CANVAS_DEPTH_NONE && ncolors > 0 && colors;
+    int k = canvas_text(c, x, y, "sparse ", -1, fg, CANVAS_COLOR_DEFAULT, 0);
+    for (int i = 0; i < steps; i++) {
+        double t = (double)(i + 1) / steps;
+        const struct canvas_cell *old = canvas_cell(c, x + k, y);
+        int bg = old ? old->bg : CANVAS_COLOR_DEFAULT;
+        if (colour) {
+            int col = colors[(int)((long)i * (ncolors - 1) / (steps - 1))];
+            canvas_set_cell(c, x + k, y, ascii ? '#' : 0x28FFu, col, bg, 0);
+        } else if (!ascii) {
+            /* the pattern canvas_plot_render_density gives a cell of level t */
+            unsigned bits = 0;
+            for (int dy = 0; dy < 4; dy++)
+                for (int dx = 0; dx < 2; dx++)
+                    if (t > dither_rank[dy][dx] / 8.0)
+                        bits |= dot_bit[dy][dx];
+            canvas_set_cell(c, x + k, y, 0x2800u + bits, CANVAS_COLOR_DEFAULT, bg, 0);
+        } else {
+            canvas_set_cell(c, x + k, y, (uint32_t)canvas_density_ascii(t), CANVAS_COLOR_DEFAULT,
+                            bg, 0);
+        }
+        k++;
+    }
+    k += canvas_text(c, x + k, y, " dense", -1, fg, CANVAS_COLOR_DEFAULT, 0);
+    return k;
+}

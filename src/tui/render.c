@@ -125,33 +125,57 @@ static void header(struct ui *u, struct canvas *c, const struct ui_pane *pn, int
              v->key, u->mode == CANVAS_BRAILLE ? v->title : v->title_ascii);
     int used = canvas_text(c, x0, y, left, w, focused ? u->theme.focus : u->theme.title,
                            CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
-    /* right side: legend entries, then the note to their left */
+    /* right side: the key (legend), then the note to its left */
     const struct engine_view *ev = u->ev;
     int right = x0 + w;
-    if (x->legend && w - used > 30) {
-        int nl = ev->attr_ready ? ev->attrs.n + 1 : 1;
-        for (int k = nl - 1; k >= 0; k--) {
-            const char *name;
-            int col;
-            if (!ev->attr_ready) {
-                name = "labels ?";
-                col = u->theme.unknown;
-            } else if (k == ev->attrs.n) {
-                name = "none";
-                col = u->theme.none;
-            } else {
-                name = ev->attrs.a[k].label;
-                col = ui_label_color(&u->theme, k, ev->attrs.chaotic_index);
+    int colour = u->depth != CANVAS_DEPTH_NONE;
+    int bra = u->mode == CANVAS_BRAILLE;
+    int lg = x->legend;
+    if ((lg & UI_LEGEND_DENSITY) && w - used > 34) {
+        int n = 7 + 8 + 6;
+        int got = canvas_density_key(c, right - n, y, n, u->theme.ramp, u->theme.n_ramp, 8,
+                                     u->theme.dim);
+        if (got)
+            right -= n + 1;
+    }
+    struct key_entry {
+        char text[40];
+        int col;
+    } ent[ATTR_MAX + 4];
+    int ne = 0;
+    if (lg & UI_LEGEND_LETTERS) {
+        snprintf(ent[ne].text, sizeof ent[ne].text, "letters: attractor, ~ transient");
+        ent[ne++].col = u->theme.dim;
+    }
+    if ((lg & (UI_LEGEND_LABELS | UI_LEGEND_BIF)) && colour) {
+        const char *dot = bra ? "●" : "o";
+        if (!ev->attr_ready) {
+            snprintf(ent[ne].text, sizeof ent[ne].text, "%s labels ?", dot);
+            ent[ne++].col = u->theme.unknown;
+        } else {
+            for (int k = 0; k < ev->attrs.n && ne < ATTR_MAX; k++) {
+                snprintf(ent[ne].text, sizeof ent[ne].text, "%s %s", dot, ev->attrs.a[k].label);
+                ent[ne++].col = ui_label_color(&u->theme, k, ev->attrs.chaotic_index);
             }
-            char t[40];
-            snprintf(t, sizeof t, "%s %s", u->mode == CANVAS_BRAILLE ? "●" : "o", name);
-            int len = canvas_utf8_len(t) + 1;
+            if (lg & UI_LEGEND_BIF) {
+                snprintf(ent[ne].text, sizeof ent[ne].text, "%s other periods", dot);
+                ent[ne++].col = u->theme.label[2];
+                snprintf(ent[ne].text, sizeof ent[ne].text, "%s chaotic", dot);
+                ent[ne++].col = u->theme.none;
+            } else {
+                snprintf(ent[ne].text, sizeof ent[ne].text, "%s none", dot);
+                ent[ne++].col = u->theme.none;
+            }
+        }
+    }
+    if (w - used > 30)
+        for (int k = ne - 1; k >= 0; k--) {
+            int len = canvas_utf8_len(ent[k].text) + 1;
             if (right - len < x0 + used + 2)
                 break;
             right -= len;
-            canvas_text(c, right, y, t, len, col, CANVAS_COLOR_DEFAULT, 0);
+            canvas_text(c, right, y, ent[k].text, len, ent[k].col, CANVAS_COLOR_DEFAULT, 0);
         }
-    }
     if (x->note[0]) {
         int len = canvas_utf8_len(x->note);
         if (right - len - 1 >= x0 + used + 1) {

@@ -494,3 +494,51 @@ TEST(canvas_map_cell_matches_pixels)
     canvas_plot_free(d);
     canvas_plot_free(h);
 }
+
+/* The density key shows, for each level, the very glyph the density
+ * renderer gives a cell of that uniform level: checked by rendering a
+ * two-cell plot whose first cell has all 8 dots at count i + 1 and whose
+ * second cell holds the maximum, STEPS (linear levels, so the first cell
+ * is at level (i + 1) / STEPS), at depth none in braille and in ASCII.
+ * With colour the swatches take the given colours, sparse first. */
+TEST(canvas_density_key_matches_the_renderer)
+{
+    enum { STEPS = 8 };
+    for (int ascii = 0; ascii < 2; ascii++) {
+        enum canvas_mode mode = ascii ? CANVAS_ASCII : CANVAS_BRAILLE;
+        struct canvas *key = canvas_create(40, 1, mode);
+        canvas_set_depth(key, CANVAS_DEPTH_NONE);
+        int n = canvas_density_key(key, 0, 0, 40, NULL, 0, STEPS, CANVAS_COLOR_DEFAULT);
+        CHECK_INT(n, 7 + STEPS + 6);
+        char row[256];
+        canvas_row_utf8(key, 0, row, sizeof row);
+        CHECK(!strncmp(row, "sparse ", 7));
+        CHECK(strstr(row, " dense") != NULL);
+        for (int i = 0; i < STEPS; i++) {
+            struct canvas *c = canvas_create(2, 1, mode);
+            canvas_set_depth(c, CANVAS_DEPTH_NONE);
+            struct canvas_map m = {{0, 0, 2, 1}, 0, 1, 0, 1};
+            struct canvas_plot *p = canvas_plot_create(&m, CANVAS_PLOT_DOTS);
+            for (int py = 0; py < 4; py++)
+                for (int px = 0; px < 2; px++)
+                    canvas_plot_count_pixel(p, px, py, (uint32_t)(i + 1));
+            canvas_plot_count_pixel(p, 3, 0, STEPS);
+            canvas_plot_render_density(p, c, CANVAS_RAMP_GREY, 0);
+            CHECK_MSG(canvas_cell(key, 7 + i, 0)->glyph == canvas_cell(c, 0, 0)->glyph,
+                      "%s level %d/%d: key U+%04X, renderer U+%04X", ascii ? "ascii" : "braille",
+                      i + 1, STEPS, (unsigned)canvas_cell(key, 7 + i, 0)->glyph,
+                      (unsigned)canvas_cell(c, 0, 0)->glyph);
+            canvas_plot_free(p);
+            canvas_free(c);
+        }
+        canvas_free(key);
+    }
+    /* colour: the given colours, spread, sparse first; too narrow: nothing */
+    struct canvas *k = canvas_create(40, 1, CANVAS_BRAILLE);
+    static const int cols[3] = {33, 124, 16};
+    CHECK_INT(canvas_density_key(k, 0, 0, 40, cols, 3, 5, CANVAS_COLOR_DEFAULT), 18);
+    CHECK_INT(canvas_cell(k, 7, 0)->fg, 33);
+    CHECK_INT(canvas_cell(k, 11, 0)->fg, 16);
+    CHECK_INT(canvas_density_key(k, 0, 0, 10, cols, 3, 5, CANVAS_COLOR_DEFAULT), 0);
+    canvas_free(k);
+}

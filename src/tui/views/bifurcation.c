@@ -172,6 +172,7 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     struct canvas_axes ax;
     ui_axes(ctx, c, r, b->a0, b->a1, b->t0, b->t1, ui_txt(ctx, "α", "alpha"),
             ui_txt(ctx, "τ mod 2π", "tau mod 2pi"), &ax);
+    ctx->legend = UI_LEGEND_BIF; /* the header explains the colours */
     int want_cols = 2 * ax.map.area.w;
     if (want_cols > BV_MAX_COLUMNS)
         want_cols = BV_MAX_COLUMNS;

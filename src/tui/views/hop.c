@@ -135,7 +135,8 @@ static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     char t[256];
     int dim = ctx->theme->dim, fg = ctx->theme->fg;
     canvas_clear_rect(c, &r);
-    ctx->legend = 1;
+    ctx->legend = UI_LEGEND_LABELS |
+                  (ctx->depth != CANVAS_DEPTH_256 || ctx->mode == CANVAS_ASCII ? UI_LEGEND_LETTERS : 0);
     if (!ev->hop_ready) {
         line(ctx, c, r, 0, ev->attr_ready ? "hop tracking off" :
                                "finding the attractors of these parameters ...", dim);

@@ -134,6 +134,7 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     ui_axes(ctx, c, r, 0, MODEL_TWO_PI, v0, v1, ui_txt(ctx, "τ mod 2π", "tau mod 2pi"),
             ui_txt(ctx, "v", "v"), &ax);
     canvas_hline(c, &ax.map, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    ctx->legend = UI_LEGEND_DENSITY; /* the header explains the shading */
     int from_hist = ev->hist && ev->hist_total > (uint64_t)n;
     if (from_hist)
         hist_density(ctx, s, c, &ax.map);

@@ -14,7 +14,12 @@
  * inside the window is marked by a dashed vertical line, so two parameter
  * values are never mixed silently.  The window scrolls in jumps of 1/8 of
  * its width (oscilloscope style): between jumps only the new points change
- * on screen, which keeps the bytes sent to the terminal low. */
+ * on screen, which keeps the bytes sent to the terminal low.
+ *
+ * Without 256 colours (NO_COLOR, 8 colours, ASCII) the colours cannot
+ * tell A from B, so the top row becomes a strip of letters aligned with
+ * the plot's columns: each cell the most frequent classification of the
+ * impacts in its column (A, B, ...; ~ transient; ? not known yet). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -37,8 +42,64 @@ static void *ts_create(void)
 
 static void ts_destroy(void *p) { free(p); }
 
+/* Letter of a residence (or label) classification. */
+static uint32_t ts_letter(const struct engine_view *ev, int lab)
+{
+    if (lab >= 0 && ev->attr_ready && lab < ev->attrs.n)
+        return (uint32_t)(unsigned char)ev->attrs.a[lab].label[0];
+    return lab == ENGINE_LABEL_UNKNOWN ? '?' : '~';
+}
+
+/* The strip of letters on row y over the plot columns of map m: column k
+ * holds the impacts whose x lies in its span; xn is the x of the newest. */
+static void ts_strip(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m, int y,
+                     double xn)
+{
+    const struct engine_view *ev = ctx->ev;
+    int count = ev->count, w = m->area.w;
+    if (w <= 0 || count <= 0)
+        return;
+    double dx = (m->x1 - m->x0) / w;
+    enum { SLOTS = ATTR_MAX + 2 }; /* attractors, transient, unknown */
+    for (int k = 0; k < w; k++) {
+        double xa = m->x0 + k * dx, xb = xa + dx;
+        long ia = (long)ceil(xa - xn + (count - 1)), ib = (long)ceil(xb - xn + (count - 1));
+        if (ia < 0)
+            ia = 0;
+        if (ib > count)
+            ib = count;
+        if (ib <= ia)
+            continue;
+        int cnt[SLOTS] = {0}, cur = 0;
+        for (long i = ia; i < ib; i++) {
+            const struct engine_impact *im = ui_ring_at(ev, (int)i);
+            int lab = im->residence != ENGINE_LABEL_UNKNOWN ? im->residence : im->label;
+            int slot = lab >= 0 && lab < ATTR_MAX ? lab : lab == ENGINE_LABEL_UNKNOWN ? SLOTS - 1
+                                                                                      : SLOTS - 2;
+            cnt[slot]++;
+            cur |= im->epoch == ev->epoch;
+        }
+        int best = 0;
+        for (int j = 1; j < SLOTS; j++)
+            if (cnt[j] > cnt[best])
+                best = j;
+        int lab = best < ATTR_MAX ? best : best == SLOTS - 1 ? ENGINE_LABEL_UNKNOWN : ENGINE_LABEL_NONE;
+        canvas_set_cell(c, m->area.x + k, y, ts_letter(ev, lab),
+                        cur ? ctx->theme->fg : ctx->theme->dim, CANVAS_COLOR_DEFAULT,
+                        cur ? CANVAS_ATTR_BOLD : 0);
+    }
+}
+
 static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
 {
+    int letters = ctx->depth != CANVAS_DEPTH_256 || ctx->mode == CANVAS_ASCII;
+    struct canvas_rect whole = r;
+    if (letters && r.h > 8) { /* the top row holds the strip */
+        r.y++;
+        r.h--;
+    } else {
+        letters = 0;
+    }
     struct ts_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
     int count = ev->count;
@@ -61,7 +122,12 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     struct canvas_axes ax;
     ui_axes(ctx, c, r, x_lo, x_hi, 0, MODEL_TWO_PI, "n", ui_txt(ctx, "τ mod 2π", "tau mod 2pi"),
             &ax);
-    ctx->legend = 1;
+    ctx->legend = UI_LEGEND_LABELS | (letters ? UI_LEGEND_LETTERS : 0);
+    if (letters) {
+        canvas_text(c, whole.x, whole.y, "on", ax.map.area.x - whole.x, ctx->theme->dim,
+                    CANVAS_COLOR_DEFAULT, 0);
+        ts_strip(ctx, c, &ax.map, whole.y, xn);
+    }
     if (count == 0) {
         snprintf(ctx->note, sizeof ctx->note, "epoch %u: waiting for impacts", (unsigned)ev->epoch);
         return;
@@ -107,8 +173,8 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                         CANVAS_COLOR_DEFAULT, 0);
         }
     }
-    snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, colour: residence", s->window,
-             (unsigned)ev->epoch);
+    snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, %s: residence", s->window,
+             (unsigned)ev->epoch, letters ? "strip" : "colour");
 }
 
 static enum ui_result ts_key(struct view_ctx *ctx, int key)
