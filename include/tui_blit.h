@@ -19,5 +19,10 @@ void ui_blit_invalidate(struct ui_blit *b);
  * estimate of the bytes curses will write for them (for the bandwidth
  * cap of the frame loop). */
 long ui_blit_draw(struct ui_blit *b, const struct canvas *c);
+/* The same for rows [y0, y1) only (a slow link sends the status first):
+ * the other rows keep what the terminal shows and are sent by a later
+ * draw.  The first draw, and any after a size change or an invalidate,
+ * sends every row. */
+long ui_blit_draw_rows(struct ui_blit *b, const struct canvas *c, int y0, int y1);
 
 #endif

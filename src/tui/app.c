@@ -15,8 +15,31 @@
  * changes wholesale every frame (a noisy orbit flat out) that can still
  * exceed what an SSH link should carry, so the loop also keeps a token
  * bucket of bytes (--max-rate, default UI_DEFAULT_RATE_KB KB/s, burst
- * UI_RATE_BURST s): a frame that overspends delays the next one.  Key
- * presses are answered at once regardless.
+ * UI_RATE_BURST s): a frame that overspends delays the next one.
+ *
+ * SLOW LINKS.  The link is measured by how long writes to the terminal
+ * block.  The terminal driver queues what we write (a Linux pty takes
+ * about 15 KB) and a write returns at once while there is room; when the
+ * reader (sshd, a terminal over a slow line) drains slower than we write,
+ * the queue fills and refresh() blocks.  A refresh blocked when the
+ * thread slept in it (a voluntary context switch, getrusage RUSAGE_THREAD;
+ * being preempted on a busy machine is involuntary and does not count;
+ * where that is not available: when it took LINK_BLOCKED s).  A write
+ * that blocked ends with the queue full.  The first blocked write sets a
+ * mark and lifts the budget to the cap, so the link stays busy; at the
+ * next blocked write (LINK_PAIR_MIN .. LINK_PAIR_MAX s later) the link
+ * has carried exactly the bytes written in between: their number over the
+ * time between is the link's rate, whatever the queue's size.  The byte
+ * budget then becomes LINK_SHARE of that rate,
+ * starting with a debt of LINK_QUEUE_BYTES so nothing more is sent until
+ * the queue has drained; while no write blocks it grows back by
+ * LINK_PROBE per second up to the cap (and the next pair of blocked
+ * writes measures again).  Detail: on a measured slow link a refresh
+ * carries at most LINK_SLICE s of link time (rows taken in turn, the
+ * status rows first, every refresh), so the queue stays shallow and the
+ * answer to a key -- the status line, the prompt, a message -- never waits
+ * behind a whole frame of plot; the plots still change completely, at
+ * fewer frames per second.
  *
  * TERMINAL RESTORE.  Normal quit and every signal whose default action
  * ends the process (TERM_SIGNALS: INT, TERM, HUP, QUIT, USR1, USR2, ALRM,
@@ -43,6 +66,7 @@
  * everything.  A SIGCONT after a stop by someone else (kill -STOP) does
  * the second half.
  */
+#define _GNU_SOURCE /* RUSAGE_THREAD: did a write sleep? */
 #include <curses.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -56,6 +80,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <sys/resource.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -69,6 +94,135 @@
 #define UI_EAGER_TIME 0.2      /* s after a key with faster frames */
 #define UI_EAGER_INTERVAL 0.01 /* s between frames then */
 #define UI_RATE_BURST 0.5      /* s of the byte budget that may be spent at once */
+#define LINK_BLOCKED 0.01      /* s: a refresh this slow waited for the link */
+#define LINK_PAIR_MIN 0.25     /* s between two blocked writes to measure the rate... */
+#define LINK_PAIR_MAX 3.0      /* ...and at most this (the link stayed busy) */
+#define LINK_SHARE 0.6         /* of the measured rate we use: the queue stays short */
+#define LINK_QUEUE_BYTES 16384.0 /* what the terminal driver holds when full (Linux pty ~15 KB) */
+#define LINK_PROBE 0.05        /* budget growth per second while nothing blocks */
+#define LINK_SLICE 0.02        /* s of link time one refresh may take on a slow link */
+#define LINK_SLICE_MIN 256     /* bytes: a slice never smaller (a status row) */
+
+/* The output budget: a token bucket of bytes whose rate adapts to the
+ * link (SLOW LINKS above).  rate 0: no limit.  Bytes are the blitter's
+ * estimates throughout, so the measured rate is in the same unit. */
+struct link {
+    double cap;       /* bytes/s, from --max-rate (0: none) */
+    double rate;      /* bytes/s allowed now */
+    double est;       /* measured link rate, bytes/s; 0: not measured (fast) */
+    double bucket, t; /* bytes that may be sent now, as of time t */
+    double grown_t;   /* last budget growth */
+    double written;   /* all bytes written */
+    double mark_t, mark_w; /* end of the last blocked write (mark_t < 0: none) */
+};
+
+static void link_init(struct link *l, double cap, double now)
+{
+    memset(l, 0, sizeof *l);
+    l->cap = cap;
+    l->rate = cap;
+    l->bucket = cap * UI_RATE_BURST;
+    l->t = l->grown_t = now;
+    l->mark_t = -1;
+}
+
+/* Refills the bucket up to now, and grows a reduced budget back. */
+static void link_refill(struct link *l, double now)
+{
+    if (l->est > 0 && now - l->grown_t >= 1.0) {
+        double lim = l->cap > 0 ? l->cap : 1e12;
+        l->rate = fmin(lim, l->rate * (1 + LINK_PROBE * (now - l->grown_t)));
+        l->grown_t = now;
+    }
+    if (l->rate > 0) {
+        l->bucket += (now - l->t) * l->rate;
+        if (l->bucket > l->rate * UI_RATE_BURST)
+            l->bucket = l->rate * UI_RATE_BURST;
+    }
+    l->t = now;
+}
+
+/* Voluntary context switches of this thread so far (-1: unknown). */
+static long sleeps(void)
+{
+#ifdef RUSAGE_THREAD
+    struct rusage ru;
+    if (getrusage(RUSAGE_THREAD, &ru) == 0)
+        return ru.ru_nvcsw;
+#endif
+    return -1;
+}
+
+/* A refresh of `bytes` ending at now: blocked (slept, or took too long). */
+static void link_wrote(struct link *l, long bytes, int blocked, double now)
+{
+    link_refill(l, now);
+    if (l->rate > 0)
+        l->bucket -= (double)bytes;
+    l->written += (double)bytes;
+    if (!blocked)
+        return;
+    /* the queue is full now */
+    double gap = now - l->mark_t;
+    if (l->mark_t >= 0 && gap >= LINK_PAIR_MIN && gap <= LINK_PAIR_MAX) {
+        l->est = (l->written - l->mark_w) / gap;
+        double r = LINK_SHARE * l->est;
+        if (l->cap <= 0 || r < l->cap) {
+            l->rate = r;
+            l->bucket = -LINK_QUEUE_BYTES;
+        }
+        l->grown_t = now;
+        l->mark_t = -1;
+    } else if (l->mark_t < 0 || gap > LINK_PAIR_MAX) {
+        l->mark_t = now;
+        l->mark_w = l->written;
+        l->rate = l->cap; /* keep the link busy until the next blocked write */
+        l->bucket = 0;
+    }
+}
+
+/* Seconds until the budget allows a frame again (0: now). */
+static double link_wait(const struct link *l)
+{
+    return l->rate > 0 && l->bucket < 0 ? -l->bucket / l->rate : 0;
+}
+
+/* Bytes one refresh may carry (0: no limit). */
+static long link_slice(const struct link *l)
+{
+    if (!(l->est > 0))
+        return 0;
+    double s = l->est * LINK_SLICE;
+    return s < LINK_SLICE_MIN ? LINK_SLICE_MIN : (long)s;
+}
+
+/* Sends the changed cells of c: everything, or on a slow link one slice:
+ * the status rows (from row sy), then rows from *next on, in turn, while
+ * the slice lasts.  Returns the bytes; *more: rows were left out. */
+static long blit_slice(struct ui_blit *b, const struct canvas *c, long slice, int sy,
+                       int *next, int *more)
+{
+    *more = 0;
+    if (slice <= 0)
+        return ui_blit_draw(b, c);
+    int h = canvas_height(c);
+    if (sy < 0 || sy > h)
+        sy = h;
+    long bytes = ui_blit_draw_rows(b, c, sy, h);
+    if (*next >= sy)
+        *next = 0;
+    int start = *next, y = start;
+    do {
+        if (bytes >= slice) {
+            *more = 1;
+            break;
+        }
+        bytes += ui_blit_draw_rows(b, c, y, y + 1);
+        y = y + 1 >= sy ? 0 : y + 1;
+    } while (y != start);
+    *next = y;
+    return bytes;
+}
 
 static volatile sig_atomic_t got_signal;
 static volatile sig_atomic_t got_winch;
@@ -370,9 +524,10 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     int press_x = -1, press_y = -1;
     long long frames = 0;
     int wake = engine_wake_fd(e);
-    /* bandwidth cap: a token bucket of bytes (estimated by the blitter) */
-    double rate = opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0;
-    double bucket = rate * UI_RATE_BURST, bucket_t = mono();
+    /* bandwidth: a token bucket of bytes (estimated by the blitter) */
+    struct link link;
+    int slice_row = 0; /* where the next slice continues */
+    link_init(&link, opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0, mono());
 
     while (!quit && !got_signal) {
         double now = mono();
@@ -488,16 +643,18 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
             data = 0;
             if (changed || dirty || busy || opt->frames > 0) {
                 ui_render(u, cur, COLS, LINES);
-                long bytes = ui_blit_draw(blit, cur);
+                link_refill(&link, now);
+                const struct ui_layout *lay = ui_get_layout(u);
+                int more = 0;
+                long bytes = blit_slice(blit, cur, link_slice(&link),
+                                        lay->too_small ? LINES : lay->status.y, &slice_row, &more);
+                double t0 = mono();
+                long s0 = sleeps();
                 refresh();
+                long s1 = sleeps();
+                double t1 = mono();
+                link_wrote(&link, bytes, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, t1);
                 frames++;
-                if (rate > 0) {
-                    bucket += (now - bucket_t) * rate;
-                    if (bucket > rate * UI_RATE_BURST)
-                        bucket = rate * UI_RATE_BURST;
-                    bucket_t = now;
-                    bucket -= (double)bytes;
-                }
                 if (st->snapshot_request) {
                     st->snapshot_request = 0;
                     char name[512];
@@ -507,12 +664,13 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
                         ui_state_message(st, 1, "snapshot failed: %s", strerror(errno));
                     dirty = 1;
                 } else {
-                    dirty = 0;
+                    dirty = more; /* the rest of the screen is still to be sent */
                 }
             }
+            now = mono();
             next_frame = now + (now < eager_until ? UI_EAGER_INTERVAL : interval);
-            if (rate > 0 && bucket < 0 && now >= eager_until) /* over the byte budget: wait */
-                next_frame = fmax(next_frame, now - bucket / rate);
+            if (now >= eager_until || link.est > 0) /* over the byte budget: wait */
+                next_frame = fmax(next_frame, now + link_wait(&link));
             if (opt->frames > 0 && frames >= opt->frames)
                 break;
         }

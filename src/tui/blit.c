@@ -81,13 +81,29 @@ static int pair_of(struct ui_blit *b, int fg, int bg)
 
 long ui_blit_draw(struct ui_blit *b, const struct canvas *c)
 {
+    return ui_blit_draw_rows(b, c, 0, canvas_height(c));
+}
+
+long ui_blit_draw_rows(struct ui_blit *b, const struct canvas *c, int y0, int y1)
+{
     int w = canvas_width(c), h = canvas_height(c);
+    /* nothing shown yet, or another size: every row, whatever was asked */
+    int partial = b->shown && canvas_width(b->shown) == w && canvas_height(b->shown) == h &&
+                  (y0 > 0 || y1 < h);
+    if (!partial) {
+        y0 = 0;
+        y1 = h;
+    }
+    if (y0 < 0)
+        y0 = 0;
+    if (y1 > h)
+        y1 = h;
     if (w > b->rowcap) {
         b->rowcap = w;
         b->row = xrealloc(b->row, (size_t)w * sizeof *b->row);
     }
     long bytes = 0;
-    for (int y = 0; y < h; y++) {
+    for (int y = y0; y < y1; y++) {
         int x0 = 0, x1 = w;
         if (b->shown && !canvas_row_diff(b->shown, c, y, &x0, &x1))
             continue;
@@ -111,9 +127,16 @@ long ui_blit_draw(struct ui_blit *b, const struct canvas *c)
         if (x1 > x0)
             mvadd_wchnstr(y, x0, b->row, x1 - x0);
     }
-    if (!b->shown)
+    if (!b->shown) {
         b->shown = canvas_copy(c);
-    else
+    } else if (!partial) {
         canvas_copy_into(b->shown, c);
+    } else { /* remember only the rows sent: the others still differ */
+        for (int y = y0; y < y1; y++)
+            for (int x = 0; x < w; x++) {
+                const struct canvas_cell *k = canvas_cell(c, x, y);
+                canvas_set_cell(b->shown, x, y, k->glyph, k->fg, k->bg, k->attr);
+            }
+    }
     return bytes;
 }
