@@ -123,7 +123,10 @@ struct ui_options {
     double max_rate_kb;   /* terminal output cap, KB/s (0: none; default UI_DEFAULT_RATE_KB) */
 };
 
-#define UI_DEFAULT_RATE_KB 130.0
+/* 64 KB/s (512 kbit/s): a dashboard of noisy plots flat out wants about
+ * 100 KB/s, which filled links up to 1 Mbit/s; slower links are measured
+ * and get less (src/tui/app.c "SLOW LINKS"). */
+#define UI_DEFAULT_RATE_KB 64.0
 
 void ui_options_default(struct ui_options *o);
 

@@ -43,7 +43,7 @@ static void usage(FILE *f)
             "  --threads N     worker threads for background views (0 = one per core)\n"
             "  --no-mouse      do not capture the mouse\n"
             "  --snapshot-dir D  where p writes rattle-snap-N.{txt,ans,svg} (default .)\n"
-            "  --max-rate KB   cap on terminal output, KB/s (default 130; 0 = none): frames\n"
+            "  --max-rate KB   cap on terminal output, KB/s (default 64; 0 = none): frames\n"
             "                  are delayed when the picture changes faster than that\n"
             "  --help          this text\n" CLI_COMMON_HELP "\n");
     int n = ui_help_count();

@@ -436,6 +436,20 @@ static int translate(int r, wint_t wc)
  * version), the cursor hidden, the mouse. */
 static void take_terminal(const struct ui_options *opt)
 {
+    /* the cursor and editing keys as terminals send them outside keypad
+     * transmit mode too (tmux's End is ESC [ F whatever terminfo says), so
+     * that no key ever arrives as Esc, '[' and a letter: '[' lowers alpha */
+    static const struct {
+        const char *seq;
+        int key;
+    } extra[] = {{"\033[A", KEY_UP},    {"\033[B", KEY_DOWN},   {"\033[C", KEY_RIGHT},
+                 {"\033[D", KEY_LEFT},  {"\033[H", KEY_HOME},   {"\033[F", KEY_END},
+                 {"\033OH", KEY_HOME},  {"\033OF", KEY_END},    {"\033[1~", KEY_HOME},
+                 {"\033[4~", KEY_END},  {"\033[7~", KEY_HOME},  {"\033[8~", KEY_END},
+                 {"\033[5~", KEY_PPAGE}, {"\033[6~", KEY_NPAGE}};
+    for (size_t i = 0; i < sizeof extra / sizeof extra[0]; i++)
+        if (key_defined(extra[i].seq) == 0)
+            define_key(extra[i].seq, extra[i].key);
     keypad(stdscr, TRUE);
     char *smkx = tigetstr((char *)(uintptr_t)"smkx");
     if (smkx && smkx != (char *)-1)
