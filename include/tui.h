@@ -181,6 +181,7 @@ struct ui_state {
     int ramp_on;          /* a ramp was started and not yet seen to end */
     uint64_t ramp_sent;   /* ramp starts sent to the engine */
     double ramp_rate, ramp_ceiling; /* for the next ramp (0: the engine's defaults) */
+    double ramp_seconds;  /* the next ramp's wall-clock duration (0: the default) */
 };
 
 /* A state from the engine configuration (ascii: labels without Greek). */

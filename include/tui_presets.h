@@ -22,9 +22,14 @@
  * KEYS.  F2..F8 (UI_KEY_FN(k)), or `g` followed by the digit (terminals
  * without function keys); `t` steps the tour: every panel of Figs. 2..8 in
  * order, then the answer (the hop statistics view 8 and the onset view 9
- * at sigma 0.010), then around again; `S` starts a sigma ramp (engine.h "SIGMA RAMP")
- * at st->ramp_rate per impact up to st->ramp_ceiling (0: the engine's
- * defaults), a second `S` stops it; `:ramp RATE [CEILING]`, `:ramp off`.
+ * at sigma 0.010), then around again; `S` starts a sigma ramp (engine.h
+ * "SIGMA RAMP") from the current sigma up to st->ramp_ceiling (default
+ * UI_RAMP_CEILING) paced in WALL-CLOCK time: over st->ramp_seconds
+ * (default UI_RAMP_SECONDS), turned into the engine's rate per impact at
+ * the pace in force (the paced speed, or the measured rate flat out), or
+ * at st->ramp_rate per impact when one was given; a second `S` stops it.
+ * `:ramp 60s [CEILING]` (a duration), `:ramp RATE [CEILING]` (per
+ * impact), `:ramp off`.  The time series shows a ramp against sigma.
  * These keys are tried before the view keys (so `g 8` is Fig. 8, not view 8).
  */
 #ifndef RATTLE_TUI_PRESETS_H
@@ -44,6 +49,8 @@
 #define UI_TOUR_KEY 't'
 #define UI_RAMP_KEY 'S'
 #define UI_FIG_PREFIX 'g'
+#define UI_RAMP_SECONDS 60.0  /* default ramp duration, wall clock */
+#define UI_RAMP_CEILING 0.02  /* default ramp ceiling: past the onset near 0.008 */
 
 /* Number of panels (presses before it wraps) of figure fig, 0 if none. */
 int ui_preset_panels(int fig);

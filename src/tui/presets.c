@@ -268,20 +268,38 @@ static void figure_key(struct ui_state *st, int fig)
     ui_preset_apply(st, fig, panel);
 }
 
+/* The engine ramps per impact (deterministic); a ramp given in seconds
+ * becomes a rate per impact at the pace in force: the paced speed, or
+ * the measured impacts per second when flat out. */
+static double ramp_rate_for(const struct ui_state *st, const struct engine_view *ev,
+                            double from, double ceil_, double seconds)
+{
+    double pace = st->want.speed > 0 ? st->want.speed : ev && ev->ips > 0 ? ev->ips : 1e6;
+    double rate = (ceil_ - from) / (seconds * pace);
+    if (!(rate > 0))
+        rate = ENGINE_RAMP_RATE;
+    return rate > ENGINE_RAMP_RATE_MAX ? ENGINE_RAMP_RATE_MAX : rate;
+}
+
 static void ramp_start(struct ui_state *st, const struct engine_view *ev)
 {
-    double rate = st->ramp_rate > 0 ? st->ramp_rate : ENGINE_RAMP_RATE;
-    double ceil_ = st->ramp_ceiling > 0 ? st->ramp_ceiling : ENGINE_RAMP_CEILING;
+    double ceil_ = st->ramp_ceiling > 0 ? st->ramp_ceiling : UI_RAMP_CEILING;
+    double from = ev ? ev->sigma : st->want.sigma;
+    double seconds = st->ramp_seconds > 0 ? st->ramp_seconds : UI_RAMP_SECONDS;
+    double rate = st->ramp_rate > 0 ? st->ramp_rate : ramp_rate_for(st, ev, from, ceil_, seconds);
     send_x(st, ENGINE_SET_RAMP, rate, ceil_, 0);
     st->ramp_on = 1;
     st->ramp_sent++;
-    double from = ev ? ev->sigma : st->want.sigma;
+    const char *sg = st->ascii ? "sigma" : "σ";
     if (from >= ceil_)
-        ui_state_message(st, 1, "sigma ramp: sigma %.4g is already at the ceiling %.4g (:ramp RATE CEIL)",
-                         from, ceil_);
+        ui_state_message(st, 1, "%s ramp: %s %.4g is already at the ceiling %.4g (:ramp 60s CEIL)",
+                         sg, sg, from, ceil_);
+    else if (st->ramp_rate > 0)
+        ui_state_message(st, 0, "%s ramp: +%.3g per impact from %.4g up to %.4g (S again: stop)",
+                         sg, rate, from, ceil_);
     else
-        ui_state_message(st, 0, "sigma ramp: +%.3g per impact from %.4g up to %.4g (S again: stop)",
-                         rate, from, ceil_);
+        ui_state_message(st, 0, "%s ramp: %.4g to %.4g in %.0f s (+%.3g per impact; S again: stop)",
+                         sg, from, ceil_, seconds, rate);
 }
 
 static void ramp_stop(struct ui_state *st, const struct engine_view *ev)
@@ -363,24 +381,32 @@ int ui_presets_prompt_ramp(struct ui_state *st, char **args, int nargs, char *er
         return 0;
     }
     if (nargs > 2) {
-        snprintf(err, cap, ":ramp takes RATE [CEILING] or off");
+        snprintf(err, cap, ":ramp takes SECONDSs [CEILING], RATE [CEILING] or off");
         return -1;
     }
-    double rate = st->ramp_rate > 0 ? st->ramp_rate : ENGINE_RAMP_RATE;
-    double ceil_ = st->ramp_ceiling > 0 ? st->ramp_ceiling : ENGINE_RAMP_CEILING;
-    if (nargs >= 1 && (num(args[0], &rate) || !(rate > 0 && rate <= ENGINE_RAMP_RATE_MAX))) {
-        snprintf(err, cap, ":ramp '%s': rate per impact in (0, %g]", args[0], ENGINE_RAMP_RATE_MAX);
-        return -1;
-    }
+    double ceil_ = st->ramp_ceiling > 0 ? st->ramp_ceiling : UI_RAMP_CEILING;
     if (nargs == 2 && (num(args[1], &ceil_) || !(ceil_ > 0 && ceil_ < 1))) {
         snprintf(err, cap, ":ramp '%s': ceiling in (0, 1)", args[1]);
         return -1;
     }
-    st->ramp_rate = rate;
+    double rate = 0, seconds = 0;
+    size_t len = nargs >= 1 ? strlen(args[0]) : 0;
+    if (len > 1 && args[0][len - 1] == 's') { /* a duration: 60s */
+        char t[64];
+        snprintf(t, sizeof t, "%.*s", (int)(len - 1), args[0]);
+        if (num(t, &seconds) || !(seconds >= 1 && seconds <= 86400)) {
+            snprintf(err, cap, ":ramp '%s': a duration from 1s to 86400s", args[0]);
+            return -1;
+        }
+    } else if (nargs >= 1 && (num(args[0], &rate) || !(rate > 0 && rate <= ENGINE_RAMP_RATE_MAX))) {
+        snprintf(err, cap, ":ramp '%s': a duration like 60s, or a rate per impact in (0, %g]",
+                 args[0], ENGINE_RAMP_RATE_MAX);
+        return -1;
+    }
+    st->ramp_rate = rate;        /* 0: by duration */
+    st->ramp_seconds = seconds;  /* 0: the default duration */
     st->ramp_ceiling = ceil_;
-    struct engine_cmd c = {.kind = ENGINE_SET_RAMP, .x = {rate, ceil_, 0}};
-    ui_state_send(st, &c);
-    st->ramp_on = 1;
-    st->ramp_sent++;
+    st->ramp_on = 0;
+    ramp_start(st, NULL);
     return 0;
 }

@@ -131,6 +131,24 @@ check "... showing view 9" wait_for tour 'hop onset'
 keys tour q
 tm kill-session -t tour
 
+# ---- the sigma ramp in wall-clock time, plotted against sigma -----------------------------
+start ramp 120 36 "$UTF" "--speed 2000"
+wait_for ramp 'n=[0-9]' >/dev/null
+keys ramp ':ramp 10s' Enter
+t0=$(now_ds)
+check ":ramp 10s: the time series turns to sigma (tau_n and the cumulative hops)" \
+    wait_for ramp 'hops (cumulative)'
+check "... its x axis is sigma, 0 .. 0.02" wait_for ramp '0.010 .*0.015'
+if wait_for ramp 'σ=0.02 ' 60; then
+    t1=$(now_ds)
+    pass "the ramp reached 0.02 in about 10 s of wall clock ($(secs "$t0" "$t1") s)"
+else
+    fail "the ramp did not reach 0.02 within 60 s"
+fi
+check "... and counted hops on the way" wait_for ramp 'hops=[1-9]'
+keys ramp q
+tm kill-session -t ramp
+
 # ---- ASCII: captions spelt out ----------------------------------------------------------
 start asc 120 36 "TERM=xterm-256color LANG=C LC_ALL=C" ""
 wait_for asc 'n=[0-9]' >/dev/null

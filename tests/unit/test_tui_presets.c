@@ -299,3 +299,38 @@ TEST(tui_theme_light_readable_on_a_projector)
     for (int i = 0; i < 2; i++)
         CHECK_MSG(contrast(t.label[i], t.bg) >= 3.0, "label %d: %.2f", i, contrast(t.label[i], t.bg));
 }
+
+/* The ramp in wall-clock time: S at the lecture's 2k impacts/s asks the
+ * engine for a rate per impact that takes sigma from 0 to 0.02 in 60 s
+ * (rate x 60 s x 2000/s = 0.02), and :ramp 30s 0.01 for 0.01 in 30 s;
+ * flat out the measured impacts per second stand in for the pace. */
+TEST(tui_presets_ramp_in_wall_clock_time)
+{
+    static struct ui_state st;
+    fresh(&st);
+    struct engine_cmd sp = {.kind = ENGINE_SET_SPEED, .x = {2000, 0, 0}};
+    ui_state_send(&st, &sp);
+    st.ncmds = 0;
+    ui_presets_key(&st, NULL, 'S');
+    CHECK_INT(st.ncmds, 1);
+    CHECK(st.cmds[0].kind == ENGINE_SET_RAMP);
+    CHECK_NEAR(st.cmds[0].x[0] * 60 * 2000, 0.02, 1e-12);
+    CHECK_NEAR(st.cmds[0].x[1], 0.02, 0);
+    CHECK(strstr(st.message, "in 60 s") != NULL);
+    ui_presets_key(&st, NULL, 'S'); /* stop */
+    char err[200];
+    st.ncmds = 0;
+    CHECK_INT(ui_prompt_parse(&st, "ramp 30s 0.01", err, sizeof err), 0);
+    CHECK_NEAR(st.cmds[st.ncmds - 1].x[0] * 30 * 2000, 0.01, 1e-12);
+    CHECK_INT(ui_prompt_parse(&st, "ramp 0s", err, sizeof err), -1);
+    CHECK_INT(ui_prompt_parse(&st, "ramp xs", err, sizeof err), -1);
+    /* flat out: the measured rate */
+    fresh(&st);
+    struct engine_view ev;
+    engine_view_init(&ev, 4);
+    ev.ips = 1.5e6;
+    ev.sigma = 0.005;
+    ui_presets_key(&st, &ev, 'S');
+    CHECK_NEAR(st.cmds[st.ncmds - 1].x[0] * 60 * 1.5e6, 0.015, 1e-12);
+    engine_view_free(&ev);
+}

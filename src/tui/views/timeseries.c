@@ -8,13 +8,29 @@
  * nothing is recoloured afterwards.  Before the attractors (and so the
  * tracker) are known, the proximity label colours the point instead.
  *
- * Window: the newest `window` impacts (w / W halve / double it).  The
+ * Window: the newest `window` impacts (w / W halve / double it).  Until
+ * w or W is pressed the window follows the engine's pace: TS_SECONDS of
+ * impacts at a paced speed (20000 at the lecture's 2k/s: a few
+ * residences at sigma 0.010, one or two hops at 0.008), the default 4000
+ * flat out.  The
  * x axis is n of the current epoch; impacts of earlier epochs sit to the
  * left of the epoch's start (negative n), drawn dim, and every epoch start
  * inside the window is marked by a dashed vertical line, so two parameter
- * values are never mixed silently.  The window scrolls in jumps of 1/8 of
- * its width (oscilloscope style): between jumps only the new points change
- * on screen, which keeps the bytes sent to the terminal low.
+ * values are never mixed silently.  The window scrolls in steps of
+ * 1/TS_JUMPS of its width, a few columns: smooth to the eye, while
+ * between steps only the new points change on screen, which keeps the
+ * bytes sent to the terminal low.
+ *
+ * RAMP.  While the current epoch is a sigma ramp's (engine.h "SIGMA
+ * RAMP"), the view plots against sigma instead of n: on top tau_n mod 2pi
+ * coloured by residence, below the cumulative hop count, both over the
+ * ramp's range sigma0 .. ceiling, with the sigma now dashed.  A ramp
+ * outlasts the ring, so the view keeps its own summary, fed with every
+ * new impact of the ramp epoch: a TS_RB x TS_TB grid of (sigma bin, tau
+ * bin) holding the last residence seen there, and the hop count at the
+ * end of each sigma bin.  A hop is counted as hop.h defines it: a stay
+ * (residence >= 0) on an attractor other than the previous stay's.
+ * (The feeding belongs in the view's update once views have one.)
  *
  * Without 256 colours (NO_COLOR, 8 colours, ASCII) the colours cannot
  * tell A from B, so the top row becomes a strip of letters aligned with
@@ -23,15 +39,37 @@
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "tui_view.h"
 #include "xalloc.h"
 
-enum { TS_WINDOW_DEFAULT = 4000, TS_WINDOW_MIN = 50, TS_JUMPS = 8 };
+enum { TS_WINDOW_DEFAULT = 4000, TS_WINDOW_MIN = 50, TS_JUMPS = 40, TS_SECONDS = 10 };
+
+enum { TS_RB = 400, TS_TB = 128 };
 
 struct ts_state {
     int window;
+    int chosen;   /* w or W pressed: the window no longer follows the pace */
+    /* the ramp summary (RAMP above) */
+    uint32_t ramp_epoch;       /* epoch summarised (0: none) */
+    uint64_t ramp_n;           /* last impact number fed */
+    double s0, s1;             /* its sigma range */
+    int last_stay;             /* attractor of the last stay, -1 none */
+    long hops;
+    int8_t grid[TS_RB][TS_TB]; /* residence + 2 (0: nothing there) */
+    long hop_at[TS_RB];        /* cumulative hops at the end of the bin, -1: no impact */
 };
+
+/* The window in use: the user's, or TS_SECONDS at the paced speed. */
+static int ts_window(const struct ts_state *s, const struct engine_view *ev)
+{
+    if (s->chosen || !(ev->speed > 0))
+        return s->window;
+    int cap = ev->cap > 0 ? ev->cap : 1 << 16;
+    double w = ev->speed * TS_SECONDS;
+    return w < TS_WINDOW_MIN ? TS_WINDOW_MIN : w > cap ? cap : (int)w;
+}
 
 static void *ts_create(void)
 {
@@ -41,6 +79,90 @@ static void *ts_create(void)
 }
 
 static void ts_destroy(void *p) { free(p); }
+
+/* Feeds the ramp summary with the ring's new impacts of the ramp epoch. */
+static void ramp_feed(struct ts_state *s, const struct engine_view *ev)
+{
+    if (s->ramp_epoch != ev->ramp_epoch) {
+        s->ramp_epoch = ev->ramp_epoch;
+        s->ramp_n = 0;
+        s->s0 = ev->ramp_sigma0;
+        s->s1 = ev->ramp_ceiling;
+        s->last_stay = -1;
+        s->hops = 0;
+        memset(s->grid, 0, sizeof s->grid);
+        for (int b = 0; b < TS_RB; b++)
+            s->hop_at[b] = -1;
+    }
+    if (!(s->s1 > s->s0))
+        return;
+    for (int i = ui_epoch_first(ev); i < ev->count; i++) {
+        const struct engine_impact *im = ui_ring_at(ev, i);
+        if (im->epoch != s->ramp_epoch || im->n <= s->ramp_n)
+            continue;
+        s->ramp_n = im->n;
+        int r = im->residence;
+        if (r >= 0) {
+            if (s->last_stay >= 0 && r != s->last_stay)
+                s->hops++;
+            s->last_stay = r;
+        }
+        int b = (int)((im->sigma - s->s0) / (s->s1 - s->s0) * TS_RB);
+        int t = (int)(im->tau_mod / MODEL_TWO_PI * TS_TB);
+        if (b < 0 || b >= TS_RB || t < 0 || t >= TS_TB)
+            continue;
+        int lab = r != ENGINE_LABEL_UNKNOWN ? r : im->label;
+        s->grid[b][t] = (int8_t)(lab < -1 ? 1 : lab + 2); /* unknown 1, none 1, A 2 ... */
+        s->hop_at[b] = s->hops;
+    }
+}
+
+static void ramp_draw(struct view_ctx *ctx, struct ts_state *s, struct canvas *c,
+                      struct canvas_rect r)
+{
+    const struct engine_view *ev = ctx->ev;
+    ramp_feed(s, ev);
+    int chaotic = ev->attr_ready ? ev->attrs.chaotic_index : -1;
+    const char *sg = ui_txt(ctx, "σ", "sigma");
+    int th = r.h * 3 / 5;
+    struct canvas_rect top = {r.x, r.y, r.w, th}, bot = {r.x, r.y + th, r.w, r.h - th};
+    double bw = (s->s1 - s->s0) / TS_RB;
+    struct canvas_axes ax;
+    ui_axes(ctx, c, top, s->s0, s->s1, 0, MODEL_TWO_PI, sg, ui_txt(ctx, "τ_n mod 2π", "tau_n mod 2pi"),
+            &ax);
+    struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
+    for (int b = 0; b < TS_RB; b++)
+        for (int t = 0; t < TS_TB; t++)
+            if (s->grid[b][t]) {
+                int g = s->grid[b][t];
+                int lab = g == 1 ? ENGINE_LABEL_NONE : g - 2;
+                canvas_plot_point(p, s->s0 + (b + 0.5) * bw, (t + 0.5) * MODEL_TWO_PI / TS_TB,
+                                  ui_label_color(ctx->theme, lab, chaotic));
+            }
+    canvas_plot_render(p, c);
+    canvas_plot_free(p);
+    canvas_vline(c, &ax.map, ev->sigma, ctx->theme->epoch, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    double hmax = s->hops > 0 ? (double)s->hops * 1.1 : 1;
+    ui_axes_scaled(ctx, c, bot, s->s0, s->s1, 0, hmax, sg, "hops (cumulative)",
+                   CANVAS_SCALE_INT_Y, &ax);
+    p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
+    double px = NAN, py = NAN;
+    for (int b = 0; b < TS_RB; b++) {
+        if (s->hop_at[b] < 0)
+            continue;
+        double x = s->s0 + (b + 1) * bw, y = (double)s->hop_at[b];
+        if (isfinite(px))
+            canvas_plot_line(p, px, py, x, y, ctx->theme->reference);
+        px = x;
+        py = y;
+    }
+    canvas_plot_render(p, c);
+    canvas_plot_free(p);
+    canvas_vline(c, &ax.map, ev->sigma, ctx->theme->epoch, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    ctx->legend = UI_LEGEND_LABELS;
+    snprintf(ctx->note, sizeof ctx->note, "%s ramp %.4g to %.4g%s: %s %.4g, %ld hops", sg, s->s0,
+             s->s1, ev->ramp_active ? "" : " (ended)", sg, ev->sigma, s->hops);
+}
 
 /* Letter of a residence (or label) classification. */
 static uint32_t ts_letter(const struct engine_view *ev, int lab)
@@ -92,6 +214,11 @@ static void ts_strip(struct view_ctx *ctx, struct canvas *c, const struct canvas
 
 static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
 {
+    if (ctx->ev->ramp_starts > 0 && ctx->ev->ramp_epoch == ctx->ev->epoch &&
+        ctx->ev->ramp_ceiling > ctx->ev->ramp_sigma0) {
+        ramp_draw(ctx, ctx->state, c, r);
+        return;
+    }
     int letters = ctx->depth != CANVAS_DEPTH_256 || ctx->mode == CANVAS_ASCII;
     struct canvas_rect whole = r;
     if (letters && r.h > 8) { /* the top row holds the strip */
@@ -103,7 +230,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     struct ts_state *s = ctx->state;
     const struct engine_view *ev = ctx->ev;
     int count = ev->count;
-    double W = s->window;
+    double W = ts_window(s, ev);
     double step = W / TS_JUMPS;
     /* x of the newest impact: its n if it is of the current epoch */
     double xn = 0;
@@ -173,7 +300,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                         CANVAS_COLOR_DEFAULT, 0);
         }
     }
-    snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, %s: residence", s->window,
+    snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, %s: residence", (int)W,
              (unsigned)ev->epoch, letters ? "strip" : "colour");
 }
 
@@ -181,6 +308,11 @@ static enum ui_result ts_key(struct view_ctx *ctx, int key)
 {
     struct ts_state *s = ctx->state;
     int cap = ctx->ev->cap > 0 ? ctx->ev->cap : 1 << 16;
+    if (key == 'w' || key == 'W') {
+        if (!s->chosen)
+            s->window = ts_window(s, ctx->ev);
+        s->chosen = 1;
+    }
     if (key == 'w') {
         s->window = s->window / 2 < TS_WINDOW_MIN ? TS_WINDOW_MIN : s->window / 2;
         ui_state_message(ctx->st, 0, "time series: last %d impacts", s->window);
