@@ -3,7 +3,7 @@
 # `rattle snapshot` (headless, deterministic for the seed): every view at
 # the paper's parameters and a full dashboard, each as .txt and .svg.
 #
-#   dashboard            200x60, alpha 1.985, sigma 0 (on attractor A)
+#   dashboard            200x60, alpha 1.985, sigma 0.01: the orbit hops between A and B
 #   timeseries-*         Fig. 6: time series from A at sigma 0.005, 0.008, 0.01, 0.035
 #   section-*            Figs. 7a/b, 8a: impact sections (A at sigma 0.005 and
 #                        0.035; the chaotic attractor at alpha 1.95)
@@ -36,7 +36,7 @@ shot() { # name view size impacts [options]
 echo "regenerating $OUT/"
 # B is reached from this initial condition (on the section s0 -0.5)
 B_IC="--s0 -0.5 --v0 -0.3 --tau0 0.5"
-shot dashboard dashboard 200x60 20000
+shot dashboard dashboard 200x60 20000 --sigma 0.01
 shot dashboard-160x48 dashboard 160x48 20000 --sigma 0.01
 shot timeseries-sigma0.005 timeseries 120x30 20000 --sigma 0.005
 shot timeseries-sigma0.008 timeseries 120x30 20000 --sigma 0.008
