@@ -255,7 +255,7 @@ static void tour_step(struct ui_state *st)
         apply_panel(st, &answers[k], "tour");
         st->preset_fig = 0;
     }
-    char t[UI_MESSAGE_MAX + 16];
+    char t[UI_MESSAGE_MAX + 40]; /* "tour N/M  " (two ints) + the caption */
     snprintf(t, sizeof t, "tour %d/%d  %s", st->tour % total + 1, total, st->message);
     ui_state_message(st, 0, "%.*s", UI_MESSAGE_MAX - 1, t);
     st->caption = 1;

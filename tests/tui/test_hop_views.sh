@@ -70,7 +70,7 @@ check "onset view states the safe-noise sentence" wait_for main 'no hop below σ
 keys main ':sigma 0.001' Enter
 check "sigma set to 0.001" wait_for main 'σ=0.001 '
 keys main S
-check "S shows the ramp in the status line" wait_for main 'RAMP→0.04'
+check "S shows the ramp in the status line" wait_for main 'RAMP→0.02'
 a=$(sigma_of main)
 check "sigma rises during the ramp" sh -c "
     a='$a'; end=\$((\$(date +%s) + 20))
@@ -86,7 +86,7 @@ check "a second S stops the ramp" sh -c "
         sleep 0.2; done; exit 1"
 check "... and says so" wait_for main 'sigma ramp stopped'
 keys main S
-check "S again starts a new ramp" wait_for main 'RAMP→0.04'
+check "S again starts a new ramp" wait_for main 'RAMP→0.02'
 keys main '+'
 check "a manual sigma change stops the ramp" sh -c "
     end=\$((\$(date +%s) + 10))
@@ -109,7 +109,7 @@ check "the caption goes at the next key" sh -c "
         tmux -L $SOCK capture-pane -p -t main | grep -q 'Fig. 8:' || exit 0
         sleep 0.2; done; exit 1"
 keys main F2
-check "F2: the bifurcation diagram and its caption" wait_for main 'Fig. 2: tau mod 2pi vs alpha'
+check "F2: the bifurcation diagram and its caption" wait_for main 'Fig. 2: τ mod 2π vs α'
 check "F2: alpha 1.985" wait_for main 'α=1.985 '
 keys main F3
 check "F3: phase portrait of A" wait_for main 'Fig. 3a'
@@ -143,15 +143,15 @@ check "F5: Fig. 5 caption" wait_for main 'Fig. 5'
 
 # ---- tour ----------------------------------------------------------------------
 keys main t
-check "t: tour step 1 is Fig. 2" wait_for main 'tour 1/12  Fig. 2'
+check "t: tour step 1 is Fig. 2" wait_for main 'tour 1/14  Fig. 2'
 keys main t
-check "t: tour step 2 is Fig. 3a" wait_for main 'tour 2/12  Fig. 3a'
+check "t: tour step 2 is Fig. 3a" wait_for main 'tour 2/14  Fig. 3a'
 keys main t t t t t t t t t t
 check "t x12: tour step 12 is Fig. 8 with alpha 1.95" sh -c "
     end=\$((\$(date +%s) + 10))
     while [ \$(date +%s) -lt \$end ]; do
         s=\$(tmux -L $SOCK capture-pane -p -t main)
-        echo \"\$s\" | grep -q 'tour 12/12  Fig. 8' && echo \"\$s\" | grep -q 'α=1.95 ' && exit 0
+        echo \"\$s\" | grep -q 'tour 12/14  Fig. 8' && echo \"\$s\" | grep -q 'α=1.95 ' && exit 0
         sleep 0.2; done; exit 1"
 keys main '?'
 check "help lists the preset keys" wait_for main 'F2-F8'
