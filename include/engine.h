@@ -14,6 +14,9 @@
  * trajectory restarts from the initial condition for reset/seed/ic, and
  * continues from the current state for parameter nudges); clear empties the
  * published ring and histograms without changing the trajectory.
+ * Setting alpha, beta, gamma, r or sigma to the value it already has is
+ * not a change: no epoch, the counts go on (a sigma during a ramp still
+ * stops the ramp and starts one).
  *
  * PUBLISHING.  After each chunk (and after each command) the engine
  * publishes, under one short mutex, counters and the newest impacts into a

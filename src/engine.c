@@ -643,6 +643,16 @@ static void apply(struct engine *e, const struct qcmd *c)
         e->dirty = 1;
         return;
     }
+    /* a parameter set to the value it has changes nothing: no epoch (a
+     * sigma while a ramp runs does change something: it stops the ramp) */
+    if ((c->kind == ENGINE_SET_ALPHA && c->x[0] == e->o.p.alpha) ||
+        (c->kind == ENGINE_SET_BETA && c->x[0] == e->o.p.beta) ||
+        (c->kind == ENGINE_SET_GAMMA && c->x[0] == e->o.p.gamma) ||
+        (c->kind == ENGINE_SET_R && c->x[0] == e->o.p.r) ||
+        (c->kind == ENGINE_SET_SIGMA && c->x[0] == e->o.sigma && !e->ramp_on)) {
+        e->dirty = 1;
+        return;
+    }
     switch ((enum engine_cmd_kind)c->kind) {
     case ENGINE_SET_ALPHA:
         orbit_set_alpha(&e->o, c->x[0]);

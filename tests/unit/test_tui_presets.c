@@ -334,3 +334,44 @@ TEST(tui_presets_ramp_in_wall_clock_time)
     CHECK_NEAR(st.cmds[st.ncmds - 1].x[0] * 60 * 1.5e6, 0.015, 1e-12);
     engine_view_free(&ev);
 }
+
+/* The epoch changes only when something changed: the engine takes a
+ * parameter set to its own value as no change (a preset pressed twice, a
+ * typed :alpha 1.985 at 1.985), and n goes on counting. */
+TEST(tui_engine_same_value_starts_no_epoch)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    c.paused = 1;
+    c.find_attractors = 0;
+    c.basin_grid = -1;
+    const char *err = 0;
+    struct engine *e = engine_create(&c, &err);
+    CHECK(e != NULL);
+    if (!e)
+        return;
+    struct engine_view v;
+    engine_view_init(&v, 64);
+    struct engine_cmd step = {.kind = ENGINE_STEP};
+    for (int i = 0; i < 3; i++)
+        engine_send(e, &step);
+    struct engine_cmd same[] = {{.kind = ENGINE_SET_ALPHA, .x = {c.p.alpha}},
+                                {.kind = ENGINE_SET_BETA, .x = {c.p.beta}},
+                                {.kind = ENGINE_SET_GAMMA, .x = {c.p.gamma}},
+                                {.kind = ENGINE_SET_R, .x = {c.p.r}},
+                                {.kind = ENGINE_SET_SIGMA, .x = {c.sigma}}};
+    for (size_t i = 0; i < sizeof same / sizeof same[0]; i++)
+        CHECK_INT(engine_send(e, &same[i]), 0);
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK_INT(v.epoch, 0);
+    CHECK_INT(v.n, 3);
+    struct engine_cmd sig = {.kind = ENGINE_SET_SIGMA, .x = {0.01}};
+    engine_send(e, &sig);
+    engine_send(e, &sig); /* the second is no change */
+    engine_barrier(e);
+    engine_sync(e, &v);
+    CHECK_INT(v.epoch, 1);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
