@@ -32,9 +32,12 @@
  * time between is the link's rate, whatever the queue's size.  The byte
  * budget then becomes LINK_SHARE of that rate,
  * starting with a debt of LINK_QUEUE_BYTES so nothing more is sent until
- * the queue has drained; while no write blocks it grows back by
- * LINK_PROBE per second up to the cap (and the next pair of blocked
- * writes measures again).  Detail: on a measured slow link a refresh
+ * the queue has drained; while no write blocks it grows by LINK_PROBE per
+ * second up to LINK_PROBE_CEIL of the measured rate (so the queue does
+ * not fill again), and after LINK_EST_GROW s there without a block the
+ * estimate itself is raised by 10% (a link that got faster is found
+ * again, step by step, up to the cap); a write that blocks anyway starts
+ * a new measurement.  Detail: on a measured slow link a refresh
  * carries at most LINK_SLICE s of link time (rows taken in turn, the
  * status rows first, every refresh), so the queue stays shallow and the
  * answer to a key -- the status line, the prompt, a message -- never waits
@@ -99,7 +102,9 @@
 #define LINK_PAIR_MAX 3.0      /* ...and at most this (the link stayed busy) */
 #define LINK_SHARE 0.6         /* of the measured rate we use: the queue stays short */
 #define LINK_QUEUE_BYTES 16384.0 /* what the terminal driver holds when full (Linux pty ~15 KB) */
-#define LINK_PROBE 0.05        /* budget growth per second while nothing blocks */
+#define LINK_PROBE 0.05        /* budget growth per second while nothing blocks... */
+#define LINK_PROBE_CEIL 0.85   /* ...up to this share of the measured rate */
+#define LINK_EST_GROW 10.0     /* s at that ceiling without a block: trust 10% more */
 #define LINK_SLICE 0.02        /* s of link time one refresh may take on a slow link */
 #define LINK_SLICE_MIN 256     /* bytes: a slice never smaller (a status row) */
 
@@ -114,6 +119,7 @@ struct link {
     double grown_t;   /* last budget growth */
     double written;   /* all bytes written */
     double mark_t, mark_w; /* end of the last blocked write (mark_t < 0: none) */
+    double block_t;   /* time of the last blocked write, or of the last estimate raise */
 };
 
 static void link_init(struct link *l, double cap, double now)
@@ -129,8 +135,14 @@ static void link_init(struct link *l, double cap, double now)
 /* Refills the bucket up to now, and grows a reduced budget back. */
 static void link_refill(struct link *l, double now)
 {
-    if (l->est > 0 && now - l->grown_t >= 1.0) {
-        double lim = l->cap > 0 ? l->cap : 1e12;
+    if (l->est > 0 && l->mark_t < 0 && now - l->grown_t >= 1.0) {
+        double cap = l->cap > 0 ? l->cap : 1e12;
+        double lim = fmin(cap, LINK_PROBE_CEIL * l->est);
+        if (l->rate >= lim && now - l->block_t >= LINK_EST_GROW) {
+            l->est *= 1.1;
+            l->block_t = now;
+            lim = fmin(cap, LINK_PROBE_CEIL * l->est);
+        }
         l->rate = fmin(lim, l->rate * (1 + LINK_PROBE * (now - l->grown_t)));
         l->grown_t = now;
     }
@@ -162,6 +174,7 @@ static void link_wrote(struct link *l, long bytes, int blocked, double now)
     l->written += (double)bytes;
     if (!blocked)
         return;
+    l->block_t = now;
     /* the queue is full now */
     double gap = now - l->mark_t;
     if (l->mark_t >= 0 && gap >= LINK_PAIR_MIN && gap <= LINK_PAIR_MAX) {
