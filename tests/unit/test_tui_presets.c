@@ -211,7 +211,7 @@ TEST(tui_help_fits_scrolls_and_q_closes)
     engine_default_config(&cfg);
     struct engine_view ev;
     engine_view_init(&ev, 16);
-    ev.p = cfg.p;
+    ev.status.p = cfg.p;
     struct ui_options uo;
     ui_options_default(&uo);
     uo.threads = 1;
@@ -328,8 +328,8 @@ TEST(tui_presets_ramp_in_wall_clock_time)
     fresh(&st);
     struct engine_view ev;
     engine_view_init(&ev, 4);
-    ev.ips = 1.5e6;
-    ev.sigma = 0.005;
+    ev.status.ips = 1.5e6;
+    ev.status.sigma = 0.005;
     ui_presets_key(&st, &ev, 'S');
     CHECK_NEAR(st.cmds[st.ncmds - 1].x[0] * 60 * 1.5e6, 0.015, 1e-12);
     engine_view_free(&ev);
@@ -364,14 +364,14 @@ TEST(tui_engine_same_value_starts_no_epoch)
         CHECK_INT(engine_send(e, &same[i]), 0);
     engine_barrier(e);
     engine_sync(e, &v);
-    CHECK_INT(v.epoch, 0);
-    CHECK_INT(v.n, 3);
+    CHECK_INT(v.status.epoch, 0);
+    CHECK_INT(v.status.n, 3);
     struct engine_cmd sig = {.kind = ENGINE_SET_SIGMA, .x = {0.01}};
     engine_send(e, &sig);
     engine_send(e, &sig); /* the second is no change */
     engine_barrier(e);
     engine_sync(e, &v);
-    CHECK_INT(v.epoch, 1);
+    CHECK_INT(v.status.epoch, 1);
     engine_view_free(&v);
     engine_destroy(e);
 }

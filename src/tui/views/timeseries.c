@@ -64,10 +64,10 @@ struct ts_state {
 /* The window in use: the user's, or TS_SECONDS at the paced speed. */
 static int ts_window(const struct ts_state *s, const struct engine_view *ev)
 {
-    if (s->chosen || !(ev->speed > 0))
+    if (s->chosen || !(ev->status.speed > 0))
         return s->window;
     int cap = ev->cap > 0 ? ev->cap : 1 << 16;
-    double w = ev->speed * TS_SECONDS;
+    double w = ev->status.speed * TS_SECONDS;
     return w < TS_WINDOW_MIN ? TS_WINDOW_MIN : w > cap ? cap : (int)w;
 }
 
@@ -83,11 +83,11 @@ static void ts_destroy(void *p) { free(p); }
 /* Feeds the ramp summary with the ring's new impacts of the ramp epoch. */
 static void ramp_feed(struct ts_state *s, const struct engine_view *ev)
 {
-    if (s->ramp_epoch != ev->ramp_epoch) {
-        s->ramp_epoch = ev->ramp_epoch;
+    if (s->ramp_epoch != ev->status.ramp_epoch) {
+        s->ramp_epoch = ev->status.ramp_epoch;
         s->ramp_n = 0;
-        s->s0 = ev->ramp_sigma0;
-        s->s1 = ev->ramp_ceiling;
+        s->s0 = ev->status.ramp_sigma0;
+        s->s1 = ev->status.ramp_ceiling;
         s->last_stay = -1;
         s->hops = 0;
         memset(s->grid, 0, sizeof s->grid);
@@ -141,7 +141,7 @@ static void ramp_draw(struct view_ctx *ctx, struct ts_state *s, struct canvas *c
             }
     canvas_plot_render(p, c);
     canvas_plot_free(p);
-    canvas_vline(c, &ax.map, ev->sigma, ctx->theme->epoch, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    canvas_vline(c, &ax.map, ev->status.sigma, ctx->theme->epoch, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
     double hmax = s->hops > 0 ? (double)s->hops * 1.1 : 1;
     ui_axes_scaled(ctx, c, bot, s->s0, s->s1, 0, hmax, sg, "hops (cumulative)",
                    CANVAS_SCALE_INT_Y, &ax);
@@ -158,10 +158,10 @@ static void ramp_draw(struct view_ctx *ctx, struct ts_state *s, struct canvas *c
     }
     canvas_plot_render(p, c);
     canvas_plot_free(p);
-    canvas_vline(c, &ax.map, ev->sigma, ctx->theme->epoch, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    canvas_vline(c, &ax.map, ev->status.sigma, ctx->theme->epoch, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
     ctx->legend = UI_LEGEND_LABELS;
     snprintf(ctx->note, sizeof ctx->note, "%s ramp %.4g to %.4g%s: %s %.4g, %ld hops", sg, s->s0,
-             s->s1, ev->ramp_active ? "" : " (ended)", sg, ev->sigma, s->hops);
+             s->s1, ev->status.ramp_active ? "" : " (ended)", sg, ev->status.sigma, s->hops);
 }
 
 /* Letter of a residence (or label) classification. */
@@ -199,7 +199,7 @@ static void ts_strip(struct view_ctx *ctx, struct canvas *c, const struct canvas
             int slot = lab >= 0 && lab < ATTR_MAX ? lab : lab == ENGINE_LABEL_UNKNOWN ? SLOTS - 1
                                                                                       : SLOTS - 2;
             cnt[slot]++;
-            cur |= im->epoch == ev->epoch;
+            cur |= im->epoch == ev->status.epoch;
         }
         int best = 0;
         for (int j = 1; j < SLOTS; j++)
@@ -214,8 +214,8 @@ static void ts_strip(struct view_ctx *ctx, struct canvas *c, const struct canvas
 
 static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
 {
-    if (ctx->ev->ramp_starts > 0 && ctx->ev->ramp_epoch == ctx->ev->epoch &&
-        ctx->ev->ramp_ceiling > ctx->ev->ramp_sigma0) {
+    if (ctx->ev->status.ramp_starts > 0 && ctx->ev->status.ramp_epoch == ctx->ev->status.epoch &&
+        ctx->ev->status.ramp_ceiling > ctx->ev->status.ramp_sigma0) {
         ramp_draw(ctx, ctx->state, c, r);
         return;
     }
@@ -236,7 +236,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     double xn = 0;
     if (count > 0) {
         const struct engine_impact *nw = ui_ring_at(ev, count - 1);
-        xn = nw->epoch == ev->epoch ? (double)nw->n : 0;
+        xn = nw->epoch == ev->status.epoch ? (double)nw->n : 0;
     }
     double x_old = xn - (count - 1);
     double x_hi = ceil((xn + 1) / step) * step;
@@ -256,7 +256,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         ts_strip(ctx, c, &ax.map, whole.y, xn);
     }
     if (count == 0) {
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u: waiting for impacts", (unsigned)ev->epoch);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u: waiting for impacts", (unsigned)ev->status.epoch);
         return;
     }
     int i0 = (int)((double)(count - 1) - (xn - x_lo));
@@ -279,13 +279,13 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             prev_epoch = im->epoch;
         }
         int lab = im->residence != ENGINE_LABEL_UNKNOWN ? im->residence : im->label;
-        int col = im->epoch == ev->epoch ? ui_label_color(ctx->theme, lab, chaotic)
+        int col = im->epoch == ev->status.epoch ? ui_label_color(ctx->theme, lab, chaotic)
                                           : ctx->theme->dim;
         canvas_plot_point(p, x, im->tau_mod, col);
     }
-    if (prev_epoch != ev->epoch && nmarks < 8) { /* new epoch, no impact yet */
+    if (prev_epoch != ev->status.epoch && nmarks < 8) { /* new epoch, no impact yet */
         marks[nmarks] = xn + 0.5;
-        mark_epoch[nmarks++] = ev->epoch;
+        mark_epoch[nmarks++] = ev->status.epoch;
     }
     canvas_plot_render(p, c);
     canvas_plot_free(p);
@@ -301,7 +301,7 @@ static void ts_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         }
     }
     snprintf(ctx->note, sizeof ctx->note, "last %d, epoch %u, %s: residence", (int)W,
-             (unsigned)ev->epoch, letters ? "strip" : "colour");
+             (unsigned)ev->status.epoch, letters ? "strip" : "colour");
 }
 
 static enum ui_result ts_key(struct view_ctx *ctx, int key)
