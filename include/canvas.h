@@ -271,6 +271,18 @@ void canvas_plot_render(const struct canvas_plot *p, struct canvas *c);
 void canvas_plot_render_density(const struct canvas_plot *p, struct canvas *c,
                                 enum canvas_ramp ramp, unsigned flags);
 
+/* The key to density shading on row y from x: "sparse ", steps swatches
+ * (2..16) for the levels t = 1/steps .. 1, " dense" -- in all
+ * 7 + steps + 6 cells, or nothing (returns 0) if max_cells is fewer.
+ * With colour (depth not none, ncolors > 0): full cells (U+28FF, '#' in
+ * ASCII) in colors[] spread over the swatches (the colours a caller's
+ * density uses, sparse first).  Depth none: the glyph
+ * canvas_plot_render_density gives a cell of uniform level t (the
+ * dither pattern in braille, canvas_density_ascii in ASCII).  Text in fg.
+ * Returns the cells drawn. */
+int canvas_density_key(struct canvas *c, int x, int y, int max_cells,
+                       const int *colors, int ncolors, int steps, int fg);
+
 /* ASCII fallbacks, documented here because tests and users rely on them.
  * Braille bits -> by number of dots set: 0 ' ', 1 '.', 2 ':', 3-5 '*',
  * 6-8 '#'. */
@@ -311,6 +323,17 @@ int canvas_tick_label(double v, double step, char *buf, size_t cap);
 #define CANVAS_AXES_YTITLE  0x20u
 #define CANVAS_AXES_BOX     0x40u /* top and right lines (only if .box) */
 
+/* Axis scales (struct canvas_axes.scale).  LOG: the data coordinates of
+ * that axis are log10 of the values (the caller plots log10(v)); ticks sit
+ * at m 10^k (m from 1..9, 1 2 5, 1 3 or 1, whichever is the richest that
+ * fits; every few decades on a wide range; linear nice values on a range
+ * narrower than one step) and are labelled with the VALUE ("0.003", "0.01",
+ * "1e-05"), not its log.  INT: only whole-number ticks (counts). */
+#define CANVAS_SCALE_LOG_X 0x01u
+#define CANVAS_SCALE_LOG_Y 0x02u
+#define CANVAS_SCALE_INT_X 0x04u
+#define CANVAS_SCALE_INT_Y 0x08u
+
 /* Axes: fill the inputs, call canvas_axes_layout, then canvas_axes_draw;
  * plot into .map.  Layout: optional title row (plot title centred, y title
  * at the left of the same row), the plot area, the x axis line, x tick
@@ -328,12 +351,13 @@ struct canvas_axes {
     int fg;          /* colour of frame, ticks and labels */
     unsigned hide;   /* CANVAS_AXES_* bits the caller does not want */
     int box;         /* non-zero: also draw the top and right lines */
+    unsigned scale;  /* CANVAS_SCALE_* bits (0: linear axes) */
     /* outputs of canvas_axes_layout */
     struct canvas_map map; /* plot area and data range */
     unsigned shown;        /* CANVAS_AXES_* bits that will be drawn */
     int nx, ny;            /* number of ticks */
-    double xticks[CANVAS_MAX_TICKS], yticks[CANVAS_MAX_TICKS];
-    double xstep, ystep;
+    double xticks[CANVAS_MAX_TICKS], yticks[CANVAS_MAX_TICKS]; /* data coordinates */
+    double xstep, ystep;   /* label steps (0 on a log axis) */
 };
 
 /* Computes map, shown and ticks from outer, ranges, titles and hide.  Never

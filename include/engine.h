@@ -31,6 +31,9 @@
  * density histogram and the hop tracker start empty.  The published ring
  * is NOT emptied (impacts carry their epoch, so views mark the change);
  * ENGINE_CLEAR empties ring and histogram without touching the trajectory.
+ * Setting alpha, beta, gamma, r or sigma to the value it already has is
+ * not a change: no epoch, the counts go on (a sigma while a ramp runs
+ * still stops the ramp and begins one).
  *
  * LABELS.  When alpha, beta, gamma or r change, the attractors of the new
  * parameters are found on a worker thread (attr_find with seed 1,

@@ -49,7 +49,11 @@ enum {
     UI_KEY_RIGHT,
     UI_KEY_BTAB,  /* shift-Tab */
     UI_KEY_RESIZE,
-    UI_KEY_F1
+    UI_KEY_F1,
+    UI_KEY_PGUP,  /* page keys: scroll the help */
+    UI_KEY_PGDN,
+    UI_KEY_HOME,
+    UI_KEY_END
 };
 
 /* What a key (or mouse event) handler asks the loop to do.  Larger values
@@ -119,7 +123,10 @@ struct ui_options {
     double max_rate_kb;   /* terminal output cap, KB/s (0: none; default UI_DEFAULT_RATE_KB) */
 };
 
-#define UI_DEFAULT_RATE_KB 130.0
+/* 64 KB/s (512 kbit/s): a dashboard of noisy plots flat out wants about
+ * 100 KB/s, which filled links up to 1 Mbit/s; slower links are measured
+ * and get less (src/tui/app.c "SLOW LINKS"). */
+#define UI_DEFAULT_RATE_KB 64.0
 
 void ui_options_default(struct ui_options *o);
 
@@ -174,6 +181,7 @@ struct ui_state {
     int ramp_on;          /* a ramp was started and not yet seen to end */
     uint64_t ramp_sent;   /* ramp starts sent to the engine */
     double ramp_rate, ramp_ceiling; /* for the next ramp (0: the engine's defaults) */
+    double ramp_seconds;  /* the next ramp's wall-clock duration (0: the default) */
 };
 
 /* A state from the engine configuration (ascii: labels without Greek). */
@@ -249,7 +257,10 @@ const char *ui_label_name(const struct engine_view *ev, int label);
 /* ------------------------------------------------------------------- help */
 
 /* The help text: lines "  KEY   what it does", every global key and the
- * view keys of the table.  Same text for --help and the ? overlay.
+ * view keys of the table, the last line saying where else the keys are
+ * listed.  Same text for `rattle explore --help` and the ? overlay (which
+ * wraps lines wider than the screen and scrolls: up/down, PgUp/PgDn,
+ * space, Home/End; q, Esc, ? or F1 close it, q does not quit there).
  * Returns the number of lines; line i via ui_help_line. */
 int ui_help_count(void);
 const char *ui_help_line(int i);

@@ -41,10 +41,18 @@ struct view_ctx {
     void *state;                   /* the view's own, from create */
     /* draw may fill this with a short note; the header shows it on the right */
     char note[96];
-    int legend;                    /* draw may set: the header shows the label colours */
+    int legend;                    /* draw may set UI_LEGEND_* bits: the header shows keys */
     /* the plot area of the last draw (views set it; used for mouse hits) */
     struct canvas_map last_map;
 };
+
+/* What the header's key explains (struct view_ctx.legend bits).  Where
+ * colour cannot carry a meaning (no colour) a colour key is not shown;
+ * views then show letters or patterns and say so with UI_LEGEND_LETTERS. */
+#define UI_LEGEND_LABELS 1   /* colour = attractor label: A, B, ..., none */
+#define UI_LEGEND_LETTERS 2  /* labels also drawn as letters (A, B; ~ transient) */
+#define UI_LEGEND_DENSITY 4  /* density shading, sparse -> dense (the theme's ramp) */
+#define UI_LEGEND_BIF 8      /* bifurcation colours: A, B, other periodic, chaotic */
 
 /* A mouse gesture inside the view's pane (cell coordinates of the screen). */
 struct ui_mouse {
@@ -96,6 +104,15 @@ void ui_axes_draw(struct view_ctx *ctx, struct canvas *c, const struct canvas_ax
 void ui_axes(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r,
              double x0, double x1, double y0, double y1, const char *x_title,
              const char *y_title, struct canvas_axes *ax);
+/* The same with axis scales (canvas.h CANVAS_SCALE_*: log axes labelled
+ * with values, whole-number ticks for counts). */
+void ui_axes_scaled(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r,
+                    double x0, double x1, double y0, double y1, const char *x_title,
+                    const char *y_title, unsigned scale, struct canvas_axes *ax);
+/* The layout alone of ui_axes_scaled (for update; ui_axes_draw draws it). */
+void ui_axes_layout_scaled(const struct view_ctx *ctx, struct canvas_rect r, double x0,
+                           double x1, double y0, double y1, const char *x_title,
+                           const char *y_title, unsigned scale, struct canvas_axes *ax);
 /* "tau mod 2pi" style texts: utf8 when the canvas is braille, else ascii. */
 const char *ui_txt(const struct view_ctx *ctx, const char *utf8, const char *ascii);
 /* A stable auto range: grows to include [lo, hi] (padded 5%), shrinks only

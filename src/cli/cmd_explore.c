@@ -50,7 +50,7 @@ static const struct cli_opt opts[] = {
     {"no-mouse", CLI_FLAG, A(no_mouse), 0, 0, "do not capture the mouse", .flags = 0},
     {"snapshot-dir", CLI_DIR, A(snapshot_dir), "D", ".",
      "where p writes rattle-snap-N.{txt,ans,svg}", .allowed = "an existing writable directory"},
-    {"max-rate", CLI_REAL, A(max_rate), "KB", "130",
+    {"max-rate", CLI_REAL, A(max_rate), "KB", "64",
      "cap on terminal output, KB/s (0 = none): frames are delayed when the picture changes "
      "faster than that", .lo = 0, .hi = 1e6, .allowed = "0 (no cap) to 1e6 KB/s"},
     {0},

@@ -117,6 +117,17 @@ static void apply(struct engine *e, const struct qcmd *c)
         empty_hist(e);
         return;
     }
+    /* a parameter set to the value it has changes nothing: no epoch (a
+     * sigma while a ramp runs does change something: it stops the ramp) */
+    const struct model_params *p = &e->t.o.p;
+    if ((c->kind == ENGINE_SET_ALPHA && c->x[0] == p->alpha) ||
+        (c->kind == ENGINE_SET_BETA && c->x[0] == p->beta) ||
+        (c->kind == ENGINE_SET_GAMMA && c->x[0] == p->gamma) ||
+        (c->kind == ENGINE_SET_R && c->x[0] == p->r) ||
+        (c->kind == ENGINE_SET_SIGMA && c->x[0] == e->t.o.sigma && !e->t.ramp_on)) {
+        e->dirty = 1;
+        return;
+    }
     switch ((enum engine_cmd_kind)c->kind) {
     case ENGINE_SET_ALPHA:
     case ENGINE_SET_BETA:

@@ -15,18 +15,61 @@
  * changes wholesale every frame (a noisy orbit flat out) that can still
  * exceed what an SSH link should carry, so the loop also keeps a token
  * bucket of bytes (--max-rate, default UI_DEFAULT_RATE_KB KB/s, burst
- * UI_RATE_BURST s): a frame that overspends delays the next one.  Key
- * presses are answered at once regardless.
+ * UI_RATE_BURST s): a frame that overspends delays the next one.
  *
- * TERMINAL RESTORE.  Normal quit, SIGINT, SIGTERM, SIGHUP: the loop ends,
- * endwin() runs, then the signal is re-raised with its default action (so
- * the shell sees the usual status).  Crash signals (SIGSEGV, SIGBUS,
- * SIGFPE, SIGILL, SIGABRT): the handler writes the terminfo strings that
- * leave the alternate screen, show the cursor, reset attributes and turn
- * the mouse off, restores the saved termios with tcsetattr (both
+ * SLOW LINKS.  The link is measured by how long writes to the terminal
+ * block.  The terminal driver queues what we write (a Linux pty takes
+ * about 15 KB) and a write returns at once while there is room; when the
+ * reader (sshd, a terminal over a slow line) drains slower than we write,
+ * the queue fills and refresh() blocks.  A refresh blocked when the
+ * thread slept in it (a voluntary context switch, getrusage RUSAGE_THREAD;
+ * being preempted on a busy machine is involuntary and does not count;
+ * where that is not available: when it took LINK_BLOCKED s).  A write
+ * that blocked ends with the queue full.  The first blocked write sets a
+ * mark and lifts the budget to the cap, so the link stays busy; at the
+ * next blocked write (LINK_PAIR_MIN .. LINK_PAIR_MAX s later) the link
+ * has carried exactly the bytes written in between: their number over the
+ * time between is the link's rate, whatever the queue's size.  The byte
+ * budget then becomes LINK_SHARE of that rate,
+ * starting with a debt of LINK_QUEUE_BYTES so nothing more is sent until
+ * the queue has drained; while no write blocks it grows by LINK_PROBE per
+ * second up to LINK_PROBE_CEIL of the measured rate (so the queue does
+ * not fill again), and after LINK_EST_GROW s there without a block the
+ * estimate itself is raised by 10% (a link that got faster is found
+ * again, step by step, up to the cap); a write that blocks anyway starts
+ * a new measurement.  Detail: on a measured slow link a refresh
+ * carries at most LINK_SLICE s of link time (rows taken in turn, the
+ * status rows first, every refresh), so the queue stays shallow and the
+ * answer to a key -- the status line, the prompt, a message -- never waits
+ * behind a whole frame of plot; the plots still change completely, at
+ * fewer frames per second.
+ *
+ * TERMINAL RESTORE.  Normal quit and every signal whose default action
+ * ends the process (TERM_SIGNALS: INT, TERM, HUP, QUIT, USR1, USR2, ALRM,
+ * VTALRM, PROF, XCPU, XFSZ): the handler only sets a flag and pokes the
+ * self-pipe; the loop ends, endwin() runs, the mouse-off and keypad-off
+ * (rmkx) strings are written once more, the engine stops, then the
+ * signal is re-raised with its default action, so the parent sees the
+ * process killed by it and a shell reports 128 + its number.  A second
+ * such signal during that cleanup restores the terminal at once (as for
+ * a crash) and _exits with 128 + its number.  Crash signals (SIGSEGV,
+ * SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGSYS, SIGTRAP): the handler writes
+ * the terminfo strings that turn the mouse off, leave keypad-transmit
+ * mode (rmkx), reset attributes, show the cursor and leave the alternate
+ * screen, restores the saved termios with tcsetattr (both
  * async-signal-safe), then re-raises.  Out of memory: the xalloc fatal
  * hook calls endwin() before the message is printed.
+ *
+ * STOP AND CONTINUE.  SIGTSTP (Ctrl-Z) is ours, not ncurses' (installed
+ * before initscr, which then keeps it): the loop gives the terminal back
+ * (endwin, mouse and keypad off), stops itself with the default action,
+ * and when continued (fg) takes the terminal again, switches keypad
+ * transmit mode back on (smkx: without it the terminal sends ESC [ A for
+ * Up, which would arrive as Esc, [ and A) and the mouse, and repaints
+ * everything.  A SIGCONT after a stop by someone else (kill -STOP) does
+ * the second half.
  */
+#define _GNU_SOURCE /* RUSAGE_THREAD: did a write sleep? */
 #include <curses.h>
 #include <errno.h>
 #include <fcntl.h>
@@ -34,11 +77,13 @@
 #include <locale.h>
 #include <math.h>
 #include <poll.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/ioctl.h>
+#include <sys/resource.h>
 #include <termios.h>
 #include <time.h>
 #include <unistd.h>
@@ -52,9 +97,149 @@
 #define UI_EAGER_TIME 0.2      /* s after a key with faster frames */
 #define UI_EAGER_INTERVAL 0.01 /* s between frames then */
 #define UI_RATE_BURST 0.5      /* s of the byte budget that may be spent at once */
+#define LINK_BLOCKED 0.01      /* s: a refresh this slow waited for the link */
+#define LINK_PAIR_MIN 0.25     /* s between two blocked writes to measure the rate... */
+#define LINK_PAIR_MAX 3.0      /* ...and at most this (the link stayed busy) */
+#define LINK_SHARE 0.6         /* of the measured rate we use: the queue stays short */
+#define LINK_QUEUE_BYTES 16384.0 /* what the terminal driver holds when full (Linux pty ~15 KB) */
+#define LINK_PROBE 0.05        /* budget growth per second while nothing blocks... */
+#define LINK_PROBE_CEIL 0.85   /* ...up to this share of the measured rate */
+#define LINK_EST_GROW 10.0     /* s at that ceiling without a block: trust 10% more */
+#define LINK_SLICE 0.02        /* s of link time one refresh may take on a slow link */
+#define LINK_SLICE_MIN 256     /* bytes: a slice never smaller (a status row) */
+
+/* The output budget: a token bucket of bytes whose rate adapts to the
+ * link (SLOW LINKS above).  rate 0: no limit.  Bytes are the blitter's
+ * estimates throughout, so the measured rate is in the same unit. */
+struct link {
+    double cap;       /* bytes/s, from --max-rate (0: none) */
+    double rate;      /* bytes/s allowed now */
+    double est;       /* measured link rate, bytes/s; 0: not measured (fast) */
+    double bucket, t; /* bytes that may be sent now, as of time t */
+    double grown_t;   /* last budget growth */
+    double written;   /* all bytes written */
+    double mark_t, mark_w; /* end of the last blocked write (mark_t < 0: none) */
+    double block_t;   /* time of the last blocked write, or of the last estimate raise */
+};
+
+static void link_init(struct link *l, double cap, double now)
+{
+    memset(l, 0, sizeof *l);
+    l->cap = cap;
+    l->rate = cap;
+    l->bucket = cap * UI_RATE_BURST;
+    l->t = l->grown_t = now;
+    l->mark_t = -1;
+}
+
+/* Refills the bucket up to now, and grows a reduced budget back. */
+static void link_refill(struct link *l, double now)
+{
+    if (l->est > 0 && l->mark_t < 0 && now - l->grown_t >= 1.0) {
+        double cap = l->cap > 0 ? l->cap : 1e12;
+        double lim = fmin(cap, LINK_PROBE_CEIL * l->est);
+        if (l->rate >= lim && now - l->block_t >= LINK_EST_GROW) {
+            l->est *= 1.1;
+            l->block_t = now;
+            lim = fmin(cap, LINK_PROBE_CEIL * l->est);
+        }
+        l->rate = fmin(lim, l->rate * (1 + LINK_PROBE * (now - l->grown_t)));
+        l->grown_t = now;
+    }
+    if (l->rate > 0) {
+        l->bucket += (now - l->t) * l->rate;
+        if (l->bucket > l->rate * UI_RATE_BURST)
+            l->bucket = l->rate * UI_RATE_BURST;
+    }
+    l->t = now;
+}
+
+/* Voluntary context switches of this thread so far (-1: unknown). */
+static long sleeps(void)
+{
+#ifdef RUSAGE_THREAD
+    struct rusage ru;
+    if (getrusage(RUSAGE_THREAD, &ru) == 0)
+        return ru.ru_nvcsw;
+#endif
+    return -1;
+}
+
+/* A refresh of `bytes` ending at now: blocked (slept, or took too long). */
+static void link_wrote(struct link *l, long bytes, int blocked, double now)
+{
+    link_refill(l, now);
+    if (l->rate > 0)
+        l->bucket -= (double)bytes;
+    l->written += (double)bytes;
+    if (!blocked)
+        return;
+    l->block_t = now;
+    /* the queue is full now */
+    double gap = now - l->mark_t;
+    if (l->mark_t >= 0 && gap >= LINK_PAIR_MIN && gap <= LINK_PAIR_MAX) {
+        l->est = (l->written - l->mark_w) / gap;
+        double r = LINK_SHARE * l->est;
+        if (l->cap <= 0 || r < l->cap) {
+            l->rate = r;
+            l->bucket = -LINK_QUEUE_BYTES;
+        }
+        l->grown_t = now;
+        l->mark_t = -1;
+    } else if (l->mark_t < 0 || gap > LINK_PAIR_MAX) {
+        l->mark_t = now;
+        l->mark_w = l->written;
+        l->rate = l->cap; /* keep the link busy until the next blocked write */
+        l->bucket = 0;
+    }
+}
+
+/* Seconds until the budget allows a frame again (0: now). */
+static double link_wait(const struct link *l)
+{
+    return l->rate > 0 && l->bucket < 0 ? -l->bucket / l->rate : 0;
+}
+
+/* Bytes one refresh may carry (0: no limit). */
+static long link_slice(const struct link *l)
+{
+    if (!(l->est > 0))
+        return 0;
+    double s = l->est * LINK_SLICE;
+    return s < LINK_SLICE_MIN ? LINK_SLICE_MIN : (long)s;
+}
+
+/* Sends the changed cells of c: everything, or on a slow link one slice:
+ * the status rows (from row sy), then rows from *next on, in turn, while
+ * the slice lasts.  Returns the bytes; *more: rows were left out. */
+static long blit_slice(struct ui_blit *b, const struct canvas *c, long slice, int sy,
+                       int *next, int *more)
+{
+    *more = 0;
+    if (slice <= 0)
+        return ui_blit_draw(b, c);
+    int h = canvas_height(c);
+    if (sy < 0 || sy > h)
+        sy = h;
+    long bytes = ui_blit_draw_rows(b, c, sy, h);
+    if (*next >= sy)
+        *next = 0;
+    int start = *next, y = start;
+    do {
+        if (bytes >= slice) {
+            *more = 1;
+            break;
+        }
+        bytes += ui_blit_draw_rows(b, c, y, y + 1);
+        y = y + 1 >= sy ? 0 : y + 1;
+    } while (y != start);
+    *next = y;
+    return bytes;
+}
 
 static volatile sig_atomic_t got_signal;
 static volatile sig_atomic_t got_winch;
+static volatile sig_atomic_t got_tstp, got_cont;
 static volatile sig_atomic_t curses_on;
 static int sig_pipe[2] = {-1, -1};
 static struct termios saved_tio;
@@ -78,9 +263,29 @@ static void poke(void)
     }
 }
 
+static void restore_raw(void);
+
 static void on_term(int sig)
 {
+    if (got_signal) { /* a second one: the cleanup is stuck, leave now */
+        restore_raw();
+        _exit(128 + sig);
+    }
     got_signal = sig;
+    poke();
+}
+
+static void on_tstp(int sig)
+{
+    (void)sig;
+    got_tstp = 1;
+    poke();
+}
+
+static void on_cont(int sig)
+{
+    (void)sig;
+    got_cont = 1;
     poke();
 }
 
@@ -132,12 +337,29 @@ static void add_cap(const char *name)
     }
 }
 
+/* Mouse reporting off: SGR extended, button-event, normal tracking. */
+static const char mouse_off[] = "\033[?1006l\033[?1002l\033[?1000l";
+
+/* What endwin() may leave on: the mouse and keypad transmit mode (and the
+ * cursor, should a view have hidden it again).  After endwin only. */
+static void restore_extras(void)
+{
+    fputs(mouse_off, stdout);
+    const char *caps[] = {"rmkx", "cnorm"};
+    for (size_t i = 0; i < sizeof caps / sizeof caps[0]; i++) {
+        char *s = tigetstr((char *)(uintptr_t)caps[i]);
+        if (s && s != (char *)-1)
+            fputs(s, stdout);
+    }
+    fflush(stdout);
+}
+
 static void prepare_restore(void)
 {
-    static const char mouse_off[] = "\033[?1006l\033[?1002l\033[?1000l";
     restore_len = 0;
     memcpy(restore_seq, mouse_off, sizeof mouse_off - 1);
     restore_len = sizeof mouse_off - 1;
+    add_cap("rmkx");
     add_cap("sgr0");
     add_cap("cnorm");
     add_cap("rmcup");
@@ -147,20 +369,34 @@ static void prepare_restore(void)
     }
 }
 
-static void install_signals(void)
+/* Signals whose default action ends the process (terminate or core),
+ * besides the crash signals: they end the loop. */
+static const int term_signals[] = {SIGINT,  SIGTERM,   SIGHUP,  SIGQUIT, SIGUSR1, SIGUSR2,
+                                   SIGALRM, SIGVTALRM, SIGPROF, SIGXCPU, SIGXFSZ};
+
+static void set_handler(int sig, void (*fn)(int))
 {
     struct sigaction sa;
     memset(&sa, 0, sizeof sa);
     sigemptyset(&sa.sa_mask);
-    sa.sa_handler = on_term;
-    sigaction(SIGINT, &sa, NULL);
-    sigaction(SIGTERM, &sa, NULL);
-    sigaction(SIGHUP, &sa, NULL);
-    sa.sa_handler = on_winch;
-    sigaction(SIGWINCH, &sa, NULL); /* before initscr: ncurses keeps ours */
+    sa.sa_handler = fn;
+    sigaction(sig, &sa, NULL);
+}
+
+static void install_signals(void)
+{
+    struct sigaction sa;
+    for (size_t i = 0; i < sizeof term_signals / sizeof term_signals[0]; i++)
+        set_handler(term_signals[i], on_term);
+    /* before initscr: ncurses keeps handlers it finds installed */
+    set_handler(SIGWINCH, on_winch);
+    set_handler(SIGTSTP, on_tstp);
+    set_handler(SIGCONT, on_cont);
+    memset(&sa, 0, sizeof sa);
+    sigemptyset(&sa.sa_mask);
     sa.sa_handler = on_crash;
     sa.sa_flags = SA_RESETHAND | SA_NODEFER;
-    static const int crash[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT};
+    static const int crash[] = {SIGSEGV, SIGBUS, SIGFPE, SIGILL, SIGABRT, SIGSYS, SIGTRAP};
     for (size_t i = 0; i < sizeof crash / sizeof crash[0]; i++)
         sigaction(crash[i], &sa, NULL);
     signal(SIGPIPE, SIG_IGN);
@@ -198,9 +434,45 @@ static int translate(int r, wint_t wc)
     case KEY_DC: return UI_KEY_BACKSPACE;
     case KEY_RESIZE: return UI_KEY_RESIZE;
     case KEY_F(1): return UI_KEY_F1;
+    case KEY_PPAGE: return UI_KEY_PGUP;
+    case KEY_NPAGE: return UI_KEY_PGDN;
+    case KEY_HOME: return UI_KEY_HOME;
+    case KEY_END: return UI_KEY_END;
     default: /* F2..F12: the figure presets (tui_presets.h) */
         return wc >= KEY_F(2) && wc <= KEY_F(12) ? UI_KEY_FN((int)(wc - KEY_F0)) : UI_KEY_NONE;
     }
+}
+
+/* The modes the explorer needs from the terminal, at start and after a
+ * stop: keypad transmit (sent explicitly: keypad() only sends smkx when
+ * ncurses thinks it is off, which it does not after endwin on every
+ * version), the cursor hidden, the mouse. */
+static void take_terminal(const struct ui_options *opt)
+{
+    /* the cursor and editing keys as terminals send them outside keypad
+     * transmit mode too (tmux's End is ESC [ F whatever terminfo says), so
+     * that no key ever arrives as Esc, '[' and a letter: '[' lowers alpha */
+    static const struct {
+        const char *seq;
+        int key;
+    } extra[] = {{"\033[A", KEY_UP},    {"\033[B", KEY_DOWN},   {"\033[C", KEY_RIGHT},
+                 {"\033[D", KEY_LEFT},  {"\033[H", KEY_HOME},   {"\033[F", KEY_END},
+                 {"\033OH", KEY_HOME},  {"\033OF", KEY_END},    {"\033[1~", KEY_HOME},
+                 {"\033[4~", KEY_END},  {"\033[7~", KEY_HOME},  {"\033[8~", KEY_END},
+                 {"\033[5~", KEY_PPAGE}, {"\033[6~", KEY_NPAGE}};
+    for (size_t i = 0; i < sizeof extra / sizeof extra[0]; i++)
+        if (key_defined(extra[i].seq) == 0)
+            define_key(extra[i].seq, extra[i].key);
+    keypad(stdscr, TRUE);
+    char *smkx = tigetstr((char *)(uintptr_t)"smkx");
+    if (smkx && smkx != (char *)-1)
+        putp(smkx);
+    curs_set(0);
+    if (opt->mouse) {
+        mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED, NULL);
+        mouseinterval(0);
+    }
+    fflush(stdout);
 }
 
 static enum canvas_depth pick_depth(const struct ui_options *opt)
@@ -256,21 +528,16 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     cbreak();
     noecho();
     nonl();
-    keypad(stdscr, TRUE);
     nodelay(stdscr, TRUE);
     set_escdelay(25);
-    curs_set(0);
     leaveok(stdscr, TRUE);
+    take_terminal(opt);
     enum canvas_depth depth = CANVAS_DEPTH_NONE;
     if (!getenv("NO_COLOR") && has_colors()) {
         start_color();
         use_default_colors();
     }
     depth = pick_depth(opt);
-    if (opt->mouse) {
-        mousemask(BUTTON1_PRESSED | BUTTON1_RELEASED, NULL);
-        mouseinterval(0);
-    }
 
     struct ui *u = ui_create(cfg, opt, mode, depth, &ev);
     struct ui_state *st = ui_get_state(u);
@@ -284,9 +551,10 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     int press_x = -1, press_y = -1;
     long long frames = 0;
     int wake = engine_wake_fd(e);
-    /* bandwidth cap: a token bucket of bytes (estimated by the blitter) */
-    double rate = opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0;
-    double bucket = rate * UI_RATE_BURST, bucket_t = mono();
+    /* bandwidth: a token bucket of bytes (estimated by the blitter) */
+    struct link link;
+    int slice_row = 0; /* where the next slice continues */
+    link_init(&link, opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0, mono());
 
     while (!quit && !got_signal) {
         double now = mono();
@@ -312,6 +580,27 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
         }
         if (got_signal)
             break;
+        if (got_tstp) { /* Ctrl-Z: give the terminal back, stop, take it again */
+            got_tstp = 0;
+            endwin();
+            curses_on = 0;
+            restore_extras();
+            set_handler(SIGTSTP, SIG_DFL);
+            raise(SIGTSTP); /* stops here until SIGCONT */
+            set_handler(SIGTSTP, on_tstp);
+            got_cont = 1;
+        }
+        if (got_cont) { /* continued: the terminal may be in any state */
+            got_cont = 0;
+            reset_prog_mode();
+            curses_on = 1;
+            take_terminal(opt);
+            clearok(curscr, TRUE);
+            ui_blit_invalidate(blit);
+            dirty = 1;
+            next_frame = 0;
+            got_winch = 1; /* the size may have changed meanwhile */
+        }
         if (got_winch) {
             got_winch = 0;
             struct winsize ws;
@@ -381,16 +670,18 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
             data = 0;
             if (changed || dirty || busy || opt->frames > 0) {
                 ui_render(u, cur, COLS, LINES);
-                long bytes = ui_blit_draw(blit, cur);
+                link_refill(&link, now);
+                const struct ui_layout *lay = ui_get_layout(u);
+                int more = 0;
+                long bytes = blit_slice(blit, cur, link_slice(&link),
+                                        lay->too_small ? LINES : lay->status.y, &slice_row, &more);
+                double t0 = mono();
+                long s0 = sleeps();
                 refresh();
+                long s1 = sleeps();
+                double t1 = mono();
+                link_wrote(&link, bytes, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, t1);
                 frames++;
-                if (rate > 0) {
-                    bucket += (now - bucket_t) * rate;
-                    if (bucket > rate * UI_RATE_BURST)
-                        bucket = rate * UI_RATE_BURST;
-                    bucket_t = now;
-                    bucket -= (double)bytes;
-                }
                 if (st->snapshot_request) {
                     st->snapshot_request = 0;
                     char name[512];
@@ -400,12 +691,13 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
                         ui_state_message(st, 1, "snapshot failed: %s", strerror(errno));
                     dirty = 1;
                 } else {
-                    dirty = 0;
+                    dirty = more; /* the rest of the screen is still to be sent */
                 }
             }
+            now = mono();
             next_frame = now + (now < eager_until ? UI_EAGER_INTERVAL : interval);
-            if (rate > 0 && bucket < 0 && now >= eager_until) /* over the byte budget: wait */
-                next_frame = fmax(next_frame, now - bucket / rate);
+            if (now >= eager_until || link.est > 0) /* over the byte budget: wait */
+                next_frame = fmax(next_frame, now + link_wait(&link));
             if (opt->frames > 0 && frames >= opt->frames)
                 break;
         }
@@ -413,6 +705,7 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
 
     endwin();
     curses_on = 0;
+    restore_extras();
     canvas_free(cur);
     ui_blit_free(blit);
     ui_free(u);
@@ -420,9 +713,14 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     engine_view_free(&ev);
     if (got_signal) {
         int sig = got_signal;
+        fflush(NULL);
         signal(sig, SIG_DFL);
+        sigset_t one;
+        sigemptyset(&one);
+        sigaddset(&one, sig);
+        pthread_sigmask(SIG_UNBLOCK, &one, NULL);
         raise(sig);
-        return 128 + sig;
+        return 128 + sig; /* a signal whose default was changed before we ran */
     }
     return 0;
 }

@@ -36,7 +36,23 @@ void ui_axes_layout(const struct view_ctx *ctx, struct canvas_rect r, double x0,
                     double y0, double y1, const char *x_title, const char *y_title,
                     struct canvas_axes *ax)
 {
+    ui_axes_layout_scaled(ctx, r, x0, x1, y0, y1, x_title, y_title, 0, ax);
+}
+
+void ui_axes_scaled(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r, double x0,
+                    double x1, double y0, double y1, const char *x_title, const char *y_title,
+                    unsigned scale, struct canvas_axes *ax)
+{
+    ui_axes_layout_scaled(ctx, r, x0, x1, y0, y1, x_title, y_title, scale, ax);
+    ui_axes_draw(ctx, c, ax);
+}
+
+void ui_axes_layout_scaled(const struct view_ctx *ctx, struct canvas_rect r, double x0,
+                           double x1, double y0, double y1, const char *x_title,
+                           const char *y_title, unsigned scale, struct canvas_axes *ax)
+{
     memset(ax, 0, sizeof *ax);
+    ax->scale = scale;
     ax->outer = r;
     ax->x_min = x0;
     ax->x_max = x1;

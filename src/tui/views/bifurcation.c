@@ -214,6 +214,7 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     const struct ui_box *b = ui_zoom_view(&s->zoom);
     const struct canvas_axes *ax = &s->ax;
     ui_axes_draw(ctx, c, ax);
+    ctx->legend = UI_LEGEND_BIF; /* the header explains the colours */
     if (ax->map.area.w <= 0 || ax->map.area.h <= 0 || !s->job || !s->plot)
         return;
     canvas_plot_render(s->plot, c);

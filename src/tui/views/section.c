@@ -149,6 +149,7 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     const struct canvas_map *m = &s->ax.map;
     int n = s->n;
     ui_axes_draw(ctx, c, &s->ax);
+    ctx->legend = UI_LEGEND_DENSITY; /* the header explains the shading */
     canvas_hline(c, m, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
     if (s->from_hist && m->area.w > 0 && m->area.h > 0)
         ui_density_grid(ctx, c, m, s->grid, 2 * m->area.w, 4 * m->area.h);
