@@ -410,6 +410,9 @@ struct engine *engine_create(const struct engine_config *cfg, const char **err)
         e->paused = c.paused;
         e->speed = c.speed > 0 && c.speed < ENGINE_SPEED_MIN ? ENGINE_SPEED_MIN : c.speed;
         pace_restart(e, jobs_now());
+        /* the status before any impact, so that a view's first sync never
+         * sees unset (zero) parameters */
+        engine_publish(e);
         if (engine_jobs_start(e) != 0 || jobs_spawn_quiet(&e->thread, engine_main, e) != 0)
             why = "cannot start the engine threads";
     }

@@ -99,6 +99,30 @@ TEST(engine_trajectory_matches_orbit_under_commands)
     engine_destroy(e);
 }
 
+/* The very first sync after engine_create, before the engine thread has
+ * done anything, already carries the configured parameters: views never see
+ * unset (zero) ones (a view would start a job with beta = 0).  The config's
+ * values are the reference. */
+TEST(engine_first_sync_has_the_parameters)
+{
+    struct engine_config c;
+    et_base_config(&c);
+    c.paused = 1;
+    c.p.alpha = 1.97;
+    c.p.beta = 0.125;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
+    struct engine_view v;
+    engine_view_init(&v, 64);
+    CHECK(engine_sync(e, &v) == 1);
+    CHECK(v.status.p.alpha == 1.97);
+    CHECK(v.status.p.beta == 0.125);
+    CHECK(v.status.p.r == c.p.r);
+    CHECK(v.status.paused);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
+
 TEST(engine_pause_stops_the_counter)
 {
     struct engine_config c;
