@@ -173,7 +173,7 @@ struct ui_state {
     /* engine commands produced by the last key (sent by the loop) */
     struct engine_cmd cmds[UI_CMDQ];
     int ncmds;
-    /* presets, tour and sigma ramp (issue 5: tui_presets.h) */
+    /* presets, tour and sigma ramp (tui_presets.h) */
     int caption;          /* the message is a preset caption: the next key clears it */
     int preset_fig, preset_panel; /* last preset applied (0: none) */
     int tour;             /* tour steps taken */
@@ -193,7 +193,7 @@ int ui_state_send(struct ui_state *st, const struct engine_cmd *cmd);
 void ui_state_message(struct ui_state *st, int error, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));
 
-/* The global keys (the contract of issue 3, listed by ui_help_lines):
+/* The global keys (listed by ui_help_lines):
  * handles key, queues the engine commands it implies, returns what must
  * happen.  Keys of the focused view are tried first by the caller
  * (struct ui_view_def.handle_key).  nviews: the size of the view table

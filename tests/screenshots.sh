@@ -14,7 +14,7 @@
 #                        edge of a smooth band of B (cursor at v0 0.8, tau0 3.2; x, 8 x -, Enter)
 #   basins-sigma0.02     the overlay: section crossings of a noisy orbit, in A (yellow) and B (white)
 #   uncertainty          Fig. 5: f(eps) with error bars, the fit and the exponent
-#   hop, onset           issue 5: hop statistics at sigma 0.01; hop rate and
+#   hop, onset           hop statistics at sigma 0.01; hop rate and
 #                        residence against sigma around 0.01
 #   dashboard-light-ascii  the projector theme and the ASCII fallback
 #

@@ -14,9 +14,9 @@ void cli_common_defaults(struct cli_common *c)
     c->p = model_paper_params();
     c->sigma = 0;
     c->seed = 1;
-    c->s0 = -0.5;
-    c->v0 = 0.5;
-    c->tau0 = 1.0;
+    c->s0 = MODEL_DEFAULT_S0;
+    c->v0 = MODEL_DEFAULT_V0;
+    c->tau0 = MODEL_DEFAULT_TAU0;
 }
 
 int cli_bad(const char *cmd, const char *fmt, ...)

@@ -34,9 +34,9 @@ void bif_default_config(struct bif_config *c)
     c->p = model_paper_params();
     c->sigma = 0;
     c->seed = 1;
-    c->s0 = -0.5;
-    c->v0 = 0.5;
-    c->tau0 = 1.0;
+    c->s0 = MODEL_DEFAULT_S0;
+    c->v0 = MODEL_DEFAULT_V0;
+    c->tau0 = MODEL_DEFAULT_TAU0;
     c->alpha_lo = BIF_ALPHA_LO;
     c->alpha_hi = BIF_ALPHA_HI;
     c->columns = BIF_COLUMNS;

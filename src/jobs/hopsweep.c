@@ -49,9 +49,9 @@ void hopsweep_default_config(struct hopsweep_config *cfg)
     cfg->seed = 1;
     cfg->impacts = 50000;
     cfg->start = "A";
-    cfg->s0 = -0.5;
-    cfg->v0 = 0.5;
-    cfg->tau0 = 1.0;
+    cfg->s0 = MODEL_DEFAULT_S0;
+    cfg->v0 = MODEL_DEFAULT_V0;
+    cfg->tau0 = MODEL_DEFAULT_TAU0;
     cfg->rule.tol = HOP_DEFAULT_TOL;
     cfg->rule.confirm = HOP_DEFAULT_CONFIRM;
     cfg->lyapunov = 1;

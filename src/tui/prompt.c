@@ -117,7 +117,7 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
         snprintf(err, cap, ":%s: too many words", w[0]);
         return -1;
     }
-    if (!strcmp(w[0], "ramp")) /* sigma ramp (issue 5, tui_presets.h) */
+    if (!strcmp(w[0], "ramp")) /* sigma ramp (tui_presets.h) */
         return ui_presets_prompt_ramp(st, w + 1, n - 1, err, cap);
     int v = find_verb(w[0]);
     if (v == -2) {

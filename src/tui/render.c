@@ -490,7 +490,7 @@ enum ui_result ui_key(struct ui *u, int key)
 static enum ui_result ui_key_dispatch(struct ui *u, int key)
 {
     struct ui_state *st = &u->st;
-    enum ui_result pr = ui_presets_key(st, u->ev, key); /* presets, tour, ramp (issue 5) */
+    enum ui_result pr = ui_presets_key(st, u->ev, key); /* presets, tour, ramp */
     if (pr != UI_PASS)
         return pr;
     if (!st->prompt_active && !st->help) {

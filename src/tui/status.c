@@ -133,7 +133,7 @@ int ui_status_format(const struct engine_view *ev, const struct ui_state *st, in
     add(f, &n, 5, ascii ? "gamma=%s" : "γ=%s", g);
     add(f, &n, 5, "r=%s", r);
     add(f, &n, 0, ascii ? "sigma=%s" : "σ=%s", s);
-    if (ev->status.ramp_active) /* the sigma ramp (issue 5, engine.h "SIGMA RAMP") */
+    if (ev->status.ramp_active) /* the sigma ramp (engine.h "SIGMA RAMP") */
         add(f, &n, 0, ascii ? "RAMP->%g(+%.2g/impact)" : "RAMP→%g(+%.2g/impact)", ev->status.ramp_ceiling,
             ev->status.ramp_rate);
     add(f, &n, 4, "seed=%llu", (unsigned long long)ev->status.seed);

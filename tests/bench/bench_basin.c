@@ -1,5 +1,5 @@
 /* bench_basin.c: the basin grid and the uncertainty exponent at the paper's
- * parameters (issue 4 targets: 600 x 600 <= 15 s wall on 2 cores, first
+ * parameters (targets: 600 x 600 <= 15 s wall on 2 cores, first
  * coarse picture <= 0.5 s, grid memory <= 16 MB, `rattle uncertainty`
  * defaults <= 10 s).  Figures, not tests. */
 #include <stdio.h>

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 5 in the explorer: the hop view (8), the onset view (9), the sigma
+# The explorer: the hop view (8), the onset view (9), the sigma
 # ramp (S), the figure presets (F2..F8, g + digit) and the tour (t), in a
 # detached tmux on a private socket.  Every wait polls the pane until a
 # deadline; no fixed sleep is an assertion.  Run from the repository root.

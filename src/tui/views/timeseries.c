@@ -1,5 +1,5 @@
 /* timeseries.c: tau_n mod 2 pi against n (the paper's Fig. 6), each point
- * coloured by its RESIDENCE (issue 5): A, B, ... while the hop tracker
+ * coloured by its RESIDENCE: A, B, ... while the hop tracker
  * counts the orbit in a stay on that attractor, grey ("none") while it
  * counts it as transient.  The colour is engine_impact.residence, the
  * tracker's classification AT that impact: a stay is confirmed only K
@@ -28,9 +28,9 @@
  * outlasts the ring, so the view keeps its own summary, fed with every
  * new impact of the ramp epoch: a TS_RB x TS_TB grid of (sigma bin, tau
  * bin) holding the last residence seen there, and the hop count at the
- * end of each sigma bin.  A hop is counted as hop.h defines it: a stay
- * (residence >= 0) on an attractor other than the previous stay's.
- * (The feeding belongs in the view's update once views have one.)
+ * end of each sigma bin (fed in the view's update).  A hop is counted as
+ * hop.h defines it: a stay (residence >= 0) on an attractor other than the
+ * previous stay's.
  *
  * Without 256 colours (NO_COLOR, 8 colours, ASCII) the colours cannot
  * tell A from B, so the top row becomes a strip of letters aligned with

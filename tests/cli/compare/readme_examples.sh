@@ -35,7 +35,7 @@ def strip(x):
         return [strip(v) for v in x]
     return x
 a, b = load(sys.argv[1]), load(sys.argv[2])
-for o in b:  # the params block uncertainty gained (issue 10) is the other intended change
+for o in b:  # the params block uncertainty gained is the other intended change
     if isinstance(o, dict) and "exponent" in o and "params" in o:
         del o["params"]
 sys.exit(0 if strip(a) == strip(b) else 1)
