@@ -487,25 +487,38 @@ static enum canvas_depth pick_depth(const struct ui_options *opt)
     return COLORS >= 256 ? CANVAS_DEPTH_256 : COLORS >= 8 ? CANVAS_DEPTH_8 : CANVAS_DEPTH_NONE;
 }
 
-int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
+/* The explorer's main loop state: what ui_run's steps share. */
+struct app {
+    const struct ui_options *opt;
+    struct engine *e;
+    struct engine_view ev;
+    struct ui *u;
+    struct ui_state *st;
+    struct ui_blit *blit;
+    struct canvas *cur;
+    struct link link;          /* bandwidth: a token bucket of bytes (estimated by the blitter) */
+    double interval, next_frame, eager_until;
+    int dirty, data, quit;
+    int press_x, press_y;      /* where the mouse button went down (-1: not down) */
+    int slice_row;             /* where the next slice of the screen continues */
+    long long frames;
+};
+
+/* Terminal, signals and curses on; the views' state.  0, or the exit status. */
+static int app_open(struct app *a, const struct engine_config *cfg)
 {
-    if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
-        fprintf(stderr, "rattle: the explorer needs a terminal (for pictures without one: "
-                        "rattle snapshot)\n");
-        return 1;
-    }
+    const struct ui_options *opt = a->opt;
     setlocale(LC_ALL, "");
     int utf8 = !strcmp(nl_langinfo(CODESET), "UTF-8");
     enum canvas_mode mode = (opt->ascii || !utf8) ? CANVAS_ASCII : CANVAS_BRAILLE;
 
     const char *err = 0;
-    struct engine *e = engine_create(cfg, &err);
-    if (!e) {
+    a->e = engine_create(cfg, &err);
+    if (!a->e) {
         fprintf(stderr, "rattle: %s\n", err ? err : "cannot start the engine");
         return 2;
     }
-    struct engine_view ev;
-    engine_view_init(&ev, engine_ring_capacity(cfg));
+    engine_view_init(&a->ev, engine_ring_capacity(cfg));
 
     if (pipe(sig_pipe) == 0) {
         for (int i = 0; i < 2; i++) {
@@ -519,8 +532,8 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
 
     if (!initscr()) {
         fprintf(stderr, "rattle: cannot initialise the terminal\n");
-        engine_destroy(e);
-        engine_view_free(&ev);
+        engine_destroy(a->e);
+        engine_view_free(&a->ev);
         return 1;
     }
     prepare_restore();
@@ -532,185 +545,209 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
     set_escdelay(25);
     leaveok(stdscr, TRUE);
     take_terminal(opt);
-    enum canvas_depth depth = CANVAS_DEPTH_NONE;
     if (!getenv("NO_COLOR") && has_colors()) {
         start_color();
         use_default_colors();
     }
-    depth = pick_depth(opt);
+    enum canvas_depth depth = pick_depth(opt);
 
-    struct ui *u = ui_create(cfg, opt, mode, depth, &ev);
-    struct ui_state *st = ui_get_state(u);
-    struct ui_blit *blit = ui_blit_create(depth);
-    struct canvas *cur = canvas_create(COLS, LINES, mode);
-
+    a->u = ui_create(cfg, opt, mode, depth, &a->ev);
+    a->st = ui_get_state(a->u);
+    a->blit = ui_blit_create(depth);
+    a->cur = canvas_create(COLS, LINES, mode);
     int fps = opt->fps > 0 ? opt->fps : 20;
-    double interval = 1.0 / fps;
-    double next_frame = 0, eager_until = 0;
-    int dirty = 1, data = 1, quit = 0;
-    int press_x = -1, press_y = -1;
-    long long frames = 0;
-    int wake = engine_wake_fd(e);
-    /* bandwidth: a token bucket of bytes (estimated by the blitter) */
-    struct link link;
-    int slice_row = 0; /* where the next slice continues */
-    link_init(&link, opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0, mono());
+    a->interval = 1.0 / fps;
+    a->dirty = a->data = 1;
+    a->press_x = a->press_y = -1;
+    link_init(&a->link, opt->max_rate_kb > 0 ? opt->max_rate_kb * 1024.0 : 0, mono());
+    return 0;
+}
 
-    while (!quit && !got_signal) {
-        double now = mono();
-        int busy = ui_busy(u);
-        int want = dirty || data || busy || opt->frames > 0;
-        int timeout = -1;
-        if (want) {
-            double dt = next_frame - now;
-            timeout = dt <= 0 ? 0 : (int)ceil(dt * 1000);
-        }
-        struct pollfd fds[3] = {
-            {STDIN_FILENO, POLLIN, 0},
-            {sig_pipe[0], POLLIN, 0},
-            {wake, (short)(data ? 0 : POLLIN), 0},
-        };
-        int pr = poll(fds, 3, timeout);
-        if (pr < 0 && errno != EINTR)
-            break;
-        if (pr > 0 && (fds[1].revents & POLLIN)) {
-            char buf[64];
-            while (read(sig_pipe[0], buf, sizeof buf) > 0) {
+/* After a wake-up: Ctrl-Z (give the terminal back, stop, take it again),
+ * a continue and a resize. */
+static void app_terminal_events(struct app *a)
+{
+    if (got_tstp) {
+        got_tstp = 0;
+        endwin();
+        curses_on = 0;
+        restore_extras();
+        set_handler(SIGTSTP, SIG_DFL);
+        raise(SIGTSTP); /* stops here until SIGCONT */
+        set_handler(SIGTSTP, on_tstp);
+        got_cont = 1;
+    }
+    if (got_cont) { /* continued: the terminal may be in any state */
+        got_cont = 0;
+        reset_prog_mode();
+        curses_on = 1;
+        take_terminal(a->opt);
+        clearok(curscr, TRUE);
+        ui_blit_invalidate(a->blit);
+        a->dirty = 1;
+        a->next_frame = 0;
+        got_winch = 1; /* the size may have changed meanwhile */
+    }
+    if (got_winch) {
+        got_winch = 0;
+        struct winsize ws;
+        if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 && ws.ws_row > 0)
+            resize_term(ws.ws_row, ws.ws_col);
+        clearok(curscr, TRUE);
+        ui_blit_invalidate(a->blit);
+        a->dirty = 1;
+        a->next_frame = 0;
+    }
+}
+
+/* One key or mouse event: what the UI says must happen. */
+static enum ui_result app_event(struct app *a, int r, wint_t wc)
+{
+    enum ui_result res = UI_PASS;
+    if (r == KEY_CODE_YES && wc == KEY_MOUSE) {
+        MEVENT me;
+        if (getmouse(&me) == OK) {
+            if (me.bstate & BUTTON1_PRESSED) {
+                a->press_x = me.x;
+                a->press_y = me.y;
+            } else if (me.bstate & (BUTTON1_RELEASED | BUTTON1_CLICKED)) {
+                if (a->press_x < 0 || (me.bstate & BUTTON1_CLICKED)) {
+                    a->press_x = me.x;
+                    a->press_y = me.y;
+                }
+                res = ui_mouse(a->u, a->press_x, a->press_y, me.x, me.y);
+                a->press_x = a->press_y = -1;
             }
         }
-        if (got_signal)
-            break;
-        if (got_tstp) { /* Ctrl-Z: give the terminal back, stop, take it again */
-            got_tstp = 0;
-            endwin();
-            curses_on = 0;
-            restore_extras();
-            set_handler(SIGTSTP, SIG_DFL);
-            raise(SIGTSTP); /* stops here until SIGCONT */
-            set_handler(SIGTSTP, on_tstp);
-            got_cont = 1;
-        }
-        if (got_cont) { /* continued: the terminal may be in any state */
-            got_cont = 0;
-            reset_prog_mode();
-            curses_on = 1;
-            take_terminal(opt);
+    } else {
+        int key = translate(r, wc);
+        if (key == UI_KEY_RESIZE) {
+            ui_blit_invalidate(a->blit);
             clearok(curscr, TRUE);
-            ui_blit_invalidate(blit);
-            dirty = 1;
-            next_frame = 0;
-            got_winch = 1; /* the size may have changed meanwhile */
-        }
-        if (got_winch) {
-            got_winch = 0;
-            struct winsize ws;
-            if (ioctl(STDOUT_FILENO, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0 && ws.ws_row > 0)
-                resize_term(ws.ws_row, ws.ws_col);
-            clearok(curscr, TRUE);
-            ui_blit_invalidate(blit);
-            dirty = 1;
-            next_frame = 0;
-        }
-        if (pr > 0 && (fds[2].revents & POLLIN))
-            data = 1;
-        if (pr > 0 && (fds[0].revents & (POLLIN | POLLHUP | POLLERR))) {
-            wint_t wc;
-            int r;
-            int got = 0;
-            while ((r = get_wch(&wc)) != ERR) {
-                got = 1;
-                enum ui_result res = UI_PASS;
-                if (r == KEY_CODE_YES && wc == KEY_MOUSE) {
-                    MEVENT me;
-                    if (getmouse(&me) == OK) {
-                        if (me.bstate & BUTTON1_PRESSED) {
-                            press_x = me.x;
-                            press_y = me.y;
-                        } else if (me.bstate & (BUTTON1_RELEASED | BUTTON1_CLICKED)) {
-                            if (press_x < 0 || (me.bstate & BUTTON1_CLICKED)) {
-                                press_x = me.x;
-                                press_y = me.y;
-                            }
-                            res = ui_mouse(u, press_x, press_y, me.x, me.y);
-                            press_x = press_y = -1;
-                        }
-                    }
-                } else {
-                    int key = translate(r, wc);
-                    if (key == UI_KEY_RESIZE) {
-                        ui_blit_invalidate(blit);
-                        clearok(curscr, TRUE);
-                        res = UI_RELAYOUT;
-                    } else if (key != UI_KEY_NONE) {
-                        res = ui_key(u, key);
-                    }
-                }
-                send_all(e, st);
-                if (res == UI_QUIT) {
-                    quit = 1;
-                    break;
-                }
-                if (res >= UI_REDRAW)
-                    dirty = 1;
-            }
-            if (!got && (fds[0].revents & (POLLHUP | POLLERR)))
-                quit = 1; /* the terminal went away */
-            if (got) {
-                now = mono();
-                eager_until = now + UI_EAGER_TIME;
-                next_frame = now;
-            }
-        }
-        if (quit)
-            break;
-        now = mono();
-        busy = ui_busy(u);
-        if (now >= next_frame && (dirty || data || busy || opt->frames > 0)) {
-            int changed = engine_sync(e, &ev);
-            data = 0;
-            if (changed || dirty || busy || opt->frames > 0) {
-                ui_render(u, cur, COLS, LINES);
-                link_refill(&link, now);
-                const struct ui_layout *lay = ui_get_layout(u);
-                int more = 0;
-                long bytes = blit_slice(blit, cur, link_slice(&link),
-                                        lay->too_small ? LINES : lay->status.y, &slice_row, &more);
-                double t0 = mono();
-                long s0 = sleeps();
-                refresh();
-                long s1 = sleeps();
-                double t1 = mono();
-                link_wrote(&link, bytes, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, t1);
-                frames++;
-                if (st->snapshot_request) {
-                    st->snapshot_request = 0;
-                    char name[512];
-                    if (ui_snapshot_files(cur, opt->snapshot_dir, name, sizeof name) == 0)
-                        ui_state_message(st, 0, "snapshot saved: %s", name);
-                    else
-                        ui_state_message(st, 1, "snapshot failed: %s", strerror(errno));
-                    dirty = 1;
-                } else {
-                    dirty = more; /* the rest of the screen is still to be sent */
-                }
-            }
-            now = mono();
-            next_frame = now + (now < eager_until ? UI_EAGER_INTERVAL : interval);
-            if (now >= eager_until || link.est > 0) /* over the byte budget: wait */
-                next_frame = fmax(next_frame, now + link_wait(&link));
-            if (opt->frames > 0 && frames >= opt->frames)
-                break;
+            res = UI_RELAYOUT;
+        } else if (key != UI_KEY_NONE) {
+            res = ui_key(a->u, key);
         }
     }
+    return res;
+}
 
+/* Every pending key (the terminal's revents given); sets quit, dirty and
+ * the eager frame window after input. */
+static void app_read_input(struct app *a, short revents)
+{
+    wint_t wc;
+    int r, got = 0;
+    while ((r = get_wch(&wc)) != ERR) {
+        got = 1;
+        enum ui_result res = app_event(a, r, wc);
+        send_all(a->e, a->st);
+        if (res == UI_QUIT) {
+            a->quit = 1;
+            break;
+        }
+        if (res >= UI_REDRAW)
+            a->dirty = 1;
+    }
+    if (!got && (revents & (POLLHUP | POLLERR)))
+        a->quit = 1; /* the terminal went away */
+    if (got) {
+        double now = mono();
+        a->eager_until = now + UI_EAGER_TIME;
+        a->next_frame = now;
+    }
+}
+
+/* A frame when one is due: sync, render, send a slice within the link's
+ * budget, a pending snapshot.  Returns 1 when the --frames count is done. */
+static int app_frame(struct app *a)
+{
+    const struct ui_options *opt = a->opt;
+    double now = mono();
+    int busy = ui_busy(a->u);
+    if (!(now >= a->next_frame && (a->dirty || a->data || busy || opt->frames > 0)))
+        return 0;
+    int changed = engine_sync(a->e, &a->ev);
+    a->data = 0;
+    if (changed || a->dirty || busy || opt->frames > 0) {
+        ui_render(a->u, a->cur, COLS, LINES);
+        link_refill(&a->link, now);
+        const struct ui_layout *lay = ui_get_layout(a->u);
+        int more = 0;
+        long bytes = blit_slice(a->blit, a->cur, link_slice(&a->link),
+                                lay->too_small ? LINES : lay->status.y, &a->slice_row, &more);
+        double t0 = mono();
+        long s0 = sleeps();
+        refresh();
+        long s1 = sleeps();
+        double t1 = mono();
+        link_wrote(&a->link, bytes, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, t1);
+        a->frames++;
+        if (a->st->snapshot_request) {
+            a->st->snapshot_request = 0;
+            char name[512];
+            if (ui_snapshot_files(a->cur, opt->snapshot_dir, name, sizeof name) == 0)
+                ui_state_message(a->st, 0, "snapshot saved: %s", name);
+            else
+                ui_state_message(a->st, 1, "snapshot failed: %s", strerror(errno));
+            a->dirty = 1;
+        } else {
+            a->dirty = more; /* the rest of the screen is still to be sent */
+        }
+    }
+    now = mono();
+    a->next_frame = now + (now < a->eager_until ? UI_EAGER_INTERVAL : a->interval);
+    if (now >= a->eager_until || a->link.est > 0) /* over the byte budget: wait */
+        a->next_frame = fmax(a->next_frame, now + link_wait(&a->link));
+    return opt->frames > 0 && a->frames >= opt->frames;
+}
+
+/* Sleeps until input, a signal, the engine's wake-up or the next frame,
+ * then handles what came.  Returns 1 to leave the loop. */
+static int app_wait(struct app *a)
+{
+    double now = mono();
+    int want = a->dirty || a->data || ui_busy(a->u) || a->opt->frames > 0;
+    int timeout = -1;
+    if (want) {
+        double dt = a->next_frame - now;
+        timeout = dt <= 0 ? 0 : (int)ceil(dt * 1000);
+    }
+    struct pollfd fds[3] = {
+        {STDIN_FILENO, POLLIN, 0},
+        {sig_pipe[0], POLLIN, 0},
+        {engine_wake_fd(a->e), (short)(a->data ? 0 : POLLIN), 0},
+    };
+    int pr = poll(fds, 3, timeout);
+    if (pr < 0 && errno != EINTR)
+        return 1;
+    if (pr > 0 && (fds[1].revents & POLLIN)) {
+        char buf[64];
+        while (read(sig_pipe[0], buf, sizeof buf) > 0) {
+        }
+    }
+    if (got_signal)
+        return 1;
+    app_terminal_events(a);
+    if (pr > 0 && (fds[2].revents & POLLIN))
+        a->data = 1;
+    if (pr > 0 && (fds[0].revents & (POLLIN | POLLHUP | POLLERR)))
+        app_read_input(a, fds[0].revents);
+    return a->quit;
+}
+
+/* Curses off, everything freed; a signal that ended the loop is re-raised
+ * with its default action.  Returns the exit status. */
+static int app_close(struct app *a)
+{
     endwin();
     curses_on = 0;
     restore_extras();
-    canvas_free(cur);
-    ui_blit_free(blit);
-    ui_free(u);
-    engine_destroy(e);
-    engine_view_free(&ev);
+    canvas_free(a->cur);
+    ui_blit_free(a->blit);
+    ui_free(a->u);
+    engine_destroy(a->e);
+    engine_view_free(&a->ev);
     if (got_signal) {
         int sig = got_signal;
         fflush(NULL);
@@ -723,4 +760,24 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
         return 128 + sig; /* a signal whose default was changed before we ran */
     }
     return 0;
+}
+
+int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
+{
+    if (!isatty(STDIN_FILENO) || !isatty(STDOUT_FILENO)) {
+        fprintf(stderr, "rattle: the explorer needs a terminal (for pictures without one: "
+                        "rattle snapshot)\n");
+        return 1;
+    }
+    struct app a = {.opt = opt};
+    int rc = app_open(&a, cfg);
+    if (rc != 0)
+        return rc;
+    while (!a.quit && !got_signal) {
+        if (app_wait(&a))
+            break;
+        if (app_frame(&a))
+            break;
+    }
+    return app_close(&a);
 }
