@@ -11,6 +11,7 @@
  * frame. */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -164,6 +165,10 @@ void engine_view_init(struct engine_view *v, int cap)
     v->hist = xcalloc(HIST_CELLS, sizeof *v->hist);
     v->sync = xcalloc(1, sizeof *v->sync);
     v->status.current_label = ENGINE_LABEL_UNKNOWN;
+    /* no step yet: the exponents and the identity are undefined, as in the
+     * engine's own status before its first step (lyap.h) */
+    v->status.lyap[0] = v->status.lyap[1] = (double)NAN;
+    v->status.identity = (double)NAN;
 }
 
 void engine_view_free(struct engine_view *v)
