@@ -397,6 +397,9 @@ sigma 0.01,,0.02 empty item|hop|--sigma|0.01,,0.02|
 size 10 WxH|snapshot|dashboard|--size|10|--out|{O}/x.txt|
 fps RATTLE_FPS 500 allowed|env:RATTLE_FPS=500|explore|
 unknown shell fish bash zsh|completion|fish|
+max-step step allowed|continue|--to|1.9|--step|0.01|--max-step|0.001|
+alpha 1.9:2.0 LO:HI:N allowed|safe|--alpha|1.9:2.0|
+replay /etc/hostname not a rattle orbit CSV allowed|orbit|--replay|/etc/hostname|
 nosuch|nosuch|
 ROWS
 else
