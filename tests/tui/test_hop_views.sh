@@ -65,8 +65,8 @@ check "a manual sigma change stops the ramp" sh -c "
     while [ \$(date +%s) -lt \$end ]; do
         tmux -L $SOCK capture-pane -p -t main | grep -q 'RAMP→' || exit 0
         sleep 0.2; done; exit 1"
-keys main ':ramp 5e-7 0.03' Enter
-check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0.03(+5e-07'
+keys main ':ramp 1e-10 0.03' Enter   # slow enough never to end during the check
+check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0.03(+1e-10'
 keys main ':ramp off' Enter
 
 # ---- presets -------------------------------------------------------------------
