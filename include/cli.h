@@ -246,6 +246,9 @@ void cli_json_double(FILE *f, double x);
 /* The shortest round-trip text of a finite x into buf (32 bytes suffice). */
 const char *cli_shortest(char *buf, size_t n, double x);
 void cli_json_string(FILE *f, const char *s);
+/* The model parameters as JSON members "alpha":..,"beta":..,"gamma":..,"r":..
+ * (no braces), shortest round-trip numbers. */
+void cli_json_model(FILE *f, const struct model_params *p);
 void cli_json_params(FILE *f, const struct cli_common *c);
 
 /* ----------------------------------------------------------- signals */

@@ -441,14 +441,8 @@ int basin_write_json(FILE *f, const struct basin_map *m, int box)
     if (m->row0 == 0 && m->rows == s->height)
         basin_entropy(m->code, s->width, s->height, box, &sb, &sbb);
     double n = c.cells ? (double)c.cells : 1;
-    fputs("{\"params\":{\"alpha\":", f);
-    cli_json_double(f, t->p.alpha);
-    fputs(",\"beta\":", f);
-    cli_json_double(f, t->p.beta);
-    fputs(",\"gamma\":", f);
-    cli_json_double(f, t->p.gamma);
-    fputs(",\"r\":", f);
-    cli_json_double(f, t->p.r);
+    fputs("{\"params\":{", f);
+    cli_json_model(f, &t->p);
     fprintf(f, ",\"max_impacts\":%d,\"attr_samples\":%d,\"attr_seed\":%" PRIu64 "}", s->max_impacts,
             t->attr_samples, t->attr_seed);
     fprintf(f, ",\"grid\":{\"width\":%d,\"height\":%d,\"v0\":[", s->width, s->height);

@@ -322,14 +322,8 @@ static void onset_statement(struct hop_result *r)
 static void json_params(FILE *f, const struct hop_result *r)
 {
     const struct cli_common *c = r->c;
-    fputs("{\"params\":{\"alpha\":", f);
-    cli_json_double(f, c->p.alpha);
-    fputs(",\"beta\":", f);
-    cli_json_double(f, c->p.beta);
-    fputs(",\"gamma\":", f);
-    cli_json_double(f, c->p.gamma);
-    fputs(",\"r\":", f);
-    cli_json_double(f, c->p.r);
+    fputs("{\"params\":{", f);
+    cli_json_model(f, &c->p);
     fputs(",\"sigma\":[", f);
     for (int j = 0; j < r->nsig; j++) {
         if (j)

@@ -92,14 +92,8 @@ static int write_csv(FILE *f, const struct unc_result *r)
 static void write_json(FILE *f, const struct unc_args *a, const struct unc_result *r)
 {
     const struct cli_common *c = &a->c;
-    fputs("{\"params\":{\"alpha\":", f);
-    cli_json_double(f, c->p.alpha);
-    fputs(",\"beta\":", f);
-    cli_json_double(f, c->p.beta);
-    fputs(",\"gamma\":", f);
-    cli_json_double(f, c->p.gamma);
-    fputs(",\"r\":", f);
-    cli_json_double(f, c->p.r);
+    fputs("{\"params\":{", f);
+    cli_json_model(f, &c->p);
     fprintf(f, ",\"seed\":%llu,\"s0\":", (unsigned long long)c->seed);
     cli_json_double(f, c->s0);
     fputs(",\"v0\":[", f);

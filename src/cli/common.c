@@ -235,16 +235,22 @@ void cli_json_string(FILE *f, const char *s)
     fputc('"', f);
 }
 
+void cli_json_model(FILE *f, const struct model_params *p)
+{
+    fputs("\"alpha\":", f);
+    cli_json_double(f, p->alpha);
+    fputs(",\"beta\":", f);
+    cli_json_double(f, p->beta);
+    fputs(",\"gamma\":", f);
+    cli_json_double(f, p->gamma);
+    fputs(",\"r\":", f);
+    cli_json_double(f, p->r);
+}
+
 void cli_json_params(FILE *f, const struct cli_common *c)
 {
-    fputs("\"params\":{\"alpha\":", f);
-    cli_json_double(f, c->p.alpha);
-    fputs(",\"beta\":", f);
-    cli_json_double(f, c->p.beta);
-    fputs(",\"gamma\":", f);
-    cli_json_double(f, c->p.gamma);
-    fputs(",\"r\":", f);
-    cli_json_double(f, c->p.r);
+    fputs("\"params\":{", f);
+    cli_json_model(f, &c->p);
     fputs(",\"sigma\":", f);
     cli_json_double(f, c->sigma);
     fprintf(f, ",\"seed\":%llu", (unsigned long long)c->seed);
