@@ -159,7 +159,7 @@ static void ramp_draw(struct view_ctx *ctx, const struct ts_state *s, struct can
     ui_axes_scaled(ctx, c, bot, s->s0, s->s1, 0, hmax, sg, "hops (cumulative)",
                    CANVAS_SCALE_INT_Y, &ax);
     p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
-    double px = NAN, py = NAN;
+    double px = (double)NAN, py = (double)NAN;
     for (int b = 0; b < TS_RB; b++) {
         if (s->hop_at[b] < 0)
             continue;
