@@ -22,13 +22,20 @@
  * COMMANDS.  struct engine_cmd through engine_send: a bounded queue
  * (ENGINE_QUEUE_CAP), never blocks, applied in order between chunks.  A
  * step is an ordering point: commands after it wait until its impacts ran.
+ * engine_send_batch queues several commands as ONE CHANGE: all or none,
+ * applied together between the same two chunks, and together they begin
+ * at most one epoch (a preset's alpha, sigma and initial condition; the
+ * commands of one key press).  Commands sent by separate engine_send
+ * calls are separate changes, each with its own epoch, however close
+ * together they arrive: the epochs depend on the calls, never on timing.
  *
  * EPOCHS.  A change of alpha, beta, gamma, r or sigma continues the
  * trajectory from its current state; seed, initial condition and reset
  * restart it from the initial condition.  All of them, and the start of a
- * sigma ramp, begin a new EPOCH: impact numbers (engine_impact.n) count
- * from 1 again, the Lyapunov estimates start from a fresh QR frame, the
- * density histogram and the hop tracker start empty.  The published ring
+ * sigma ramp, begin a new EPOCH (one per change: a batch begins at most
+ * one): impact numbers (engine_impact.n) count from 1 again, the Lyapunov
+ * estimates start from a fresh QR frame, the density histogram and the hop
+ * tracker start empty.  The published ring
  * is NOT emptied (impacts carry their epoch, so views mark the change);
  * ENGINE_CLEAR empties ring and histogram without touching the trajectory.
  * Setting alpha, beta, gamma, r or sigma to the value it already has is
@@ -84,7 +91,21 @@
  * epoch); any command that starts an epoch stops it too.  A start with
  * sigma0 >= ceiling does nothing (but is counted in ramp_starts).
  *
- * DENSITY HISTOGRAM.  Per epoch, the impact section on ENGINE_HIST_W x
+ * TRANSIENT.  The first engine_config.transient impacts of every epoch
+ * (default ENGINE_TRANSIENT = 1000; -1: none) are the TRANSIENT: the orbit
+ * is still on its way to an attractor (from the default initial condition
+ * at alpha 1.985, sigma 0, it wanders over the section for a few hundred
+ * impacts before it settles on A).  They are published (marked
+ * engine_impact.transient) but kept out of the statistics: they have bin
+ * ENGINE_BIN_TRANSIENT and are counted in no histogram cell (nor in
+ * hist_total or hist_outside), their lyap[] are NaN, and the Lyapunov
+ * estimates and the identity start from a fresh QR frame after impact
+ * `transient` of the epoch (status.lyap and status.identity NaN until the
+ * first impact after it).  status.transient is the length in use and
+ * status.transient_over says that the epoch is past it.  The hop tracker
+ * is not affected (it has its own notion of transient, HOP_NONE).
+ *
+ * DENSITY HISTOGRAM.  Per epoch after its transient, the impact section on ENGINE_HIST_W x
  * ENGINE_HIST_H bins: column ix = floor(tau_mod / 2pi * W), row iy =
  * floor((v - vmin) / (vmax - vmin) * H) (row 0 the lowest v), counts in
  * hist[iy * W + ix].  The v range is engine_config.hist_vmin / hist_vmax
@@ -155,6 +176,11 @@
 #define ENGINE_HIST_VMIN (-2.5)
 #define ENGINE_HIST_VMAX 2.5
 #define ENGINE_BIN_OUTSIDE UINT32_MAX /* engine_step's bin of an impact outside the v range */
+#define ENGINE_BIN_TRANSIENT (UINT32_MAX - 1) /* engine_step's bin of a transient impact */
+
+/* transient */
+#define ENGINE_TRANSIENT 1000        /* impacts left out of the statistics per epoch */
+#define ENGINE_TRANSIENT_MAX 1000000000 /* largest accepted transient */
 
 /* ---------------------------------------------------------------- config */
 
@@ -181,6 +207,8 @@ struct engine_config {
     int basin_threads;           /* workers filling the grid (default 1) */
     /* density histogram */
     double hist_vmin, hist_vmax; /* ENGINE_HIST_VMIN, ENGINE_HIST_VMAX */
+    /* statistics */
+    int64_t transient;           /* ENGINE_TRANSIENT impacts per epoch; -1: none */
 };
 
 /* Every field at its default: the paper's parameters, sigma 0, seed 1, the
@@ -231,12 +259,13 @@ struct engine_impact {
     int16_t label;       /* attractor index, ENGINE_LABEL_NONE or _UNKNOWN */
     int16_t basin;       /* attractor index, ENGINE_BASIN_UNCERTAIN or _UNKNOWN */
     int8_t residence;    /* tracker's classification: attractor, HOP_NONE, _LABEL_UNKNOWN */
+    int8_t transient;    /* 1: among the first `transient` impacts of its epoch */
     double tau_mod, v;   /* pre-impact state */
     double alpha_eff;    /* alpha of the flight that ended here */
     double sigma;        /* sigma of that flight (the ramp's, if any) */
     double launch_phase, launch_s, launch_v; /* where that flight started */
     double delta;        /* its duration */
-    double lyap[2];      /* running Lyapunov estimates after this impact */
+    double lyap[2];      /* running Lyapunov estimates after this impact (NaN: transient) */
 };
 
 /* The engine's state as of one publication: a view copies it whole. */
@@ -251,8 +280,10 @@ struct engine_status {
     uint64_t total;              /* impacts since the engine started */
     uint64_t stick_count;
     int map_status;              /* enum map_status of the orbit */
-    double lyap[2];              /* running estimates (this epoch) */
-    double identity;             /* 2 ln r - beta <Delta> of this epoch */
+    double lyap[2];              /* running estimates (this epoch, after its transient) */
+    double identity;             /* 2 ln r - beta <Delta> of the same impacts */
+    uint64_t transient;          /* impacts of each epoch left out (0: none) */
+    int transient_over;          /* n >= transient: the statistics are running */
     /* running */
     int paused;
     double speed;
@@ -314,6 +345,13 @@ void engine_destroy(struct engine *e);
  * count above 2^40, any non-finite number, an unknown kind. */
 int engine_send(struct engine *e, const struct engine_cmd *cmd);
 
+/* Queues n commands as one change (see COMMANDS): 0; -1, nothing queued,
+ * when the queue has no room for all of them; -2, nothing queued, when
+ * engine_send would refuse one of them.  A step in the batch ends the
+ * change: the commands after it wait for its impacts, as always, and
+ * make a new one.  n <= 0: nothing queued, 0. */
+int engine_send_batch(struct engine *e, const struct engine_cmd *cmds, int n);
+
 /* Queues a change of the histogram's v range to [vmin, vmax), in order with
  * the commands; it empties the histogram.  Returns as engine_send (-2
  * unless vmin < vmax, both finite). */
@@ -351,6 +389,9 @@ struct engine_traj {
     int alive;                   /* the orbit still runs (MAP_OK / MAP_STUCK) */
     uint32_t epoch;
     uint64_t epoch_start;        /* o.n at the epoch's start */
+    uint64_t transient;          /* impacts of each epoch left out of the statistics */
+    int in_change;               /* a change is being applied (engine_traj_change) */
+    int change_epoch;            /* and it has begun its epoch */
     /* labels: attrs (borrowed) is NULL until the attractors are known */
     const struct attr_set *attrs;
     double label_tol;            /* configured */
@@ -379,8 +420,8 @@ int engine_traj_init(struct engine_traj *t, const struct engine_config *cfg);
  * tracker, forgets the basin grid. */
 void engine_traj_set_attrs(struct engine_traj *t, const struct attr_set *set);
 
-/* Runs one impact: fills *x and *bin (histogram cell, or ENGINE_BIN_OUTSIDE)
- * and returns 1; returns 0 (nothing filled, t->alive = 0) once the orbit
+/* Runs one impact: fills *x and *bin (histogram cell, ENGINE_BIN_OUTSIDE or
+ * ENGINE_BIN_TRANSIENT) and returns 1; returns 0 (nothing filled, t->alive = 0) once the orbit
  * has ended. */
 int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin);
 

@@ -24,6 +24,7 @@ void engine_default_config(struct engine_config *cfg)
     cfg->hop_confirm = HOP_DEFAULT_CONFIRM;
     cfg->hist_vmin = ENGINE_HIST_VMIN;
     cfg->hist_vmax = ENGINE_HIST_VMAX;
+    cfg->transient = ENGINE_TRANSIENT;
 }
 
 static int ic_ok(double s0, double v0, double tau0)
@@ -68,6 +69,8 @@ int engine_config_check(struct engine_config *c, const char **why_out)
         c->basin_grid = ENGINE_BASIN_GRID;
     if (c->basin_threads == 0)
         c->basin_threads = 1;
+    if (c->transient == 0)
+        c->transient = ENGINE_TRANSIENT;
     if (model_params_check(&c->p, &why) != 0)
         ;
     else if (!(c->sigma >= 0 && c->sigma < 1))
@@ -90,6 +93,8 @@ int engine_config_check(struct engine_config *c, const char **why_out)
         why = "basin_grid must be in 2 .. 4096 (or -1: no grid)";
     else if (c->basin_threads < 0 || c->basin_threads > 1024)
         why = "basin_threads must be in 0 .. 1024";
+    else if (c->transient != -1 && (c->transient < 1 || c->transient > ENGINE_TRANSIENT_MAX))
+        why = "transient must be in 1 .. 1e9 (or -1: none)";
     if (why && why_out)
         *why_out = why;
     return why ? -1 : 0;

@@ -128,8 +128,12 @@ void engine_pub_attrs(struct engine_pub *p, const struct attr_set *set);
 
 /* ------------------------------------------------------------- step.c */
 
-/* A new epoch (see EPOCHS; ends any ramp). */
+/* A new epoch (see EPOCHS; ends any ramp); inside a change that began
+ * one already, that epoch restarted instead (no impact ran since). */
 void engine_traj_epoch(struct engine_traj *t);
+/* begin = 1: the commands applied from now on are one change (at most one
+ * epoch); begin = 0: the change is over. */
+void engine_traj_change(struct engine_traj *t, int begin);
 /* Restarts the orbit from t's seed and initial condition, in a new epoch. */
 void engine_traj_restart(struct engine_traj *t);
 /* The basin grid of the current attractors (borrowed), or NULL. */
@@ -153,6 +157,7 @@ struct qcmd {
     int kind;
     double x[3];
     uint64_t u;
+    int join;       /* 1: part of the same change as the command before it */
 };
 #define CMD_HIST_RANGE 1000 /* x[0] = vmin, x[1] = vmax */
 

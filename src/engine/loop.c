@@ -244,7 +244,12 @@ static void update_ips(struct engine *e, double t)
 }
 
 /* Applies the queued commands up to and including the first step, and
- * takes the workers' results.  Called and returns with qlock held. */
+ * takes the workers' results.  Each command is a change of its own, but
+ * for those queued by one engine_send_batch (join set), which make one
+ * change with at most one epoch; a batch is queued whole, so one drain
+ * takes all of it up to a step in it, and what follows the step (taken
+ * once its impacts ran) begins a change anew.  Called and returns with qlock
+ * held. */
 static void run_commands(struct engine *e, struct qcmd *local)
 {
     int n = 0, quit = 0;
@@ -261,11 +266,14 @@ static void run_commands(struct engine *e, struct qcmd *local)
     if (e->nstage)
         engine_publish(e); /* the old epoch's impacts first */
     for (int i = 0; i < n && !quit; i++) {
+        if (i == 0 || !local[i].join)
+            engine_traj_change(&e->t, 1); /* a change begins (after a step: anew) */
         if (local[i].kind == ENGINE_QUIT)
             quit = 1;
         else
             apply(e, &local[i]);
     }
+    engine_traj_change(&e->t, 0);
     if (results)
         engine_collect(e);
     engine_publish(e);
@@ -440,27 +448,50 @@ void engine_destroy(struct engine *e)
 
 /* ------------------------------------------------------------ the queue */
 
-static int enqueue(struct engine *e, const struct qcmd *c)
+/* Queues n commands under one lock: all of them, or none (-1). */
+static int enqueue(struct engine *e, const struct qcmd *c, int n)
 {
     pthread_mutex_lock(&e->qlock);
-    if (e->qcount == ENGINE_QUEUE_CAP) {
+    if (e->qcount > ENGINE_QUEUE_CAP - n) {
         pthread_mutex_unlock(&e->qlock);
         return -1;
     }
-    e->q[(e->qhead + e->qcount) % ENGINE_QUEUE_CAP] = *c;
-    e->qcount++;
+    for (int i = 0; i < n; i++)
+        e->q[(e->qhead + e->qcount + i) % ENGINE_QUEUE_CAP] = c[i];
+    e->qcount += n;
     pthread_cond_signal(&e->qcond);
     pthread_mutex_unlock(&e->qlock);
     return 0;
+}
+
+static struct qcmd qcmd_of(const struct engine_cmd *cmd, int join)
+{
+    struct qcmd c = {.kind = (int)cmd->kind, .x = {cmd->x[0], cmd->x[1], cmd->x[2]},
+                     .u = cmd->u, .join = join};
+    return c;
 }
 
 int engine_send(struct engine *e, const struct engine_cmd *cmd)
 {
     if (!engine_cmd_ok(cmd))
         return -2;
-    struct qcmd c = {.kind = (int)cmd->kind, .x = {cmd->x[0], cmd->x[1], cmd->x[2]},
-                     .u = cmd->u};
-    return enqueue(e, &c);
+    struct qcmd c = qcmd_of(cmd, 0);
+    return enqueue(e, &c, 1);
+}
+
+int engine_send_batch(struct engine *e, const struct engine_cmd *cmds, int n)
+{
+    if (n <= 0)
+        return 0;
+    if (n > ENGINE_QUEUE_CAP)
+        return -1;
+    struct qcmd c[ENGINE_QUEUE_CAP];
+    for (int i = 0; i < n; i++) {
+        if (!engine_cmd_ok(&cmds[i]))
+            return -2;
+        c[i] = qcmd_of(&cmds[i], i > 0);
+    }
+    return enqueue(e, c, n);
 }
 
 int engine_set_hist_range(struct engine *e, double vmin, double vmax)
@@ -468,7 +499,7 @@ int engine_set_hist_range(struct engine *e, double vmin, double vmax)
     if (!engine_range_ok(vmin, vmax))
         return -2;
     struct qcmd c = {.kind = CMD_HIST_RANGE, .x = {vmin, vmax, 0}};
-    return enqueue(e, &c);
+    return enqueue(e, &c, 1);
 }
 
 void engine_barrier(struct engine *e)

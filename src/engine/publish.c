@@ -75,11 +75,13 @@ static void hist_count(uint32_t *hist, const uint32_t *bins, int k, uint64_t *to
                        uint64_t *outside, uint32_t *max)
 {
     uint32_t hmax = *max;
-    uint64_t out = 0;
+    uint64_t out = 0, skipped = 0;
     for (int i = 0; i < k; i++) {
         uint32_t b = bins[i];
         if (b == ENGINE_BIN_OUTSIDE) {
             out++;
+        } else if (b == ENGINE_BIN_TRANSIENT) {
+            skipped++; /* counted nowhere (engine.h TRANSIENT) */
         } else {
             uint32_t c = ++hist[b];
             if (c > hmax)
@@ -87,7 +89,7 @@ static void hist_count(uint32_t *hist, const uint32_t *bins, int k, uint64_t *to
         }
     }
     *outside += out;
-    *total += (uint64_t)k - out;
+    *total += (uint64_t)k - out - skipped;
     *max = hmax;
 }
 
@@ -106,7 +108,7 @@ void engine_pub_publish(struct engine_pub *p, const struct engine_status *s,
     }
     p->seq += (uint64_t)k;
     p->count = p->count + k > p->cap ? p->cap : p->count + k;
-    /* histogram: every staged impact counts */
+    /* histogram: every staged impact after its epoch's transient counts */
     if (k) {
         hist_count(p->hist, bins, k, &p->hist_total, &p->hist_outside, &p->hist_max);
         p->hist_gen++;

@@ -21,6 +21,7 @@ int engine_traj_init(struct engine_traj *t, const struct engine_config *c)
     t->last_label = ENGINE_LABEL_UNKNOWN;
     t->hop_on = !c->hop_off;
     t->hop_confirm = c->hop_confirm;
+    t->transient = c->transient > 0 ? (uint64_t)c->transient : 0;
     engine_traj_hist_range(t, c->hist_vmin, c->hist_vmax);
     return 0;
 }
@@ -32,10 +33,20 @@ static void hop_start(struct engine_traj *t)
     hop_init(&t->hop, &rule, t->attrs->n > 0 ? t->attrs->n : 1);
 }
 
+void engine_traj_change(struct engine_traj *t, int begin)
+{
+    t->in_change = begin;
+    t->change_epoch = 0;
+}
+
+/* Within a change that has begun its epoch already, no impact ran since:
+ * the same epoch starts again from here (counts, frame, tracker). */
 void engine_traj_epoch(struct engine_traj *t)
 {
     t->ramp_on = 0; /* a ramp's own start re-arms it */
-    t->epoch++;
+    if (!(t->in_change && t->change_epoch))
+        t->epoch++;
+    t->change_epoch = t->in_change;
     t->epoch_start = t->o.n;
     lyap_init(&t->o.lyap);
     if (t->attrs)
@@ -127,6 +138,13 @@ int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin)
             basin = hop_grid_lookup(t->grid, &ms);
     }
     x->n = o->n - t->epoch_start;
+    /* the transient: no statistics; the Lyapunov frame starts afresh
+     * after its last impact, so the estimates are those of the orbit
+     * from there (as `rattle lyap --transient`) */
+    int transient = x->n <= t->transient;
+    if (x->n == t->transient)
+        lyap_init(&o->lyap);
+    x->transient = (int8_t)transient;
     x->epoch = t->epoch;
     x->wall = (int8_t)im.wall;
     x->stuck = (int8_t)im.stuck;
@@ -141,7 +159,7 @@ int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin)
     x->launch_s = o->info.launch_s;
     x->launch_v = o->info.launch_v;
     x->delta = im.delta;
-    if (o->lyap.steps) {
+    if (o->lyap.steps && !transient) {
         double inv = 1.0 / (double)o->lyap.steps;
         x->lyap[0] = o->lyap.sum[0] * inv;
         x->lyap[1] = o->lyap.sum[1] * inv;
@@ -149,8 +167,8 @@ int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin)
         x->lyap[0] = x->lyap[1] = (double)NAN;
     }
     double fy = (im.v - t->hist_vmin) * t->hist_scale;
-    *bin = ENGINE_BIN_OUTSIDE;
-    if (fy >= 0 && fy < ENGINE_HIST_H) {
+    *bin = transient ? ENGINE_BIN_TRANSIENT : ENGINE_BIN_OUTSIDE;
+    if (!transient && fy >= 0 && fy < ENGINE_HIST_H) {
         int ix = (int)(im.tau_mod * (ENGINE_HIST_W / MODEL_TWO_PI));
         if (ix >= ENGINE_HIST_W)
             ix = ENGINE_HIST_W - 1;
@@ -172,10 +190,17 @@ void engine_status_base(const struct engine_traj *t, struct engine_status *s)
     s->n = o->n - t->epoch_start;
     s->stick_count = o->stick_count;
     s->map_status = (int)o->status;
-    lyap_exponents(&o->lyap, s->lyap);
+    s->transient = t->transient;
+    s->transient_over = s->n >= t->transient;
     /* the area identity lambda1 + lambda2 = 2 ln r - beta <Delta> + the
-     * sticking term (lyap.h) */
-    s->identity = lyap_identity(&o->lyap, o->p.r, o->p.beta);
+     * sticking term (lyap.h); both of the impacts after the transient
+     * (the frame restarts at its last impact) */
+    if (s->transient_over) {
+        lyap_exponents(&o->lyap, s->lyap);
+        s->identity = lyap_identity(&o->lyap, o->p.r, o->p.beta);
+    } else {
+        s->lyap[0] = s->lyap[1] = s->identity = (double)NAN;
+    }
     s->label_tol = t->tol;
     s->current_label = t->last_label;
     s->hop_ready = t->attrs != 0;

@@ -402,15 +402,14 @@ static void install_signals(void)
     signal(SIGPIPE, SIG_IGN);
 }
 
+/* One key's commands are one change: one batch, at most one epoch. */
 static void send_all(struct engine *e, struct ui_state *st)
 {
-    for (int i = 0; i < st->ncmds; i++) {
-        int r = engine_send(e, &st->cmds[i]);
-        if (r == -1)
-            ui_state_message(st, 1, "engine busy: a command was dropped; try again");
-        else if (r == -2)
-            ui_state_message(st, 1, "the engine refused a value");
-    }
+    int r = engine_send_batch(e, st->cmds, st->ncmds);
+    if (r == -1)
+        ui_state_message(st, 1, "engine busy: a command was dropped; try again");
+    else if (r == -2)
+        ui_state_message(st, 1, "the engine refused a value");
     st->ncmds = 0;
 }
 

@@ -3,6 +3,7 @@
  * No timing assertions: waits are for conditions, with generous timeouts,
  * and "nothing changes" is only checked after a barrier has made it
  * deterministic (a paused engine). */
+#include <math.h>
 #include <poll.h>
 #include <pthread.h>
 #include <stdatomic.h>
@@ -561,7 +562,10 @@ TEST(engine_histogram_lyapunov_and_identity)
         mx = v.hist[i] > mx ? v.hist[i] : mx;
     }
     CHECK_INT(sum, v.hist_total);
-    CHECK_INT(v.hist_total + v.hist_outside, v.status.n);
+    /* every impact after the epoch's transient, none of it */
+    CHECK_INT(v.status.transient, ENGINE_TRANSIENT);
+    CHECK(v.status.transient_over);
+    CHECK_INT(v.hist_total + v.hist_outside, v.status.n - ENGINE_TRANSIENT);
     CHECK_INT(mx, v.hist_max);
     CHECK_INT(v.hist_outside, 0);
     CHECK(v.hist_vmin == ENGINE_HIST_VMIN && v.hist_vmax == ENGINE_HIST_VMAX);
@@ -580,15 +584,22 @@ TEST(engine_histogram_lyapunov_and_identity)
     et_apply(e, &v);
     CHECK_INT(v.count, 0);
     CHECK_INT(v.hist_total + v.hist_outside, 0);
-    /* a new epoch empties the histogram and restarts the estimates */
+    /* a new epoch empties the histogram and restarts the estimates, which
+     * wait for the end of its transient */
     et_send(e, ENGINE_SET_ALPHA, 1.95, 0, 0, 0);
     et_apply(e, &v);
     CHECK(isnan(v.status.lyap[0])); /* no Jacobian step counted yet */
     CHECK_INT(v.status.n, 0);
-    et_send0(e, ENGINE_STEP);
-    et_apply(e, &v);
+    CHECK(!v.status.transient_over);
+    et_steps(e, &v, ENGINE_TRANSIENT);
+    CHECK_INT(v.hist_total + v.hist_outside, 0);
+    CHECK(isnan(v.status.lyap[0]) && isnan(v.status.identity));
+    CHECK(v.status.transient_over); /* n = transient: the next impact counts */
+    CHECK(et_at(&v, v.count - 1)->transient && isnan(et_at(&v, v.count - 1)->lyap[0]));
+    et_steps(e, &v, 1);
     CHECK_INT(v.hist_total + v.hist_outside, 1);
-    CHECK(isfinite(v.status.lyap[0]));
+    CHECK(isfinite(v.status.lyap[0]) && isfinite(v.status.identity));
+    CHECK(!et_at(&v, v.count - 1)->transient);
     engine_view_free(&v);
     engine_destroy(e);
 }
@@ -804,6 +815,193 @@ TEST(engine_and_replay_fill_views_alike)
     CHECK(!memcmp(a->hop_hist, b->hop_hist, sizeof a->hop_hist));
     CHECK(a->hop.hops > 0); /* the comparison covers hops */
     engine_view_free(&r);
+    engine_view_free(&v);
+    engine_destroy(e);
+}
+
+/* Gives the engine T + N impacts of one epoch (ENGINE_STEP: exact counts). */
+static void steps_from_start(struct engine_config *c, struct engine_view *v, uint64_t n)
+{
+    struct engine *e = et_start(c);
+    if (!e)
+        return;
+    et_steps(e, v, n);
+    engine_destroy(e);
+}
+
+TEST(engine_transient_left_out_of_lyapunov_and_histogram)
+{
+    /* At alpha 1.985, sigma 0, the default initial condition wanders over
+     * the section for a few hundred impacts and settles on A, a period-1
+     * orbit of 5 impacts whose Floquet multipliers are a complex pair
+     * (`rattle attractors`): then lambda1 = lambda2 = half their sum, and
+     * the sum is 2 ln r - beta <Delta> with <Delta> = 2 pi / 5 (five
+     * impacts per forcing period), so the closed form
+     *     lambda1 = lambda2 = (2 ln r - 2 pi beta / 5) / 2 = -0.11413.
+     * Over N = 20000 impacts after the transient the QR estimates of a
+     * rotating pair differ from it by O(1/N) (the bounded oscillation of
+     * ln |M^N q|); 2e-3 is generous.  With the transient counted (the
+     * previous behaviour) they are -0.1018 / -0.1269. */
+    enum { T = ENGINE_TRANSIENT, N = 20000 };
+    struct engine_config c;
+    et_base_config(&c);
+    c.paused = 1;
+    c.ring_capacity = 32768;
+    REQUIRE(c.p.alpha == 1.985 && c.sigma == 0);
+    double closed = (2 * log(c.p.r) - MODEL_TWO_PI * c.p.beta / 5) / 2;
+    CHECK_NEAR(closed, -0.11413, 1e-5);
+    struct engine_view v;
+    engine_view_init(&v, 32768);
+    steps_from_start(&c, &v, T + N);
+    REQUIRE(v.count == T + N);
+    CHECK_INT(v.status.n, T + N);
+    CHECK_INT(v.status.transient, T);
+    CHECK(v.status.transient_over);
+    CHECK_NEAR(v.status.lyap[0], closed, 2e-3);
+    CHECK_NEAR(v.status.lyap[1], closed, 2e-3);
+    CHECK_NEAR(v.status.identity, 2 * closed, 1e-4);
+    /* the histogram: exactly the bins of the impacts after the transient,
+     * recomputed from the ring by the rule in engine.h */
+    uint32_t *want = calloc(ENGINE_HIST_W * ENGINE_HIST_H, sizeof *want);
+    REQUIRE(want);
+    uint64_t inside = 0, outside = 0;
+    int marked_ok = 1;
+    for (int i = 0; i < v.count; i++) {
+        const struct engine_impact *x = et_at(&v, i);
+        marked_ok &= x->transient == (x->n <= T);
+        marked_ok &= (x->n <= T) == !isfinite(x->lyap[0]);
+        if (x->n <= T)
+            continue;
+        double fy = (x->v - ENGINE_HIST_VMIN) / (ENGINE_HIST_VMAX - ENGINE_HIST_VMIN) * ENGINE_HIST_H;
+        if (!(fy >= 0 && fy < ENGINE_HIST_H)) {
+            outside++;
+            continue;
+        }
+        int ix = (int)(x->tau_mod / MODEL_TWO_PI * ENGINE_HIST_W);
+        want[(int)fy * ENGINE_HIST_W + (ix < ENGINE_HIST_W ? ix : ENGINE_HIST_W - 1)]++;
+        inside++;
+    }
+    CHECK(marked_ok);
+    CHECK_INT(v.hist_total, inside);
+    CHECK_INT(v.hist_outside, outside);
+    CHECK_INT(inside + outside, N);
+    CHECK(!memcmp(want, v.hist, sizeof *want * ENGINE_HIST_W * ENGINE_HIST_H));
+    /* settled on A: at most 5 occupied cells (one per impact point) */
+    int cells = 0;
+    for (int i = 0; i < ENGINE_HIST_W * ENGINE_HIST_H; i++)
+        cells += v.hist[i] != 0;
+    CHECK(cells >= 5 && cells <= 10);
+    free(want);
+    /* without a transient the estimates miss the closed form (the test
+     * fails on an engine that does not leave it out) */
+    c.transient = -1;
+    steps_from_start(&c, &v, N);
+    CHECK_INT(v.status.transient, 0);
+    CHECK(fabs(v.status.lyap[0] - closed) > 5e-3 && fabs(v.status.lyap[1] - closed) > 5e-3);
+    int cells0 = 0;
+    for (int i = 0; i < ENGINE_HIST_W * ENGINE_HIST_H; i++)
+        cells0 += v.hist[i] != 0;
+    CHECK(cells0 > 100); /* the transient's cloud */
+    engine_view_free(&v);
+}
+
+TEST(engine_transient_config_checked)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    CHECK_INT(c.transient, ENGINE_TRANSIENT);
+    const char *why = 0;
+    c.transient = 0; /* the default */
+    CHECK_INT(engine_config_check(&c, &why), 0);
+    CHECK_INT(c.transient, ENGINE_TRANSIENT);
+    c.transient = -2;
+    CHECK_INT(engine_config_check(&c, &why), -1);
+    c.transient = (int64_t)ENGINE_TRANSIENT_MAX + 1;
+    CHECK_INT(engine_config_check(&c, &why), -1);
+    c.transient = -1;
+    CHECK_INT(engine_config_check(&c, &why), 0);
+}
+
+TEST(engine_batch_is_one_change)
+{
+    struct engine_config c;
+    et_base_config(&c);
+    c.paused = 1;
+    c.transient = -1;
+    struct engine *e = et_start(&c);
+    REQUIRE(e);
+    struct engine_view v;
+    engine_view_init(&v, 256);
+    et_steps(e, &v, 5);
+    /* a preset: sigma, the initial condition and a reset, one epoch */
+    struct engine_cmd preset[] = {{.kind = ENGINE_SET_SIGMA, .x = {0.01}},
+                                  {.kind = ENGINE_SET_IC, .x = {-0.5, -0.3, 0.5}},
+                                  {.kind = ENGINE_RESET},
+                                  {.kind = ENGINE_CLEAR}};
+    CHECK_INT(engine_send_batch(e, preset, 4), 0);
+    et_steps(e, &v, 7);
+    CHECK_INT(v.status.epoch, 1);
+    CHECK_INT(v.status.n, 7);
+    CHECK(v.status.sigma == 0.01 && v.status.v0 == -0.3);
+    /* and the trajectory is that orbit from that start, numbered from 1 */
+    struct orbit ref;
+    struct orbit_impact im;
+    orbit_init(&ref, &c.p, 0.01, c.seed, 0, -0.5, -0.3, 0.5, 0);
+    REQUIRE(v.count == 7);
+    for (int i = 0; i < 7; i++) {
+        orbit_advance(&ref, &im);
+        CHECK(et_at(&v, i)->tau_mod == im.tau_mod && et_at(&v, i)->v == im.v);
+        CHECK_INT(et_at(&v, i)->epoch, 1);
+        CHECK_INT(et_at(&v, i)->n, i + 1);
+    }
+    /* a batch that changes nothing begins no epoch */
+    struct engine_cmd same[] = {{.kind = ENGINE_SET_ALPHA, .x = {c.p.alpha}},
+                                {.kind = ENGINE_SET_SIGMA, .x = {0.01}}};
+    CHECK_INT(engine_send_batch(e, same, 2), 0);
+    et_apply(e, &v);
+    CHECK_INT(v.status.epoch, 1);
+    CHECK_INT(v.status.n, 7);
+    /* a refused value: nothing of the batch is applied */
+    struct engine_cmd bad[] = {{.kind = ENGINE_SET_ALPHA, .x = {1.9}},
+                               {.kind = ENGINE_SET_R, .x = {2.0}}};
+    CHECK_INT(engine_send_batch(e, bad, 2), -2);
+    et_apply(e, &v);
+    CHECK(v.status.p.alpha == c.p.alpha);
+    CHECK_INT(v.status.epoch, 1);
+    /* a step in a batch ends its change: what follows is a new one */
+    struct engine_cmd split[] = {{.kind = ENGINE_SET_ALPHA, .x = {1.95}},
+                                 {.kind = ENGINE_SET_BETA, .x = {0.11}},
+                                 {.kind = ENGINE_STEP, .u = 3},
+                                 {.kind = ENGINE_SET_GAMMA, .x = {0.09}},
+                                 {.kind = ENGINE_SET_R, .x = {0.9}}};
+    CHECK_INT(engine_send_batch(e, split, 5), 0);
+    et_apply(e, &v);
+    CHECK_INT(v.status.epoch, 3);
+    CHECK_INT(v.status.n, 0);
+    CHECK_INT(et_at(&v, v.count - 1)->epoch, 2);
+    CHECK_INT(et_at(&v, v.count - 1)->n, 3);
+    /* separate sends are separate changes, even when one drain takes them
+     * all (the engine held while they queue): the epochs follow the calls,
+     * not the timing */
+    engine_test_hold(e, 1);
+    CHECK_INT(et_send(e, ENGINE_SET_SIGMA, 0.02, 0, 0, 0), 0);
+    CHECK_INT(et_send(e, ENGINE_SET_SIGMA, 0.03, 0, 0, 0), 0);
+    CHECK_INT(et_send0(e, ENGINE_RESET), 0);
+    engine_test_hold(e, 0);
+    et_apply(e, &v);
+    CHECK_INT(v.status.epoch, 6);
+    /* the same three as one batch while held: one epoch */
+    engine_test_hold(e, 1);
+    struct engine_cmd three[] = {{.kind = ENGINE_SET_SIGMA, .x = {0.04}},
+                                 {.kind = ENGINE_SET_SIGMA, .x = {0.05}},
+                                 {.kind = ENGINE_RESET}};
+    CHECK_INT(engine_send_batch(e, three, 3), 0);
+    engine_test_hold(e, 0);
+    et_apply(e, &v);
+    CHECK_INT(v.status.epoch, 7);
+    CHECK(v.status.sigma == 0.05);
+    /* all or nothing when the queue is short of room */
+    CHECK_INT(engine_send_batch(e, three, ENGINE_QUEUE_CAP + 1), -1);
     engine_view_free(&v);
     engine_destroy(e);
 }
