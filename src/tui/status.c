@@ -2,6 +2,8 @@
  *
  * Fields, in display order, each with a priority (lower = dropped last):
  *   α β γ r σ seed | v0 τ0 (the initial condition) | n=<impacts this epoch>
+ *   transient=<k>/<T> (while the epoch is in its transient: the λ are
+ *   "-" until it is over, engine.h TRANSIENT) |
  *   total=<impacts since the start> impacts/s | label hops λ1 λ2 | stick |
  *   epoch | state
  * They are packed left to right into rows of the terminal width, at most
@@ -142,6 +144,9 @@ int ui_status_format(const struct engine_view *ev, const struct ui_state *st, in
     num(t0, sizeof t0, ev->status.tau0);
     add(f, &n, 2, ascii ? "v0=%s tau0=%s" : "v0=%s τ0=%s", v0, t0);
     add(f, &n, 0, "n=%llu", (unsigned long long)ev->status.n);
+    if (ev->status.transient > 0 && !ev->status.transient_over)
+        add(f, &n, 1, "transient=%llu/%llu", (unsigned long long)ev->status.n,
+            (unsigned long long)ev->status.transient);
     add(f, &n, 3, "total=%llu", (unsigned long long)ev->status.total);
     add(f, &n, 3, "%s/s", ips);
     add(f, &n, 1, "label=%s", ui_label_name(ev, ev->count > 0 ? ev->status.current_label

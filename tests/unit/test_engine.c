@@ -895,6 +895,8 @@ TEST(engine_transient_left_out_of_lyapunov_and_histogram)
     /* without a transient the estimates miss the closed form (the test
      * fails on an engine that does not leave it out) */
     c.transient = -1;
+    engine_view_free(&v); /* a view follows one engine */
+    engine_view_init(&v, 32768);
     steps_from_start(&c, &v, N);
     CHECK_INT(v.status.transient, 0);
     CHECK(fabs(v.status.lyap[0] - closed) > 5e-3 && fabs(v.status.lyap[1] - closed) > 5e-3);

@@ -375,3 +375,43 @@ TEST(tui_engine_same_value_starts_no_epoch)
     engine_view_free(&v);
     engine_destroy(e);
 }
+
+/* One preset is one change: F6 (sigma, initial condition, clear, speed,
+ * resume, sent as the explorer sends a key's commands: one batch) moves
+ * the engine's epoch by exactly one, whatever it changes; a key that
+ * changes nothing moves it by none.  Checked against the epoch count the
+ * engine publishes. */
+TEST(tui_engine_preset_is_one_epoch)
+{
+    struct engine_config c;
+    engine_default_config(&c);
+    c.paused = 1;
+    c.find_attractors = 0;
+    c.basin_grid = -1;
+    const char *err = 0;
+    struct engine *e = engine_create(&c, &err);
+    CHECK(e != NULL);
+    if (!e)
+        return;
+    static struct ui_state st;
+    ui_state_init(&st, &c, 0);
+    struct engine_view v;
+    engine_view_init(&v, 64);
+    uint32_t epoch = 0;
+    static const int keys[] = {UI_KEY_FN(6), UI_KEY_FN(6), UI_KEY_FN(7), UI_KEY_FN(8), 't'};
+    for (size_t k = 0; k < sizeof keys / sizeof keys[0]; k++) {
+        st.ncmds = 0;
+        ui_presets_key(&st, &v, keys[k]);
+        CHECK(st.ncmds >= 2); /* several commands ... */
+        CHECK_INT(engine_send_batch(e, st.cmds, st.ncmds), 0);
+        struct engine_cmd pause = {.kind = ENGINE_PAUSE};
+        engine_send(e, &pause);
+        engine_barrier(e);
+        engine_sync(e, &v);
+        CHECK_INT(v.status.epoch, epoch + 1); /* ... one epoch */
+        epoch = v.status.epoch;
+    }
+    CHECK(v.status.p.alpha == st.want.p.alpha && v.status.sigma == st.want.sigma);
+    engine_view_free(&v);
+    engine_destroy(e);
+}

@@ -4,8 +4,12 @@
  * drawn as a dashed reference line and the sum lambda1 + lambda2 as a thin
  * third curve, so the check is visible.  Data: the current epoch's impacts
  * in the ring (each carries the running estimates after it), thinned to
- * about two samples per braille column.  The y range ignores the first
- * LY_SKIP of the epoch's samples, where the estimates still swing. */
+ * about two samples per braille column.  The estimates start after the
+ * epoch's transient (engine.h TRANSIENT: a fresh QR frame after its
+ * status.transient impacts, whose estimates are NaN): the n axis starts
+ * there and the header says from which n; during the transient it says
+ * how far it is.  The y range ignores the first LY_SKIP of the samples,
+ * where the estimates still swing. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -75,8 +79,12 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     int first = ui_epoch_first(ev);
     int n = ev->count - first;
     double x0 = 0, x1 = 100;
+    const struct engine_status *st = &ev->status;
     if (n > 0) {
+        /* from the first estimate: the impact after the transient */
         x0 = (double)ui_ring_at(ev, first)->n;
+        if (x0 <= (double)st->transient)
+            x0 = (double)st->transient + 1;
         x1 = (double)ui_ring_at(ev, ev->count - 1)->n;
         if (x1 < x0 + 10)
             x1 = x0 + 10;
@@ -128,13 +136,22 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     };
     if (ax.map.area.h >= 8 && ax.map.area.w >= 30)
         canvas_legend(c, &ax.map.area, e, 4, ctx->theme->dim);
-    double sum = ev->status.lyap[0] + ev->status.lyap[1];
-    if (isfinite(sum) && isfinite(ev->status.identity))
-        snprintf(ctx->note, sizeof ctx->note, "%s %.2e, epoch %u",
-                 ui_txt(ctx, "λ1+λ2 − identity", "l1+l2 - identity"), sum - ev->status.identity,
-                 (unsigned)ev->status.epoch);
+    double sum = st->lyap[0] + st->lyap[1];
+    char from[64] = "";
+    if (st->transient > 0 && !st->transient_over)
+        snprintf(from, sizeof from, "transient %llu of %llu, %s from n=%llu, ",
+                 (unsigned long long)st->n, (unsigned long long)st->transient,
+                 ui_txt(ctx, "λ", "l"), (unsigned long long)st->transient + 1);
+    else if (st->transient > 0)
+        snprintf(from, sizeof from, "%s from n=%llu (transient %llu out), ", ui_txt(ctx, "λ", "l"),
+                 (unsigned long long)st->transient + 1, (unsigned long long)st->transient);
+    /* a narrow header keeps where the estimate starts over the identity */
+    if (isfinite(sum) && isfinite(st->identity) && (r.w >= 100 || !from[0]))
+        snprintf(ctx->note, sizeof ctx->note, "%s%s %.2e, epoch %u", from,
+                 ui_txt(ctx, "λ1+λ2 − identity", "l1+l2 - identity"), sum - st->identity,
+                 (unsigned)st->epoch);
     else
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u", (unsigned)ev->status.epoch);
+        snprintf(ctx->note, sizeof ctx->note, "%sepoch %u", from, (unsigned)st->epoch);
 }
 
 const struct ui_view_def ui_view_lyapunov = {

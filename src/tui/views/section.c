@@ -5,7 +5,13 @@
  * its impacts in the ring while they are all there, then the engine's
  * density histogram of the whole epoch (ENGINE_HIST_W x ENGINE_HIST_H
  * bins), which converges instead of flickering at full speed; the header
- * says which.  The v range follows the data (ui_range_track:
+ * says which.  The epoch's transient (engine.h TRANSIENT: its first
+ * status.transient impacts, on their way to an attractor) is not part of
+ * the section.  While the epoch is in it, its impacts are drawn dim and
+ * the header says "transient k of T" (without colour, where dim cannot
+ * tell them apart, they are left out); once it is over they are left out
+ * and the header says so ("+ transient T left out").  The histogram never
+ * holds them.  The v range follows the data after the transient (ui_range_track:
  * grows at once, shrinks only when the data use under a third of it).
  * Mouse: a click in the plot starts the trajectory there (v0, tau0 from
  * the click, s0 unchanged): ENGINE_SET_IC.
@@ -21,12 +27,14 @@
 struct sec_state {
     double vr[2];      /* tracked v range */
     uint32_t epoch;
-    double *xs, *ys;   /* scratch */
+    double *xs, *ys;   /* scratch: the points after the transient */
+    double *txs, *tys; /* and those of the transient */
     int scap;
     uint32_t *grid;    /* pixel counts from the histogram */
     size_t gcap;
     /* this frame */
     int n;             /* points of the epoch in xs, ys */
+    int nt;            /* transient points in txs, tys */
     int from_hist;     /* draw the binned histogram (grid) instead */
     struct canvas_axes ax;
 };
@@ -47,6 +55,8 @@ static void sec_destroy(void *p)
         return;
     free(s->xs);
     free(s->ys);
+    free(s->txs);
+    free(s->tys);
     free(s->grid);
     free(s);
 }
@@ -116,19 +126,33 @@ static void sec_update(struct view_ctx *ctx, struct canvas_rect r)
         s->scap = n;
         s->xs = xrealloc(s->xs, (size_t)n * sizeof *s->xs);
         s->ys = xrealloc(s->ys, (size_t)n * sizeof *s->ys);
+        s->txs = xrealloc(s->txs, (size_t)n * sizeof *s->txs);
+        s->tys = xrealloc(s->tys, (size_t)n * sizeof *s->tys);
     }
-    double lo = (double)INFINITY, hi = -(double)INFINITY;
+    /* the range from the points after the transient, from the transient's
+     * only while there are none */
+    double lo[2] = {(double)INFINITY, (double)INFINITY};
+    double hi[2] = {-(double)INFINITY, -(double)INFINITY};
+    int k = 0, kt = 0;
     for (int i = 0; i < n; i++) {
         const struct engine_impact *im = ui_ring_at(ev, first + i);
-        s->xs[i] = im->tau_mod;
-        s->ys[i] = im->v;
-        if (im->v < lo)
-            lo = im->v;
-        if (im->v > hi)
-            hi = im->v;
+        int tr = im->transient != 0;
+        if (tr) {
+            s->txs[kt] = im->tau_mod;
+            s->tys[kt++] = im->v;
+        } else {
+            s->xs[k] = im->tau_mod;
+            s->ys[k++] = im->v;
+        }
+        lo[tr] = fmin(lo[tr], im->v);
+        hi[tr] = fmax(hi[tr], im->v);
     }
-    if (n > 0)
-        ui_range_track(s->vr, lo, hi);
+    if (k > 0)
+        ui_range_track(s->vr, lo[0], hi[0]);
+    else if (kt > 0)
+        ui_range_track(s->vr, lo[1], hi[1]);
+    n = k;
+    s->nt = kt;
     double v0 = s->vr[0], v1 = s->vr[1];
     if (v0 > v1) {
         v0 = -2;
@@ -151,20 +175,41 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     ui_axes_draw(ctx, c, &s->ax);
     ctx->legend = UI_LEGEND_DENSITY; /* the header explains the shading */
     canvas_hline(c, m, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    /* the transient, dim, while it is all there is (without colour dim
+     * cannot tell it apart: left out) */
+    int show_tr = s->nt > 0 && n == 0 && ctx->depth != CANVAS_DEPTH_NONE;
+    if (show_tr) {
+        struct canvas_plot *p = canvas_plot_create(m, CANVAS_PLOT_DOTS);
+        for (int i = 0; i < s->nt; i++)
+            canvas_plot_point(p, s->txs[i], s->tys[i], ctx->theme->dim);
+        canvas_plot_render(p, c);
+        canvas_plot_free(p);
+    }
     if (s->from_hist && m->area.w > 0 && m->area.h > 0)
         ui_density_grid(ctx, c, m, s->grid, 2 * m->area.w, 4 * m->area.h);
     else if (!s->from_hist)
         ui_density_points(ctx, c, m, s->xs, s->ys, n);
+    /* what the picture holds, then the transient */
+    const struct engine_status *st = &ev->status;
+    uint64_t after = st->n > st->transient ? st->n - st->transient : 0;
+    char tr[48] = "";
+    if (st->transient > 0 && !st->transient_over)
+        snprintf(tr, sizeof tr, "transient %llu of %llu%s", (unsigned long long)st->n,
+                 (unsigned long long)st->transient, show_tr ? " (dim)" : " (not shown)");
+    else if (st->transient > 0)
+        snprintf(tr, sizeof tr, "+ transient %llu left out", (unsigned long long)st->transient);
     if (s->from_hist)
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %llu impacts (binned)", (unsigned)ev->status.epoch,
-                 (unsigned long long)(ev->hist_total + ev->hist_outside));
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %llu impacts (binned) %s",
+                 (unsigned)st->epoch, (unsigned long long)(ev->hist_total + ev->hist_outside), tr);
+    else if (n == 0 && s->nt == 0)
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u: no impacts yet", (unsigned)st->epoch);
     else if (n == 0)
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u: no impacts yet", (unsigned)ev->status.epoch);
-    else if ((uint64_t)n < ev->status.n)
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u, newest %d of %llu", (unsigned)ev->status.epoch, n,
-                 (unsigned long long)ev->status.n);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %s", (unsigned)st->epoch, tr);
+    else if ((uint64_t)n < after)
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, newest %d of %llu %s", (unsigned)st->epoch, n,
+                 (unsigned long long)after, tr);
     else
-        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %d impacts", (unsigned)ev->status.epoch, n);
+        snprintf(ctx->note, sizeof ctx->note, "epoch %u, %d impacts %s", (unsigned)st->epoch, n, tr);
 }
 
 static enum ui_result sec_mouse(struct view_ctx *ctx, const struct ui_mouse *m)
