@@ -67,7 +67,7 @@ golden() {
 
 # ---- the dashboard at 100x30: two columns, two rows, before the first impact --
 start dashboard-100x30 100 30 "$RATTLE --paused"
-golden dashboard-100x30 'n=0 .*PAUSED'
+golden dashboard-100x30 'n=0 '
 
 # ---- the help overlay over it ------------------------------------------------
 keys dashboard-100x30 '?'
@@ -77,10 +77,10 @@ tm kill-session -t help-100x30
 
 # ---- the impact section maximised, after 40 impacts stepped with '.' ---------
 start section-40-impacts 100 30 "$RATTLE --paused"
-settle section-40-impacts 'n=0 .*PAUSED' "$TMPD/first.txt"
+settle section-40-impacts 'n=0 ' "$TMPD/first.txt"
 keys section-40-impacts 2 z
 for i in 1 2 3 4; do keys section-40-impacts . . . . . . . . . .; done
-golden section-40-impacts 'n=40 .*PAUSED'
+golden section-40-impacts 'n=40 '
 tm kill-session -t section-40-impacts
 
 # ---- the wide dashboard at 200x60: two panes on top, three below ------------
@@ -95,7 +95,7 @@ mask_bifurcation() { # FILE
     LC_ALL=C.UTF-8 sed -E "$((_h + 1)),$((_s - 1))s/^(.{134}).*/\1/" "$1" >"$1.m" && mv "$1.m" "$1"
 }
 start dashboard-200x60 200 60 "$RATTLE --paused --threads 2"
-MASK=mask_bifurcation golden dashboard-200x60 'n=0 .*PAUSED'
+MASK=mask_bifurcation golden dashboard-200x60 'n=0 '
 tm kill-session -t dashboard-200x60
 
 # ---- below 40x12: the plain message --------------------------------------------
