@@ -139,11 +139,11 @@ static void ly_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     double sum = st->lyap[0] + st->lyap[1];
     char from[64] = "";
     if (st->transient > 0 && !st->transient_over)
-        snprintf(from, sizeof from, "transient %llu of %llu, %s from n=%llu, ",
+        snprintf(from, sizeof from, "transient %llu of %llu, %s from impact %llu, ",
                  (unsigned long long)st->n, (unsigned long long)st->transient,
                  ui_txt(ctx, "λ", "l"), (unsigned long long)st->transient + 1);
     else if (st->transient > 0)
-        snprintf(from, sizeof from, "%s from n=%llu (transient %llu out), ", ui_txt(ctx, "λ", "l"),
+        snprintf(from, sizeof from, "%s from impact %llu (transient %llu out), ", ui_txt(ctx, "λ", "l"),
                  (unsigned long long)st->transient + 1, (unsigned long long)st->transient);
     /* a narrow header keeps where the estimate starts over the identity */
     if (isfinite(sum) && isfinite(st->identity) && (r.w >= 100 || !from[0]))
