@@ -180,8 +180,11 @@ static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     char bp[48] = "";
     if (ev->status.basin_state == 1 && ev->status.basin_total > 0)
         snprintf(bp, sizeof bp, " %.0f%%", 100.0 * (double)ev->status.basin_done / (double)ev->status.basin_total);
-    snprintf(t, sizeof t, "%s(noisy) %+.4f   on now: %s   basin grid %s%s",
-             ui_txt(ctx, "λmax", "lmax"), st->lyapunov_max,
+    char lm[24] = "- (transient)"; /* no estimate during the epoch's transient */
+    if (isfinite(st->lyapunov_max))
+        snprintf(lm, sizeof lm, "%+.4f", st->lyapunov_max);
+    snprintf(t, sizeof t, "%s(noisy) %s   on now: %s   basin grid %s%s",
+             ui_txt(ctx, "λmax", "lmax"), lm,
              st->current >= 0 ? att_name(ev, st->current) : "transient", basin, bp);
     line(ctx, c, r, 4, t, fg);
     /* the strip */
