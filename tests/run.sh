@@ -110,7 +110,8 @@ if [ -z "${CLANG:-}" ] && [ $# -eq 0 ]; then
     total_skip=$((total_skip + 1))
 fi
 echo
-echo "$total_pass passed, $total_fail failed, $total_skip skipped  (suites: ${wall} s wall)"
+echo "suites: ${wall} s wall"
+echo "$total_pass passed, $total_fail failed, $total_skip skipped"
 [ "$total_fail" -eq 0 ] || exit 1
 if [ "$total_skip" -gt 0 ] && [ "${CI:-}" = true ]; then
     echo "CI=true: $total_skip checks were skipped; a CI machine must have every tool (.ci/run installs them)"
