@@ -65,6 +65,16 @@ static double target_distance(const struct saddle_target *tg, int ntg, const str
     return best;
 }
 
+/* The first impact of the noiseless orbit from the initial condition
+ * (s0, v0, tau0): map_first_impact with the phase reduced. */
+static enum map_status first_impact(const struct model_params *p, double s0, double v0,
+                                    double tau0, struct map_state *cur,
+                                    struct map_step_info *info)
+{
+    struct map_state ic = {.phase = model_reduce_phase(tau0, 0), .periods = 0, .s = s0, .v = v0};
+    return map_first_impact(p, p->alpha, &ic, cur, info);
+}
+
 int saddle_lifetime(const struct model_params *p, const struct saddle_target *tg, int ntg,
                     double s0, double v0, double tau0, const struct saddle_config *cfg,
                     struct saddle_scratch *scratch, struct saddle_run *out,
@@ -76,13 +86,9 @@ int saddle_lifetime(const struct model_params *p, const struct saddle_target *tg
         scratch->cap < cfg->max_impacts + 1 || model_params_check(p, 0) != 0 ||
         !(s0 >= -1 && s0 <= 0) || !isfinite(v0) || !isfinite(tau0))
         return -1;
-    struct map_state ic, cur, nx;
-    ic.s = s0;
-    ic.v = v0;
-    ic.phase = model_reduce_phase(tau0, 0);
-    ic.periods = 0;
+    struct map_state cur, nx;
     struct map_step_info info;
-    enum map_status st = map_first_impact(p, p->alpha, &ic, &cur, &info);
+    enum map_status st = first_impact(p, s0, v0, tau0, &cur, &info);
     if (st != MAP_OK && st != MAP_STUCK) {
         out->failed = 1;
         return 0;
@@ -324,13 +330,9 @@ int saddle_laminar_run(const struct model_params *p, const struct saddle_target 
         model_params_check(p, 0) != 0 || !(s0 >= -1 && s0 <= 0) || !isfinite(v0) ||
         !isfinite(tau0))
         return -1;
-    struct map_state ic, cur, nx;
-    ic.s = s0;
-    ic.v = v0;
-    ic.phase = model_reduce_phase(tau0, 0);
-    ic.periods = 0;
+    struct map_state cur, nx;
     struct map_step_info info;
-    enum map_status st = map_first_impact(p, p->alpha, &ic, &cur, &info);
+    enum map_status st = first_impact(p, s0, v0, tau0, &cur, &info);
     if (st != MAP_OK && st != MAP_STUCK) {
         out->failed = 1;
         return 0;
