@@ -377,6 +377,30 @@ static int saddle_main(const char *cmd, const struct sad_opts *o)
     return 0;
 }
 
+/* A power-law fit as JSON ({"alpha_c",..,"exponent_err"[,"chi2","dof"]}),
+ * or null when it failed. */
+static void json_power_fit(int ok, const struct saddle_power *f, int with_chi2)
+{
+    if (!ok) {
+        printf("null");
+        return;
+    }
+    printf("{\"alpha_c\":");
+    cli_json_double(stdout, f->ac);
+    printf(",\"alpha_c_err\":");
+    cli_json_double(stdout, f->ac_err);
+    printf(",\"exponent\":");
+    cli_json_double(stdout, f->g);
+    printf(",\"exponent_err\":");
+    cli_json_double(stdout, f->g_err);
+    if (with_chi2) {
+        printf(",\"chi2\":");
+        cli_json_double(stdout, f->chi2);
+        printf(",\"dof\":%d", f->n - 3);
+    }
+    printf("}");
+}
+
 static int crisis_main(const char *cmd, const struct sad_opts *o)
 {
     static struct attr_set set;
@@ -546,21 +570,7 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
             printf(",\"censored\":%d}", cens[e]);
         }
         printf("],\"fit\":");
-        if (fit_ok) {
-            printf("{\"alpha_c\":");
-            cli_json_double(stdout, pf.ac);
-            printf(",\"alpha_c_err\":");
-            cli_json_double(stdout, pf.ac_err);
-            printf(",\"exponent\":");
-            cli_json_double(stdout, pf.g);
-            printf(",\"exponent_err\":");
-            cli_json_double(stdout, pf.g_err);
-            printf(",\"chi2\":");
-            cli_json_double(stdout, pf.chi2);
-            printf(",\"dof\":%d}", pf.n - 3);
-        } else {
-            printf("null");
-        }
+        json_power_fit(fit_ok, &pf, 1);
         printf(",\"laminar\":[");
         for (int e = 0; e < ne && lam_ok; e++) {
             printf("%s{\"alpha\":", e ? "," : "");
@@ -572,35 +582,9 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
             printf(",\"phases\":%lld}", lph[e]);
         }
         printf("],\"laminar_fit\":");
-        if (lfit_ok) {
-            printf("{\"alpha_c\":");
-            cli_json_double(stdout, pl.ac);
-            printf(",\"alpha_c_err\":");
-            cli_json_double(stdout, pl.ac_err);
-            printf(",\"exponent\":");
-            cli_json_double(stdout, pl.g);
-            printf(",\"exponent_err\":");
-            cli_json_double(stdout, pl.g_err);
-            printf(",\"chi2\":");
-            cli_json_double(stdout, pl.chi2);
-            printf(",\"dof\":%d}", pl.n - 3);
-        } else {
-            printf("null");
-        }
+        json_power_fit(lfit_ok, &pl, 1);
         printf(",\"fit_inverse_kappa\":");
-        if (kfit_ok) {
-            printf("{\"alpha_c\":");
-            cli_json_double(stdout, pk.ac);
-            printf(",\"alpha_c_err\":");
-            cli_json_double(stdout, pk.ac_err);
-            printf(",\"exponent\":");
-            cli_json_double(stdout, pk.g);
-            printf(",\"exponent_err\":");
-            cli_json_double(stdout, pk.g_err);
-            printf("}");
-        } else {
-            printf("null");
-        }
+        json_power_fit(kfit_ok, &pk, 0);
         printf("}\n");
     } else {
         printf("# crisis: the birth of %s (continued from alpha %.10g), beta %.10g, gamma %.10g, "
