@@ -110,6 +110,7 @@ struct cont_orbit {
     double min_gap;              /* smallest wall distance of a flight's turning point ... */
     int min_gap_index;           /* ... in the flight that ends at this point (-1 if none) */
     int min_gap_wall;            /* ... the wall it approaches */
+    double min_gap_time;         /* ... and the time of that turning point after the flight's launch */
     double residual;             /* |F| */
 };
 
@@ -141,9 +142,15 @@ struct cont_event {
     enum cont_event_type type;
     int segment;
     double param;
-    double bracket;          /* width of the final parameter bracket */
-    struct cont_orbit orb;   /* the orbit at the event */
+    double bracket;          /* width of the final parameter bracket (grazing: error bound) */
+    struct cont_orbit orb;   /* the orbit at the event (grazing: the last one the map resolves) */
     char detail[112];        /* which impact / wall, for grazing and sticking */
+    /* grazing, located by the tangency system (cont_grazing_solve): its
+     * largest residual (0 for other events or when it was not solved),
+     * and the tangency's phase (tau mod 2 pi) and wall */
+    double residual;
+    double tangency_phase;
+    int tangency_wall;
 };
 
 struct cont_segment {
@@ -192,6 +199,33 @@ enum map_status cont_return_map(const struct model_params *p, enum cont_param k,
  * (no convergence in 40 iterations, sticking, change of walls). */
 int cont_orbit_solve(const struct model_params *p, const struct map_state *x, int q,
                      struct cont_orbit *out);
+
+/* A grazing solved as a smooth system (method in cont.c's header comment
+ * of cont_grazing_solve; summary in EVENTS above). */
+enum cont_graze_kind {
+    CONT_GRAZE_VELOCITY = 0, /* impact o->min_v_index arrives with velocity -> 0 */
+    CONT_GRAZE_TURNING = 1   /* the flight ending at o->min_gap_index turns on its wall */
+};
+
+struct cont_grazing {
+    enum cont_graze_kind kind;
+    double param;            /* the parameter of the tangency */
+    double error;            /* error bound on param (residual floor through the inverse Jacobian) */
+    double residual;         /* largest |residual| of the three equations at the solution */
+    double phase;            /* tau mod 2 pi of the tangency */
+    double flight_time;      /* time from the last impact before the tangency to it */
+    double accel;            /* s'' there (points away from the wall at a grazing) */
+    int wall;                /* the wall touched */
+    int iterations;
+};
+
+/* Locates the grazing of `kind` next to the orbit *o (an orbit on the
+ * smooth side of it, from cont_orbit_solve or a branch point), continuing
+ * parameter k.  Returns 0 and *out, or -1 (Newton did not converge, a map
+ * step failed or changed walls, the acceleration at the tangency pushes
+ * into the wall: sticking, not grazing). */
+int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct cont_grazing *out);
 
 /* Continues the orbit *start (from cont_orbit_solve) as configured and
  * fills *out (caller frees with cont_result_free).  Returns 0 (see the

@@ -226,9 +226,10 @@ static void multipliers(struct cont_orbit *o)
  * GAP_SAMPLE_DT and bisecting each sign change to full precision; a pair
  * of turning points closer than the sampling step is not seen (the
  * s-excursion between them is then below ~|s'''| dt^3, 1e-5).  *wall gets
- * the wall nearest to the closest one.  INFINITY if the flight has none. */
+ * the wall nearest to the closest one, *t_turn its time after the launch.
+ * INFINITY if the flight has none. */
 static double flight_gap(const struct model_params *p, double theta0, double s0, double v0,
-                         double D, int *wall)
+                         double D, int *wall, double *t_turn)
 {
     struct flight f;
     flight_init(&f, p->alpha, p->beta, p->gamma, theta0, s0, v0);
@@ -261,6 +262,7 @@ static double flight_gap(const struct model_params *p, double theta0, double s0,
             if (dd < best) {
                 best = dd;
                 *wall = d0 < d1 ? 0 : -1;
+                *t_turn = 0.5 * (lo + hi);
             }
         }
         a = b;
@@ -285,6 +287,7 @@ static int orbit_fill(const struct model_params *p, const struct map_state *x, i
     o->min_gap = HUGE_VAL;
     o->min_gap_index = -1;
     o->min_gap_wall = 0;
+    o->min_gap_time = 0;
     for (int i = 0; i < q; i++) {
         o->pts[i] = cur;
         o->pts[i].periods = 0;
@@ -303,11 +306,14 @@ static int orbit_fill(const struct model_params *p, const struct map_state *x, i
                 R[a][c] = J[a][0] * P[0][c] + J[a][1] * P[1][c];
         memcpy(P, R, sizeof P);
         int w = 0;
-        double g = flight_gap(p, info.launch_phase, info.launch_s, info.launch_v, info.delta, &w);
+        double tt = 0;
+        double g = flight_gap(p, info.launch_phase, info.launch_s, info.launch_v, info.delta, &w,
+                              &tt);
         if (g < o->min_gap) {
             o->min_gap = g;
             o->min_gap_index = (i + 1) % q;
             o->min_gap_wall = w;
+            o->min_gap_time = tt;
         }
         nx.periods = cur.periods + nx.periods;
         cur = nx;
@@ -715,6 +721,287 @@ int cont_orbit_at(const struct cont_result *r, int seg, double lambda, int stabl
     return cont_orbit_solve(&p, &r->pts[best].orb.pts[0], r->pts[best].orb.q, out);
 }
 
+/* ---- grazing: the tangency as a smooth system --------------------------- */
+
+/* cont_grazing_solve.  At a grazing the orbit contains a point where the
+ * tooth is on a wall with zero relative velocity, the free acceleration
+ * pulling it away: either an impact whose arrival velocity has gone to 0
+ * (the flight arrives tangentially) or a flight whose turning point has
+ * reached a wall.  The impact map itself is singular there (its wall
+ * equation has a double root, dtau'/dv ~ 1/v'), so bisection on the map
+ * resolves an arrival speed only down to ~3e-7 and the parameter only to
+ * about the square of that.  Instead the orbit is cut at the tangency:
+ *   - start at the tangency, phase tau_g, as a state at rest on the wall w
+ *     (not pressed in: map_step launches it at once, the free flight
+ *     through a turning point on the wall);
+ *   - n ordinary impacts by the map (all transversal: n = q - 1 for a
+ *     vanishing impact velocity, that impact being the tangency itself;
+ *     n = q for a turning point), with their analytic derivatives
+ *     (map_jacobian, step_param_derivative) in tau_g and lambda;
+ *   - from the last of them the closed-form flight (flight.h, MODEL.md),
+ *     no impact detection, must come back to the tangency after a time t:
+ *         R1 = v(t) = 0,  R2 = s(t) - w = 0,
+ *         R3 = tau_e + t - tau_g - 2 pi m = 0    (tau_e the last impact).
+ * Three smooth equations in (tau_g, t, lambda), solved by Newton with the
+ * exact Jacobian (partials of the closed form below, chained with the
+ * map's).  Convergence is quadratic; the floor is the map's accuracy on
+ * tau_e and v_e (its root finder locates an impact to ~1e-15, walls within
+ * MAP_WALL_TOL), so the error bound reported is GRAZE_RES_FLOOR + |R|
+ * propagated through the inverse Jacobian (row lambda): ~1e-12 here.
+ * The guess comes from the last orbit the branch resolves: its slow
+ * impact (phase, and the flight time into it), or its turning point. */
+#define GRAZE_MAX_ITERS 30
+#define GRAZE_RES_FLOOR 1e-13  /* accuracy of one residual (MAP_WALL_TOL) */
+#define GRAZE_ACCEPT 1e-11     /* largest residual of an accepted solution */
+#define GRAZE_MAX_DY 0.05      /* larger Newton updates are damped to this */
+#define GRAZE_TINY_V 1e-300    /* arrival speed of the rest state for map_jacobian */
+#define GRAZE_BRACKET_SLACK 10.0 /* a solution this many map brackets away is refused */
+
+struct graze_problem {
+    struct model_params p;     /* base parameters (the continued one overwritten) */
+    enum cont_param k;
+    int wall;                  /* wall of the tangency */
+    int n;                     /* map steps from the tangency to the closing flight */
+    int walls[CYCLE_MAX_Q];    /* expected wall of arrival 1 .. n */
+    int m;                     /* forcing periods of the whole loop */
+};
+
+/* R(y) and DR(y), y = (tau_g, t, lambda); 0 or -1 (a map step failed,
+ * walls changed, or the tangency is pressed into its wall). */
+static int graze_eval(const struct graze_problem *g, const double y[3], double R[3],
+                      double D[3][3], double *accel)
+{
+    struct model_params p = g->p;
+    cont_param_set(&p, g->k, y[2]);
+    if (model_params_check(&p, 0) != 0 || !(y[1] > 0))
+        return -1;
+    const double al = p.alpha, be = p.beta, r = p.r, gob = p.gamma / be;
+    struct map_state st0 = {0};
+    st0.phase = model_reduce_phase(y[0], 0);
+    st0.s = g->wall;
+    st0.v = 0;
+    double a0 = model_free_accel(al, be, p.gamma, st0.phase);
+    if (g->wall == 0 ? a0 >= 0 : a0 <= 0)
+        return -1; /* pressed in (or neutral): sticking, not a grazing */
+    double M[2][2] = {{1, 0}, {0, 1}}, dp[2] = {0, 0};
+    double v_e = 0, tau_e = st0.phase, ph_e = st0.phase;
+    int wall_e = g->wall;
+    if (g->n >= 1) {
+        struct map_state x1;
+        struct map_step_info info;
+        if (map_step(&p, al, &st0, &x1, &info) != MAP_OK || map_wall_of(x1.v) != g->walls[0])
+            return -1;
+        struct map_state pre = st0;
+        pre.v = g->wall == 0 ? GRAZE_TINY_V : -GRAZE_TINY_V; /* map_jacobian refuses v = 0 */
+        double J1[2][2], b1[2];
+        if (map_jacobian(&p, al, &pre, &x1, &info, J1) != 0)
+            return -1;
+        step_param_derivative(&p, g->k, &pre, &x1, &info, b1);
+        memcpy(M, J1, sizeof M);
+        dp[0] = b1[0];
+        dp[1] = b1[1];
+        struct map_state end = x1;
+        double tau1 = map_tau(&x1);
+        tau_e = tau1;
+        if (g->n >= 2) {
+            struct map_state x = x1;
+            x.periods = 0;
+            double Mr[2][2], dr[2];
+            int walls[CYCLE_MAX_Q];
+            if (cont_return_map(&p, g->k, &x, g->n - 1, &end, Mr, dr, walls) != MAP_OK)
+                return -1;
+            for (int i = 0; i < g->n - 1; i++)
+                if (walls[i] != g->walls[i + 1])
+                    return -1;
+            for (int a = 0; a < 2; a++) {
+                for (int c = 0; c < 2; c++)
+                    M[a][c] = Mr[a][0] * J1[0][c] + Mr[a][1] * J1[1][c];
+                dp[a] = Mr[a][0] * b1[0] + Mr[a][1] * b1[1] + dr[a];
+            }
+            tau_e = tau1 - x1.phase + map_tau(&end);
+        }
+        v_e = end.v;
+        ph_e = end.phase;
+        wall_e = map_wall_of(v_e);
+    }
+    /* the closing flight, launched from wall_e with -r v_e at ph_e */
+    const double t = y[1];
+    struct flight f;
+    flight_init(&f, al, be, p.gamma, ph_e, wall_e, -r * v_e);
+    struct flight_point fp;
+    flight_eval(&f, t, &fp);
+    R[0] = fp.v;
+    R[1] = wall_e + fp.ds - g->wall;
+    R[2] = tau_e + t - st0.phase - MODEL_TWO_PI * g->m;
+    if (accel)
+        *accel = fp.acc;
+    /* partials of (v(t), s(t)) in theta0 = ph_e, v_e, t and lambda */
+    double s0 = f.sin0, c0 = f.cos0, st = fp.sn, ct = fp.cs, E = fp.E;
+    double phi1 = -expm1(-be * t) / be;
+    double c = f.c;
+    double v_th = -al * st + al * s0 * E, s_th = al * (ct - c0) + al * s0 * phi1;
+    double v_ve = -r * E, s_ve = -r * phi1;
+    double v_t = fp.acc, s_t = fp.v;
+    double v_l = 0, s_l = 0;
+    switch (g->k) {
+    case CONT_ALPHA:
+        v_l = ct - c0 * E;
+        s_l = st - s0 - c0 * phi1;
+        break;
+    case CONT_GAMMA:
+        v_l = phi1;
+        s_l = (t - phi1) / be;
+        break;
+    case CONT_R:
+        v_l = -v_e * E;
+        s_l = -v_e * phi1;
+        break;
+    case CONT_BETA:
+        v_l = -gob / be * (1 - E) - c * t * E;
+        s_l = -gob / be * (t - phi1) + c * (t * E - phi1) / be;
+        break;
+    }
+    /* chain: (v_e, theta0) depend on (tau_g, lambda) through M and dp */
+    D[0][0] = v_ve * M[0][1] + v_th * M[1][1];
+    D[0][1] = v_t;
+    D[0][2] = v_ve * dp[0] + v_th * dp[1] + v_l;
+    D[1][0] = s_ve * M[0][1] + s_th * M[1][1];
+    D[1][1] = s_t;
+    D[1][2] = s_ve * dp[0] + s_th * dp[1] + s_l;
+    D[2][0] = M[1][1] - 1;
+    D[2][1] = 1;
+    D[2][2] = dp[1];
+    for (int i = 0; i < 3; i++)
+        if (!isfinite(R[i]) || !isfinite(D[i][0]) || !isfinite(D[i][1]) || !isfinite(D[i][2]))
+            return -1;
+    return 0;
+}
+
+/* A solution of the three equations is a grazing of the orbit only if
+ * the closing flight stays in the gap before the tangency: it is sampled
+ * every GAP_SAMPLE_DT (a crossing of depth below ~|s''| dt^2 / 8 between
+ * samples is not seen: this guards against distant solutions of the
+ * system, not against tangencies).  0 if it stays, -1 if it leaves. */
+static int closing_leaves_gap(const struct graze_problem *g, const double y[3])
+{
+    struct model_params p = g->p;
+    cont_param_set(&p, g->k, y[2]);
+    struct map_state st0 = {0};
+    st0.phase = model_reduce_phase(y[0], 0);
+    st0.s = g->wall;
+    struct map_state x = st0, nx;
+    struct map_step_info info;
+    for (int i = 0; i < g->n; i++) {
+        if (map_step(&p, p.alpha, &x, &nx, &info) != MAP_OK)
+            return -1;
+        x = nx;
+    }
+    double v0 = g->n ? -p.r * x.v : 0.0;
+    int w0 = g->n ? map_wall_of(x.v) : g->wall;
+    struct flight f;
+    flight_init(&f, p.alpha, p.beta, p.gamma, x.phase, w0, v0);
+    int n = (int)ceil(y[1] / GAP_SAMPLE_DT);
+    for (int i = 1; i < n; i++) {
+        struct flight_point fp;
+        flight_eval(&f, y[1] * i / n, &fp);
+        double s = w0 + fp.ds;
+        if (s > 1e-9 || s < -1 - 1e-9)
+            return -1;
+    }
+    return 0;
+}
+
+int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct cont_grazing *out)
+{
+    if (!o || !out || o->q < 1 || o->q > CYCLE_MAX_Q || (int)k < 0 || (int)k > 3)
+        return -1;
+    const int q = o->q;
+    struct graze_problem g;
+    memset(&g, 0, sizeof g);
+    g.p = o->p;
+    g.k = k;
+    g.m = o->m;
+    double y[3];
+    y[2] = cont_param_get(&o->p, k);
+    int first; /* orbit index of arrival 1 */
+    if (kind == CONT_GRAZE_VELOCITY) {
+        int i = o->min_v_index;
+        if (i < 0 || i >= q)
+            return -1;
+        const struct map_state *x = &o->pts[i], *xp = &o->pts[(i + q - 1) % q];
+        struct map_state nx;
+        struct map_step_info info;
+        if (map_step(&o->p, o->p.alpha, xp, &nx, &info) != MAP_OK)
+            return -1;
+        g.wall = map_wall_of(x->v);
+        g.n = q - 1;
+        first = (i + 1) % q;
+        y[0] = x->phase;
+        y[1] = info.delta;
+    } else {
+        int j = o->min_gap_index;
+        if (j < 0 || j >= q || !isfinite(o->min_gap))
+            return -1;
+        const struct map_state *xp = &o->pts[(j + q - 1) % q];
+        g.wall = o->min_gap_wall;
+        g.n = q;
+        first = j;
+        y[0] = model_reduce_phase(xp->phase + o->min_gap_time, 0);
+        y[1] = o->min_gap_time;
+    }
+    for (int i = 0; i < g.n; i++)
+        g.walls[i] = map_wall_of(o->pts[(first + i) % q].v);
+    double R[3], D[3][3], acc = 0, res = HUGE_VAL;
+    int it, done = 0;
+    for (it = 0; it < GRAZE_MAX_ITERS && !done; it++) {
+        if (graze_eval(&g, y, R, D, &acc) != 0)
+            return -1;
+        res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
+        double A[3][3], b[3] = {-R[0], -R[1], -R[2]}, dy[3];
+        memcpy(A, D, sizeof A);
+        if (solve3(A, b, dy) != 0)
+            return -1;
+        double sz = fmax(fmax(fabs(dy[0]), fabs(dy[1])), fabs(dy[2]));
+        if (sz > GRAZE_MAX_DY)
+            for (int c = 0; c < 3; c++)
+                dy[c] *= GRAZE_MAX_DY / sz;
+        for (int c = 0; c < 3; c++)
+            y[c] += dy[c];
+        /* done once the update is at rounding level of y */
+        done = fabs(dy[0]) <= 4e-16 * (1 + fabs(y[0])) && fabs(dy[1]) <= 4e-16 * (1 + fabs(y[1])) &&
+               fabs(dy[2]) <= 4e-16 * (1 + fabs(y[2]));
+        if (res < 1e-3 * GRAZE_RES_FLOOR && sz < 1e-12)
+            done = 1;
+    }
+    if (graze_eval(&g, y, R, D, &acc) != 0)
+        return -1;
+    res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
+    if (!(res < GRAZE_ACCEPT) || closing_leaves_gap(&g, y) != 0)
+        return -1;
+    /* the error bound: row lambda of D^-1 against |R| + the floor */
+    double err = 0;
+    for (int c = 0; c < 3; c++) {
+        double A[3][3], b[3] = {0, 0, 0}, z[3];
+        memcpy(A, D, sizeof A);
+        b[c] = 1;
+        if (solve3(A, b, z) != 0)
+            return -1;
+        err += fabs(z[2]) * (fabs(R[c]) + GRAZE_RES_FLOOR);
+    }
+    memset(out, 0, sizeof *out);
+    out->kind = kind;
+    out->param = y[2];
+    out->error = err;
+    out->residual = res;
+    out->phase = model_reduce_phase(y[0], 0);
+    out->flight_time = y[1];
+    out->accel = acc;
+    out->wall = g.wall;
+    out->iterations = it;
+    return 0;
+}
+
 /* ---- the continuation loop ---------------------------------------------- */
 
 /* Is lambda outside the window (with a rounding slack)? */
@@ -824,6 +1111,28 @@ static void classify_end(const struct cont_point *b, enum map_status why,
     }
 }
 
+/* The grazing event *e, bracketed by the map at the branch point *b (to
+ * within br): solved as the tangency system (cont_grazing_solve) and kept
+ * if the solution lies within the map's bracket (a generous multiple of
+ * it: the bracket of a vanishing impact velocity is an extrapolation);
+ * else the map's bracket stands (residual 0). */
+static void refine_grazing(struct cont_event *e, const struct cont_point *b, enum cont_param k,
+                           double br)
+{
+    enum cont_graze_kind kind =
+        b->orb.min_v <= b->orb.min_gap ? CONT_GRAZE_VELOCITY : CONT_GRAZE_TURNING;
+    struct cont_grazing gz;
+    if (cont_grazing_solve(&b->orb, k, kind, &gz) != 0)
+        return;
+    if (!(fabs(gz.param - b->param) <= GRAZE_BRACKET_SLACK * br + 1e-9))
+        return;
+    e->param = gz.param;
+    e->bracket = gz.error;
+    e->residual = gz.residual;
+    e->tangency_phase = gz.phase;
+    e->tangency_wall = gz.wall;
+}
+
 static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                         const struct pending *pd, int segment, double lam_start,
                         struct pending *queue, int *nqueue)
@@ -915,10 +1224,13 @@ static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                     char detail[112];
                     classify_end(&b, why, &type, detail, sizeof detail);
                     push_point(r, &b);
-                    push_event(r, type, segment, &b, br, detail);
+                    int ei = push_event(r, type, segment, &b, br, detail);
+                    if (type == CONT_EV_GRAZING && ei >= 0)
+                        refine_grazing(&r->ev[ei], &b, s.k, br);
+                    double at = ei >= 0 ? r->ev[ei].param : b.param;
                     sg->stop = type == CONT_EV_STICKING ? CONT_STOP_STICKING : CONT_STOP_GRAZING;
                     snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s at %s = %.12g: %s",
-                             cont_event_name(type), cont_param_name(s.k), b.param, detail);
+                             cont_event_name(type), cont_param_name(s.k), at, detail);
                     break;
                 }
             }

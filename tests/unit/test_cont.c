@@ -439,7 +439,9 @@ TEST(cont_constructed_grazing)
         if (e) {
             CHECK_INT(e->type, CONT_EV_GRAZING);
             CHECK_INT(e->orb.min_gap_wall, wlo);
-            CHECK_MSG(fabs(e->param - ag) < 1e-8,
+            CHECK(e->residual < 1e-11);
+            CHECK_INT(e->tangency_wall, wlo);
+            CHECK_MSG(fabs(e->param - ag) < 1e-10,
                       "branch %d: grazing at alpha %.12f by continuation, %.12f from the closed "
                       "form", br, e->param, ag);
             CHECK(e->bracket < 1e-9);
@@ -473,11 +475,19 @@ TEST(cont_constructed_low_velocity_grazing)
     if (e) {
         CHECK_INT(e->type, CONT_EV_GRAZING);
         CHECK(e->orb.min_v <= e->orb.min_gap);
-        /* located at gamma = 0 within its bracket, and the bracket is small */
-        CHECK_MSG(fabs(e->param) <= e->bracket + 1e-12 && e->bracket < 1e-7,
+        /* located at gamma = 0 to 1e-9 (the tangency system), within its
+         * error bound, and the bound is below 1e-9 */
+        CHECK_MSG(fabs(e->param) < 1e-9 && fabs(e->param) <= e->bracket + 1e-15 &&
+                      e->bracket < 1e-9,
                   "grazing at gamma %.3g +- %.2g, closed form 0", e->param, e->bracket);
-        /* the closed form's velocity at the located gamma */
-        CHECK_NEAR(e->orb.min_v, MODEL_TWO_PI * e->param / (1 + p.r), 1e-10);
+        CHECK(e->residual < 1e-11);
+        CHECK_INT(e->tangency_wall, 0);
+        /* the tangency of the closed form at gamma = 0: tau = pi/2 (alpha
+         * cos tau = 0), a flight s = alpha (cos t - 1) touching s = 0 */
+        CHECK_NEAR(e->tangency_phase, 0.5 * M_PI, 1e-9);
+        /* the orbit reported is the last one the map resolves: the closed
+         * form's velocity at its gamma */
+        CHECK_NEAR(e->orb.min_v, MODEL_TWO_PI * e->orb.p.gamma / (1 + p.r), 1e-10);
     }
     cont_result_free(&r);
 }
@@ -496,4 +506,204 @@ TEST(cont_param_names_round_trip)
     struct cont_config cfg = cont_default_config(CONT_ALPHA, 1.9);
     struct cont_result r;
     CHECK(cont_run(&o, &cfg, &r) == -1); /* q = 0: refused */
+}
+
+/* ---- grazing located as a tangency ------------------------------------- */
+
+/* An independent dense sampler of a free flight: the closed form of
+ * MODEL.md in long double (its own rounding, no flight.c), launched at
+ * phase th0 from (s0, v0). */
+static long double ld_s(const struct model_params *p, double th0, double s0, double v0,
+                        long double t)
+{
+    long double al = p->alpha, be = p->beta, gob = (long double)p->gamma / be;
+    long double c = v0 - al * cosl(th0) - gob;
+    return s0 + al * (sinl(th0 + t) - sinl(th0)) + gob * t - c / be * expm1l(-be * t);
+}
+
+/* The extreme displacement of that flight beyond the wall `wall` (positive:
+ * the flight crosses the wall line, negative: it stays inside by that
+ * much) over its turning point nearest to t0: samples every 1e-3 over
+ * t0 +- 0.2 to find the extreme sample, then every 1e-6 around it, and a
+ * parabola through the extreme fine sample and its neighbours. */
+static double sampled_excess(const struct model_params *p, double th0, double s0, double v0,
+                             double t0, int wall)
+{
+    long double sg = wall == 0 ? 1 : -1; /* towards the wall */
+    long double best = -HUGE_VALL, tb = t0;
+    for (int i = -200; i <= 200; i++) {
+        long double t = t0 + 1e-3L * i;
+        if (t <= 0)
+            continue;
+        long double u = sg * ld_s(p, th0, s0, v0, t);
+        if (u > best) {
+            best = u;
+            tb = t;
+        }
+    }
+    const long double h = 1e-6L;
+    long double bt = tb;
+    best = -HUGE_VALL;
+    for (int i = -2000; i <= 2000; i++) {
+        long double t = tb + h * i;
+        long double u = sg * ld_s(p, th0, s0, v0, t);
+        if (u > best) {
+            best = u;
+            bt = t;
+        }
+    }
+    long double a = sg * ld_s(p, th0, s0, v0, bt - h), b = best,
+                c = sg * ld_s(p, th0, s0, v0, bt + h);
+    long double den = a - 2 * b + c, ext = b;
+    if (den != 0)
+        ext = b - 0.125L * (a - c) * (a - c) / den;
+    return (double)(ext - sg * wall);
+}
+
+/* The velocity of the long-double flight of ld_s. */
+static long double ld_v(const struct model_params *p, double th0, double v0, long double t)
+{
+    long double al = p->alpha, be = p->beta, gob = (long double)p->gamma / be;
+    long double c = v0 - al * cosl(th0) - gob;
+    return al * cosl(th0 + t) + gob + c * expl(-be * t);
+}
+
+/* The orbit of A through its grazing impact, made smooth: the impact that
+ * becomes tangential is left out and its two flights are one closed-form
+ * flight (the wall is ignored within 0.05 of the tangency time t_tan), so
+ * this orbit of q - 1 impacts exists on both sides of the grazing.  One
+ * iteration from the pre-impact state x: that flight by dense sampling
+ * (step 1e-3) and bisection for its first wall crossing after t_tan + 0.05,
+ * then q - 2 ordinary map steps.  out = (v, tau - tau_x); 0 or -1. */
+static int virtual_map(const struct model_params *p, const struct map_state *x, int q,
+                       double t_tan, double out[2])
+{
+    int w0 = map_wall_of(x->v);
+    double v0 = -p->r * x->v;
+    long double t = t_tan + 0.05, dt = 1e-3;
+    int wall = 0;
+    for (;; t += dt) {
+        if (t > 50)
+            return -1;
+        long double s = ld_s(p, x->phase, w0, v0, t + dt);
+        if (s > 0 || s < -1) {
+            wall = s > 0 ? 0 : -1;
+            break;
+        }
+    }
+    long double lo = t, hi = t + dt;
+    for (int it = 0; it < 80; it++) {
+        long double mid = 0.5L * (lo + hi);
+        long double s = ld_s(p, x->phase, w0, v0, mid);
+        if ((wall == 0 && s > 0) || (wall == -1 && s < -1))
+            hi = mid;
+        else
+            lo = mid;
+    }
+    long double ta = 0.5L * (lo + hi);
+    struct map_state y = {0}, ny;
+    long long k;
+    y.phase = model_reduce_phase((double)(x->phase + ta), &k);
+    y.periods = k;
+    y.s = wall;
+    y.v = (double)ld_v(p, x->phase, v0, ta);
+    if (map_wall_of(y.v) != wall)
+        return -1;
+    struct map_step_info info;
+    for (int i = 0; i < q - 2; i++) {
+        if (map_step(p, p->alpha, &y, &ny, &info) != MAP_OK)
+            return -1;
+        ny.periods += 0;
+        y = ny;
+    }
+    out[0] = y.v;
+    out[1] = map_tau(&y) - x->phase;
+    return 0;
+}
+
+/* Newton with central differences on virtual_map at fixed parameters
+ * (m forcing periods): the smooth orbit through x; returns 0 and *x. */
+static int virtual_orbit(const struct model_params *p, struct map_state *x, int q, int m,
+                         double t_tan)
+{
+    const double h = 1e-7;
+    for (int it = 0; it < 30; it++) {
+        double f[2], a[2], b[2], J[2][2];
+        if (virtual_map(p, x, q, t_tan, f) != 0)
+            return -1;
+        double F0 = f[0] - x->v, F1 = f[1] - MODEL_TWO_PI * m;
+        if (fabs(F0) < 1e-14 && fabs(F1) < 1e-13)
+            return 0;
+        struct map_state xa = *x, xb = *x;
+        xa.v += h;
+        xb.v -= h;
+        if (virtual_map(p, &xa, q, t_tan, a) || virtual_map(p, &xb, q, t_tan, b))
+            return -1;
+        J[0][0] = (a[0] - b[0]) / (2 * h) - 1;
+        J[1][0] = (a[1] - b[1]) / (2 * h);
+        xa = *x;
+        xb = *x;
+        xa.phase += h;
+        xb.phase -= h;
+        if (virtual_map(p, &xa, q, t_tan, a) || virtual_map(p, &xb, q, t_tan, b))
+            return -1;
+        /* out[1] is tau - tau_x: its derivative in tau_x already has the -1 */
+        J[0][1] = (a[0] - b[0]) / (2 * h);
+        J[1][1] = (a[1] - b[1]) / (2 * h);
+        double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+        double dv = (-F0 * J[1][1] + F1 * J[0][1]) / det;
+        double dp = (-F1 * J[0][0] + F0 * J[1][0]) / det;
+        x->v += dv;
+        x->phase += dp;
+    }
+    return -1;
+}
+
+/* A (paper parameters) continued down in r ends at a low-velocity grazing:
+ * impact 2 arrives at s = -1 ever slower.  Independent check of the located
+ * r_g: the smooth orbit through that grazing (virtual_orbit: closed-form
+ * flight and dense sampling, no impact finder for the grazing flight) is
+ * solved at r_g - 1e-9 and r_g + 1e-9, and the dense sampler of its merged
+ * flight must show the wall touched (crossed) on the side where the branch
+ * lives and not touched on the other; the zero of that excess, by the
+ * secant through the two samples, lies within 1e-10 of r_g. */
+TEST(cont_paper_grazing_changes_sides_within_1e_9)
+{
+    struct cont_orbit o;
+    REQUIRE(paper_orbit("A", &o) == 0);
+    struct cont_config cfg = cont_default_config(CONT_R, 0.3);
+    cfg.switch_branches = 0;
+    struct cont_result r;
+    REQUIRE(cont_run(&o, &cfg, &r) == 0);
+    CHECK_INT(r.seg[0].stop, CONT_STOP_GRAZING);
+    const struct cont_event *e = r.nev ? &r.ev[r.nev - 1] : 0;
+    REQUIRE(e != 0 && e->type == CONT_EV_GRAZING);
+    CHECK(e->orb.min_v <= e->orb.min_gap);
+    CHECK(e->bracket < 1e-9);
+    CHECK(e->residual < 1e-11);
+    const int q = e->orb.q, g = e->orb.min_v_index;
+    const int wall = map_wall_of(e->orb.pts[g].v);
+    CHECK_INT(e->tangency_wall, wall);
+    double rg = e->param;
+    double side = e->orb.p.r > rg ? 1 : -1; /* the branch's side */
+    /* the merged flight starts at the impact before g */
+    struct map_state x0 = e->orb.pts[(g + q - 1) % q], nx;
+    struct map_step_info info;
+    REQUIRE(map_step(&e->orb.p, e->orb.p.alpha, &x0, &nx, &info) == MAP_OK);
+    double t_tan = info.delta;
+    double ex[2];
+    for (int k = 0; k < 2; k++) {
+        struct model_params p = e->orb.p;
+        p.r = rg + (k ? 1 : -1) * side * 1e-9;
+        struct map_state x = x0;
+        REQUIRE(virtual_orbit(&p, &x, q, e->orb.m, t_tan) == 0);
+        ex[k] = sampled_excess(&p, x.phase, map_wall_of(x.v), -p.r * x.v, t_tan, wall);
+    }
+    CHECK_MSG(ex[0] > 0 && ex[1] < 0,
+              "merged flight's excess over the wall %.3e off the branch, %.3e on its side (want "
+              "> 0, < 0)", ex[0], ex[1]);
+    double rz = rg - side * 1e-9 + 2e-9 * side * ex[0] / (ex[0] - ex[1]);
+    CHECK_MSG(fabs(rz - rg) < 1e-10, "zero of the sampled excess at r = %.15f, located %.15f", rz,
+              rg);
+    cont_result_free(&r);
 }
