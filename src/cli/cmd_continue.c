@@ -10,7 +10,8 @@
  *        "segments":[{"q":..,"stop":..,"detail":..}],
  *        "branch":[{"segment","param","q","m","stable","multipliers":[[re,im],[re,im]],
  *                   "min_v","min_gap","impacts":[{"tau","v","wall"}]}],
- *        "events":[{"type","param","bracket","segment","multipliers","detail","impacts"}]}.
+ *        "events":[{"type","param","bracket","residual","tangency","orbit_param","segment",
+ *                   "multipliers","detail","impacts"}]}.
  * The options are the table opts (cli.h); parse_options adds the checks
  * that relate two of them.
  */
@@ -92,6 +93,10 @@ const struct cli_command cli_cmd_continue = {
         "  grazing          an impact velocity reaches 0, or a flight touches a wall;\n"
         "  sticking         an impact velocity reaches 0 where the tooth then sticks.\n"
         "Grazing and sticking end smooth continuation: the segment stops and says why.\n"
+        "A grazing is then located as a tangency (the orbit cut where a flight meets\n"
+        "the wall at zero speed: three smooth equations in the tangency's phase, the\n"
+        "flight time to it and the parameter, solved by Newton on the closed-form\n"
+        "flight), to about 1e-13; its bracket is that error bound.\n"
         "A segment also stops at --to, or when it leaves the interval between the\n"
         "start value and --to (after a fold the unstable half is followed back).\n"
         "\n"
@@ -102,7 +107,13 @@ const struct cli_command cli_cmd_continue = {
         "turning point to a wall, -1 if no flight turns; impacts in orbit order, tau mod\n"
         "2pi, wall = sign of v).\n"
         "Events and stop reasons go to stderr, one line each.  --json prints\n"
-        "{\"params\",\"continued\",\"from\",\"to\",\"segments\",\"branch\",\"events\"} instead.\n",
+        "{\"params\",\"continued\",\"from\",\"to\",\"segments\",\"branch\",\"events\"} instead;\n"
+        "an event is {\"type\",\"param\",\"bracket\",\"orbit_param\",\"segment\",\n"
+        "\"stable_before\",\"multipliers\",\"impacts\",\"detail\"}, a grazing also with\n"
+        "\"residual\" (largest residual of the tangency equations) and \"tangency\"\n"
+        "{\"phase\",\"wall\"}.  The multipliers and impacts are those of the orbit at\n"
+        "orbit_param: for a grazing the last orbit the map resolves on the branch (at a\n"
+        "vanishing impact velocity a multiplier grows without bound).\n",
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct cont_opts, c),
@@ -243,6 +254,15 @@ static void print_json(const struct cont_opts *o, const struct cont_result *r)
         cli_json_double(f, e->param);
         fputs(",\"bracket\":", f);
         cli_json_double(f, e->bracket);
+        if (e->type == CONT_EV_GRAZING && e->residual > 0) {
+            fputs(",\"residual\":", f);
+            cli_json_double(f, e->residual);
+            fputs(",\"tangency\":{\"phase\":", f);
+            cli_json_double(f, e->tangency_phase);
+            fprintf(f, ",\"wall\":%d}", e->tangency_wall);
+        }
+        fputs(",\"orbit_param\":", f);
+        cli_json_double(f, cont_param_get(&e->orb.p, r->param));
         fprintf(f, ",\"segment\":%d,\"stable_before\":%s,", e->segment,
                 e->orb.stable ? "true" : "false");
         json_orbit_fields(f, &e->orb);

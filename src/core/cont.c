@@ -754,6 +754,7 @@ int cont_orbit_at(const struct cont_result *r, int seg, double lambda, int stabl
 #define GRAZE_RES_FLOOR 1e-13  /* accuracy of one residual (MAP_WALL_TOL) */
 #define GRAZE_ACCEPT 1e-11     /* largest residual of an accepted solution */
 #define GRAZE_MAX_DY 0.05      /* larger Newton updates are damped to this */
+#define GRAZE_DONE_DY 1e-13    /* ... and one this small at the floor ends the iteration */
 #define GRAZE_TINY_V 1e-300    /* arrival speed of the rest state for map_jacobian */
 #define GRAZE_BRACKET_SLACK 10.0 /* a solution this many map brackets away is refused */
 
@@ -968,11 +969,10 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
                 dy[c] *= GRAZE_MAX_DY / sz;
         for (int c = 0; c < 3; c++)
             y[c] += dy[c];
-        /* done once the update is at rounding level of y */
-        done = fabs(dy[0]) <= 4e-16 * (1 + fabs(y[0])) && fabs(dy[1]) <= 4e-16 * (1 + fabs(y[1])) &&
-               fabs(dy[2]) <= 4e-16 * (1 + fabs(y[2]));
-        if (res < 1e-3 * GRAZE_RES_FLOOR && sz < 1e-12)
-            done = 1;
+        /* done once the residual is at the floor and the update at the
+         * level of its rounding noise (quadratic convergence gets there
+         * in one step from |R| ~ 1e-6) */
+        done = res < GRAZE_RES_FLOOR && sz < GRAZE_DONE_DY;
     }
     if (graze_eval(&g, y, R, D, &acc) != 0)
         return -1;

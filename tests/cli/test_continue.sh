@@ -92,6 +92,36 @@ ps = [p["param"] for p in d["branch"]]
 assert max(ps) > 0.955 and min(ps) >= 0.95 - 1e-12, (min(ps), max(ps))
 ' "$T/out"
 fi
+# a low-velocity grazing (A continued down in r): located as a tangency, with
+# its error bound, residual and tangency point; the orbit reported is the last
+# one resolved on the branch, and no branch point lies past the grazing
+run "$R" continue --from A --param r --to 0.3 --no-switch --json
+check "continue A in r to 0.3 exits 0" [ "$ST" -eq 0 ]
+check "the grazing is reported on stderr with its error bound" \
+    grep -q '^rattle continue: grazing at r = 0\.55967876[0-9]* (+- [0-9.]*e-1[0-9])' "$T/err"
+if [ "$HAVE_PY" -eq 1 ]; then
+    check "grazing event: bracket < 1e-9, residual, tangency at the slow impact" python3 -c '
+import json, sys
+d = json.load(open(sys.argv[1]))
+assert d["segments"][0]["stop"] == "grazing", d["segments"][0]
+g = [e for e in d["events"] if e["type"] == "grazing"]
+assert len(g) == 1, g
+e = g[0]
+assert e["bracket"] < 1e-9 and 0 <= e["residual"] < 1e-11, e
+assert len(e["multipliers"]) == 2
+lam, lo = e["param"], e["orbit_param"]
+assert 0 < lo - lam < 1e-5, (lam, lo)        # just past the last resolved orbit
+ps = [p["param"] for p in d["branch"] if p["segment"] == 0]
+assert min(ps) >= lo - 1e-15, (min(ps), lo)   # nothing resolved past the grazing
+slow = min(e["impacts"], key=lambda x: abs(x["v"]))
+assert abs(slow["v"]) < 1e-5 and slow["wall"] == e["tangency"]["wall"], slow
+assert abs(slow["tau"] - e["tangency"]["phase"]) < 1e-5, (slow, e["tangency"])
+' "$T/out"
+fi
+run "$R" continue --help
+check "continue --help documents the grazing fields" sh -c \
+    "grep -q residual '$T/out' && grep -q tangency '$T/out' && grep -q orbit_param '$T/out'"
+
 run "$R" continue --from C --to 1.9
 check "no attractor C at 1.985: exit 1" [ "$ST" -eq 1 ]
 

@@ -707,3 +707,43 @@ TEST(cont_paper_grazing_changes_sides_within_1e_9)
               rg);
     cont_result_free(&r);
 }
+
+/* cont_grazing_solve in each of the four parameters, from the closed-form
+ * orbit of cont_constructed_grazing near its tangency (alpha = 0.258, the
+ * lowest point 1.7e-4 above s = -1): the parameter it returns must make the
+ * closed form's flight touch the wall, by the dense sampler of closed_gap
+ * (sampling step 1e-4 with a parabola at the extreme: ~1e-12), and Newton
+ * on the exact Jacobian converges quadratically, in few iterations. */
+TEST(cont_grazing_solve_each_parameter_against_the_closed_form)
+{
+    for (int k = 0; k < 4; k++) {
+        struct model_params p = model_paper_params();
+        p.alpha = 0.258;
+        struct map_state x = {0};
+        x.s = 0;
+        x.v = MODEL_TWO_PI * p.gamma / (1 + p.r);
+        x.phase = closed_tau(&p, 0);
+        struct cont_orbit o;
+        REQUIRE(cont_orbit_solve(&p, &x, 1, &o) == 0);
+        CHECK(o.min_gap > 1e-4 && o.min_gap < 1e-3);
+        struct cont_grazing gz;
+        int rc = cont_grazing_solve(&o, (enum cont_param)k, CONT_GRAZE_TURNING, &gz);
+        CHECK_MSG(rc == 0, "%s: no solution", cont_param_name((enum cont_param)k));
+        if (rc != 0)
+            continue;
+        struct model_params t = p;
+        cont_param_set(&t, (enum cont_param)k, gz.param);
+        int wall = 0;
+        double gap = closed_gap(&t, 0, &wall);
+        CHECK_MSG(fabs(gap) < 1e-11, "%s = %.15f: closed-form gap %.2e (error bound %.1e, %d "
+                  "iterations)", cont_param_name((enum cont_param)k), gz.param, gap, gz.error,
+                  gz.iterations);
+        CHECK_INT(wall, -1);
+        CHECK_INT(gz.wall, -1);
+        CHECK(gz.accel > 0); /* a lowest point: pulled back up from s = -1 */
+        CHECK(gz.residual < 1e-12);
+        CHECK(gz.error < 1e-11);
+        CHECK_MSG(gz.iterations <= 8, "%s: %d iterations", cont_param_name((enum cont_param)k),
+                  gz.iterations);
+    }
+}
