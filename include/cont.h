@@ -62,11 +62,20 @@
  * bracket 1e-13); if that point is not yet within 1e-10 of the tangency
  * (min_v or min_gap) the continuation steps on from it, up to 100 times,
  * and the segment stops with the reason (stop, stop_detail) once no nearer
- * point converges.  A flight's turning point reaching a wall is then
- * located to ~1e-13; an impact velocity only down to what the map
- * resolves (its wall tolerance and chatter thresholds, map.h: ~1e-7 ..
- * 1e-5), so the event's bracket is widened to the linear extrapolation of
- * min_v to 0 from an earlier point and says how far it is known.
+ * point converges.  The map resolves a flight's turning point near a wall
+ * to ~1e-13, but an impact velocity only down to ~3e-7 (below that its
+ * wall tolerance turns the arrival into a touch, map.h), so that bracket
+ * says little of a vanishing impact velocity.  A grazing is therefore
+ * located last by cont_grazing_solve from the last resolved orbit: the
+ * orbit cut at the tangency (a point on the wall at zero relative
+ * velocity), n transversal impacts by the map and the closed-form flight
+ * back to the tangency, three smooth equations in (tangency phase, flight
+ * time, parameter) solved by Newton on their exact Jacobian (cont.c).  Its
+ * parameter is the event's (error bound in bracket, ~1e-13, and residual);
+ * if it fails, or lands farther than 10 map brackets away, the map's
+ * bracket stands (widened to the linear extrapolation of min_v to 0 from
+ * an earlier point, residual 0).  The event's orbit is the last resolved
+ * one (at a vanishing impact velocity one multiplier grows like 1/v).
  *
  * WINDOW.  A segment stops when the parameter reaches the target (the
  * last point is solved at the target exactly), or leaves the interval

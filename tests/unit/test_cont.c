@@ -568,14 +568,15 @@ static long double ld_v(const struct model_params *p, double th0, double v0, lon
     return al * cosl(th0 + t) + gob + c * expl(-be * t);
 }
 
-/* The orbit of A through its grazing impact, made smooth: the impact that
- * becomes tangential is left out and its two flights are one closed-form
- * flight (the wall is ignored within 0.05 of the tangency time t_tan), so
- * this orbit of q - 1 impacts exists on both sides of the grazing.  One
- * iteration from the pre-impact state x: that flight by dense sampling
- * (step 1e-3) and bisection for its first wall crossing after t_tan + 0.05,
- * then q - 2 ordinary map steps.  out = (v, tau - tau_x); 0 or -1. */
-static int virtual_map(const struct model_params *p, const struct map_state *x, int q,
+/* An orbit through a grazing, made smooth: the flight through the
+ * tangency is one closed-form flight that ignores the wall within 0.05 of
+ * the tangency time t_tan (for a vanishing impact velocity that impact is
+ * left out: its two flights are one), so this orbit exists on both sides
+ * of the grazing.  One iteration from the pre-impact state x: that flight
+ * by dense sampling (step 1e-3) and bisection for its first wall crossing
+ * after t_tan + 0.05, then nsteps ordinary map steps.  out = (v, tau -
+ * tau_x); 0 or -1. */
+static int virtual_map(const struct model_params *p, const struct map_state *x, int nsteps,
                        double t_tan, double out[2])
 {
     int w0 = map_wall_of(x->v);
@@ -610,10 +611,9 @@ static int virtual_map(const struct model_params *p, const struct map_state *x, 
     if (map_wall_of(y.v) != wall)
         return -1;
     struct map_step_info info;
-    for (int i = 0; i < q - 2; i++) {
+    for (int i = 0; i < nsteps; i++) {
         if (map_step(p, p->alpha, &y, &ny, &info) != MAP_OK)
             return -1;
-        ny.periods += 0;
         y = ny;
     }
     out[0] = y.v;
@@ -623,13 +623,13 @@ static int virtual_map(const struct model_params *p, const struct map_state *x, 
 
 /* Newton with central differences on virtual_map at fixed parameters
  * (m forcing periods): the smooth orbit through x; returns 0 and *x. */
-static int virtual_orbit(const struct model_params *p, struct map_state *x, int q, int m,
+static int virtual_orbit(const struct model_params *p, struct map_state *x, int nsteps, int m,
                          double t_tan)
 {
     const double h = 1e-7;
     for (int it = 0; it < 30; it++) {
         double f[2], a[2], b[2], J[2][2];
-        if (virtual_map(p, x, q, t_tan, f) != 0)
+        if (virtual_map(p, x, nsteps, t_tan, f) != 0)
             return -1;
         double F0 = f[0] - x->v, F1 = f[1] - MODEL_TWO_PI * m;
         if (fabs(F0) < 1e-14 && fabs(F1) < 1e-13)
@@ -637,7 +637,7 @@ static int virtual_orbit(const struct model_params *p, struct map_state *x, int 
         struct map_state xa = *x, xb = *x;
         xa.v += h;
         xb.v -= h;
-        if (virtual_map(p, &xa, q, t_tan, a) || virtual_map(p, &xb, q, t_tan, b))
+        if (virtual_map(p, &xa, nsteps, t_tan, a) || virtual_map(p, &xb, nsteps, t_tan, b))
             return -1;
         J[0][0] = (a[0] - b[0]) / (2 * h) - 1;
         J[1][0] = (a[1] - b[1]) / (2 * h);
@@ -645,7 +645,7 @@ static int virtual_orbit(const struct model_params *p, struct map_state *x, int 
         xb = *x;
         xa.phase += h;
         xb.phase -= h;
-        if (virtual_map(p, &xa, q, t_tan, a) || virtual_map(p, &xb, q, t_tan, b))
+        if (virtual_map(p, &xa, nsteps, t_tan, a) || virtual_map(p, &xb, nsteps, t_tan, b))
             return -1;
         /* out[1] is tau - tau_x: its derivative in tau_x already has the -1 */
         J[0][1] = (a[0] - b[0]) / (2 * h);
@@ -659,53 +659,63 @@ static int virtual_orbit(const struct model_params *p, struct map_state *x, int 
     return -1;
 }
 
-/* A (paper parameters) continued down in r ends at a low-velocity grazing:
- * impact 2 arrives at s = -1 ever slower.  Independent check of the located
- * r_g: the smooth orbit through that grazing (virtual_orbit: closed-form
+/* The paper's A and B continued down in r end at grazings: for A impact 2
+ * arrives at s = -1 ever slower (a vanishing impact velocity), for B a
+ * flight's highest point rises to s = 0.  Independent check of each located
+ * r_g: the smooth orbit through the tangency (virtual_orbit: closed-form
  * flight and dense sampling, no impact finder for the grazing flight) is
- * solved at r_g - 1e-9 and r_g + 1e-9, and the dense sampler of its merged
- * flight must show the wall touched (crossed) on the side where the branch
- * lives and not touched on the other; the zero of that excess, by the
- * secant through the two samples, lies within 1e-10 of r_g. */
+ * solved at r_g - 1e-9 and r_g + 1e-9, and the dense sampler of its
+ * grazing flight must show the wall touched (crossed) on one side and not
+ * on the other; the zero of that excess, by the secant through the two
+ * samples, lies within 1e-10 of r_g.  On the branch's side the flight stays
+ * inside: for B that is the branch itself; for A it is the orbit of q - 1
+ * impacts that coexists with the q-impact branch there and merges with it
+ * at r_g (where the slow impact's speed reaches 0). */
 TEST(cont_paper_grazing_changes_sides_within_1e_9)
 {
-    struct cont_orbit o;
-    REQUIRE(paper_orbit("A", &o) == 0);
-    struct cont_config cfg = cont_default_config(CONT_R, 0.3);
-    cfg.switch_branches = 0;
-    struct cont_result r;
-    REQUIRE(cont_run(&o, &cfg, &r) == 0);
-    CHECK_INT(r.seg[0].stop, CONT_STOP_GRAZING);
-    const struct cont_event *e = r.nev ? &r.ev[r.nev - 1] : 0;
-    REQUIRE(e != 0 && e->type == CONT_EV_GRAZING);
-    CHECK(e->orb.min_v <= e->orb.min_gap);
-    CHECK(e->bracket < 1e-9);
-    CHECK(e->residual < 1e-11);
-    const int q = e->orb.q, g = e->orb.min_v_index;
-    const int wall = map_wall_of(e->orb.pts[g].v);
-    CHECK_INT(e->tangency_wall, wall);
-    double rg = e->param;
-    double side = e->orb.p.r > rg ? 1 : -1; /* the branch's side */
-    /* the merged flight starts at the impact before g */
-    struct map_state x0 = e->orb.pts[(g + q - 1) % q], nx;
-    struct map_step_info info;
-    REQUIRE(map_step(&e->orb.p, e->orb.p.alpha, &x0, &nx, &info) == MAP_OK);
-    double t_tan = info.delta;
-    double ex[2];
-    for (int k = 0; k < 2; k++) {
-        struct model_params p = e->orb.p;
-        p.r = rg + (k ? 1 : -1) * side * 1e-9;
-        struct map_state x = x0;
-        REQUIRE(virtual_orbit(&p, &x, q, e->orb.m, t_tan) == 0);
-        ex[k] = sampled_excess(&p, x.phase, map_wall_of(x.v), -p.r * x.v, t_tan, wall);
+    const char *labels[] = {"A", "B"};
+    for (int a = 0; a < 2; a++) {
+        struct cont_orbit o;
+        REQUIRE(paper_orbit(labels[a], &o) == 0);
+        struct cont_config cfg = cont_default_config(CONT_R, 0.3);
+        cfg.switch_branches = 0;
+        struct cont_result r;
+        REQUIRE(cont_run(&o, &cfg, &r) == 0);
+        CHECK_INT(r.seg[0].stop, CONT_STOP_GRAZING);
+        const struct cont_event *e = r.nev ? &r.ev[r.nev - 1] : 0;
+        REQUIRE(e != 0 && e->type == CONT_EV_GRAZING);
+        int velocity = e->orb.min_v <= e->orb.min_gap;
+        CHECK_INT(velocity, a == 0); /* A: a vanishing impact velocity; B: a turning point */
+        CHECK(e->bracket < 1e-9);
+        CHECK(e->residual < 1e-11);
+        const int q = e->orb.q;
+        int j = velocity ? e->orb.min_v_index : e->orb.min_gap_index; /* the flight's end */
+        int wall = velocity ? map_wall_of(e->orb.pts[j].v) : e->orb.min_gap_wall;
+        CHECK_INT(e->tangency_wall, wall);
+        double rg = e->param;
+        double side = e->orb.p.r > rg ? 1 : -1; /* the branch's side */
+        /* the grazing flight starts at the impact before j */
+        struct map_state x0 = e->orb.pts[(j + q - 1) % q], nx;
+        struct map_step_info info;
+        REQUIRE(map_step(&e->orb.p, e->orb.p.alpha, &x0, &nx, &info) == MAP_OK);
+        double t_tan = velocity ? info.delta : e->orb.min_gap_time;
+        int nsteps = velocity ? q - 2 : q - 1;
+        double ex[2];
+        for (int k = 0; k < 2; k++) {
+            struct model_params p = e->orb.p;
+            p.r = rg + (k ? 1 : -1) * side * 1e-9;
+            struct map_state x = x0;
+            REQUIRE(virtual_orbit(&p, &x, nsteps, e->orb.m, t_tan) == 0);
+            ex[k] = sampled_excess(&p, x.phase, map_wall_of(x.v), -p.r * x.v, t_tan, wall);
+        }
+        CHECK_MSG(ex[0] > 0 && ex[1] < 0,
+                  "%s: grazing flight's excess over the wall %.3e off the branch, %.3e on its "
+                  "side (want > 0, < 0)", labels[a], ex[0], ex[1]);
+        double rz = rg - side * 1e-9 + 2e-9 * side * ex[0] / (ex[0] - ex[1]);
+        CHECK_MSG(fabs(rz - rg) < 1e-10, "%s: zero of the sampled excess at r = %.15f, located "
+                  "%.15f", labels[a], rz, rg);
+        cont_result_free(&r);
     }
-    CHECK_MSG(ex[0] > 0 && ex[1] < 0,
-              "merged flight's excess over the wall %.3e off the branch, %.3e on its side (want "
-              "> 0, < 0)", ex[0], ex[1]);
-    double rz = rg - side * 1e-9 + 2e-9 * side * ex[0] / (ex[0] - ex[1]);
-    CHECK_MSG(fabs(rz - rg) < 1e-10, "zero of the sampled excess at r = %.15f, located %.15f", rz,
-              rg);
-    cont_result_free(&r);
 }
 
 /* cont_grazing_solve in each of the four parameters, from the closed-form
