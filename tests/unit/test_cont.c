@@ -516,9 +516,10 @@ TEST(cont_param_names_round_trip)
 static long double ld_s(const struct model_params *p, double th0, double s0, double v0,
                         long double t)
 {
-    long double al = p->alpha, be = p->beta, gob = (long double)p->gamma / be;
-    long double c = v0 - al * cosl(th0) - gob;
-    return s0 + al * (sinl(th0 + t) - sinl(th0)) + gob * t - c / be * expm1l(-be * t);
+    long double al = (long double)p->alpha, be = (long double)p->beta;
+    long double gob = (long double)p->gamma / be, th = (long double)th0;
+    long double c = (long double)v0 - al * cosl(th) - gob;
+    return (long double)s0 + al * (sinl(th + t) - sinl(th)) + gob * t - c / be * expm1l(-be * t);
 }
 
 /* The extreme displacement of that flight beyond the wall `wall` (positive:
@@ -530,9 +531,9 @@ static double sampled_excess(const struct model_params *p, double th0, double s0
                              double t0, int wall)
 {
     long double sg = wall == 0 ? 1 : -1; /* towards the wall */
-    long double best = -HUGE_VALL, tb = t0;
+    long double best = -HUGE_VALL, tb = (long double)t0;
     for (int i = -200; i <= 200; i++) {
-        long double t = t0 + 1e-3L * i;
+        long double t = (long double)t0 + 1e-3L * i;
         if (t <= 0)
             continue;
         long double u = sg * ld_s(p, th0, s0, v0, t);
@@ -557,15 +558,16 @@ static double sampled_excess(const struct model_params *p, double th0, double s0
     long double den = a - 2 * b + c, ext = b;
     if (den != 0)
         ext = b - 0.125L * (a - c) * (a - c) / den;
-    return (double)(ext - sg * wall);
+    return (double)(ext - sg * (long double)wall);
 }
 
 /* The velocity of the long-double flight of ld_s. */
 static long double ld_v(const struct model_params *p, double th0, double v0, long double t)
 {
-    long double al = p->alpha, be = p->beta, gob = (long double)p->gamma / be;
-    long double c = v0 - al * cosl(th0) - gob;
-    return al * cosl(th0 + t) + gob + c * expl(-be * t);
+    long double al = (long double)p->alpha, be = (long double)p->beta;
+    long double gob = (long double)p->gamma / be, th = (long double)th0;
+    long double c = (long double)v0 - al * cosl(th) - gob;
+    return al * cosl(th + t) + gob + c * expl(-be * t);
 }
 
 /* An orbit through a grazing, made smooth: the flight through the
@@ -581,7 +583,7 @@ static int virtual_map(const struct model_params *p, const struct map_state *x, 
 {
     int w0 = map_wall_of(x->v);
     double v0 = -p->r * x->v;
-    long double t = t_tan + 0.05, dt = 1e-3;
+    long double t = (long double)t_tan + 0.05L, dt = 1e-3L;
     int wall = 0;
     for (;; t += dt) {
         if (t > 50)
@@ -604,7 +606,7 @@ static int virtual_map(const struct model_params *p, const struct map_state *x, 
     long double ta = 0.5L * (lo + hi);
     struct map_state y = {0}, ny;
     long long k;
-    y.phase = model_reduce_phase((double)(x->phase + ta), &k);
+    y.phase = model_reduce_phase((double)((long double)x->phase + ta), &k);
     y.periods = k;
     y.s = wall;
     y.v = (double)ld_v(p, x->phase, v0, ta);
