@@ -93,11 +93,14 @@ build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
 	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- ASan + UBSan ----------------------------------------------------------
+# The sanitizer trees carry line tables only (-g1): enough for file:line in
+# every report, and a quarter less compile time than full debug info.
+SAN_DEBUG  := -g1
 ASAN_FLAGS := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC asan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(ASAN_FLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
@@ -121,8 +124,12 @@ TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC tsan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(TSAN_FLAGS) -MMD -MP -c $< -o $@
-$(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(LIB_SRC) $(TEST_SRC))
+	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(TSAN_FLAGS) -MMD -MP -c $< -o $@
+# The thread tests need every layer but the command line (of which only the
+# tile files the basin job tests read), so the TSan tree leaves the rest out.
+TSAN_SRC  := $(filter-out src/cli/%,$(LIB_SRC)) src/cli/basin_files.c
+TSAN_TESTS:= $(filter-out tests/unit/test_cli_%,$(TEST_SRC))
+$(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(TSAN_SRC) $(TSAN_TESTS))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
@@ -141,6 +148,24 @@ $(CLANG_DIR)/rattle: $(call objs,$(CLANG_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
+# What make test asks of clang, at a fifth of the cost of the full tree:
+# every source through clang's front end with -Werror (-fsyntax-only: the
+# warnings are the front end's), and a real -O2 build of the numerical core,
+# the canvas and their tests (the compiler-sensitive arithmetic and
+# formatting), run as build/clang/test_numerics.
+CLANG_NUM_SRC   := $(sort $(wildcard src/core/*.c src/canvas/*.c src/util/*.c)) src/jobs/pool.c
+CLANG_NUM_TESTS := tests/unit/main.c $(sort $(wildcard tests/unit/test_core_*.c tests/unit/test_canvas*.c)) \
+                   tests/unit/test_hop.c
+CLANG_SYNTAX    := $(filter-out $(CLANG_NUM_SRC) $(CLANG_NUM_TESTS),$(SRC) $(TEST_SRC) $(wildcard tests/fuzz/*.c))
+$(CLANG_DIR)/syntax/%.ok: %.c | build/.deps-ok
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CHK clang $<")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) -fsyntax-only -MMD -MP -MF $(@:.ok=.d) -MT $@ $< && touch $@
+$(CLANG_DIR)/test_numerics: $(call objs,$(CLANG_DIR),$(CLANG_NUM_SRC) $(CLANG_NUM_TESTS)) \
+                            $(patsubst %.c,$(CLANG_DIR)/syntax/%.ok,$(CLANG_SYNTAX))
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $(filter %.o,$^) -o $@ $(LDLIBS_ALL)
+
 # --- entry points -------------------------------------------------------------
 run: ./rattle
 	./rattle
@@ -148,7 +173,7 @@ run: ./rattle
 # make test builds its trees with one job per core unless make was already
 # given -j (then the sub-make shares the parent's job slots).
 TEST_BINS := ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle \
-             $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_unit $(CLANG_DIR)/rattle) \
+             $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_numerics) \
              $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/fuzz_$(n))
 test:
 	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(NPROC) ;; esac; \

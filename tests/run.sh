@@ -13,7 +13,7 @@
 #   unit        build/test_unit             (all unit tests, -O2)
 #   unit-asan   build/asan/test_unit        (ASan + UBSan)
 #   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: tests named *thread*, *engine*, *job*)
-#   unit-clang  build/clang/test_unit       (built by clang -Werror, when clang is installed;
+#   unit-clang  build/clang/test_numerics   (built by clang -Werror, when clang is installed:
 #                                           the core, canvas and hop tests)
 #   cli-*       tests/cli/test_*.sh against ./rattle and build/asan/rattle
 #   tui-*       tests/tui/test_*.sh: the explorer in a detached tmux
@@ -50,10 +50,11 @@ list=$log/suites.txt
 add() { echo "$*" >>"$list"; }
 [ -f tests/tui/test_explorer.sh ] && add "tui-explorer sh tests/tui/test_explorer.sh"
 add "unit-asan build/asan/test_unit"
-# the clang tree's point is its warnings (it is built with -Werror); of its
-# unit tests, the numerical core, the canvas and the hop tracker run (the
-# compiler-sensitive arithmetic and formatting), to keep make test short
-if [ -n "${CLANG:-}" ]; then add "unit-clang build/clang/test_unit test_core test_canvas test_hop"; fi
+# clang's point is its warnings: make test passes every source through its
+# front end with -Werror, and builds and runs the numerical core's, the
+# canvas's and the hop tracker's tests (the compiler-sensitive arithmetic and
+# formatting) as build/clang/test_numerics
+if [ -n "${CLANG:-}" ]; then add "unit-clang build/clang/test_numerics"; fi
 add "unit build/test_unit"
 for t in tests/tui/test_*.sh; do
     [ -f "$t" ] || continue

@@ -4,6 +4,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 enum { MAX_TESTS = 1024 };
 
@@ -53,6 +54,8 @@ static int cmp_case(const void *a, const void *b)
 int main(int argc, char **argv)
 {
     int passed = 0, failed = 0;
+    const char *times = getenv("TEST_TIMES");
+    int show_times = times && *times && strcmp(times, "0") != 0;
     qsort(cases, (size_t)n_cases, sizeof cases[0], cmp_case);
     for (int i = 0; i < n_cases; i++) {
         if (argc > 1) {
@@ -64,7 +67,12 @@ int main(int argc, char **argv)
                 continue;
         }
         current_failures = 0;
+        struct timespec t0, t1;
+        clock_gettime(CLOCK_MONOTONIC, &t0);
         cases[i].fn();
+        clock_gettime(CLOCK_MONOTONIC, &t1);
+        if (show_times)
+            printf("%8.3f s ", (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec));
         if (current_failures) {
             printf("FAIL %s (%s)\n", cases[i].name, cases[i].file);
             failed++;
