@@ -17,14 +17,16 @@ set -f # needles and arguments are literal words, never globs
 BIN=$RATTLE
 ROWS=0
 O="$TMPD/o"
+mkdir -p "$O"
 
 # bad "needle needle ..." ARGS...
 bad() {
     needles=$1
     shift
     ROWS=$((ROWS + 1))
-    rm -rf "$O"
-    mkdir -p "$O"
+    # the output directory is emptied only when a row left something in it
+    # (the check below runs in the shell: no process per row)
+    leftover "$O" && { rm -rf "$O"; mkdir -p "$O"; }
     envset=""
     case $1 in env:*) envset=${1#env:}; shift ;; esac
     # {O} -> the output directory
@@ -50,7 +52,7 @@ bad() {
     why=""
     [ "$st" -eq 2 ] || why="$why status=$st"
     [ -s "$TMPD/out" ] && why="$why stdout-not-empty"
-    [ -z "$(ls -A "$O")" ] || why="$why files-left"
+    leftover "$O" && why="$why files-left"
     nl=0
     msg=""
     while IFS= read -r line; do
@@ -69,6 +71,19 @@ bad() {
     else
         fail "${BIN#./} $* ->$why: $msg"
     fi
+}
+
+# leftover DIR: true if DIR holds any entry (dotfiles too), by globbing
+leftover() {
+    set +f
+    for f in "$1"/* "$1"/.[!.]* "$1"/..?*; do
+        if [ -e "$f" ] || [ -L "$f" ]; then
+            set -f
+            return 0
+        fi
+    done
+    set -f
+    return 1
 }
 
 # Runs every row of the table on stdin.
