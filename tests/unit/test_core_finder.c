@@ -47,7 +47,7 @@ TEST(finder_agrees_with_dense_sampler_on_10000_flights)
     struct rng g;
     rng_seed(&g, 2024, 0);
     struct model_params p = model_paper_params();
-    int disagree = 0, stalled = 0, flights = 10000;
+    int disagree = 0, stalled = 0, flights = TEST_SAMPLE(10000);
     for (int k = 0; k < flights; k++) {
         double alpha = 1.5 + rng_uniform(&g);
         double th = MODEL_TWO_PI * rng_uniform(&g);

@@ -61,7 +61,8 @@ static int brute(const struct flight *f, double T, double s_sec, int n, double *
 
 TEST(core_section_against_brute_force)
 {
-    enum { FLIGHTS = 3000, CAP = 64 };
+    enum { CAP = 64 };
+    const int FLIGHTS = TEST_SAMPLE(3000);
     int bad_count = 0, bad_place = 0, bad_value = 0, total = 0;
     for (int k = 0; k < FLIGHTS; k++) {
         struct flight f;
@@ -125,9 +126,33 @@ static double find_max(const struct flight *f, double T)
     return -1;
 }
 
+/* Sign changes of g on a grid of WINDOW_SAMPLES steps over [a, b]. */
+enum { WINDOW_SAMPLES = 20000 };
+static int window_crossings(const struct flight *f, double a, double b, double s_sec,
+                            double *lo, double *hi)
+{
+    int k = 0;
+    double t0 = a, g0 = g_of(f, a, s_sec);
+    for (int i = 1; i <= WINDOW_SAMPLES; i++) {
+        double t = a + (b - a) * i / WINDOW_SAMPLES;
+        double g = g_of(f, t, s_sec);
+        if (g != 0 && g0 != 0 && (g > 0) != (g0 > 0)) {
+            if (k < 8) {
+                lo[k] = t0;
+                hi[k] = t;
+            }
+            k++;
+        }
+        if (g != 0)
+            g0 = g;
+        t0 = t;
+    }
+    return k;
+}
+
 TEST(core_section_near_tangencies)
 {
-    int tried = 0, bad = 0;
+    int tried = 0, bad = 0, checked = 0, parabola = 0;
     for (int k = 0; k < 400 && tried < 100; k++) {
         struct flight f;
         flight_init(&f, urand(1.5, 2.5), 0.1, 0.1, urand(0, MODEL_TWO_PI), urand(-1, 0),
@@ -157,7 +182,18 @@ TEST(core_section_near_tangencies)
                 for (int i = 0; i < n && i < 64; i++)
                     if (fabs(t[i] - tm) < win)
                         near++;
+                /* the reference: the parabola's 2 and 0; where the finder
+                 * says otherwise, a dense sampler over the window decides
+                 * (another extremum of a weakly curved flight may fall
+                 * inside the window) */
                 int want = side < 0 ? 2 : 0;
+                checked++;
+                if (near == want) {
+                    parabola++;
+                } else {
+                    double lo[8], hi[8];
+                    want = window_crossings(&f, tm - win, tm + win, s_sec, lo, hi);
+                }
                 if (near != want && bad++ < 5)
                     test_fail(__FILE__, __LINE__,
                               "tangency %d, delta %c%g: %d crossings near the maximum %.6g "
@@ -168,6 +204,9 @@ TEST(core_section_near_tangencies)
     }
     CHECK(tried >= 50);
     CHECK_INT(bad, 0);
+    /* and the cases are tangencies: nearly all have the parabola's counts */
+    CHECK_MSG(parabola >= checked * 9 / 10, "%d of %d windows as the parabola says", parabola,
+              checked);
 }
 
 TEST(core_section_start_on_the_section)

@@ -295,7 +295,8 @@ TEST(sticking_property_random_sets_match_dense_reference)
     rng_seed(&g, 4242, 0);
     int sets = 0, with_sticking = 0, mismatch = 0, releases = 0;
     const double T = 150;
-    for (int k = 0; k < 60; k++) {
+    const int nsets = TEST_SAMPLE(60);
+    for (int k = 0; k < nsets; k++) {
         struct model_params p;
         p.r = 0.2 + 0.45 * rng_uniform(&g);
         p.beta = 0.1 + 0.6 * rng_uniform(&g);
@@ -345,8 +346,8 @@ TEST(sticking_property_random_sets_match_dense_reference)
             mismatch++;
         }
     }
-    CHECK(with_sticking >= 30);
-    CHECK(releases > 1000);
+    CHECK(with_sticking >= nsets / 2);
+    CHECK(releases > 1000 * nsets / 60);
     CHECK_INT(mismatch, 0);
 }
 

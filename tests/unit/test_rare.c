@@ -64,7 +64,7 @@ TEST(rare_toy_walk_matches_the_closed_form_down_to_1e12)
         struct rare_system sys = {sizeof(int), walk_step, walk_score, walk_target, &w, &start};
         double exact = walk_exact_rate(&w), sum = 0, sum2 = 0;
         int cover = 0;
-        const int seeds = 30;
+        const int seeds = TEST_SAMPLE(30);
         for (int seed = 1; seed <= seeds; seed++) {
             struct rare_config cfg = rare_default_config();
             cfg.za = 0.5 / w.L; /* A0 = {0} */
@@ -86,8 +86,11 @@ TEST(rare_toy_walk_matches_the_closed_form_down_to_1e12)
         double sem = sqrt((sum2 / seeds - mean * mean) / (seeds - 1));
         CHECK_MSG(fabs(mean - exact) < 3 * sem, "L %d: mean %.4g +- %.2g, exact %.4g", w.L,
                   mean, sem, exact);
-        CHECK(sem < 0.1 * exact); /* and the test has teeth: a 30% bias would fail */
-        CHECK_MSG(cover >= 24, "L %d: %d of %d intervals hold the exact rate", w.L, cover, seeds);
+        if (!TEST_SANITIZED) { /* the coverage claims need the full 30 seeds */
+            CHECK(sem < 0.1 * exact); /* and the test has teeth: a 30% bias would fail */
+            CHECK_MSG(cover >= 24, "L %d: %d of %d intervals hold the exact rate", w.L, cover,
+                      seeds);
+        }
     }
 }
 
@@ -138,7 +141,7 @@ TEST(rare_gear_agrees_with_brute_force)
     struct attr_config ac = attr_default_config();
     CHECK(attr_find(&p, &ac, &set) == 0 && set.n >= 2);
     double sig[3] = {0.008, 0.010, 0.035};
-    long long n[3] = {3000000, 1500000, 300000};
+    long long n[3] = {TEST_SAMPLE(3000000), TEST_SAMPLE(1500000), TEST_SAMPLE(300000)};
     for (int i = 0; i < 3; i++) {
         struct rare_gear gm = {p, sig[i], &set.a[0].cyc, &set.a[1].cyc, 0.1, 10};
         struct rare_gear_state st;

@@ -314,7 +314,12 @@ TEST(tui_status_format)
 TEST(tui_render_screens)
 {
     /* a real trajectory through the headless feed, every view and the
-     * dashboard at several sizes, both modes: nothing outside, no crash */
+     * dashboard at several sizes, both modes: nothing outside, no crash.
+     * Each view is drawn while its jobs run and after they finished; the
+     * finished state is drawn at every size in braille and at 100x30 in
+     * ASCII (the jobs' results do not depend on the glyph mode, and each
+     * finish costs a full job).  Under a sanitizer the jobs are finished
+     * once, at the first size in braille. */
     struct engine_config cfg = paper_cfg();
     struct engine_view ev;
     engine_view_init(&ev, 4096);
@@ -332,9 +337,12 @@ TEST(tui_render_screens)
         for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
             for (int v = -1; v < ui_view_count; v++) {
                 ui_select(u, v < 0 ? "dashboard" : ui_view_table[v]->name);
+                int finish = TEST_SANITIZED ? mode == 0 && k == 0 : mode == 0 || k == 1;
                 ui_render(u, c, sizes[k][0], sizes[k][1]);
-                ui_finish_jobs(u);
-                ui_render(u, c, sizes[k][0], sizes[k][1]);
+                if (finish) {
+                    ui_finish_jobs(u);
+                    ui_render(u, c, sizes[k][0], sizes[k][1]);
+                }
                 CHECK_INT(canvas_width(c), sizes[k][0]);
                 CHECK_INT(canvas_height(c), sizes[k][1]);
                 if (mode)

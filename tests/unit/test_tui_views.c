@@ -69,22 +69,29 @@ TEST(tui_views_update_apart_from_draw)
         x.state = v->create ? v->create() : NULL;
         if (v->update)
             v->update(&x, r);
-        if (v->finish)
+        /* under a sanitizer the views' jobs are not run to the end (their
+         * numerics are the job tests'): the draws are checked while they run */
+        int finish = v->finish && !TEST_SANITIZED;
+        if (finish) {
             v->finish(&x);
-        if (v->update)
-            v->update(&x, r);
+            if (v->update)
+                v->update(&x, r);
+        }
         draw_into(v, &x, a);
         char note[sizeof x.note];
         memcpy(note, x.note, sizeof note);
         draw_into(v, &x, b);
         CHECK_MSG(same_cells(a, b), "view %s: a second draw differs", v->name);
         CHECK_MSG(!strcmp(note, x.note), "view %s: note '%s' then '%s'", v->name, note, x.note);
-        if (v->update)
-            v->update(&x, r);
-        draw_into(v, &x, b);
-        CHECK_MSG(same_cells(a, b), "view %s: not settled after its jobs finished", v->name);
-        if (v->busy)
-            CHECK_MSG(!v->busy(x.state), "view %s still busy after finish and a frame", v->name);
+        if (finish || !v->finish) {
+            if (v->update)
+                v->update(&x, r);
+            draw_into(v, &x, b);
+            CHECK_MSG(same_cells(a, b), "view %s: not settled after its jobs finished", v->name);
+            if (v->busy)
+                CHECK_MSG(!v->busy(x.state), "view %s still busy after finish and a frame",
+                          v->name);
+        }
         if (v->destroy)
             v->destroy(x.state);
     }

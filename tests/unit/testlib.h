@@ -26,6 +26,23 @@ int test_fail(const char *file, int line, const char *fmt, ...)
 /* Number of failed checks so far in the running case. */
 int test_case_failures(void);
 
+/* TEST_SANITIZED is 1 in a tree built with a sanitizer (ASan, UBSan with
+ * ASan, TSan).  There every case runs, but a large randomized comparison
+ * draws TEST_SAMPLE(n) = n / 10 cases instead of n: the sanitizer checks
+ * memory, undefined behaviour and races on the same code paths, and the full
+ * sample, which carries the statistical claim, runs in the plain tree. */
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__)
+#define TEST_SANITIZED 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define TEST_SANITIZED 1
+#endif
+#endif
+#ifndef TEST_SANITIZED
+#define TEST_SANITIZED 0
+#endif
+#define TEST_SAMPLE(n) (TEST_SANITIZED ? ((n) / 10 > 0 ? (n) / 10 : 1) : (n))
+
 #define TEST(name)                                                          \
     static void name(void);                                                 \
     __attribute__((constructor)) static void test_reg_##name(void)          \
