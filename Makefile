@@ -114,6 +114,8 @@ $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
 FUZZ_NAMES := tile prompt
 $(ASAN_DIR)/fuzz_%: $(ASAN_DIR)/tests/fuzz/fuzz_%.o $(ASAN_DIR)/tests/fuzz/driver.o $(call objs,$(ASAN_DIR),$(LIB_SRC))
 	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+# (their objects are kept: make would delete them as intermediates and relink)
+.SECONDARY: $(ASAN_DIR)/tests/fuzz/driver.o $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/tests/fuzz/fuzz_$(n).o)
 fuzz-libfuzzer: $(foreach n,$(FUZZ_NAMES),build/libfuzzer/fuzz_$(n))
 build/libfuzzer/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC)
 	@mkdir -p $(dir $@)
@@ -171,15 +173,21 @@ $(CLANG_DIR)/test_numerics: $(call objs,$(CLANG_DIR),$(CLANG_NUM_SRC) $(CLANG_NU
 run: ./rattle
 	./rattle
 
-# make test builds its trees with one job per core unless make was already
-# given -j (then the sub-make shares the parent's job slots).
+# make test is one make graph of every tree and every suite: each suite (a
+# phony suite-NAME target from tests/run.sh --makefile) starts as soon as the
+# binaries it runs are linked, while the other trees still compile, so both
+# cores stay busy to the end.  It runs TEST_MAKE_JOBS jobs at once (default:
+# cores + 2, as the tmux suites mostly wait on the screen) unless make was
+# already given -j (then the sub-make shares the parent's job slots).
 TEST_BINS := ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle \
              $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_numerics) \
              $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/fuzz_$(n))
-test:
-	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(NPROC) ;; esac; \
-	  $(MAKE) --no-print-directory $$j test-build
-	@CLANG="$(CLANG)" sh tests/run.sh
+TEST_MAKE_JOBS ?= $(shell echo $$(( $(NPROC) + 2 )))
+test: build/.deps-ok
+	@CLANG="$(CLANG)" sh tests/run.sh --makefile >build/suites.mk
+	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(TEST_MAKE_JOBS) ;; esac; \
+	  $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) -f build/suites.mk $$j test-suites; \
+	  st=$$?; CLANG="$(CLANG)" sh tests/run.sh --summary && exit $$st
 test-build: $(TEST_BINS)
 
 unit: build/test_unit

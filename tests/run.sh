@@ -5,9 +5,18 @@
 # before printing one counts as one failure.  With CI=true a skipped check
 # fails the run: a CI machine must have every tool (.ci/run installs them).
 #
-#   sh tests/run.sh [NAME...]     only the suites whose names contain a NAME
+#   sh tests/run.sh [NAME...]     run the suites (only those whose names
+#                                 contain a NAME) against the built trees
 #   TEST_JOBS=N                   suites run at once (default: cores + 1; the
 #                                 tmux suites mostly wait on the screen)
+#   sh tests/run.sh --makefile [NAME...]
+#                                 print a make fragment with one phony target
+#                                 per suite (suite-NAME) that depends on the
+#                                 binaries the suite runs, and test-suites
+#                                 over all of them: make test uses it so that
+#                                 each suite starts as soon as its binaries
+#                                 are linked, while the other trees compile
+#   sh tests/run.sh --summary     the summary of the last --makefile selection
 #
 # Suites (logs in build/test-logs/NAME.txt):
 #   unit        build/test_unit             (all unit tests, -O2)
@@ -44,78 +53,141 @@ fi
 CLANG=${CLANG-$(command -v clang 2>/dev/null)}
 jobs=${TEST_JOBS:-$(( $(nproc 2>/dev/null || echo 2) + 1 ))}
 
-# the suites, the slowest first so that the parallel run ends early
+mode=run
+case ${1:-} in
+--makefile) mode=makefile; shift ;;
+--summary) mode=summary; shift ;;
+esac
+
 list=$log/suites.txt
+needs=$log/suites.needs
+if [ "$mode" != summary ]; then
+# the suites, in the order they should start (the longest first, so that
+# the parallel run ends early): add NAME NEEDS COMMAND..., NEEDS being the
+# binaries the suite runs, comma-separated
 : >"$list"
-add() { echo "$*" >>"$list"; }
-[ -f tests/tui/test_explorer.sh ] && add "tui-explorer sh tests/tui/test_explorer.sh"
-add "unit-asan build/asan/test_unit"
+: >"$needs"
+add() {
+    n=$1 d=$2
+    shift 2
+    echo "$n $*" >>"$list"
+    echo "$n $d" >>"$needs"
+}
+PLAIN=./rattle
+BOTH=./rattle,build/asan/rattle
+add unit-asan build/asan/test_unit build/asan/test_unit
+[ -f tests/tui/test_explorer.sh ] && add tui-explorer "$BOTH" sh tests/tui/test_explorer.sh
+add unit build/test_unit build/test_unit
+for t in tests/tui/test_*.sh; do
+    [ -f "$t" ] || continue
+    case "$t" in */test_explorer.sh) continue ;; esac
+    n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "tui-$n" "$PLAIN" sh "$t"
+done
+add unit-tsan build/tsan/test_unit build/tsan/test_unit thread engine job
+add screenshots "$PLAIN" sh tests/screenshots.sh --check
+add golden "$PLAIN" sh tests/golden/test_golden.sh
+for t in tests/cli/test_*.sh; do
+    [ -f "$t" ] || continue
+    n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g')
+    case $n in
+    fuzz) add "cli-$n" "$BOTH,build/asan/fuzz_tile,build/asan/fuzz_prompt" sh "$t" ;;
+    *) add "cli-$n" "$BOTH" sh "$t" ;;
+    esac
+done
 # clang's point is its warnings: make test passes every source through its
 # front end with -Werror, and builds and runs the numerical core's, the
 # canvas's and the hop tracker's tests (the compiler-sensitive arithmetic and
 # formatting) as build/clang/test_numerics
-if [ -n "${CLANG:-}" ]; then add "unit-clang build/clang/test_numerics"; fi
-add "unit build/test_unit"
-for t in tests/tui/test_*.sh; do
-    [ -f "$t" ] || continue
-    case "$t" in */test_explorer.sh) continue ;; esac
-    n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "tui-$n sh $t"
-done
-add "unit-tsan build/tsan/test_unit thread engine job"
-add "golden sh tests/golden/test_golden.sh"
-add "screenshots sh tests/screenshots.sh --check"
-for t in tests/cli/test_*.sh; do
-    [ -f "$t" ] || continue
-    n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "cli-$n sh $t"
-done
+if [ -n "${CLANG:-}" ]; then add unit-clang build/clang/test_numerics build/clang/test_numerics; fi
+
 if [ $# -gt 0 ]; then
     for want in "$@"; do grep -F -- "$want" "$list" | cut -d' ' -f1; done | sort -u >"$list.want"
     awk 'NR == FNR { w[$1] = 1; next } ($1 in w)' "$list.want" "$list" >"$list.new"
     mv "$list.new" "$list"
 fi
+filtered=$#
+fi # the list (--summary reads the one --makefile wrote)
+
+# summary: every suite's line, the failures' logs, the total; exit 1 on a
+# failure (or, with CI=true, on a skipped check)
+summary() {
+    total_pass=0
+    total_fail=0
+    total_skip=0
+    for name in $(cut -d' ' -f1 "$list"); do
+        out="$log/$name.txt"
+        status=$(cat "$log/$name.status" 2>/dev/null || echo 1)
+        echo "== $name ($(cat "$log/$name.time" 2>/dev/null || echo ?) s)"
+        grep -v '^ok ' "$out" 2>/dev/null | tail -n 40
+        line=$(grep -E '[0-9]+ passed, [0-9]+ failed' "$out" 2>/dev/null | tail -n 1)
+        if [ -z "$line" ]; then
+            echo "$name: crashed (status $status) before reporting; see $out"
+            total_fail=$((total_fail + 1))
+            continue
+        fi
+        p=$(echo "$line" | grep -oE '[0-9]+ passed' | grep -oE '[0-9]+')
+        f=$(echo "$line" | grep -oE '[0-9]+ failed' | grep -oE '[0-9]+')
+        s=$(echo "$line" | grep -oE '[0-9]+ skipped' | grep -oE '[0-9]+')
+        s=${s:-0}
+        # a non-zero status with no failure counted: a crash after the summary,
+        # or (CI=true) skips, which are counted below
+        if [ "$status" -ne 0 ] && [ "$f" -eq 0 ] && ! { [ "${CI:-}" = true ] && [ "$s" -gt 0 ]; }; then f=1; fi
+        total_pass=$((total_pass + p))
+        total_fail=$((total_fail + f))
+        total_skip=$((total_skip + s))
+    done
+    if [ -z "${CLANG:-}" ] && [ "$filtered" -eq 0 ]; then
+        echo "== unit-clang"
+        echo "skip clang is not installed (sudo apt-get install clang): no clang build"
+        total_skip=$((total_skip + 1))
+    fi
+    echo
+    if [ "$mode" = summary ]; then
+        echo "builds and suites: ${wall} s wall"
+    else
+        echo "suites: ${wall} s wall"
+    fi
+    echo "$total_pass passed, $total_fail failed, $total_skip skipped"
+    [ "$total_fail" -eq 0 ] || return 1
+    if [ "$total_skip" -gt 0 ] && [ "${CI:-}" = true ]; then
+        echo "CI=true: $total_skip checks were skipped; a CI machine must have every tool (.ci/run installs them)"
+        return 1
+    fi
+    return 0
+}
+
+if [ "$mode" = summary ]; then
+    filtered=$(cat "$log/suites.filtered" 2>/dev/null || echo 0)
+    t0=$(cat "$log/suites.start" 2>/dev/null || date +%s)
+    wall=$(($(date +%s) - t0))
+    summary
+    exit $?
+fi
 
 for name in $(cut -d' ' -f1 "$list"); do rm -f "$log/$name.txt" "$log/$name.status" "$log/$name.time"; done
+
+if [ "$mode" = makefile ]; then
+    # the clean-up above runs now, not when make starts each suite: a suite
+    # whose binaries fail to build leaves no log, and the summary counts it
+    echo "# generated by tests/run.sh --makefile: one target per suite"
+    printf '.PHONY: test-suites'
+    for name in $(cut -d' ' -f1 "$list"); do printf ' suite-%s' "$name"; done
+    echo
+    printf 'test-suites:'
+    for name in $(cut -d' ' -f1 "$list"); do printf ' suite-%s' "$name"; done
+    echo
+    while read -r name cmd; do
+        d=$(awk -v n="$name" '$1 == n { print $2 }' "$needs" | tr ',' ' ')
+        echo "suite-$name: $d"
+        printf '\t@sh tests/run.sh --one %s %s\n' "$name" "$cmd"
+    done <"$list"
+    echo "$filtered" >"$log/suites.filtered"
+    date +%s >"$log/suites.start"
+    exit 0
+fi
+
 echo "running $(wc -l <"$list") suites, $jobs at a time (logs in $log/)"
 t0=$(date +%s)
 xargs -P "$jobs" -L 1 sh tests/run.sh --one <"$list"
 wall=$(($(date +%s) - t0))
-
-total_pass=0
-total_fail=0
-total_skip=0
-for name in $(cut -d' ' -f1 "$list"); do
-    out="$log/$name.txt"
-    status=$(cat "$log/$name.status" 2>/dev/null || echo 1)
-    echo "== $name ($(cat "$log/$name.time" 2>/dev/null || echo ?) s)"
-    grep -v '^ok ' "$out" 2>/dev/null | tail -n 40
-    line=$(grep -E '[0-9]+ passed, [0-9]+ failed' "$out" 2>/dev/null | tail -n 1)
-    if [ -z "$line" ]; then
-        echo "$name: crashed (status $status) before reporting; see $out"
-        total_fail=$((total_fail + 1))
-        continue
-    fi
-    p=$(echo "$line" | grep -oE '[0-9]+ passed' | grep -oE '[0-9]+')
-    f=$(echo "$line" | grep -oE '[0-9]+ failed' | grep -oE '[0-9]+')
-    s=$(echo "$line" | grep -oE '[0-9]+ skipped' | grep -oE '[0-9]+')
-    s=${s:-0}
-    # a non-zero status with no failure counted: a crash after the summary,
-    # or (CI=true) skips, which are counted below
-    if [ "$status" -ne 0 ] && [ "$f" -eq 0 ] && ! { [ "${CI:-}" = true ] && [ "$s" -gt 0 ]; }; then f=1; fi
-    total_pass=$((total_pass + p))
-    total_fail=$((total_fail + f))
-    total_skip=$((total_skip + s))
-done
-if [ -z "${CLANG:-}" ] && [ $# -eq 0 ]; then
-    echo "== unit-clang"
-    echo "skip clang is not installed (sudo apt-get install clang): no clang build"
-    total_skip=$((total_skip + 1))
-fi
-echo
-echo "suites: ${wall} s wall"
-echo "$total_pass passed, $total_fail failed, $total_skip skipped"
-[ "$total_fail" -eq 0 ] || exit 1
-if [ "$total_skip" -gt 0 ] && [ "${CI:-}" = true ]; then
-    echo "CI=true: $total_skip checks were skipped; a CI machine must have every tool (.ci/run installs them)"
-    exit 1
-fi
-exit 0
+summary
