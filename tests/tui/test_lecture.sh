@@ -4,46 +4,20 @@
 # the answer (views 8 and 9); help that pages at 80x24 and that q closes;
 # without colour, letters where colour carried the meaning; Greek captions
 # in UTF-8 and spelt out in ASCII.  In a detached tmux on a private socket
-# (self-contained); every wait polls until a deadline, and the deadlines
+# (tests/tui/lib.sh); every wait polls until a deadline, and the deadlines
 # are generous: the times are printed, not asserted (speed belongs to
 # make bench).  Run from the repository root (tests/run.sh does).
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=tui-lecture
-. tests/cli/lib.sh
+. tests/tui/lib.sh
 
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "tmux is not installed: sudo apt-get install tmux"
-    fail "tmux available"
-    finish
-    exit 1
-fi
-
-SOCK="rattle-lecture-$$"
-tm() { tmux -L "$SOCK" "$@"; }
-trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
 UTF="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
-start() { # NAME W H ENV OPTIONS
+start() { # NAME W H ENV OPTIONS (the environment varies here, so not lib.sh's start)
     tm new-session -d -s "$1" -x "$2" -y "$3" \
         "env $4 sh -c '$RATTLE $5; echo EXIT=\$?; exec sleep 600'"
+    tm set-option -s exit-empty off 2>/dev/null
 }
-cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
-wait_for() { # NAME PATTERN [SECONDS]
-    _end=$(($(date +%s) + ${3:-15}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" && return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
-}
-gone() { # NAME PATTERN [SECONDS]: the pane stops showing PATTERN
-    _end=$(($(date +%s) + ${3:-10}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" || return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
-}
-keys() { tm send-keys -t "$@"; }
+gone() { wait_gone "$@"; } # NAME PATTERN [SECONDS]: the pane stops showing PATTERN
 now_ds() { echo $(($(date +%s%N) / 100000000)); } # tenths of a second
 secs() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.1f", (b - a) / 10 }'; }
 

@@ -7,32 +7,12 @@
 # #{mouse_*_flag}) are what the terminal was last told, whatever rattle
 # believes.  Also Ctrl-Z and fg: after fg the keypad is back on, so the
 # first Up arrow nudges v0 and does not arrive as '[' (which would lower
-# alpha).  Self-contained: a private tmux socket; every wait polls until a
-# deadline.  Run from the repository root (tests/run.sh does).
+# alpha).  With tests/tui/lib.sh: a private tmux socket; every wait polls
+# until a deadline.  Run from the repository root (tests/run.sh does).
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=tui-signals
-. tests/cli/lib.sh
+. tests/tui/lib.sh
 
-if ! command -v tmux >/dev/null 2>&1; then
-    echo "tmux is not installed: sudo apt-get install tmux"
-    fail "tmux available"
-    finish
-    exit 1
-fi
-
-SOCK="rattle-sig-$$"
-tm() { tmux -L "$SOCK" "$@"; }
-trap 'tm kill-server >/dev/null 2>&1; rm -rf "$TMPD"' EXIT
-ENVS="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
-cap() { tm capture-pane -p -t "$1" 2>/dev/null; }
-wait_for() { # NAME PATTERN [SECONDS]
-    _end=$(($(date +%s) + ${3:-15}))
-    while :; do
-        cap "$1" | LC_ALL=C grep -q -e "$2" && return 0
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
-}
 # the terminal state tmux holds for the pane, as "alt cursor ckm kpam mouse"
 FLAGS='#{alternate_on} #{cursor_flag} #{keypad_cursor_flag} #{keypad_flag} #{mouse_any_flag}#{mouse_button_flag}#{mouse_standard_flag}#{mouse_sgr_flag}'
 flags() { tm display-message -p -t "$1" "$FLAGS"; }
@@ -53,6 +33,7 @@ explorer_pid() { # the pane runs sh -c; its child is rattle (env execs it)
 start() { # NAME: the explorer in a pane that reports its status afterwards
     tm new-session -d -s "$1" -x 100 -y 30 \
         "env $ENVS sh -c 'ulimit -c 0; trap \"\" INT QUIT; $RATTLE; echo EXIT=\$?; exec sleep 600'"
+    tm set-option -s exit-empty off 2>/dev/null # the server outlives each case's session
     wait_for "$1" 'n=[0-9]' >/dev/null
 }
 
