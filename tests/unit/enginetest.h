@@ -9,7 +9,9 @@
 
 #include "engine.h"
 
-#define ET_WAIT_TIMEOUT 120.0 /* s */
+/* A deadline that only a hang reaches: a loaded machine under TSan took
+ * over 120 s to fill a 48x48 basin grid. */
+#define ET_WAIT_TIMEOUT 600.0 /* s */
 
 double et_now(void);
 void et_sleep_ms(int ms);
