@@ -93,11 +93,14 @@ build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
 	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- ASan + UBSan ----------------------------------------------------------
+# The sanitizer trees carry line tables only (-g1): enough for file:line in
+# every report, and a quarter less compile time than full debug info.
+SAN_DEBUG  := -g1
 ASAN_FLAGS := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
 $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC asan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(ASAN_FLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
@@ -111,6 +114,8 @@ $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
 FUZZ_NAMES := tile prompt
 $(ASAN_DIR)/fuzz_%: $(ASAN_DIR)/tests/fuzz/fuzz_%.o $(ASAN_DIR)/tests/fuzz/driver.o $(call objs,$(ASAN_DIR),$(LIB_SRC))
 	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+# (their objects are kept: make would delete them as intermediates and relink)
+.SECONDARY: $(ASAN_DIR)/tests/fuzz/driver.o $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/tests/fuzz/fuzz_$(n).o)
 fuzz-libfuzzer: $(foreach n,$(FUZZ_NAMES),build/libfuzzer/fuzz_$(n))
 build/libfuzzer/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC)
 	@mkdir -p $(dir $@)
@@ -121,8 +126,13 @@ TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC tsan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(TSAN_FLAGS) -MMD -MP -c $< -o $@
-$(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(LIB_SRC) $(TEST_SRC))
+	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(TSAN_FLAGS) -MMD -MP -c $< -o $@
+# The thread tests need every layer but the command line (of which only the
+# tile files the basin job tests read, with the option and JSON helpers those
+# use), so the TSan tree leaves the commands out.
+TSAN_SRC  := $(filter-out src/cli/%,$(LIB_SRC)) src/cli/basin_files.c src/cli/opt.c src/cli/common.c
+TSAN_TESTS:= $(filter-out tests/unit/test_cli_%,$(TEST_SRC))
+$(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(TSAN_SRC) $(TSAN_TESTS))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
@@ -141,19 +151,43 @@ $(CLANG_DIR)/rattle: $(call objs,$(CLANG_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
+# What make test asks of clang, at a fifth of the cost of the full tree:
+# every source through clang's front end with -Werror (-fsyntax-only: the
+# warnings are the front end's), and a real -O2 build of the numerical core,
+# the canvas and their tests (the compiler-sensitive arithmetic and
+# formatting), run as build/clang/test_numerics.
+CLANG_NUM_SRC   := $(sort $(wildcard src/core/*.c src/canvas/*.c src/util/*.c)) src/jobs/pool.c
+CLANG_NUM_TESTS := tests/unit/main.c $(sort $(wildcard tests/unit/test_core_*.c tests/unit/test_canvas*.c)) \
+                   tests/unit/test_hop.c
+CLANG_SYNTAX    := $(filter-out $(CLANG_NUM_SRC) $(CLANG_NUM_TESTS),$(SRC) $(TEST_SRC) $(wildcard tests/fuzz/*.c))
+$(CLANG_DIR)/syntax/%.ok: %.c | build/.deps-ok
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CHK clang $<")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) -fsyntax-only -MMD -MP -MF $(@:.ok=.d) -MT $@ $< && touch $@
+$(CLANG_DIR)/test_numerics: $(call objs,$(CLANG_DIR),$(CLANG_NUM_SRC) $(CLANG_NUM_TESTS)) \
+                            $(patsubst %.c,$(CLANG_DIR)/syntax/%.ok,$(CLANG_SYNTAX))
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $(filter %.o,$^) -o $@ $(LDLIBS_ALL)
+
 # --- entry points -------------------------------------------------------------
 run: ./rattle
 	./rattle
 
-# make test builds its trees with one job per core unless make was already
-# given -j (then the sub-make shares the parent's job slots).
+# make test is one make graph of every tree and every suite: each suite (a
+# phony suite-NAME target from tests/run.sh --makefile) starts as soon as the
+# binaries it runs are linked, while the other trees still compile, so both
+# cores stay busy to the end.  It runs TEST_MAKE_JOBS jobs at once (default:
+# cores + 2, as the tmux suites mostly wait on the screen) unless make was
+# already given -j (then the sub-make shares the parent's job slots).
 TEST_BINS := ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle \
-             $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_unit $(CLANG_DIR)/rattle) \
+             $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_numerics) \
              $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/fuzz_$(n))
-test:
-	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(NPROC) ;; esac; \
-	  $(MAKE) --no-print-directory $$j test-build
-	@CLANG="$(CLANG)" sh tests/run.sh
+TEST_MAKE_JOBS ?= $(shell echo $$(( $(NPROC) + 2 )))
+test: build/.deps-ok
+	@CLANG="$(CLANG)" sh tests/run.sh --makefile >build/suites.mk
+	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(TEST_MAKE_JOBS) ;; esac; \
+	  $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) -f build/suites.mk $$j test-suites; \
+	  st=$$?; CLANG="$(CLANG)" sh tests/run.sh --summary && exit $$st
 test-build: $(TEST_BINS)
 
 unit: build/test_unit
