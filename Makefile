@@ -4,7 +4,7 @@
 #
 #   make            build ./rattle
 #   make run        build and start the explorer on the paper's parameters
-#   make test       build every tree (in parallel) and run every test:
+#   make test       build every tree and run every suite, as one make graph:
 #                   unit (plain, ASan+UBSan, TSan, clang), CLI, TUI, golden screens
 #   make unit       build and run the plain unit tests (make unit T=name filters)
 #   make asan       build the ASan+UBSan tree and run its unit tests
