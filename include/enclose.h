@@ -40,6 +40,20 @@
  *         ph' in theta_c + (t_c +- eps) + sum_i (delta_i + t*_i)(Tz x P) dP_i
  *     (delta_i = 1 for the phase, 0 otherwise), widened by ENC_MARGIN.
  *     sg v' > ENC_VMIN is required.
+ * (6) Affine form.  The same mean-value step, row by row (v', ph') with
+ *     the SAME dP for both rows: with J_ri the enclosures of (5) over Tz x
+ *     P, m_ri their midpoints and rad_ri = max(m_ri - J_ri.lo, J_ri.hi -
+ *     m_ri), f_r(p) = f_r(p_c) + sum_i J_ri(xi_r) dP_i with J_ri(xi_r) =
+ *     m_ri + delta, |delta| <= rad_ri, so with x_i = dP_i / r_i in [-1, 1]
+ *     (r_i the radius of P_i)
+ *         f_r(p) in centre_r + sum_i gen_ri x_i + [-rem_r, rem_r],
+ *         gen_ri = m_ri r_i,  rem_r >= w_r + sum_i rad_ri r_i + 2^-48 |gen_ri|
+ *     (w_r the half-width of the centre's enclosure, 2^-48 |gen| the
+ *     rounding of the product), plus ENC_MARGIN.  The image is thus inside a
+ *     parallelogram-like zonotope (3 generators in the plane) widened by a
+ *     box: much tighter than the box of (5) when the image is a thin
+ *     sheared sliver, as it is for a small cell swept by the noise.  Both
+ *     hold; a cell of a cover may be tested against either or both.
  *
  * ROUNDING (what is assumed).  Interval bounds are computed in IEEE-754
  * double with round-to-nearest, and every operation's result is widened
@@ -87,6 +101,12 @@ struct enc_image {
     struct enc_iv v;           /* arrival velocity (one sign) */
     struct enc_iv phase;       /* arrival phase, NOT reduced mod 2 pi */
     int slabs;                 /* marching slabs used (cost) */
+    /* the affine form (6): every image (v', phase') is centre + gen x + e
+     * for some x in [-1, 1]^3 and |e_r| <= rem[r] (row 0 v', row 1 phase',
+     * phase NOT reduced; columns: launch velocity, launch phase, alpha) */
+    double centre[2];
+    double gen[2][3];
+    double rem[2];
 };
 
 /* Encloses the images of every pre-impact state with v in V (one sign;

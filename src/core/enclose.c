@@ -12,7 +12,12 @@ typedef struct enc_iv iv;
 #define REL 0x1p-50   /* outward widening, relative (>= 4 ulp) */
 #define ABS 0x1p-1000 /* ... and absolute (results near zero) */
 #define EXTREMUM_SLACK 1e-9
+#define AFFINE_ROUND 0x1p-48 /* the rounding of a generator m r, relative (> 1 ulp) */
 
+/* min and max that propagate a NaN (fmin and fmax would drop it, and a
+ * NaN must end as a refusal, never as a narrow interval) */
+static inline double min2(double a, double b) { return (a < b || a != a) ? a : b; }
+static inline double max2(double a, double b) { return (a > b || a != a) ? a : b; }
 static double dn(double x) { return x - (fabs(x) * REL + ABS); }
 static double up(double x) { return x + (fabs(x) * REL + ABS); }
 static iv mk(double lo, double hi) { return (iv){dn(lo), up(hi)}; }
@@ -23,14 +28,14 @@ static iv neg(iv a) { return (iv){-a.hi, -a.lo}; }
 static iv mul(iv a, iv b)
 {
     double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
-    double lo = fmin(fmin(p1, p2), fmin(p3, p4)), hi = fmax(fmax(p1, p2), fmax(p3, p4));
+    double lo = min2(min2(p1, p2), min2(p3, p4)), hi = max2(max2(p1, p2), max2(p3, p4));
     return mk(lo, hi);
 }
 /* a / b for b not containing 0 (the caller checks) */
 static iv divi(iv a, iv b)
 {
     double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
-    double lo = fmin(fmin(p1, p2), fmin(p3, p4)), hi = fmax(fmax(p1, p2), fmax(p3, p4));
+    double lo = min2(min2(p1, p2), min2(p3, p4)), hi = max2(max2(p1, p2), max2(p3, p4));
     return mk(lo, hi);
 }
 static iv sym(double r) { return (iv){-r, r}; } /* [-r, r], r >= 0 exact */
@@ -47,8 +52,8 @@ struct enc_iv enc_sin(struct enc_iv x)
 {
     if (!(x.hi - x.lo < MODEL_TWO_PI))
         return (iv){-1, 1};
-    double a = sin(x.lo), b = sin(x.hi);
-    iv r = mk(fmin(a, b), fmax(a, b));
+    double a = sin(x.lo), b = x.hi == x.lo ? a : sin(x.hi);
+    iv r = mk(min2(a, b), max2(a, b));
     if (has_point(x.lo, x.hi, 0.5 * M_PI))
         r.hi = 1;
     if (has_point(x.lo, x.hi, -0.5 * M_PI))
@@ -62,8 +67,8 @@ struct enc_iv enc_cos(struct enc_iv x)
 {
     if (!(x.hi - x.lo < MODEL_TWO_PI))
         return (iv){-1, 1};
-    double a = cos(x.lo), b = cos(x.hi);
-    iv r = mk(fmin(a, b), fmax(a, b));
+    double a = cos(x.lo), b = x.hi == x.lo ? a : cos(x.hi);
+    iv r = mk(min2(a, b), max2(a, b));
     if (has_point(x.lo, x.hi, 0))
         r.hi = 1;
     if (has_point(x.lo, x.hi, M_PI))
@@ -94,9 +99,23 @@ struct ctx {
     double s0;
 };
 
-static void fbox_eval(const struct ctx *k, iv T, iv V0, iv TH, iv AL, struct fbox *o)
+/* the box (P) and its centre (pc), with sin and cos of their phases */
+struct trig {
+    iv s, c;
+};
+
+/* which parts of a struct fbox to compute (the others are left unset) */
+#define FB_DS 1
+#define FB_V 2
+#define FB_ACC 4
+#define FB_DSI 8
+#define FB_VI 16
+#define FB_ALL 31
+
+/* st, ct: enc_sin and enc_cos of TH (the caller computes them once) */
+static void fbox_eval(const struct ctx *k, iv T, iv V0, iv TH, iv st, iv ct, iv AL, int what,
+                      struct fbox *o)
 {
-    iv st = enc_sin(TH), ct = enc_cos(TH);
     iv ang = add(TH, T);
     iv S = enc_sin(ang), C = enc_cos(ang);
     /* E and phi are monotone in t (t >= 0) */
@@ -106,30 +125,48 @@ static void fbox_eval(const struct ctx *k, iv T, iv V0, iv TH, iv AL, struct fbo
     iv E = add(pt(1.0), EM);
     iv PHI = divi(neg(EM), pt(k->beta));
     iv c = sub(sub(V0, mul(AL, ct)), k->gob);
-    o->ds = add(add(mul(AL, sub(S, st)), mul(k->gob, T)), mul(c, PHI));
+    if (what & FB_DS)
+        o->ds = add(add(mul(AL, sub(S, st)), mul(k->gob, T)), mul(c, PHI));
     iv cE = mul(c, E);
-    o->v = add(add(mul(AL, C), k->gob), cE);
-    o->acc = sub(neg(mul(AL, S)), mul(pt(k->beta), cE));
-    o->ds_i[0] = PHI;
-    o->ds_i[1] = add(mul(AL, sub(C, ct)), mul(mul(AL, st), PHI));
-    o->ds_i[2] = sub(sub(S, st), mul(ct, PHI));
-    o->v_i[0] = E;
-    o->v_i[1] = add(neg(mul(AL, S)), mul(mul(AL, st), E));
-    o->v_i[2] = sub(C, mul(ct, E));
+    if (what & FB_V)
+        o->v = add(add(mul(AL, C), k->gob), cE);
+    if (what & FB_ACC)
+        o->acc = sub(neg(mul(AL, S)), mul(pt(k->beta), cE));
+    if (what & FB_DSI) {
+        o->ds_i[0] = PHI;
+        o->ds_i[1] = add(mul(AL, sub(C, ct)), mul(mul(AL, st), PHI));
+        o->ds_i[2] = sub(sub(S, st), mul(ct, PHI));
+    }
+    if (what & FB_VI) {
+        o->v_i[0] = E;
+        o->v_i[1] = add(neg(mul(AL, S)), mul(mul(AL, st), E));
+        o->v_i[2] = sub(C, mul(ct, E));
+    }
 }
 
 struct box {
     iv P[3];      /* V0, TH, AL */
     double c[3];  /* centre */
     iv dP[3];     /* P - centre (symmetric, widened) */
+    struct trig tP, tc; /* sin, cos of P[1] and of c[1] */
 };
+
+/* the flight over T x P, and at T for the centre */
+static void fbox_P(const struct ctx *k, const struct box *b, iv T, int what, struct fbox *o)
+{
+    fbox_eval(k, T, b->P[0], b->P[1], b->tP.s, b->tP.c, b->P[2], what, o);
+}
+static void fbox_c(const struct ctx *k, const struct box *b, iv T, int what, struct fbox *o)
+{
+    fbox_eval(k, T, pt(b->c[0]), pt(b->c[1]), b->tc.s, b->tc.c, pt(b->c[2]), what, o);
+}
 
 /* s(T, P) - s0 by the mean-value form from the centre at t1 = T.lo */
 static iv s_slab(const struct ctx *k, const struct box *b, iv T)
 {
     struct fbox fc, fb;
-    fbox_eval(k, pt(T.lo), pt(b->c[0]), pt(b->c[1]), pt(b->c[2]), &fc);
-    fbox_eval(k, T, b->P[0], b->P[1], b->P[2], &fb);
+    fbox_c(k, b, pt(T.lo), FB_DS, &fc);
+    fbox_P(k, b, T, FB_V | FB_DSI, &fb);
     iv s = add(fc.ds, mul(fb.v, mk(0, T.hi - T.lo)));
     for (int i = 0; i < 3; i++)
         s = add(s, mul(fb.ds_i[i], b->dP[i]));
@@ -140,8 +177,8 @@ static iv s_slab(const struct ctx *k, const struct box *b, iv T)
 static iv s_at(const struct ctx *k, const struct box *b, double t)
 {
     struct fbox fc, fb;
-    fbox_eval(k, pt(t), pt(b->c[0]), pt(b->c[1]), pt(b->c[2]), &fc);
-    fbox_eval(k, pt(t), b->P[0], b->P[1], b->P[2], &fb);
+    fbox_c(k, b, pt(t), FB_DS, &fc);
+    fbox_P(k, b, pt(t), FB_DSI, &fb);
     iv s = fc.ds;
     for (int i = 0; i < 3; i++)
         s = add(s, mul(fb.ds_i[i], b->dP[i]));
@@ -181,6 +218,8 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         /* the box actually used: centre +- rad (contains P) */
         b.P[i] = mk(b.c[i] - rad, b.c[i] + rad);
     }
+    b.tP = (struct trig){enc_sin(b.P[1]), enc_cos(b.P[1])};
+    b.tc = (struct trig){enc_sin(pt(b.c[1])), enc_cos(pt(b.c[1]))};
     /* (1) the Taylor start */
     double v0max = fmax(fabs(b.P[0].lo), fabs(b.P[0].hi));
     double v0min = r * vmin_abs * (1 - 1e-12);
@@ -209,7 +248,7 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
     double d;
     {
         struct fbox fc;
-        fbox_eval(&k, pt(tc), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &fc);
+        fbox_c(&k, &b, pt(tc), FB_DSI, &fc);
         double spread = 0;
         for (int i = 0; i < 3; i++)
             spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b.dP[i].hi;
@@ -244,8 +283,8 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         iv Tz = {ta, tb};
         /* (3) the zone */
         struct fbox fz, fca;
-        fbox_eval(&k, Tz, b.P[0], b.P[1], b.P[2], &fz);
-        fbox_eval(&k, pt(ta), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &fca);
+        fbox_P(&k, &b, Tz, FB_ALL, &fz);
+        fbox_c(&k, &b, pt(ta), FB_V, &fca);
         iv vz = add(fca.v, mul(fz.acc, mk(0, tb - ta)));
         for (int i = 0; i < 3; i++)
             vz = add(vz, mul(fz.v_i[i], b.dP[i]));
@@ -262,8 +301,8 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         /* (4) the centre's crossing time */
         double eps = 1e-11 / fmax(fabs(vc), ENC_VMIN) + 1e-13;
         struct fbox f1, f2;
-        fbox_eval(&k, pt(tc - eps), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &f1);
-        fbox_eval(&k, pt(tc + eps), pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &f2);
+        fbox_c(&k, &b, pt(tc - eps), FB_DS, &f1);
+        fbox_c(&k, &b, pt(tc + eps), FB_DS, &f2);
         iv s1 = sub(add(pt(k.s0), f1.ds), pt((double)wc));
         iv s2 = sub(add(pt(k.s0), f2.ds), pt((double)wc));
         if (sg < 0) {
@@ -273,18 +312,21 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         if (!(s1.hi < -ENC_MARGIN && s2.lo > ENC_MARGIN) || !(tc - eps > ta && tc + eps < tb))
             continue;
         iv Tc = {tc - eps, tc + eps};
-        /* (5) the image */
-        iv vimg, ph = add(pt(b.c[1]), Tc);
+        /* (5) the image: the centre's image (vc0, pc0) and the Jacobian
+         * enclosures J[0][i] (v') and J[1][i] (phase') over Tz x P */
+        iv vc0, pc0 = add(pt(b.c[1]), Tc), J[2][3];
         {
             struct fbox fcc;
-            fbox_eval(&k, Tc, pt(b.c[0]), pt(b.c[1]), pt(b.c[2]), &fcc);
-            vimg = fcc.v;
+            fbox_c(&k, &b, Tc, FB_V, &fcc);
+            vc0 = fcc.v;
         }
+        iv vimg = vc0, ph = pc0;
         for (int i = 0; i < 3; i++) {
             iv ti = neg(divi(fz.ds_i[i], fz.v));
-            vimg = add(vimg, mul(add(fz.v_i[i], mul(fz.acc, ti)), b.dP[i]));
-            iv di = i == 1 ? add(pt(1.0), ti) : ti;
-            ph = add(ph, mul(di, b.dP[i]));
+            J[0][i] = add(fz.v_i[i], mul(fz.acc, ti));
+            J[1][i] = i == 1 ? add(pt(1.0), ti) : ti;
+            vimg = add(vimg, mul(J[0][i], b.dP[i]));
+            ph = add(ph, mul(J[1][i], b.dP[i]));
         }
         iv svi = sg > 0 ? vimg : neg(vimg);
         if (!(svi.lo > ENC_VMIN))
@@ -293,7 +335,32 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         out->v = (iv){vimg.lo - ENC_MARGIN, vimg.hi + ENC_MARGIN};
         out->phase = (iv){ph.lo - ENC_MARGIN, ph.hi + ENC_MARGIN};
         out->slabs = slabs;
-        return ENC_OK;
+        /* (6) the affine form: centre, generators m_i r_i (m the midpoint
+         * of J, r_i the radius of P_i), remainder sum_i rad(J_i) r_i plus
+         * the centre's width, the generators' rounding and the margin */
+        const iv cen[2] = {vc0, pc0};
+        for (int row = 0; row < 2; row++) {
+            double c = 0.5 * (cen[row].lo + cen[row].hi);
+            double rem = fmax(up(c - cen[row].lo), up(cen[row].hi - c));
+            for (int i = 0; i < 3; i++) {
+                double ri = b.dP[i].hi;
+                double m = 0.5 * (J[row][i].lo + J[row][i].hi);
+                double rad = fmax(up(m - J[row][i].lo), up(J[row][i].hi - m));
+                double g = m * ri;
+                out->gen[row][i] = g;
+                rem = up(rem + up(rad * ri) + up(fabs(g) * AFFINE_ROUND));
+            }
+            out->centre[row] = c;
+            out->rem[row] = up(rem + ENC_MARGIN);
+        }
+        int finite = isfinite(out->v.lo) && isfinite(out->v.hi) && isfinite(out->phase.lo) &&
+                     isfinite(out->phase.hi);
+        for (int row = 0; row < 2; row++) {
+            finite = finite && isfinite(out->centre[row]) && isfinite(out->rem[row]);
+            for (int i = 0; i < 3; i++)
+                finite = finite && isfinite(out->gen[row][i]);
+        }
+        return finite ? ENC_OK : ENC_GRAZE;
     }
     return ENC_GRAZE;
 }

@@ -19,6 +19,9 @@
 #define SAFE_WITNESS_SHARE 0.4 /* of the time limit, at most, for refining the witness */
 #define SAFE_COARSE_TRIES 2    /* certificate attempts on a grid that is not the finest */
 #define SAFE_FLOOR (1.0 / 32)  /* the lowest sigma tried: sigma_hop times this */
+#define SAFE_GOAL_ABOVE 1e-3   /* the first attempt: this far above target * sigma_hop */
+#define SAFE_CAP_FACTOR 3.0    /* an attempt's region: at most this times the last closed one */
+#define SAFE_CAP_MIN 20000.0   /* ... but never capped below this many cells */
 #define SAFE_PROBE_EVERY 16  /* one cell in this many has its centre classified ... */
 #define SAFE_PROBE_BUDGET 1500 /* ... with this impact budget (early failure only) */
 
@@ -143,27 +146,90 @@ static uint64_t item_cell(const struct cert_item *it, int i)
     return i < 64 ? it->cells[i] : it->extra[i - 64];
 }
 
-/* The cells meeting an image box; -1 if too many or out of the grid. */
+/* Does the cell with signed-v centre qv, phase centre qp and half-sizes
+ * av, ap meet the affine enclosure (enclose.h (6)) with centre (cv, cp)
+ * (phase already shifted to the cell's frame)?  The enclosure widened by
+ * the cell is the zonotope of the three generators and the two axis
+ * vectors (rem + half-size); a point lies in a plane zonotope iff, along
+ * the normal of every generator, its offset is at most the zonotope's
+ * support.  The test errs on the side of "meets": ZONO_SLACK of every
+ * support and of the offset's magnitude covers the rounding. */
+#define ZONO_SLACK 1e-9
+static int zono_meets(const struct enc_image *im, double cv, double cp, double qv, double qp,
+                      double av, double ap)
+{
+    double dv = qv - cv, dp = qp - cp;
+    double rv = av + im->rem[0], rp = ap + im->rem[1];
+    double sv = rv, sp = rp;
+    for (int j = 0; j < 3; j++) {
+        sv += fabs(im->gen[0][j]);
+        sp += fabs(im->gen[1][j]);
+    }
+    if (fabs(dv) > sv * (1 + ZONO_SLACK) || fabs(dp) > sp * (1 + ZONO_SLACK))
+        return 0;
+    for (int j = 0; j < 3; j++) {
+        double nv = -im->gen[1][j], np = im->gen[0][j];
+        if (nv == 0 && np == 0)
+            continue;
+        double off = fabs(nv * dv + np * dp);
+        double sup = fabs(nv) * rv + fabs(np) * rp;
+        for (int k = 0; k < 3; k++)
+            sup += fabs(nv * im->gen[0][k] + np * im->gen[1][k]);
+        double mag = fabs(nv * dv) + fabs(np * dp);
+        if (off > sup * (1 + ZONO_SLACK) + mag * ZONO_SLACK)
+            return 0;
+    }
+    return 1;
+}
+
+#define PHASE_SHIFT_SLACK 1e-12 /* the rounding of a phase shifted by k 2 pi */
+#define SAFE_MAX_IMAGE_TESTS (1L << 20) /* cells of an image's bounding box tested */
+
+/* The cells meeting an image: those of its box (enclose.h (5)) that meet
+ * its affine enclosure (6); -1 if too many or out of the grid. */
 static int image_cells(int n, const struct enc_image *im, struct cert_item *it)
 {
     double hv = cell_hv(n), hph = cell_hph(n);
-    double a0 = fabs(im->v.lo), a1 = fabs(im->v.hi);
+    /* the box, cut to the affine form's bounding box */
+    double wv = im->rem[0], wp = im->rem[1];
+    for (int j = 0; j < 3; j++) {
+        wv += fabs(im->gen[0][j]);
+        wp += fabs(im->gen[1][j]);
+    }
+    wv = wv * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    wp = wp * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    double bvlo = fmax(im->v.lo, im->centre[0] - wv), bvhi = fmin(im->v.hi, im->centre[0] + wv);
+    double bplo = fmax(im->phase.lo, im->centre[1] - wp);
+    double bphi = fmin(im->phase.hi, im->centre[1] + wp);
+    if (!(bvlo <= bvhi && bplo <= bphi))
+        return -1; /* cannot happen for a sound enclosure: refuse */
+    double a0 = fabs(bvlo), a1 = fabs(bvhi);
     double vlo = fmin(a0, a1), vhi = fmax(a0, a1);
     if (vhi > SAFE_VMAX)
         return -1;
     long i0 = (long)floor(vlo / hv), i1 = (long)floor(vhi / hv);
-    double k = floor(im->phase.lo / MODEL_TWO_PI);
-    double plo = im->phase.lo - k * MODEL_TWO_PI, phi = im->phase.hi - k * MODEL_TWO_PI;
+    double k = floor(bplo / MODEL_TWO_PI);
+    double plo = bplo - k * MODEL_TWO_PI, phi = bphi - k * MODEL_TWO_PI;
     if (!(phi - plo < MODEL_TWO_PI - hph))
         return -1;
     long j0 = (long)floor(plo / hph), j1 = (long)floor(phi / hph);
-    if ((i1 - i0 + 1) * (j1 - j0 + 1) + it->ncells > SAFE_MAX_IMAGE_CELLS)
+    if ((i1 - i0 + 1) * (j1 - j0 + 1) > SAFE_MAX_IMAGE_TESTS)
         return -1;
-    for (long i = i0; i <= i1; i++)
+    double cp = im->centre[1] - k * MODEL_TWO_PI;
+    double sgn = im->wall == 0 ? 1 : -1;
+    double av = 0.5 * hv * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    double ap = 0.5 * hph * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    for (long i = i0; i <= i1; i++) {
+        double qv = sgn * (i + 0.5) * hv;
         for (long j = j0; j <= j1; j++) {
+            if (!zono_meets(im, im->centre[0], cp, qv, (j + 0.5) * hph, av, ap))
+                continue;
+            if (it->ncells >= SAFE_MAX_IMAGE_CELLS)
+                return -1;
             long jj = ((j % n) + n) % n;
             push_cell(it, make_key(im->wall, i, jj));
         }
+    }
     return 0;
 }
 
@@ -338,7 +404,7 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
     } else {
         free(all);
         if (ncells)
-            *ncells = rc == 1 ? nall : 0;
+            *ncells = nall;
     }
     return rc;
 }
@@ -658,19 +724,31 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
             out->sigma_hop = fmin(out->sigma_hop, polish_witness(p, set, to, cfg, out));
         note(sink, "%s->%s grid %d: sigma_hop <= %.6g (witness of %d impacts), %.1f s", xl, yl,
              n, out->sigma_hop, out->witness_n, jobs_now() - t0);
-        /* the certificate: bisection between sigma_safe (or a floor) and
-         * sigma_hop; a coarse grid gets SAFE_COARSE_TRIES attempts */
+        /* the certificate: first the sigma that reaches the target ratio,
+         * then bisection between sigma_safe (or a floor) and the lowest
+         * failure; a coarse grid gets SAFE_COARSE_TRIES attempts.  An
+         * attempt whose region outgrows SAFE_CAP_FACTOR times the last
+         * closed one (scaled to this grid) is counted as failed. */
         double clo = out->sigma_safe > 0 ? out->sigma_safe : out->sigma_hop * SAFE_FLOOR;
         double chi = out->sigma_hop;
-        int tries = 0;
-        while (!timed_out && chi > clo * (1 + SAFE_BISECT_REL) &&
+        double goal = cfg->target_ratio * out->sigma_hop * (1 + SAFE_GOAL_ABOVE);
+        int tries = 0, first = clo < goal && goal < chi;
+        while (!timed_out && clo < goal && chi > clo * (1 + SAFE_BISECT_REL) &&
                (last || tries < SAFE_COARSE_TRIES)) {
-            double s = sqrt(clo * chi);
-            long nc = 0;
+            double s = first ? goal : sqrt(clo * chi);
+            long nc = 0, cap = cfg->max_cells;
+            if (out->cert_cells > 0) {
+                double scale = (double)n / out->cert_grid;
+                double c = SAFE_CAP_FACTOR * scale * scale * (double)out->cert_cells;
+                cap = (long)fmin((double)cap, fmax(SAFE_CAP_MIN, c));
+            }
             char why[96];
+            first = 0;
             tries++;
-            int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads,
-                                  cfg->max_cells, deadline, 0, &nc, why, sizeof why);
+            int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads, cap,
+                                  deadline, 0, &nc, why, sizeof why);
+            note(sink, "%s->%s grid %d: certificate at sigma %.6g: %s (%ld cells), %.1f s", xl,
+                 yl, n, s, rc == 1 ? "closed" : rc < 0 ? "time out" : why, nc, jobs_now() - t0);
             if (rc < 0 || (cancel && *cancel)) {
                 timed_out = 1;
             } else if (rc == 1) {
