@@ -25,8 +25,14 @@
  * grown from the cells holding X's cycle points: every cell of R is mapped
  * by enc_image_box (enclose.h: a rigorous outer enclosure of its image)
  * for each of `controls` subintervals of the control range [-sigma, sigma]
- * (their union is the whole range), and every grid cell meeting an image
- * box joins R.  When no cell is added, R is mapped into itself for every
+ * (their union is the whole range), and every grid cell meeting the image
+ * enclosure joins R.  A cell "meets" it when it lies in the image box
+ * (enclose.h (5)) and meets the affine form (6), a zonotope widened by a
+ * box: the test is exact for a plane zonotope (the cell's centre against
+ * the zonotope widened by the cell, along the normal of every generator)
+ * and errs towards "meets" by a relative 1e-9 for rounding.  The image of
+ * a small cell swept by the noise is a thin sheared sliver, and its box
+ * would cover several times the cells that the sliver meets.  When no cell is added, R is mapped into itself for every
  * |u| <= sigma: an orbit that starts in R (on X's cycle) never leaves it.
  * R then contains no point of Y's basin: R is invariant under the
  * noiseless map too (u = 0 is allowed), so a point of R whose noiseless
@@ -46,10 +52,17 @@
  * REFINEMENT.  Grids grid_start, 2 grid_start, ... up to grid; at each the
  * witness bisection runs between the certified sigma_safe and the best
  * sigma_hop so far (on grids up to witness_grid, within 40% of the time
- * limit), and the certificate bisection between sigma_safe (or sigma_hop /
- * 32) and sigma_hop (two attempts on a grid that is not the finest).  Both bounds are kept from every level (each is a proof), so
- * a finer grid never widens the bracket.  It stops when sigma_safe /
- * sigma_hop >= target_ratio, at the finest grid, or at the time limit.
+ * limit).  Then the certificate: first an attempt at target_ratio *
+ * sigma_hop (a hair above), the sigma that ends the run; then bisection
+ * between sigma_safe (or sigma_hop / 32) and the lowest failure (two
+ * attempts in all on a grid that is not the finest).  A failing attempt
+ * grows until it meets Y, so it is the expensive one: an attempt whose
+ * region passes 3 times the last closed region's cells (scaled by the
+ * square of the grid ratio; never below 20000) is stopped and counted as
+ * failed (no claim either way).  Both bounds are kept from every level
+ * (each is a proof), so a finer grid never widens the bracket.  It stops
+ * when sigma_safe / sigma_hop >= target_ratio, at the finest grid, or at
+ * the time limit.
  *
  * Results do not depend on the thread count (every layer of a search is
  * computed into indexed storage, then merged in index order).
@@ -120,7 +133,7 @@ void safe_result_free(struct safe_result *r);
 /* One certificate attempt (exported for the tests and the re-check):
  * grows R at sigma on grid n.  Returns 1 if R closed (then *cells (malloc'd,
  * caller frees) gets its keys and *ncells their count), 0 if it failed
- * (*why a reason), -1 on a time-out. */
+ * (*why a reason; *ncells the cells grown), -1 on a time-out. */
 int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
                  double sigma, int n, int controls, int threads, long max_cells,
                  double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen);

@@ -55,7 +55,9 @@ TEST(safe_interval_trig_contains_dense_samples)
  * each box (map_step: the certified finder, a different code path), for
  * boxes around the cycle points of A and B and random boxes in the gap;
  * and it is not grossly wider than the sampled hull (a factor 2 near the
- * cycles, 10 elsewhere). */
+ * cycles, 10 elsewhere).  The affine form holds too, at the very x the
+ * mean-value argument uses: x_j = (p_j - c_j) / r_j, p = (-r v, phase,
+ * alpha) and c, r the centre and radius of the box of p. */
 TEST(safe_enclosure_contains_sampled_images)
 {
     const struct attr_set *set = paper_set();
@@ -85,7 +87,9 @@ TEST(safe_enclosure_contains_sampled_images)
         }
         boxes++;
         double vlo = 1e9, vhi = -1e9, plo = 1e9, phi = -1e9;
-        int outside = 0;
+        int outside = 0, off_affine = 0;
+        double pc[3] = {-p.r * 0.5 * (V.lo + V.hi), 0.5 * (PH.lo + PH.hi), 0.5 * (AL.lo + AL.hi)};
+        double pr[3] = {p.r * 0.5 * (V.hi - V.lo), 0.5 * (PH.hi - PH.lo), 0.5 * (AL.hi - AL.lo)};
         for (int k = 0; k < 5000; k++) {
             struct map_state y = {.phase = PH.lo + (PH.hi - PH.lo) * rng_uniform(&g),
                                   .periods = 0, .s = x.v > 0 ? 0 : -1,
@@ -106,12 +110,23 @@ TEST(safe_enclosure_contains_sampled_images)
             if (w != im.wall || z.v < im.v.lo || z.v > im.v.hi || ph < im.phase.lo ||
                 ph > im.phase.hi)
                 outside++;
+            double pp[3] = {-p.r * y.v, y.phase, al}, img[2] = {z.v, ph};
+            for (int row = 0; row < 2; row++) {
+                double lin = im.centre[row];
+                for (int j = 0; j < 3; j++)
+                    lin += im.gen[row][j] * (pp[j] - pc[j]) / pr[j];
+                if (fabs(img[row] - lin) > im.rem[row] + 1e-12)
+                    off_affine++;
+            }
             vlo = fmin(vlo, z.v);
             vhi = fmax(vhi, z.v);
             plo = fmin(plo, ph);
             phi = fmax(phi, ph);
         }
         CHECK_MSG(outside == 0, "box %d: %d sampled images outside the enclosure", b, outside);
+        CHECK_MSG(off_affine == 0, "box %d: %d sampled images off the affine form", b,
+                  off_affine);
+
         double f = b < 10 ? 2 : 10; /* small boxes near the cycles are near-linear */
         CHECK_MSG(im.v.hi - im.v.lo <= f * (vhi - vlo) + 1e-9, "box %d: v width %g, sampled %g",
                   b, im.v.hi - im.v.lo, vhi - vlo);
@@ -120,6 +135,57 @@ TEST(safe_enclosure_contains_sampled_images)
     }
     CHECK(boxes >= 30);
     CHECK(refused <= 30);
+}
+
+/* On boxes of the certificates' size (one cell of grid 32768 around each
+ * cycle point, half the control range of sigma = 0.0013) the affine form
+ * is near-exact: its remainder is under 10% of the image's sampled extent
+ * (map_step, 2000 samples) in v and in phase, so the cells it covers are
+ * those of the sliver the cell is really mapped to, and the sampled
+ * images lie within it. */
+TEST(safe_affine_form_is_tight_on_certificate_cells)
+{
+    const struct attr_set *set = paper_set();
+    struct model_params p = model_paper_params();
+    const double hv = 8.0 / 32768, hp = MODEL_TWO_PI / 32768, sig = 0.0013;
+    struct rng g;
+    rng_seed(&g, 9, 2);
+    for (int b = 0; b < 10; b++) {
+        struct map_state x = set->a[b / 5].cyc.pts[b % 5];
+        struct enc_iv V = {x.v - hv / 2, x.v + hv / 2}, PH = {x.phase - hp / 2, x.phase + hp / 2};
+        struct enc_iv AL = {p.alpha * (1 - sig), p.alpha};
+        struct enc_image im;
+        CHECK(enc_image_box(&p, V, PH, AL, &im) == ENC_OK);
+        double pc[3] = {-p.r * x.v, x.phase, 0.5 * (AL.lo + AL.hi)};
+        double pr[3] = {p.r * hv / 2, hp / 2, 0.5 * (AL.hi - AL.lo)};
+        double vlo = 1e9, vhi = -1e9, plo = 1e9, phi = -1e9;
+        int off = 0;
+        for (int k = 0; k < 2000; k++) {
+            struct map_state y = {.phase = PH.lo + (PH.hi - PH.lo) * rng_uniform(&g), .periods = 0,
+                                  .s = x.v > 0 ? 0 : -1,
+                                  .v = V.lo + (V.hi - V.lo) * rng_uniform(&g)};
+            double al = AL.lo + (AL.hi - AL.lo) * rng_uniform(&g);
+            struct map_state z;
+            struct map_step_info info;
+            CHECK(map_step(&p, al, &y, &z, &info) == MAP_OK);
+            double ph = y.phase + info.delta;
+            vlo = fmin(vlo, z.v);
+            vhi = fmax(vhi, z.v);
+            plo = fmin(plo, ph);
+            phi = fmax(phi, ph);
+            double pp[3] = {-p.r * y.v, y.phase, al}, img[2] = {z.v, ph};
+            for (int row = 0; row < 2; row++) {
+                double lin = im.centre[row];
+                for (int j = 0; j < 3; j++)
+                    lin += im.gen[row][j] * (pp[j] - pc[j]) / pr[j];
+                off += fabs(img[row] - lin) > im.rem[row] + 1e-12;
+            }
+        }
+        CHECK_MSG(off == 0, "cell %d: %d sampled images off the affine form", b, off);
+        CHECK_MSG(im.rem[0] < 0.1 * (vhi - vlo) && im.rem[1] < 0.1 * (phi - plo),
+                  "cell %d: remainder %g, %g against sampled extents %g, %g", b, im.rem[0],
+                  im.rem[1], vhi - vlo, phi - plo);
+    }
 }
 
 static int cmp_u64(const void *a, const void *b)
@@ -131,14 +197,18 @@ static int cmp_u64(const void *a, const void *b)
 /* The certificate re-checked independently of the code that built it:
  * every cell of R is sampled (its 4 corners and 12 interior points, each
  * with u = -sigma, 0, +sigma and a random u) and mapped by map_step; every
- * image must land in a cell of R.  R must hold X's cycle and not Y's. */
+ * image must land in a cell of R.  R must hold X's cycle and not Y's.
+ * The levels are those a default run certifies on these grids (A -> B at
+ * 0.0009 on 16384, B -> A at 0.001 on 8192), where the cover of each image
+ * is its thin affine sliver, not its box: a cover that missed a cell the
+ * map really reaches would show here. */
 TEST(safe_certificate_invariant_under_dense_sampling)
 {
     const struct attr_set *set = paper_set();
     struct model_params p = model_paper_params();
-    const int n = 8192;
-    const double sigma = 2e-4;
     for (int from = 0; from < 2; from++) {
+        const int n = from == 0 ? 16384 : 8192;
+        const double sigma = from == 0 ? 9e-4 : 1e-3;
         uint64_t *cells = 0;
         long nc = 0;
         char why[96];
