@@ -33,6 +33,7 @@
 
 #define CMD "safe"
 #define CHART_MAX 200
+#define MIN_PAIR_SECONDS 0.001 /* a pair started after the time is up: at once timed out */
 
 /* --alpha: a plain value (the model's alpha) or a chart LO:HI:N. */
 struct safe_alpha {
@@ -233,21 +234,27 @@ static int run_pairs(const struct model_params *p, const struct safe_config *cfg
         return 0;
     int npairs = np * (np - 1);
     struct pair_out *out = xcalloc((size_t)npairs, sizeof *out);
+    /* each pair gets the time left (the limit less the seconds of the
+     * pairs before) shared by the pairs left, so a pair that stops early
+     * (at the target ratio) leaves its time to the rest */
     struct safe_config cfg = *cfg0;
-    cfg.time_limit = cfg0->time_limit / npairs;
     struct note_ctx nc = {quiet};
     struct safe_sink sink = {note_line, &nc};
+    double used = 0;
     int k = 0;
     for (int a = 0; a < np; a++)
         for (int b = 0; b < np; b++) {
             if (a == b)
                 continue;
+            double left = cfg0->time_limit - used;
+            cfg.time_limit = fmax(left, MIN_PAIR_SECONDS) / (npairs - k);
             struct pair_out *o = &out[k++];
             snprintf(o->from, sizeof o->from, "%s", set.a[per[a]].label);
             snprintf(o->to, sizeof o->to, "%s", set.a[per[b]].label);
             if (atomic_load(&safe_cancel))
                 continue; /* interrupted: the caller frees and reports */
             safe_run(p, &set, per[a], per[b], &cfg, &sink, &safe_cancel, &o->r);
+            used += o->r.seconds;
             o->sigma_rate[0] = o->sigma_rate[1] = (double)NAN;
             if (rates)
                 rate_levels(p, &set, per[a], per[b], o->r.sigma_hop, cfg.threads, o->sigma_rate);

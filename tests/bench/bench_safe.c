@@ -1,9 +1,11 @@
 /* bench_safe.c: the seconds of `rattle safe` at the paper's parameters
- * (both pairs, the command's defaults: 50 s shared by the pairs, grids
- * 4096 .. 32768, 2 controls, one thread per core) with the bracket it
- * reached, and of an AMS escape rate at sigma = 0.005 (rare.h defaults).
+ * (both pairs, the command's defaults: 50 s shared by the pairs as the
+ * command shares them, the time left by the pairs left; grids 4096 ..
+ * 32768, 2 controls, one thread per core) with the bracket it reached and
+ * its ratio, and of an AMS escape rate at sigma = 0.005 (rare.h defaults).
  * Wall and CPU seconds: on a loaded machine the wall time limit leaves
- * less CPU to the refinement, and the bracket is wider. */
+ * less CPU to the refinement, and the bracket may be wider.  The command
+ * itself is timed by bench_safe.sh. */
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -28,12 +30,15 @@ BENCH(bench_safe_paper)
     if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
         return;
     struct safe_config cfg = safe_default_config();
-    cfg.time_limit = 25; /* per pair: the command's 50 s shared by two pairs */
+    const double total = 50; /* the command's --time-limit */
+    double used = 0;
     double w0 = bench_now(), c0 = cpu_now();
     for (int from = 0; from < 2; from++) {
         struct safe_result r;
         double w1 = bench_now(), c1 = cpu_now();
+        cfg.time_limit = (total - used) / (2 - from);
         safe_run(&p, &set, from, 1 - from, &cfg, 0, 0, &r);
+        used += r.seconds;
         char note[200];
         snprintf(note, sizeof note, "%s->%s: sigma_safe %.3g, sigma_hop %.3g (ratio %.2f), "
                  "witness %d impacts, grid %d, %.1f CPU-s, stop %s", set.a[from].label,
