@@ -110,7 +110,8 @@ struct safe_result {
     double seconds;
     long cert_cells;           /* cells of the certificate at sigma_safe */
     int cert_grid;             /* its grid */
-    char cert_fail[96];        /* why the certificate failed just above sigma_safe */
+    char cert_fail[96];        /* why the certificate failed just above sigma_safe on its
+                                  grid, or "none tried on grid N" */
     char stop[32];             /* "ratio", "grid" or "time" */
     /* the witness: states[0] a point of X's cycle, states[k] the impact
      * ending flight k, flown with alpha_flown[k-1]; owned by the result

@@ -111,6 +111,18 @@ static int kset_add(struct kset *s, uint64_t k)
     return 1;
 }
 
+/* 1 if present (read-only: safe from several threads at once) */
+static int kset_has(const struct kset *s, uint64_t k)
+{
+    size_t m = s->cap - 1, i = mix(k) & m;
+    while (s->slot[i]) {
+        if (s->slot[i] == k + 1)
+            return 1;
+        i = (i + 1) & m;
+    }
+    return 0;
+}
+
 /* ---- the certificate ---------------------------------------------------------- */
 
 struct cert_item {
@@ -429,6 +441,8 @@ struct wit_ctx {
     int *child_ok;
     const int *fresh;        /* node indices to label */
     int *label;
+    const struct kset *cert; /* a closed certificate's cells (or NULL) ... */
+    int cert_grid;           /* ... on this grid */
 };
 
 static double control_value(double sigma, int k, int controls)
@@ -479,6 +493,11 @@ static void wit_label_fn(void *vctx, uint64_t index, int worker)
 {
     struct wit_ctx *c = vctx;
     const struct map_state *x = &c->nodes[c->fresh[index]].st;
+    /* a point of a closed certificate is proven outside Y's basin (safe.h) */
+    if (c->cert && kset_has(c->cert, safe_cell_key(c->cert_grid, x))) {
+        c->label[index] = 0;
+        return;
+    }
     int q = quick_label(c->p, &c->set->a[c->from].cyc, &c->set->a[c->to].cyc, x, c->budget);
     c->label[index] = q == 1 && attr_classify_state(c->set, x, c->budget, 0, 0, 0) == c->to;
 }
@@ -486,7 +505,8 @@ static void wit_label_fn(void *vctx, uint64_t index, int worker)
 /* 1 found (witness stored in out), 0 exhausted / limit, -1 time-out. */
 static int witness_search(const struct model_params *p, const struct attr_set *set, int from,
                           int to, double sigma, int n, const struct safe_config *cfg,
-                          double deadline, struct safe_result *out)
+                          const struct kset *cert, int cert_grid, double deadline,
+                          struct safe_result *out)
 {
     const struct cycle *X = &set->a[from].cyc;
     int ncap = 4096, nn = 0;
@@ -509,7 +529,7 @@ static int witness_search(const struct model_params *p, const struct attr_set *s
         size_t nchild = (size_t)nfront * (size_t)nc;
         struct wit_ctx c = {p, set, from, to, cfg->controls, cfg->classify_budget, sigma, nodes, front,
                             xmalloc(sizeof(struct map_state) * nchild),
-                            xmalloc(sizeof(int) * nchild), 0, 0};
+                            xmalloc(sizeof(int) * nchild), 0, 0, cert, cert_grid};
         jobs_parallel_for(nchild, cfg->threads, wit_step_fn, &c, 0, 0);
         int *fresh = xmalloc(sizeof(int) * nchild), nfresh = 0;
         for (size_t i = 0; i < nchild && nn < SAFE_MAX_NODES; i++) {
@@ -640,7 +660,7 @@ static double polish_witness(const struct model_params *p, const struct attr_set
 struct safe_config safe_default_config(void)
 {
     return (struct safe_config){.grid_start = 4096, .grid = 32768, .controls = 2, .threads = 0,
-                                .time_limit = 25, .target_ratio = 0.7, .max_cells = 300000,
+                                .time_limit = 25, .target_ratio = 0.7, .max_cells = 1500000,
                                 .classify_budget = 3000, .witness_grid = 8192};
 }
 
@@ -683,7 +703,12 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
     snprintf(out->stop, sizeof out->stop, "grid");
     snprintf(out->cert_fail, sizeof out->cert_fail, "none tried");
     const char *xl = set->a[from].label, *yl = set->a[to].label;
-    int timed_out = 0;
+    int timed_out = 0, fail_grid = 0;
+    /* the last closed certificate's cells: the witness search need not
+     * label a node inside it (it is proven outside Y's basin) */
+    struct kset cert;
+    int cert_ok = 0;
+    kset_init(&cert);
     double wit_deadline = t0 + SAFE_WITNESS_SHARE * cfg->time_limit;
     for (int n = cfg->grid_start; n <= cfg->grid && !timed_out; n *= 2) {
         out->grid = n;
@@ -692,7 +717,8 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         double lo = out->sigma_safe, hi = out->sigma_hop;
         if (!isfinite(hi)) {
             for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
-                int rc = witness_search(p, set, from, to, s, n, cfg, deadline, out);
+                int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
+                                        out->cert_grid, deadline, out);
                 if (rc < 0 || (cancel && *cancel)) {
                     timed_out = 1;
                     break;
@@ -709,7 +735,8 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         int wit_more = n <= cfg->witness_grid && jobs_now() < wit_deadline;
         while (wit_more && !timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
             double s = mid(lo, hi);
-            int rc = witness_search(p, set, from, to, s, n, cfg, wit_deadline, out);
+            int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
+                                    out->cert_grid, wit_deadline, out);
             if (cancel && *cancel)
                 timed_out = 1;
             else if (rc < 0)
@@ -745,8 +772,17 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
             char why[96];
             first = 0;
             tries++;
+            uint64_t *cells = 0;
             int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads, cap,
-                                  deadline, 0, &nc, why, sizeof why);
+                                  deadline, &cells, &nc, why, sizeof why);
+            if (rc == 1) {
+                kset_free(&cert);
+                kset_init(&cert);
+                for (long i = 0; i < nc; i++)
+                    kset_add(&cert, cells[i]);
+                cert_ok = 1;
+            }
+            free(cells);
             note(sink, "%s->%s grid %d: certificate at sigma %.6g: %s (%ld cells), %.1f s", xl,
                  yl, n, s, rc == 1 ? "closed" : rc < 0 ? "time out" : why, nc, jobs_now() - t0);
             if (rc < 0 || (cancel && *cancel)) {
@@ -755,8 +791,12 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
                 clo = out->sigma_safe = s;
                 out->cert_cells = nc;
                 out->cert_grid = n;
+                if (fail_grid != n) /* a failure on a coarser grid says nothing here */
+                    snprintf(out->cert_fail, sizeof out->cert_fail,
+                             "none tried on grid %d", n);
             } else {
                 chi = s;
+                fail_grid = n;
                 snprintf(out->cert_fail, sizeof out->cert_fail, "%s", why);
             }
         }
@@ -769,6 +809,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
     }
     if (timed_out)
         snprintf(out->stop, sizeof out->stop, "time");
+    kset_free(&cert);
     out->seconds = jobs_now() - t0;
     return 0;
 }
