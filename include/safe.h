@@ -19,7 +19,9 @@
  * takes the true orbit from X's cycle into Y's basin.  The search fails
  * when the reached cells are exhausted or SAFE_MAX_NODES are used.
  * sigma_hop is the smallest sigma of a geometric bisection at which the
- * search succeeded; the witness is the path found there.
+ * search succeeded; the witness is the path found there.  A node inside
+ * the last closed certificate (below) is proven outside Y's basin and is
+ * not labelled (the labels' noiseless runs are most of the search's cost).
  *
  * SIGMA_SAFE (lower bound, with a certificate).  A set R of grid cells is
  * grown from the cells holding X's cycle points: every cell of R is mapped
