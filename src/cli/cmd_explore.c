@@ -13,7 +13,7 @@
 struct explore_args {
     struct cli_common c;
     int ascii, light, depth, no_mouse, paused;
-    long long fps, frames, threads;
+    long long fps, frames, threads, transient;
     const char *speed, *snapshot_dir;
     double max_rate;
 };
@@ -46,6 +46,9 @@ static const struct cli_opt opts[] = {
     {"speed", CLI_CUSTOM, A(speed), "X", 0, "impacts per second, or max (flat out)",
      .allowed = "1 .. 1e9, or max", .parse = parse_speed},
     {"paused", CLI_FLAG, A(paused), 0, 0, "start paused", .flags = 0},
+    {"transient", CLI_COUNT, A(transient), "N", "1000",
+     "impacts of each epoch kept out of the statistics (section, density, Lyapunov; 0: none)",
+     .lo = 0, .hi = ENGINE_TRANSIENT_MAX},
     CLI_OPT_THREADS(A(threads)),
     {"no-mouse", CLI_FLAG, A(no_mouse), 0, 0, "do not capture the mouse", .flags = 0},
     {"snapshot-dir", CLI_DIR, A(snapshot_dir), "D", ".",
@@ -107,6 +110,7 @@ int cli_explore_main(int argc, char **argv)
     if (a.speed)
         cfg.speed = strcmp(a.speed, "max") ? strtod(a.speed, 0) : ENGINE_SPEED_MAX;
     cfg.paused = a.paused;
+    cfg.transient = a.transient > 0 ? a.transient : -1; /* the engine's -1: none */
     cfg.p = a.c.p;
     cfg.sigma = a.c.sigma;
     cfg.seed = a.c.seed;

@@ -30,7 +30,7 @@ struct snapshot_args {
     struct cli_common c;
     int size[2];
     const char *out, *keys;
-    long long impacts, threads;
+    long long impacts, threads, transient;
     int ascii, light, depth, format;
 };
 
@@ -59,6 +59,9 @@ static const struct cli_opt opts[] = {
      .allowed = "1x1 to 1000x1000", .parse = parse_size},
     {"impacts", CLI_COUNT, A(impacts), "N", SNAP_DEFAULT_IMPACTS, "impacts before the picture",
      .lo = 0, .hi = 1e8},
+    {"transient", CLI_COUNT, A(transient), "N", "1000",
+     "impacts of each epoch kept out of the statistics (section, density, Lyapunov; 0: none)",
+     .lo = 0, .hi = ENGINE_TRANSIENT_MAX},
     {"ascii", CLI_FLAG, A(ascii), 0, 0, "ASCII only (no braille, no Unicode)", .flags = 0},
     CLI_OPT_THEME(A(light), 0),
     {"depth", CLI_CHOICE, A(depth), "D", "256", "colours", .choices = snap_depths},
@@ -190,6 +193,7 @@ int cli_snapshot_main(int argc, char **argv)
     cfg.v0 = cc.v0;
     cfg.tau0 = cc.tau0;
     cfg.paused = 1;
+    cfg.transient = a.transient > 0 ? a.transient : -1; /* the engine's -1: none */
     const char *why = 0;
     if (model_params_check(&cfg.p, &why))
         return cli_bad(cmd, "bad parameters: %s", why ? why : "?");

@@ -19,30 +19,45 @@
  *
  * SLOW LINKS.  The link is measured by how long writes to the terminal
  * block.  The terminal driver queues what we write (a Linux pty takes
- * about 15 KB) and a write returns at once while there is room; when the
+ * about 18 KB) and a write returns at once while there is room; when the
  * reader (sshd, a terminal over a slow line) drains slower than we write,
- * the queue fills and refresh() blocks.  A refresh blocked when the
- * thread slept in it (a voluntary context switch, getrusage RUSAGE_THREAD;
- * being preempted on a busy machine is involuntary and does not count;
- * where that is not available: when it took LINK_BLOCKED s).  A write
- * that blocked ends with the queue full.  The first blocked write sets a
- * mark and lifts the budget to the cap, so the link stays busy; at the
- * next blocked write (LINK_PAIR_MIN .. LINK_PAIR_MAX s later) the link
- * has carried exactly the bytes written in between: their number over the
- * time between is the link's rate, whatever the queue's size.  The byte
- * budget then becomes LINK_SHARE of that rate,
- * starting with a debt of LINK_QUEUE_BYTES so nothing more is sent until
- * the queue has drained; while no write blocks it grows by LINK_PROBE per
- * second up to LINK_PROBE_CEIL of the measured rate (so the queue does
- * not fill again), and after LINK_EST_GROW s there without a block the
- * estimate itself is raised by 10% (a link that got faster is found
- * again, step by step, up to the cap); a write that blocks anyway starts
- * a new measurement.  Detail: on a measured slow link a refresh
- * carries at most LINK_SLICE s of link time (rows taken in turn, the
- * status rows first, every refresh), so the queue stays shallow and the
- * answer to a key -- the status line, the prompt, a message -- never waits
- * behind a whole frame of plot; the plots still change completely, at
- * fewer frames per second.
+ * the queue fills and a write blocks.  A write blocked when the thread
+ * slept in it (a voluntary context switch, getrusage RUSAGE_THREAD; being
+ * preempted on a busy machine is involuntary and does not count; where
+ * that is not available: when it took LINK_BLOCKED s).  On Linux a
+ * blocked writer is let go only when most of the queue has drained, so a
+ * blocked refresh stalls this thread for the whole queue (0.5 s at 256
+ * kbit/s) and a key typed meanwhile is read late: the budget is there so
+ * that this never happens after the measurement.
+ *
+ * Measuring.  For the first LINK_FLOOD_TIME s, and again after a refresh
+ * that blocked, the loop writes padding (NUL bytes, which terminals
+ * ignore, as terminfo's padding) at LINK_FLOOD times the cap, in writes of
+ * LINK_PAD bytes.  A link slower than that fills; the first blocked
+ * padding write sets a mark, frames stop, and at the next blocked one
+ * (LINK_PAIR_MIN .. LINK_PAIR_MAX s later) the link has carried exactly
+ * the bytes written in between (both writes alike, both end with the same
+ * bytes queued): their number over the time between is the link's rate,
+ * in real bytes, whatever the queue's size.  Padding that never blocks:
+ * the link carries the cap.  The first measurement takes about a second.
+ *
+ * The budget then is LINK_SHARE of that rate, starting with a debt of
+ * LINK_QUEUE_BYTES so nothing more is sent until the queue has drained,
+ * and the bucket holds at most LINK_AHEAD s of the link: the link drains
+ * faster than the budget refills, so no more than that of old output is
+ * ever queued ahead of a key's answer (the eager frames after a key are
+ * held to it too).  Frames count the blitter's estimates, which are
+ * higher than what curses writes, so the real share is lower still.
+ * While no write blocks the budget grows by LINK_PROBE per second up to
+ * LINK_PROBE_CEIL of the measured rate, and after LINK_EST_GROW s there,
+ * spending it, without a block, the estimate itself is raised by 10% (a
+ * link that got faster is found again, step by step, up to the cap); a
+ * refresh that blocks anyway starts a new measurement.  Detail: on a
+ * measured slow link a refresh carries at most LINK_SLICE s of link time
+ * (rows taken in turn, the status rows first), and the frame that answers
+ * a key carries the status rows alone, so the answer -- the status line,
+ * the prompt, a message -- never waits behind a frame of plot; the plots
+ * still change completely, at fewer frames per second.
  *
  * TERMINAL RESTORE.  Normal quit and every signal whose default action
  * ends the process (TERM_SIGNALS: INT, TERM, HUP, QUIT, USR1, USR2, ALRM,
@@ -101,16 +116,24 @@
 #define LINK_PAIR_MIN 0.25     /* s between two blocked writes to measure the rate... */
 #define LINK_PAIR_MAX 3.0      /* ...and at most this (the link stayed busy) */
 #define LINK_SHARE 0.6         /* of the measured rate we use: the queue stays short */
-#define LINK_QUEUE_BYTES 16384.0 /* what the terminal driver holds when full (Linux pty ~15 KB) */
+#define LINK_QUEUE_BYTES 16384.0 /* what the terminal driver holds when full (Linux pty ~18 KB) */
+#define LINK_AHEAD 0.06        /* s of link time the budget may send at once: at most this
+                                * much old output is queued ahead of a key's answer */
 #define LINK_PROBE 0.05        /* budget growth per second while nothing blocks... */
 #define LINK_PROBE_CEIL 0.85   /* ...up to this share of the measured rate */
-#define LINK_EST_GROW 10.0     /* s at that ceiling without a block: trust 10% more */
+#define LINK_EST_GROW 10.0     /* s at that ceiling, spending it, without a block: trust 10% more */
+#define LINK_SPENT 0.9         /* "spending it": this share of the ceiling was written */
+#define LINK_FLOOD 2.0         /* measuring, padding is written at this many times the cap... */
+#define LINK_FLOOD_TIME 1.0    /* ...for at most this long unless the padding blocks */
+#define LINK_PAD 4096          /* bytes per padding write: all the same size, so that two
+                                * blocked ones end with the same bytes queued */
+#define LINK_PAD_EVERY 0.01    /* s between checks whether padding is due */
 #define LINK_SLICE 0.02        /* s of link time one refresh may take on a slow link */
 #define LINK_SLICE_MIN 256     /* bytes: a slice never smaller (a status row) */
 
 /* The output budget: a token bucket of bytes whose rate adapts to the
- * link (SLOW LINKS above).  rate 0: no limit.  Bytes are the blitter's
- * estimates throughout, so the measured rate is in the same unit. */
+ * link (SLOW LINKS above).  rate 0: no limit.  Frames count the blitter's
+ * estimates, padding its exact bytes. */
 struct link {
     double cap;       /* bytes/s, from --max-rate (0: none) */
     double rate;      /* bytes/s allowed now */
@@ -119,28 +142,58 @@ struct link {
     double grown_t;   /* last budget growth */
     double written;   /* all bytes written */
     double mark_t, mark_w; /* end of the last blocked write (mark_t < 0: none) */
-    double block_t;   /* time of the last blocked write, or of the last estimate raise */
+    double block_t;   /* time of the last blocked write, or of the last estimate raise... */
+    double block_w;   /* ...and the bytes written by then */
+    double flood_t;   /* when the measurement began */
+    int flood;        /* measuring: padding is written (app_pad) until the pair of blocks */
 };
 
 static void link_init(struct link *l, double cap, double now)
 {
     memset(l, 0, sizeof *l);
     l->cap = cap;
+    l->flood = cap > 0;
     l->rate = cap;
-    l->bucket = cap * UI_RATE_BURST;
-    l->t = l->grown_t = now;
+    l->bucket = l->rate * UI_RATE_BURST;
+    l->t = l->grown_t = l->flood_t = now;
     l->mark_t = -1;
+}
+
+/* The most the bucket holds: on a measured link LINK_AHEAD s of it (the
+ * link drains faster than the budget fills, so no more than that is ever
+ * queued), else UI_RATE_BURST s of the budget. */
+static double link_burst(const struct link *l)
+{
+    return l->est > 0 && !l->flood ? LINK_AHEAD * l->est : l->rate * UI_RATE_BURST;
+}
+
+/* The budget after a measurement (or a measurement given up). */
+static void link_settle(struct link *l, double now)
+{
+    l->flood = 0;
+    l->mark_t = -1;
+    l->rate = l->est > 0 && (l->cap <= 0 || LINK_SHARE * l->est < l->cap) ? LINK_SHARE * l->est
+                                                                          : l->cap;
+    l->grown_t = l->block_t = now;
+    l->block_w = l->written;
 }
 
 /* Refills the bucket up to now, and grows a reduced budget back. */
 static void link_refill(struct link *l, double now)
 {
-    if (l->est > 0 && l->mark_t < 0 && now - l->grown_t >= 1.0) {
+    if (l->flood && l->mark_t < 0 && now - l->flood_t >= LINK_FLOOD_TIME)
+        link_settle(l, now); /* the padding never blocked: the link carries the cap */
+    else if (l->flood && l->mark_t >= 0 && now - l->mark_t > LINK_PAIR_MAX)
+        link_settle(l, now); /* no second block: keep what we had */
+    if (l->est > 0 && !l->flood && now - l->grown_t >= 1.0) {
         double cap = l->cap > 0 ? l->cap : 1e12;
         double lim = fmin(cap, LINK_PROBE_CEIL * l->est);
-        if (l->rate >= lim && now - l->block_t >= LINK_EST_GROW) {
+        double span = now - l->block_t;
+        if (l->rate >= lim && span >= LINK_EST_GROW &&
+            l->written - l->block_w >= LINK_SPENT * lim * span) {
             l->est *= 1.1;
             l->block_t = now;
+            l->block_w = l->written;
             lim = fmin(cap, LINK_PROBE_CEIL * l->est);
         }
         l->rate = fmin(lim, l->rate * (1 + LINK_PROBE * (now - l->grown_t)));
@@ -148,8 +201,8 @@ static void link_refill(struct link *l, double now)
     }
     if (l->rate > 0) {
         l->bucket += (now - l->t) * l->rate;
-        if (l->bucket > l->rate * UI_RATE_BURST)
-            l->bucket = l->rate * UI_RATE_BURST;
+        if (l->bucket > link_burst(l))
+            l->bucket = link_burst(l);
     }
     l->t = now;
 }
@@ -165,32 +218,38 @@ static long sleeps(void)
     return -1;
 }
 
-/* A refresh of `bytes` ending at now: blocked (slept, or took too long). */
-static void link_wrote(struct link *l, long bytes, int blocked, double now)
+/* A write of `bytes` ending at now: blocked (slept, or took too long);
+ * spend: a frame (from the budget), not padding. */
+static void link_wrote(struct link *l, long bytes, int blocked, int spend, double now)
 {
     link_refill(l, now);
-    if (l->rate > 0)
+    if (spend && l->rate > 0)
         l->bucket -= (double)bytes;
     l->written += (double)bytes;
     if (!blocked)
         return;
-    l->block_t = now;
-    /* the queue is full now */
+    if (spend) { /* a frame: only padding measures (its writes are all alike) */
+        if (!l->flood) {
+            l->flood = 1;
+            l->flood_t = now;
+        }
+        return;
+    }
+    /* the link is full: a blocked write ends where the driver lets the
+     * writer go on, the same level every time, so between two of them the
+     * link carried exactly what was written */
     double gap = now - l->mark_t;
     if (l->mark_t >= 0 && gap >= LINK_PAIR_MIN && gap <= LINK_PAIR_MAX) {
         l->est = (l->written - l->mark_w) / gap;
-        double r = LINK_SHARE * l->est;
-        if (l->cap <= 0 || r < l->cap) {
-            l->rate = r;
-            l->bucket = -LINK_QUEUE_BYTES;
-        }
-        l->grown_t = now;
-        l->mark_t = -1;
+        link_settle(l, now);
+        l->bucket = -LINK_QUEUE_BYTES; /* what may still be queued */
     } else if (l->mark_t < 0 || gap > LINK_PAIR_MAX) {
+        /* measure: pad faster than any link that blocks, until the next
+         * blocked write (LINK_PAIR_MAX at most) */
         l->mark_t = now;
         l->mark_w = l->written;
-        l->rate = l->cap; /* keep the link busy until the next blocked write */
-        l->bucket = 0;
+        l->flood = 1;
+        l->block_t = now;
     }
 }
 
@@ -500,6 +559,8 @@ struct app {
     int dirty, data, quit;
     int press_x, press_y;      /* where the mouse button went down (-1: not down) */
     int slice_row;             /* where the next slice of the screen continues */
+    double pad_t;              /* the last padding write */
+    int answer;                /* the next frame answers a key */
     long long frames;
 };
 
@@ -654,6 +715,7 @@ static void app_read_input(struct app *a, short revents)
         double now = mono();
         a->eager_until = now + UI_EAGER_TIME;
         a->next_frame = now;
+        a->answer = 1;
     }
 }
 
@@ -666,6 +728,8 @@ static int app_frame(struct app *a)
     int busy = ui_busy(a->u);
     if (!(now >= a->next_frame && (a->dirty || a->data || busy || opt->frames > 0)))
         return 0;
+    if (a->link.flood && a->link.mark_t >= 0)
+        return 0; /* measuring the link: padding only, so the count is exact */
     int changed = engine_sync(a->e, &a->ev);
     a->data = 0;
     if (changed || a->dirty || busy || opt->frames > 0) {
@@ -673,14 +737,18 @@ static int app_frame(struct app *a)
         link_refill(&a->link, now);
         const struct ui_layout *lay = ui_get_layout(a->u);
         int more = 0;
-        long bytes = blit_slice(a->blit, a->cur, link_slice(&a->link),
+        long slice = link_slice(&a->link);
+        if (slice > 0 && a->answer)
+            slice = 1; /* the answer to a key: the status rows alone, at once */
+        a->answer = 0;
+        long bytes = blit_slice(a->blit, a->cur, slice,
                                 lay->too_small ? LINES : lay->status.y, &a->slice_row, &more);
         double t0 = mono();
         long s0 = sleeps();
         refresh();
         long s1 = sleeps();
         double t1 = mono();
-        link_wrote(&a->link, bytes, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, t1);
+        link_wrote(&a->link, bytes, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, 1, t1);
         a->frames++;
         if (a->st->snapshot_request) {
             a->st->snapshot_request = 0;
@@ -701,6 +769,43 @@ static int app_frame(struct app *a)
     return opt->frames > 0 && a->frames >= opt->frames;
 }
 
+/* While the link is measured: padding, NUL bytes (which terminals
+ * ignore, as terminfo padding), at LINK_FLOOD times the cap, so that a
+ * slow link fills and blocks at once whatever the frames hold; its bytes
+ * are exact, not estimates. */
+static void app_pad(struct app *a)
+{
+    static const char zeros[LINK_PAD];
+    double now = mono();
+    if (!a->link.flood) {
+        a->pad_t = now;
+        return;
+    }
+    double rate = LINK_FLOOD * (a->link.cap > 0 ? a->link.cap : UI_DEFAULT_RATE_KB * 1024.0);
+    if ((now - a->pad_t) * rate < LINK_PAD)
+        return;
+    size_t len = LINK_PAD;
+    a->pad_t = now;
+    fflush(stdout);
+    long s0 = sleeps();
+    double t0 = mono();
+    size_t off = 0;
+    while (off < len) {
+        ssize_t w = write(STDOUT_FILENO, zeros + off, len - off);
+        if (w > 0)
+            off += (size_t)w;
+        else if (w < 0 && errno == EINTR)
+            continue;
+        else
+            break;
+    }
+    double t1 = mono();
+    long s1 = sleeps();
+    link_wrote(&a->link, (long)off, s0 >= 0 ? s1 > s0 : t1 - t0 >= LINK_BLOCKED, 0, t1);
+    if (off < len)
+        a->link.flood = 0; /* the terminal is gone or refuses: measure no more */
+}
+
 /* Sleeps until input, a signal, the engine's wake-up or the next frame,
  * then handles what came.  Returns 1 to leave the loop. */
 static int app_wait(struct app *a)
@@ -712,6 +817,8 @@ static int app_wait(struct app *a)
         double dt = a->next_frame - now;
         timeout = dt <= 0 ? 0 : (int)ceil(dt * 1000);
     }
+    if (a->link.flood && (timeout < 0 || timeout > LINK_PAD_EVERY * 1000))
+        timeout = (int)(LINK_PAD_EVERY * 1000);
     struct pollfd fds[3] = {
         {STDIN_FILENO, POLLIN, 0},
         {sig_pipe[0], POLLIN, 0},
@@ -777,6 +884,7 @@ int ui_run(const struct engine_config *cfg, const struct ui_options *opt)
             break;
         if (app_frame(&a))
             break;
+        app_pad(&a);
     }
     return app_close(&a);
 }

@@ -355,6 +355,12 @@ theme blue allowed dark light|snapshot|dashboard|--theme|blue|--out|{O}/x.txt|
 depth 16 allowed|snapshot|dashboard|--depth|16|--out|{O}/x.txt|
 impacts -1 allowed|snapshot|dashboard|--impacts|-1|--out|{O}/x.txt|
 format png allowed txt|snapshot|dashboard|--format|png|--out|{O}/x.txt|
+transient -1 allowed 0 1000000000|snapshot|lyapunov|--transient|-1|--out|{O}/x.txt|
+transient 1e10 allowed 0 1000000000|snapshot|lyapunov|--transient|1e10|--out|{O}/x.txt|
+transient 2000000000 allowed|snapshot|section|--transient|2000000000|--out|{O}/x.txt|
+transient 5k whole allowed|snapshot|section|--transient|5k|--out|{O}/x.txt|
+transient|snapshot|section|--out|{O}/x.txt|--transient|
+transient allowed|snapshot|section|--transient||--out|{O}/x.txt|
 # --- the explorer (checked before the terminal is touched) ---------------------------
 theme blue allowed dark light|explore|--theme|blue|
 theme blue allowed|--theme|blue|
@@ -367,6 +373,9 @@ snapshot-dir /nonexistent no such directory|explore|--snapshot-dir|/nonexistent|
 snapshot-dir /etc/hostname not a directory|explore|--snapshot-dir|/etc/hostname|
 max-rate -1 allowed|explore|--max-rate|-1|
 frames 0 allowed|explore|--frames|0|
+transient -1 allowed 0 1000000000|explore|--transient|-1|
+transient 1.5 whole allowed|--transient|1.5|
+transient 1000000001 allowed|explore|--transient|1000000001|
 fps RATTLE_FPS 500 allowed|env:RATTLE_FPS=500|explore|
 theme RATTLE_THEME blue allowed|env:RATTLE_THEME=blue|explore|
 fps RATTLE_FPS 20x allowed|env:RATTLE_FPS=20x|
