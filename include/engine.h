@@ -239,6 +239,8 @@ enum engine_cmd_kind {
     ENGINE_STEP,         /* pauses, then runs u impacts (u = 0: one) */
     ENGINE_SET_SPEED,    /* x[0] impacts per second, ENGINE_SPEED_MAX flat out */
     ENGINE_CLEAR,        /* empty the published ring and histogram */
+    ENGINE_SET_TRANSIENT, /* u impacts of each epoch kept out of the statistics (0: none,
+                           * <= ENGINE_TRANSIENT_MAX); a new epoch unless unchanged */
     ENGINE_QUIT          /* stops the thread (engine_destroy still frees the engine) */
 };
 

@@ -115,6 +115,7 @@ int engine_cmd_ok(const struct engine_cmd *c)
         return isfinite(x) && x >= 0 && x <= ENGINE_RAMP_RATE_MAX && isfinite(c->x[1]) &&
                c->x[1] >= 0 && c->x[1] < 1;
     case ENGINE_STEP: return c->u <= STEP_MAX;
+    case ENGINE_SET_TRANSIENT: return c->u <= ENGINE_TRANSIENT_MAX;
     case ENGINE_SET_SEED:
     case ENGINE_RESET:
     case ENGINE_PAUSE:

@@ -179,6 +179,14 @@ static void apply(struct engine *e, const struct qcmd *c)
         pace_restart(e, t);
         e->dirty = 1;
         break;
+    case ENGINE_SET_TRANSIENT:
+        if (c->u != e->t.transient) { /* the statistics start again after the new one */
+            e->t.transient = c->u;
+            engine_traj_epoch(&e->t);
+            empty_hist(e);
+        }
+        e->dirty = 1;
+        break;
     case ENGINE_CLEAR:
         engine_pub_clear_ring(&e->pub);
         engine_pub_reset_hist(&e->pub, e->t.hist_vmin, e->t.hist_vmax);

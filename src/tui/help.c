@@ -16,7 +16,7 @@ static const char *const global_help[] = {
     "  - + (=)     sigma down / up by 0.001",
     "  :           prompt: :alpha 1.985  :beta B  :gamma G  :r R  :sigma 0.008",
     "              :seed 7  :ic -0.5 0.3 1.0 (s0 v0 tau0)  :speed 200|max",
-    "              :view NAME  :pause  :resume  :reset  :clear  :quit",
+    "              :view NAME  :transient N  :pause :resume :reset :clear :quit",
     "  arrows      initial condition: up/down v0 +-0.05, left/right tau0 -+0.05",
     "  space       pause / resume",
     "  .           one impact (pauses)",

@@ -5,6 +5,7 @@
  *   gamma G    |G| <= 1e6           r R        0 < R < 1
  *   sigma S    0 <= S < 1           seed N     0 .. 2^64-1
  *   ic S0 V0 TAU0   -1 <= S0 <= 0   speed X|max   X >= 1 impacts/s
+ *   transient N   0 .. 1e9 impacts of each epoch kept out of the statistics
  *   view NAME  pause  resume  reset  clear  quit
  * The ranges are the command line's (src/cli/common.c).  Bad input is
  * reported in one line and nothing is applied.  Words may be shortened to
@@ -24,7 +25,7 @@ enum { MAX_WORDS = 6 };
 
 static const char *const verbs[] = {"alpha", "beta",  "gamma", "r",     "sigma",  "seed",
                                     "ic",    "speed", "view",  "pause", "resume", "reset",
-                                    "clear", "quit"};
+                                    "clear", "quit",  "transient"};
 enum { N_VERBS = sizeof verbs / sizeof verbs[0] };
 
 /* Exact match first ("r" is not a prefix of "reset" here), then a unique
@@ -126,13 +127,13 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
     }
     if (v < 0) {
         snprintf(err, cap,
-                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed view pause "
-                 "resume reset clear quit)",
+                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed transient view "
+                 "pause resume reset clear quit)",
                  w[0]);
         return -1;
     }
     const char *verb = verbs[v];
-    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0};
+    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0, 1};
     if (n - 1 != nargs[v]) {
         if (nargs[v] == 0)
             snprintf(err, cap, ":%s takes no value", verb);
@@ -140,7 +141,8 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
             snprintf(err, cap, ":ic needs three numbers: s0 v0 tau0 (e.g. :ic -0.5 0.3 1.0)");
         else
             snprintf(err, cap, ":%s needs one value (e.g. :%s %s)", verb, verb,
-                     v == 5 ? "7" : v == 7 ? "max" : v == 8 ? "timeseries" : "1.985");
+                     v == 5 ? "7" : v == 7 ? "max" : v == 8 ? "timeseries" : v == 14 ? "5000"
+                                                                             : "1.985");
         return -1;
     }
     struct engine_cmd c = {0};
@@ -227,6 +229,14 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
     case 11: c.kind = ENGINE_RESET; break;
     case 12: c.kind = ENGINE_CLEAR; break;
     case 13: return 1;
+    case 14:
+        if (parse_u64(w[1], &c.u) || c.u > ENGINE_TRANSIENT_MAX) {
+            snprintf(err, cap, ":transient '%s': %s (allowed: 0 to 1000000000)", w[1],
+                     parse_u64(w[1], &c.u) ? "not a whole number" : "out of range");
+            return -1;
+        }
+        c.kind = ENGINE_SET_TRANSIENT;
+        break;
     }
     if (ui_state_send(st, &c)) {
         snprintf(err, cap, "too many commands queued; try again");

@@ -217,6 +217,11 @@ TEST(tui_prompt)
     CHECK(st.want.speed == ENGINE_SPEED_MAX);
     CHECK_INT(ui_prompt_parse(&st, "a 1.99", err, sizeof err), 0); /* unique prefix */
     CHECK_NEAR(st.want.p.alpha, 1.99, 0);
+    CHECK_INT(ui_prompt_parse(&st, "transient 5000", err, sizeof err), 0);
+    CHECK_INT(st.cmds[st.ncmds - 1].kind, ENGINE_SET_TRANSIENT);
+    CHECK(st.cmds[st.ncmds - 1].u == 5000);
+    CHECK_INT(ui_prompt_parse(&st, "t 0", err, sizeof err), 0); /* unique prefix; 0: none */
+    CHECK(st.cmds[st.ncmds - 1].kind == ENGINE_SET_TRANSIENT && st.cmds[st.ncmds - 1].u == 0);
     CHECK_INT(ui_prompt_parse(&st, "quit", err, sizeof err), 1);
     CHECK_INT(ui_prompt_parse(&st, "", err, sizeof err), 0);
 
@@ -225,7 +230,9 @@ TEST(tui_prompt)
                                       "alpha nan", "sigma 1", "sigma -0.1", "r 1", "r 0",
                                       "beta 0", "seed -3", "seed 1.5", "ic 0.5 0 0",
                                       "ic -0.5 0.3", "bogus 1", "s 0.1", "speed 0.5",
-                                      "alpha 1 2", "view nosuch", "pause now"};
+                                      "alpha 1 2", "view nosuch", "pause now",
+                                      "transient", "transient -1", "transient 1.5",
+                                      "transient 1000000001", "transient 5k"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
         st = fresh();
         err[0] = '\0';
