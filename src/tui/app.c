@@ -33,13 +33,19 @@
  * Measuring.  For the first LINK_FLOOD_TIME s, and again after a refresh
  * that blocked, the loop writes padding (NUL bytes, which terminals
  * ignore, as terminfo's padding) at LINK_FLOOD times the cap, in writes of
- * LINK_PAD bytes.  A link slower than that fills; the first blocked
- * padding write sets a mark, frames stop, and at the next blocked one
+ * LINK_PAD bytes, besides the frames.  A link slower than that fills; the
+ * first blocked padding write sets a mark, frames stop (for LINK_HOLD s at
+ * most: a terminal that is only slow to read should not freeze), and at
+ * the next blocked one
  * (LINK_PAIR_MIN .. LINK_PAIR_MAX s later) the link has carried exactly
  * the bytes written in between (both writes alike, both end with the same
  * bytes queued): their number over the time between is the link's rate,
- * in real bytes, whatever the queue's size.  Padding that never blocks:
- * the link carries the cap.  The first measurement takes about a second.
+ * in real bytes, whatever the queue's size.  Padding that never blocks
+ * (for LINK_FLOOD_TIME s): the link carries the cap; no second block
+ * (within LINK_PAIR_MAX s or LINK_PAD_GIVEUP bytes): the last estimate
+ * stays.  The first measurement takes about a second at 256 kbit/s; a
+ * link slower than about 15 kbit/s (whose queue takes longer than
+ * LINK_PAIR_MAX to drain) is not measured and gets the cap.
  *
  * The budget then is LINK_SHARE of that rate, starting with a debt of
  * LINK_QUEUE_BYTES so nothing more is sent until the queue has drained,
@@ -114,7 +120,8 @@
 #define UI_RATE_BURST 0.5      /* s of the byte budget that may be spent at once */
 #define LINK_BLOCKED 0.01      /* s: a refresh this slow waited for the link */
 #define LINK_PAIR_MIN 0.25     /* s between two blocked writes to measure the rate... */
-#define LINK_PAIR_MAX 3.0      /* ...and at most this (the link stayed busy) */
+#define LINK_PAIR_MAX 10.0     /* ...and at most this (a blocked write lasts as long as
+                                * the full queue takes to drain: 0.6 s at 256 kbit/s) */
 #define LINK_SHARE 0.6         /* of the measured rate we use: the queue stays short */
 #define LINK_QUEUE_BYTES 16384.0 /* what the terminal driver holds when full (Linux pty ~18 KB) */
 #define LINK_AHEAD 0.06        /* s of link time the budget may send at once: at most this
@@ -123,11 +130,16 @@
 #define LINK_PROBE_CEIL 0.85   /* ...up to this share of the measured rate */
 #define LINK_EST_GROW 10.0     /* s at that ceiling, spending it, without a block: trust 10% more */
 #define LINK_SPENT 0.9         /* "spending it": this share of the ceiling was written */
-#define LINK_FLOOD 2.0         /* measuring, padding is written at this many times the cap... */
+#define LINK_FLOOD 1.0         /* measuring, padding is written at this many times the cap... */
 #define LINK_FLOOD_TIME 1.0    /* ...for at most this long unless the padding blocks */
 #define LINK_PAD 4096          /* bytes per padding write: all the same size, so that two
                                 * blocked ones end with the same bytes queued */
 #define LINK_PAD_EVERY 0.01    /* s between checks whether padding is due */
+#define LINK_HOLD 0.7          /* s after the mark without frames (a pair at 256 kbit/s
+                                * takes 0.6 s); after that they count as estimates */
+#define LINK_PAD_GIVEUP (4 * LINK_QUEUE_BYTES) /* padding after a mark without another
+                                * block: a link slower than the padding would have filled
+                                * (the first block was something else); frames resume */
 #define LINK_SLICE 0.02        /* s of link time one refresh may take on a slow link */
 #define LINK_SLICE_MIN 256     /* bytes: a slice never smaller (a status row) */
 
@@ -183,7 +195,8 @@ static void link_refill(struct link *l, double now)
 {
     if (l->flood && l->mark_t < 0 && now - l->flood_t >= LINK_FLOOD_TIME)
         link_settle(l, now); /* the padding never blocked: the link carries the cap */
-    else if (l->flood && l->mark_t >= 0 && now - l->mark_t > LINK_PAIR_MAX)
+    else if (l->flood && l->mark_t >= 0 &&
+             (now - l->mark_t > LINK_PAIR_MAX || l->written - l->mark_w > LINK_PAD_GIVEUP))
         link_settle(l, now); /* no second block: keep what we had */
     if (l->est > 0 && !l->flood && now - l->grown_t >= 1.0) {
         double cap = l->cap > 0 ? l->cap : 1e12;
@@ -728,7 +741,7 @@ static int app_frame(struct app *a)
     int busy = ui_busy(a->u);
     if (!(now >= a->next_frame && (a->dirty || a->data || busy || opt->frames > 0)))
         return 0;
-    if (a->link.flood && a->link.mark_t >= 0)
+    if (a->link.flood && a->link.mark_t >= 0 && now - a->link.mark_t < LINK_HOLD)
         return 0; /* measuring the link: padding only, so the count is exact */
     int changed = engine_sync(a->e, &a->ev);
     a->data = 0;
