@@ -84,6 +84,20 @@
  * epoch); any command that starts an epoch stops it too.  A start with
  * sigma0 >= ceiling does nothing (but is counted in ramp_starts).
  *
+ * SCRIPTED NOISE.  engine_script(e, start, alpha_eff, n) queues a
+ * command that puts the trajectory at the pre-impact state *start (a map
+ * state: phase in [0, 2 pi), s 0 or -1, as row 0 of a `rattle orbit` CSV)
+ * in a new epoch (any ramp stops), and then flies flight k = 1 .. n of
+ * that epoch with alpha_eff[k-1] exactly instead of alpha (1 + sigma p_k):
+ * impact k is map_step(p, alpha_eff[k-1], impact k-1) bit for bit, the
+ * impacts `rattle orbit --replay` prints for a witness whose rows 1..n
+ * carry these alpha_eff.  After the n-th the engine goes on with the
+ * normal noise at sigma (a scripted flight still draws its p_k and
+ * ignores it, so the stream goes on as it would have).  Parameters, sigma, seed and attractors
+ * are unchanged; a seed, ic or reset, or another script, drops what is left
+ * of the list.  The start itself is not published (impact 1 of the epoch
+ * is the end of the first scripted flight).
+ *
  * DENSITY HISTOGRAM.  Per epoch, the impact section on ENGINE_HIST_W x
  * ENGINE_HIST_H bins: column ix = floor(tau_mod / 2pi * W), row iy =
  * floor((v - vmin) / (vmax - vmin) * H) (row 0 the lowest v), counts in
@@ -148,6 +162,9 @@
 #define ENGINE_RAMP_RATE 1e-8        /* default ramp rate, sigma per impact */
 #define ENGINE_RAMP_RATE_MAX 1e-3    /* largest accepted ramp rate */
 #define ENGINE_RAMP_CEILING 0.04     /* default ramp ceiling */
+
+/* scripted noise */
+#define ENGINE_SCRIPT_MAX 1000000    /* longest alpha_eff list of engine_script */
 
 /* density histogram */
 #define ENGINE_HIST_W 256            /* columns: tau_mod in [0, 2pi) */
@@ -319,6 +336,14 @@ int engine_send(struct engine *e, const struct engine_cmd *cmd);
  * unless vmin < vmax, both finite). */
 int engine_set_hist_range(struct engine *e, double vmin, double vmax);
 
+/* Queues a scripted noise sequence (see SCRIPTED NOISE): the list is
+ * copied (the caller keeps its own).  Returns as engine_send: 0, -1 when
+ * the queue is full, -2 for a start that is not a map state (non-finite,
+ * phase outside [0, 2 pi), s not 0 or -1), n outside [0, ENGINE_SCRIPT_MAX],
+ * or an alpha_eff that is not finite and > 0. */
+int engine_script(struct engine *e, const struct map_state *start, const double *alpha_eff,
+                  int n);
+
 /* Readable when something was published since the last engine_sync. */
 int engine_wake_fd(const struct engine *e);
 
@@ -366,6 +391,10 @@ struct engine_traj {
     uint64_t ramp_n0;            /* o.n at the ramp's start */
     uint32_t ramp_epoch;
     uint64_t ramp_starts;
+    /* scripted noise: flights script_i .. script_n - 1 of the list still to
+     * fly (script owned: engine_traj_script, engine_traj_free_script) */
+    double *script;
+    int script_n, script_i;
     /* histogram bins */
     double hist_vmin, hist_vmax, hist_scale;
 };
@@ -383,6 +412,15 @@ void engine_traj_set_attrs(struct engine_traj *t, const struct attr_set *set);
  * and returns 1; returns 0 (nothing filled, t->alive = 0) once the orbit
  * has ended. */
 int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin);
+
+/* Scripted noise on a trajectory (engine_script's effect, for the
+ * engine thread and for tests): takes ownership of alpha_eff (malloc'd,
+ * n >= 0 values, NULL when n = 0), frees any list left, puts the orbit at
+ * *start in a new epoch.  Checks as engine_script are the caller's. */
+void engine_traj_script(struct engine_traj *t, const struct map_state *start, double *alpha_eff,
+                        int n);
+/* Frees what is left of a list (the trajectory's owner calls it at the end). */
+void engine_traj_free_script(struct engine_traj *t);
 
 /* Fills the fields of s that the trajectory knows: all but total, paused,
  * speed, ips and the basin grid's. */

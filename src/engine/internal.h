@@ -153,8 +153,11 @@ struct qcmd {
     int kind;
     double x[3];
     uint64_t u;
+    double *list;                   /* CMD_SCRIPT's alpha_eff (owned by the queue), else NULL */
+    int nlist;
 };
 #define CMD_HIST_RANGE 1000 /* x[0] = vmin, x[1] = vmax */
+#define CMD_SCRIPT 1001     /* start: x = {phase, s, v}, u = periods; list, nlist */
 
 struct engine {
     struct engine_config cfg;       /* checked; fixed after engine_create */

@@ -117,6 +117,13 @@ static void apply(struct engine *e, const struct qcmd *c)
         empty_hist(e);
         return;
     }
+    if (c->kind == CMD_SCRIPT) {
+        struct map_state x0 = {.phase = c->x[0], .periods = (long long)c->u, .s = c->x[1],
+                               .v = c->x[2]};
+        engine_traj_script(&e->t, &x0, c->list, c->nlist); /* takes the list */
+        empty_hist(e);
+        return;
+    }
     /* a parameter set to the value it has changes nothing: no epoch (a
      * sigma while a ramp runs does change something: it stops the ramp) */
     const struct model_params *p = &e->t.o.p;
@@ -369,6 +376,9 @@ static void *engine_main(void *arg)
 static void free_engine(struct engine *e)
 {
     engine_jobs_stop(e);
+    for (int i = 0; i < e->qcount; i++)
+        free(e->q[(e->qhead + i) % ENGINE_QUEUE_CAP].list); /* scripts never applied */
+    engine_traj_free_script(&e->t);
     pthread_mutex_destroy(&e->qlock);
     pthread_cond_destroy(&e->qcond);
     pthread_cond_destroy(&e->bcond);
@@ -469,6 +479,29 @@ int engine_set_hist_range(struct engine *e, double vmin, double vmax)
         return -2;
     struct qcmd c = {.kind = CMD_HIST_RANGE, .x = {vmin, vmax, 0}};
     return enqueue(e, &c);
+}
+
+int engine_script(struct engine *e, const struct map_state *start, const double *alpha_eff,
+                  int n)
+{
+    if (!start || !isfinite(start->phase) || !isfinite(start->v) || !(start->phase >= 0) ||
+        !(start->phase < MODEL_TWO_PI) || (start->s != 0 && start->s != -1) || n < 0 ||
+        n > ENGINE_SCRIPT_MAX || (n > 0 && !alpha_eff))
+        return -2;
+    for (int k = 0; k < n; k++)
+        if (!isfinite(alpha_eff[k]) || !(alpha_eff[k] > 0))
+            return -2;
+    struct qcmd c = {.kind = CMD_SCRIPT, .x = {start->phase, start->s, start->v},
+                     .u = (uint64_t)start->periods, .nlist = n};
+    if (n > 0) {
+        c.list = xmalloc(sizeof(double) * (size_t)n);
+        memcpy(c.list, alpha_eff, sizeof(double) * (size_t)n);
+    }
+    if (enqueue(e, &c) != 0) {
+        free(c.list);
+        return -1;
+    }
+    return 0;
 }
 
 void engine_barrier(struct engine *e)

@@ -3,6 +3,7 @@
  * and the TUI's replay (src/tui/feed.c) both run it, so a view fed by
  * either gets the same impacts, labels, bins and estimates. */
 #include <math.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "internal.h"
@@ -44,6 +45,7 @@ void engine_traj_epoch(struct engine_traj *t)
 
 void engine_traj_restart(struct engine_traj *t)
 {
+    engine_traj_free_script(t);
     struct model_params p = t->o.p;
     orbit_init(&t->o, &p, t->o.sigma, t->seed, 0, t->s0, t->v0, t->tau0, 1);
     t->alive = 1;
@@ -87,6 +89,42 @@ int engine_traj_ramp(struct engine_traj *t, double rate, double ceiling)
     return 1;
 }
 
+void engine_traj_free_script(struct engine_traj *t)
+{
+    free(t->script);
+    t->script = 0;
+    t->script_n = t->script_i = 0;
+}
+
+void engine_traj_script(struct engine_traj *t, const struct map_state *start, double *alpha_eff,
+                        int n)
+{
+    engine_traj_free_script(t);
+    t->script = alpha_eff;
+    t->script_n = n;
+    struct orbit *o = &t->o;
+    o->st = *start;
+    o->status = MAP_OK;
+    if (o->n == 0)
+        o->n = 1; /* orbit_advance flies from o->st only after a first impact */
+    t->alive = 1;
+    engine_traj_epoch(t);
+}
+
+/* One flight with alpha_eff = a exactly: orbit_advance with alpha = a and
+ * sigma = 0 (a (1 + 0 p) = a in floating point for every finite p), so the
+ * flight, its Jacobian and the rng draw are orbit_advance's own. */
+static enum map_status scripted_advance(struct orbit *o, double a, struct orbit_impact *im)
+{
+    double alpha = o->p.alpha, sigma = o->sigma;
+    o->p.alpha = a;
+    o->sigma = 0;
+    enum map_status st = orbit_advance(o, im);
+    o->p.alpha = alpha;
+    o->sigma = sigma;
+    return st;
+}
+
 void engine_traj_hist_range(struct engine_traj *t, double vmin, double vmax)
 {
     t->hist_vmin = vmin;
@@ -111,7 +149,14 @@ int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin)
     }
     double sigma = o->sigma;
     struct orbit_impact im;
-    enum map_status st = orbit_advance(o, &im);
+    enum map_status st;
+    if (t->script_i < t->script_n) {
+        st = scripted_advance(o, t->script[t->script_i++], &im);
+        if (t->script_i == t->script_n)
+            engine_traj_free_script(t);
+    } else {
+        st = orbit_advance(o, &im);
+    }
     if (st != MAP_OK && st != MAP_STUCK) {
         t->alive = 0;
         return 0;
