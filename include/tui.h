@@ -173,6 +173,11 @@ struct ui_state {
     /* engine commands produced by the last key (sent by the loop) */
     struct engine_cmd cmds[UI_CMDQ];
     int ncmds;
+    /* a scripted noise sequence for the loop to send after cmds
+     * (engine_script): borrowed from the view that set it, cleared once sent */
+    const double *script;
+    int script_n;
+    struct map_state script_start;
     /* presets, tour and sigma ramp (issue 5: tui_presets.h) */
     int caption;          /* the message is a preset caption: the next key clears it */
     int preset_fig, preset_panel; /* last preset applied (0: none) */

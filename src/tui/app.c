@@ -412,6 +412,9 @@ static void send_all(struct engine *e, struct ui_state *st)
             ui_state_message(st, 1, "the engine refused a value");
     }
     st->ncmds = 0;
+    if (st->script && engine_script(e, &st->script_start, st->script, st->script_n) != 0)
+        ui_state_message(st, 1, "the engine refused the scripted noise sequence");
+    st->script = 0;
 }
 
 static int translate(int r, wint_t wc)

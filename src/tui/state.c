@@ -130,7 +130,11 @@ void ui_state_message(struct ui_state *st, int error, const char *fmt, ...)
     st->message_error = error;
 }
 
-void ui_drop_commands(struct ui *u) { ui_get_state(u)->ncmds = 0; }
+void ui_drop_commands(struct ui *u)
+{
+    ui_get_state(u)->ncmds = 0;
+    ui_get_state(u)->script = 0;
+}
 
 static void send_x(struct ui_state *st, enum engine_cmd_kind k, double x)
 {

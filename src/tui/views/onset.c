@@ -11,21 +11,50 @@
  * OV_RECENTRE (not while a sigma ramp runs: the range stays put and the
  * ramp's sigma slides along it); a running job is cancelled first.
  * Marks: the current sigma (dashed), the estimated onset = the smallest
- * sigma of the range whose runs saw a hop (solid), and under them the
- * safe-noise sentence of `rattle hop`: "no hop below sigma = ... in ...
- * impacts; rate < ... per impact, 95%" (3/N: the rule of three over the
- * N = seeds x impacts impacts of each sigma value).
+ * sigma of the range whose runs saw a hop (solid).  Brute-force points
+ * carry 95% error bars (Poisson: hop_poisson_upper95(h) / N above, (h -
+ * 1.96 sqrt h) / N below); a sigma value without a hop shows its upper
+ * bound 3/N as a dim down stroke.
  *
- * The sweep runs in the background on its own lifecycle (jobs.h).
- * ov_update (re)starts it and takes the pooled points done so far; ov_draw
- * draws them. */
+ * THE SAFE LIMIT AND THE RARE-EVENT CURVE.  A second background job (one
+ * thread) computes, for the pair X -> Y out of the engine's current
+ * attractor (A when it is on none), what `rattle safe --grid 8192
+ * --threads 1` computes for it (safe.h, with the attractors of attr_find's
+ * default config as the CLI finds them; grid OV_SAFE_GRID, time limit
+ * OV_SAFE_TIME, far above the ~8 s the grid needs, so the bracket is the
+ * grid's, not the clock's), then AMS escape rates (rare.h, rattle hop
+ * --rare's settings: default config, seed 1, tol 0.1, confirm 10): first at
+ * the current sigma, then at OV_NRARE sigma values from the top of the
+ * brute-force range down to sigma_hop (>= sigma*).  The plot shows the
+ * sigma_safe..sigma_hop band shaded, the rate curve with its 95% intervals
+ * over the brute-force points, and under it the sentence "hopping
+ * impossible below sigma = sigma_safe (certified); one hop per 10^k
+ * impacts at sigma = <current>" (10^k = 1 / AMS rate at the current sigma).
+ * The job waits between its steps while the explorer is paused.
+ *
+ * THE WITNESS.  `w` sends the job's witness (the real noise sequence that
+ * takes the orbit from X's cycle into Y's basin, |u| <= sigma_hop) to the
+ * engine as a scripted noise sequence (engine_script): the trajectory
+ * jumps to the witness's start and flies its alpha_eff values, one new
+ * epoch, then goes on at the engine's sigma; the time series and the basin
+ * map show the cheapest way out of X.
+ *
+ * Both jobs run in the background on their own lifecycle (jobs.h).
+ * ov_update (re)starts them and takes what is done so far; ov_draw draws
+ * it. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include <stdatomic.h>
+#include <time.h>
+
+#include "hop.h"
 #include "hopsweep.h"
 #include "jobs.h"
+#include "rare.h"
+#include "safe.h"
 #include "tui_view.h"
 #include "xalloc.h"
 
@@ -35,8 +64,35 @@
 #define OV_LO 0.003
 #define OV_HI 0.04
 #define OV_RECENTRE 0.25 /* relative change of sigma that recentres the range */
+#define OV_SAFE_GRID 8192 /* finest grid of the safe job (rattle safe --grid 8192) */
+#define OV_SAFE_TIME 120.0 /* its time limit (s): far above the grid's ~8 s on one core */
+#define OV_NRARE 6      /* AMS points from the top of the range down to sigma_hop */
+#define OV_HOLD_NS 100000000L /* the paused job looks at its hold flag every 0.1 s */
+#define OV_RARE_SEED 1  /* rattle hop's default --seed */
+
+/* The safe + rare job: inputs set before it starts, results published by
+ * the atomics (safe_done, then rare_done points). */
+struct ov_wit {
+    struct model_params p;
+    struct attr_set set;      /* attr_find, default config (as the CLI) */
+    int set_ok;
+    char from[8];             /* the engine's current attractor's label */
+    int x, y;                 /* indices in set (valid once safe_done) */
+    double sigma_now, hi;     /* first AMS point (0: none), top of the range */
+    atomic_int cancel, hold;
+    struct job *job;
+    /* results */
+    struct safe_result safe;
+    int safe_ok;
+    atomic_int safe_done;
+    int nr;                   /* AMS points planned (valid once safe_done) */
+    double rs[OV_NRARE + 1], rate[OV_NRARE + 1], lo[OV_NRARE + 1], up[OV_NRARE + 1];
+    atomic_int rare_done;
+};
 
 struct ov_state {
+    struct ov_wit *w, *old;  /* the safe + rare job; a cancelled one finishing */
+    int wit_failed;
     struct hopsweep *hs;
     struct model_params p;   /* the job's parameters */
     double centre;           /* the sigma the range was made for */
@@ -48,6 +104,10 @@ struct ov_state {
     int npt;
     double onset;
     int runs_done, nruns, running;
+    /* this frame, from the safe + rare job */
+    int safe_done, nrare;
+    double sigma_safe, sigma_hop, rate_now;
+    char pair[24];
 };
 
 static void *ov_create(void)
@@ -61,19 +121,139 @@ static void drop_job(struct ov_state *s)
     s->hs = NULL;
 }
 
+/* ---- the safe + rare job ---- */
+
+/* Waits while the explorer is paused (hold), unless cancelled. */
+static void wit_wait_hold(struct ov_wit *w)
+{
+    struct timespec ts = {0, OV_HOLD_NS};
+    while (atomic_load(&w->hold) && !atomic_load(&w->cancel))
+        nanosleep(&ts, 0);
+}
+
+static int wit_work(struct job *job, void *arg, int threads)
+{
+    (void)job;
+    (void)threads;
+    struct ov_wit *w = arg;
+    wit_wait_hold(w);
+    struct attr_config ac = attr_default_config();
+    w->set_ok = attr_find(&w->p, &ac, &w->set) == 0;
+    w->x = w->set_ok ? attr_by_label(&w->set, w->from) : -1;
+    if (w->x < 0 && w->set_ok)
+        w->x = attr_by_label(&w->set, "A");
+    w->y = -1;
+    for (int k = 1; w->x >= 0 && k < w->set.n && w->y < 0; k++) {
+        int y = (w->x + k) % w->set.n;
+        if (w->set.a[y].kind == ATTR_PERIODIC)
+            w->y = y;
+    }
+    w->safe_ok = 0;
+    if (w->y >= 0 && w->set.a[w->x].kind == ATTR_PERIODIC && !atomic_load(&w->cancel)) {
+        wit_wait_hold(w);
+        struct safe_config cfg = safe_default_config();
+        cfg.grid = OV_SAFE_GRID;
+        cfg.threads = 1;
+        cfg.time_limit = OV_SAFE_TIME;
+        w->safe_ok = safe_run(&w->p, &w->set, w->x, w->y, &cfg, 0, &w->cancel, &w->safe) == 0;
+    }
+    int n = 0;
+    if (w->safe_ok) {
+        if (w->sigma_now > 0)
+            w->rs[n++] = w->sigma_now;
+        double lo = isfinite(w->safe.sigma_hop) ? w->safe.sigma_hop : OV_LO;
+        double hi = w->hi > 1.5 * lo ? w->hi : 4 * lo;
+        for (int k = 0; k < OV_NRARE; k++)
+            w->rs[n++] = hi * pow(lo / hi, (double)k / (OV_NRARE - 1)); /* cheap ones first */
+    }
+    w->nr = n;
+    atomic_store(&w->safe_done, 1);
+    for (int j = 0; j < n && !atomic_load(&w->cancel); j++) {
+        wit_wait_hold(w);
+        if (atomic_load(&w->cancel))
+            break;
+        struct rare_gear g = {w->p, w->rs[j], &w->set.a[w->x].cyc, &w->set.a[w->y].cyc,
+                              HOP_DEFAULT_TOL, HOP_DEFAULT_CONFIRM};
+        struct rare_gear_state st;
+        struct rare_system sys;
+        rare_gear_system(&g, &st, &sys);
+        struct rare_config cfg = rare_default_config();
+        cfg.seed = OV_RARE_SEED;
+        cfg.threads = 1;
+        struct rare_result r;
+        if (rare_estimate(&sys, &cfg, &r) == 0) {
+            w->rate[j] = r.rate;
+            w->lo[j] = r.rate_lo;
+            w->up[j] = r.rate_hi;
+        } else {
+            w->rate[j] = w->lo[j] = w->up[j] = (double)NAN;
+        }
+        atomic_store(&w->rare_done, j + 1);
+    }
+    return atomic_load(&w->cancel) ? -1 : 0;
+}
+
+static void wit_free(struct ov_wit *w)
+{
+    if (!w)
+        return;
+    atomic_store(&w->cancel, 1);
+    job_free(w->job); /* joins */
+    safe_result_free(&w->safe);
+    free(w);
+}
+
+/* Cancels the running job without waiting for it: it is freed once it has
+ * returned (an AMS point cannot be interrupted), so the UI never blocks. */
+static void wit_drop(struct ov_state *s)
+{
+    if (!s->w)
+        return;
+    atomic_store(&s->w->cancel, 1);
+    if (s->old)
+        wit_free(s->old); /* a second drop while the first still runs: join it */
+    s->old = s->w;
+    s->w = 0;
+}
+
+static void wit_start(struct view_ctx *ctx, struct ov_state *s)
+{
+    const struct engine_view *ev = ctx->ev;
+    wit_drop(s);
+    struct ov_wit *w = xcalloc(1, sizeof *w);
+    w->p = ev->status.p;
+    int cur = ev->status.current_label;
+    snprintf(w->from, sizeof w->from, "%s",
+             cur >= 0 && cur < ev->attrs.n && ev->attrs.a[cur].kind == ATTR_PERIODIC
+                 ? ev->attrs.a[cur].label : "A");
+    w->sigma_now = ev->status.sigma;
+    w->hi = s->sigma[OV_NSIGMA - 1];
+    atomic_init(&w->cancel, 0);
+    atomic_init(&w->hold, ev->status.paused);
+    atomic_init(&w->safe_done, 0);
+    atomic_init(&w->rare_done, 0);
+    w->job = job_new(wit_work, w, 1);
+    s->w = w;
+    if (job_start(w->job, 1, NULL) != 0)
+        job_run(w->job, 1, NULL, NULL); /* no thread: here (blocks) */
+}
+
 static void ov_destroy(void *p)
 {
     struct ov_state *s = p;
     if (!s)
         return;
     drop_job(s);
+    wit_free(s->w);
+    wit_free(s->old);
     free(s);
 }
 
 static int ov_busy(void *p)
 {
     struct ov_state *s = p;
-    return s->hs && job_running(hopsweep_lifecycle(s->hs));
+    return (s->hs && job_running(hopsweep_lifecycle(s->hs))) ||
+           (s->w && job_running(s->w->job) && !atomic_load(&s->w->hold));
 }
 
 static void start_job(struct view_ctx *ctx, struct ov_state *s)
@@ -129,10 +309,11 @@ static int recentre(const struct ov_state *s, double sigma)
     return fabs(sigma / s->centre - 1) > OV_RECENTRE;
 }
 
-/* The safe-noise sentence (as `rattle hop` prints it). */
-static void sentence(const struct view_ctx *ctx, const struct ov_state *s,
-                     const struct hopsweep_point *pt, int npt, double onset, char *out,
-                     size_t cap)
+/* The brute-force sentence (as `rattle hop` prints it), shown until the
+ * safe job has its bracket and first rate. */
+static void sentence_brute(const struct view_ctx *ctx, const struct ov_state *s,
+                           const struct hopsweep_point *pt, int npt, double onset, char *out,
+                           size_t cap)
 {
     const char *sg = ui_txt(ctx, "σ", "sigma");
     uint64_t total = (uint64_t)OV_SEEDS * OV_IMPACTS;
@@ -157,6 +338,39 @@ static void sentence(const struct view_ctx *ctx, const struct ov_state *s,
         snprintf(out, cap, "no hop below %s = %.3g in %llu impacts; rate < %.2g per impact, 95%%", sg,
                  onset, (unsigned long long)total, upper0);
     }
+}
+
+/* The safe-limit sentence: "hopping impossible below sigma = S
+ * (certified); one hop per 10^k impacts at sigma = s" (10^k = 1 / the AMS
+ * rate at s, the first AMS point). */
+static void sentence(const struct view_ctx *ctx, const struct ov_state *s,
+                     const struct hopsweep_point *pt, int npt, double onset, char *out,
+                     size_t cap)
+{
+    const char *sg = ui_txt(ctx, "σ", "sigma");
+    if (!s->safe_done) {
+        sentence_brute(ctx, s, pt, npt, onset, out, cap);
+        return;
+    }
+    const struct ov_wit *w = s->w;
+    char a[100], b[100];
+    if (s->sigma_safe > 0)
+        snprintf(a, sizeof a, "%s: hopping impossible below %s = %.3g (certified)", s->pair, sg,
+                 s->sigma_safe);
+    else
+        snprintf(a, sizeof a, "%s: no certificate closed (hopping possible above %s = %.3g)",
+                 s->pair, sg, s->sigma_hop);
+    if (s->nrare == 0 && w->nr > 0)
+        snprintf(b, sizeof b, "rate at %s = %.3g: computing", sg, w->rs[0]);
+    else if (w->nr == 0)
+        snprintf(b, sizeof b, "no rate");
+    else if (s->rate_now > 0)
+        snprintf(b, sizeof b, "one hop per 10^%.1f impacts at %s = %.3g", -log10(s->rate_now), sg,
+                 w->rs[0]);
+    else
+        snprintf(b, sizeof b, "no hop seen by the rare-event estimator at %s = %.3g", sg,
+                 w->rs[0]);
+    snprintf(out, cap, "%s; %s", a, b);
 }
 
 static void marks(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
@@ -188,8 +402,32 @@ static void ov_update(struct view_ctx *ctx, struct canvas_rect r)
     if (!ev->attr_ready)
         return;
     if (!s->hs ? !s->failed || params_differ(&s->p, &ev->status.p)
-               : params_differ(&s->p, &ev->status.p) || (!ev->status.ramp_active && recentre(s, ev->status.sigma)))
+               : params_differ(&s->p, &ev->status.p) || (!ev->status.ramp_active && recentre(s, ev->status.sigma))) {
         start_job(ctx, s);
+        if (s->hs)
+            wit_start(ctx, s);
+    }
+    if (s->old && job_finished(s->old->job)) {
+        wit_free(s->old);
+        s->old = 0;
+    }
+    s->safe_done = 0;
+    s->nrare = 0;
+    if (s->w) {
+        struct ov_wit *w = s->w;
+        atomic_store(&w->hold, ev->status.paused);
+        if (s->old)
+            atomic_store(&s->old->hold, 0); /* let a cancelled one end */
+        s->safe_done = atomic_load(&w->safe_done) && w->safe_ok;
+        if (s->safe_done) {
+            s->nrare = atomic_load(&w->rare_done);
+            s->sigma_safe = w->safe.sigma_safe;
+            s->sigma_hop = w->safe.sigma_hop;
+            s->rate_now = s->nrare > 0 ? w->rate[0] : (double)NAN;
+            snprintf(s->pair, sizeof s->pair, "%s -> %s", w->set.a[w->x].label,
+                     w->set.a[w->y].label);
+        }
+    }
     if (!s->hs)
         return;
     s->npt = hopsweep_nsigma(s->hs);
@@ -224,6 +462,64 @@ static void data_ranges(const struct ov_state *s, double *rmin, double *rmax, do
                 *tmax = fmax(*tmax, log10(pt[j].st.residence_mean[a]));
             }
     }
+    for (int j = 0; s->safe_done && j < s->nrare; j++)
+        if (s->w->rate[j] > 0) {
+            *rmin = fmin(*rmin, log10(s->w->rate[j]));
+            *rmax = fmax(*rmax, log10(s->w->rate[j]));
+        }
+}
+
+/* The sigma_safe..sigma_hop band over the plot area of m: shaded cells
+ * (drawn before the curves, which draw over it). */
+static void band(struct view_ctx *ctx, struct canvas *c, const struct canvas_map *m,
+                 double lo, double hi)
+{
+    int xa, xb, cy;
+    double l = log10(lo > 0 ? lo : pow(10, m->x0)), h = log10(hi);
+    if (l < m->x0)
+        l = m->x0;
+    if (h > m->x1)
+        h = m->x1;
+    if (!(l <= h) || !canvas_map_cell(m, l, m->y0, &xa, &cy) || !canvas_map_cell(m, h, m->y0, &xb, &cy))
+        return;
+    uint32_t g = ctx->mode == CANVAS_ASCII ? ':' : 0x2591; /* light shade */
+    for (int y = m->area.y; y < m->area.y + m->area.h; y++)
+        for (int x = xa; x <= xb; x++)
+            canvas_set_cell(c, x, y, g, ctx->theme->dim, CANVAS_COLOR_DEFAULT, 0);
+}
+
+/* The rare-event curve (log rate against log sigma) with its 95%
+ * intervals as vertical bars, in the epoch colour. */
+static void rare_curve(const struct view_ctx *ctx, struct canvas_plot *p, const struct ov_state *s,
+                       double ybot)
+{
+    const struct ov_wit *w = s->w;
+    int col = ctx->theme->series[0];
+    double px = (double)NAN, py = (double)NAN;
+    /* rs[1..] run from high sigma down; rs[0] may be the current sigma */
+    int order[OV_NRARE + 1], n = 0;
+    for (int j = 0; j < s->nrare; j++)
+        order[n++] = j;
+    for (int a = 1; a < n; a++) /* by sigma, insertion sort */
+        for (int b = a; b > 0 && w->rs[order[b]] < w->rs[order[b - 1]]; b--) {
+            int t = order[b];
+            order[b] = order[b - 1];
+            order[b - 1] = t;
+        }
+    for (int k = 0; k < n; k++) {
+        int j = order[k];
+        if (!(w->rate[j] > 0))
+            continue;
+        double x = log10(w->rs[j]), y = log10(w->rate[j]);
+        double ylo = w->lo[j] > 0 ? log10(w->lo[j]) : ybot, yhi = log10(w->up[j]);
+        if (isfinite(yhi))
+            canvas_plot_line(p, x, ylo, x, yhi, col);
+        if (isfinite(py))
+            canvas_plot_line(p, px, py, x, y, col);
+        canvas_plot_point(p, x, y, col);
+        px = x;
+        py = y;
+    }
 }
 
 static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
@@ -244,6 +540,11 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     data_ranges(s, &rmin, &rmax, &tmin, &tmax);
     double onset = s->onset;
     double x0 = log10(s->sigma[0]), x1 = log10(s->sigma[npt - 1]);
+    if (s->safe_done) { /* the whole range: from below sigma_safe (or sigma_hop) */
+        double l = s->sigma_safe > 0 ? s->sigma_safe : s->sigma_hop;
+        if (isfinite(l) && l > 0 && log10(l / 1.5) < x0)
+            x0 = log10(l / 1.5);
+    }
     double pad = 0.04 * (x1 - x0);
     x0 -= pad;
     x1 += pad;
@@ -282,7 +583,11 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     struct canvas_axes ax;
     ui_axes_scaled(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt, "hop rate per impact",
                    loglog, &ax);
+    if (s->safe_done && isfinite(s->sigma_hop))
+        band(ctx, c, &ax.map, s->sigma_safe, s->sigma_hop);
     struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
+    if (s->safe_done)
+        rare_curve(ctx, p, s, rmin - 0.1);
     double px = (double)NAN, py = (double)NAN;
     for (int j = 0; j < npt; j++) {
         if (pt[j].seeds_done == 0)
@@ -290,6 +595,12 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         double x = log10(s->sigma[j]);
         if (pt[j].st.hops > 0) {
             double y = log10(pt[j].st.hop_rate);
+            /* 95% Poisson bar */
+            double h = (double)pt[j].st.hops, N = (double)pt[j].st.impacts;
+            double lo = h - 1.96 * sqrt(h), up = hop_poisson_upper95(pt[j].st.hops);
+            if (N > 0)
+                canvas_plot_line(p, x, lo > 0 ? log10(lo / N) : rmin - 0.1, x, log10(up / N),
+                                 ctx->theme->reference);
             if (isfinite(py))
                 canvas_plot_line(p, px, py, x, y, ctx->theme->reference);
             canvas_plot_point(p, x, y, ctx->theme->reference);
@@ -340,14 +651,48 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
 static void ov_finish(struct view_ctx *ctx)
 {
     struct ov_state *s = ctx->state;
-    if (!s->hs && ctx->ev->attr_ready)
+    if (!s->hs && ctx->ev->attr_ready) {
         start_job(ctx, s);
+        if (s->hs)
+            wit_start(ctx, s);
+    }
     if (s->hs)
         job_wait(hopsweep_lifecycle(s->hs));
+    if (s->w) {
+        atomic_store(&s->w->hold, 0); /* to the end, paused or not */
+        job_wait(s->w->job);
+    }
+}
+
+/* `w`: the witness of the safe job, as a scripted noise sequence. */
+static enum ui_result ov_key(struct view_ctx *ctx, int key)
+{
+    if (key != 'w')
+        return UI_PASS;
+    struct ov_state *s = ctx->state;
+    const struct ov_wit *w = s->w;
+    if (!w || !atomic_load(&w->safe_done)) {
+        ui_state_message(ctx->st, 0, "witness: the safe job is still running");
+        return UI_REDRAW;
+    }
+    if (!w->safe_ok || w->safe.witness_n < 1 || params_differ(&w->p, &ctx->ev->status.p)) {
+        ui_state_message(ctx->st, 1, "witness: none for these parameters");
+        return UI_REDRAW;
+    }
+    ctx->st->script_start = w->safe.states[0];
+    ctx->st->script = w->safe.alpha_flown;
+    ctx->st->script_n = w->safe.witness_n;
+    ui_state_message(ctx->st, 0, "witness %s: %d scripted impacts from %s's cycle, |u| <= %.3g; "
+                     "then sigma %.3g", s->pair, w->safe.witness_n, w->set.a[w->x].label,
+                     w->safe.sigma_hop, ctx->ev->status.sigma);
+    return UI_REDRAW;
 }
 
 static const char *const ov_help[] = {
     "          sweep: sigma/4 .. 4 sigma (0.003 .. 0.04 at sigma 0), 4 seeds x 50000 impacts",
+    "          band: sigma_safe..sigma_hop (rattle safe --grid 8192); curve: AMS rates",
+    "  w       replay the witness (the cheapest way out of the current attractor) in the",
+    "          engine: its start, its alpha_eff values, then the current sigma",
     NULL,
 };
 
@@ -361,6 +706,7 @@ const struct ui_view_def ui_view_onset = {
     .destroy = ov_destroy,
     .update = ov_update,
     .draw = ov_draw,
+    .handle_key = ov_key,
     .busy = ov_busy,
     .finish = ov_finish,
     .dashboard = 0,
