@@ -1,0 +1,87 @@
+/* test_tui_onset.c: the onset view's witness key (src/tui/views/onset.c).
+ * After its jobs finished, `w` hands the loop a scripted noise sequence
+ * (ui_state.script, sent with engine_script).  Checked here independently
+ * of the view's code, on the sequence itself: the pair X -> Y the message
+ * names leaves the attractor the engine's orbit is on; the sequence starts
+ * on X's cycle, every flight has |alpha_eff / alpha - 1| <= the sigma_hop
+ * the message names, and map_step driven by it, then continued without
+ * noise, ends on Y (attr_classify_state of the attractors attr_find finds
+ * at the same parameters). */
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "attr.h"
+#include "engine.h"
+#include "map.h"
+#include "testlib.h"
+#include "tui.h"
+#include "tui_feed.h"
+#include "tui_view.h"
+
+TEST(tui_onset_witness_key_scripts_the_way_out)
+{
+    struct engine_config cfg;
+    engine_default_config(&cfg);
+    cfg.sigma = 0.02;
+    struct engine_view ev;
+    engine_view_init(&ev, 1 << 14);
+    const char *err = 0;
+    REQUIRE(ui_feed_run(&cfg, 3000, &ev, &err) == 0);
+    struct ui_state st;
+    ui_state_init(&st, &cfg, 0);
+    struct ui_theme th;
+    ui_theme_init(&th, 0);
+    int vi = ui_view_find("onset");
+    REQUIRE(vi >= 0);
+    const struct ui_view_def *v = ui_view_table[vi];
+    struct view_ctx x;
+    memset(&x, 0, sizeof x);
+    x.ev = &ev;
+    x.st = &st;
+    x.theme = &th;
+    x.mode = CANVAS_BRAILLE;
+    x.threads = 2;
+    x.focused = 1;
+    x.state = v->create();
+    const struct canvas_rect r = {0, 0, 100, 30};
+    CHECK(v->handle_key(&x, 'x') == UI_PASS);
+    v->update(&x, r);
+    v->finish(&x);
+    v->update(&x, r);
+    REQUIRE(v->handle_key(&x, 'w') != UI_PASS);
+    CHECK_MSG(st.script != NULL && st.script_n > 0, "no script: '%s'", st.message);
+    REQUIRE(st.script != NULL && st.script_n > 0);
+    double sigma_hop = 0;
+    const char *u = strstr(st.message, "|u| <= ");
+    CHECK_MSG(u != NULL, "message '%s'", st.message);
+    REQUIRE(u && sscanf(u + 7, "%lf", &sigma_hop) == 1);
+    struct attr_set set;
+    struct attr_config ac = attr_default_config();
+    REQUIRE(attr_find(&cfg.p, &ac, &set) == 0);
+    /* the pair out of the engine's current attractor, as the message names it */
+    char from[8] = "", to[8] = "";
+    REQUIRE(sscanf(st.message, "witness %7s -> %7[^:]", from, to) == 2);
+    int cur = ev.status.current_label;
+    REQUIRE(cur >= 0 && cur < ev.attrs.n);
+    CHECK_MSG(!strcmp(from, ev.attrs.a[cur].label), "from %s, engine on %s", from,
+              ev.attrs.a[cur].label);
+    int A = attr_by_label(&set, from), B = attr_by_label(&set, to);
+    REQUIRE(A >= 0 && B >= 0 && A != B);
+    struct map_state s = st.script_start;
+    CHECK_INT(attr_proximity(&set, &s, 1e-6), A);
+    int bad = 0;
+    for (int k = 0; k < st.script_n; k++) {
+        /* sigma_hop printed with 3 digits: allow its rounding */
+        bad += fabs(st.script[k] / cfg.p.alpha - 1) > sigma_hop * (1 + 5e-3);
+        struct map_state y;
+        struct map_step_info info;
+        enum map_status ms = map_step(&cfg.p, st.script[k], &s, &y, &info);
+        REQUIRE(ms == MAP_OK || ms == MAP_STUCK);
+        s = y;
+    }
+    CHECK_INT(bad, 0);
+    CHECK_INT(attr_classify_state(&set, &s, 20000, 0, 0, 0), B);
+    v->destroy(x.state);
+    engine_view_free(&ev);
+}
