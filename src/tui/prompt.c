@@ -6,6 +6,10 @@
  *   sigma S    0 <= S < 1           seed N     0 .. 2^64-1
  *   ic S0 V0 TAU0   -1 <= S0 <= 0   speed X|max   X >= 1 impacts/s
  *   view NAME  pause  resume  reset  clear  quit
+ *   witness FILE   a `rattle orbit` CSV (e.g. D/witness-A-B.csv of `rattle
+ *                  safe --witness-dir D`): row 0 the start, rows 1.. the
+ *                  alpha_eff flown, sent as a scripted noise sequence
+ *                  (engine_script); exact word, at most WIT_MAX_ROWS rows
  * The ranges are the command line's (src/cli/common.c).  Bad input is
  * reported in one line and nothing is applied.  Words may be shortened to
  * any unique prefix of at least 1 letter ("a 1.95", "sig 0.01"). */
@@ -21,6 +25,66 @@
 #include <string.h>
 
 enum { MAX_WORDS = 6 };
+#define WIT_MAX_ROWS 100000 /* rows of a :witness file (a witness has a few hundred) */
+
+/* The list of the last :witness, borrowed by st->script until the loop has
+ * sent it (engine_script copies it); replaced by the next :witness. */
+static double *wit_list;
+
+/* :witness FILE: the start state and the alpha_eff of rows 1.. into
+ * st->script_start / st->script.  0, or -1 with err. */
+static int witness_file(struct ui_state *st, const char *path, char *err, size_t cap)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, cap, ":witness '%s': cannot open it (allowed: a readable orbit CSV)", path);
+        return -1;
+    }
+    char line[512];
+    if (!fgets(line, sizeof line, f) || strcmp(line, "n,tau,tau_mod,v,wall,alpha_eff,stuck\n")) {
+        fclose(f);
+        snprintf(err, cap, ":witness '%s': not a rattle orbit CSV (allowed: the header "
+                 "n,tau,tau_mod,v,wall,alpha_eff,stuck)", path);
+        return -1;
+    }
+    double *list = malloc(sizeof(double) * WIT_MAX_ROWS);
+    struct map_state x0 = {0};
+    long long row = 0;
+    int bad = 0;
+    while (!bad && fgets(line, sizeof line, f)) {
+        long long n;
+        double tau, ph, v, a;
+        int wall, stuck;
+        if (row > WIT_MAX_ROWS || sscanf(line, "%lld,%lf,%lf,%lf,%d,%lf,%d", &n, &tau, &ph, &v,
+                                          &wall, &a, &stuck) != 7 || n != row || !isfinite(ph) ||
+            !(ph >= 0 && ph < MODEL_TWO_PI) || !isfinite(v) || !isfinite(tau) || !(a > 0) ||
+            !isfinite(a) || (wall != 0 && wall != -1)) {
+            bad = 1;
+            break;
+        }
+        if (row == 0)
+            x0 = (struct map_state){.phase = ph, .periods = llround((tau - ph) / MODEL_TWO_PI),
+                                    .s = wall, .v = v};
+        else
+            list[row - 1] = a;
+        row++;
+    }
+    fclose(f);
+    if (bad || row < 2) {
+        free(list);
+        snprintf(err, cap, ":witness '%s': %s (allowed: rows 0..N, N <= %d, of the orbit CSV)",
+                 path, bad ? "bad row" : "no flights", WIT_MAX_ROWS);
+        return -1;
+    }
+    free(wit_list);
+    wit_list = list;
+    st->script_start = x0;
+    st->script = wit_list;
+    st->script_n = (int)(row - 1);
+    ui_state_message(st, 0, "witness %s: %d scripted impacts, then sigma as set", path,
+                     st->script_n);
+    return 0;
+}
 
 static const char *const verbs[] = {"alpha", "beta",  "gamma", "r",     "sigma",  "seed",
                                     "ic",    "speed", "view",  "pause", "resume", "reset",
@@ -119,6 +183,13 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
     }
     if (!strcmp(w[0], "ramp")) /* sigma ramp (issue 5, tui_presets.h) */
         return ui_presets_prompt_ramp(st, w + 1, n - 1, err, cap);
+    if (!strcmp(w[0], "witness")) {
+        if (n != 2) {
+            snprintf(err, cap, ":witness: needs one FILE (a rattle orbit CSV)");
+            return -1;
+        }
+        return witness_file(st, w[1], err, cap);
+    }
     int v = find_verb(w[0]);
     if (v == -2) {
         snprintf(err, cap, ":%s: ambiguous (alpha beta gamma r sigma seed ic speed view ...)", w[0]);

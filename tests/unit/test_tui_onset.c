@@ -9,6 +9,7 @@
  * at the same parameters). */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "attr.h"
@@ -84,4 +85,55 @@ TEST(tui_onset_witness_key_scripts_the_way_out)
     CHECK_INT(attr_classify_state(&set, &s, 20000, 0, 0, 0), B);
     v->destroy(x.state);
     engine_view_free(&ev);
+}
+
+/* :witness FILE reads a `rattle orbit` CSV: row 0 the start, rows 1.. the
+ * alpha_eff values; the file is written here with %.17g from known values,
+ * which must come back bit for bit.  A file that is not the CSV is refused
+ * with one message and no script. */
+TEST(tui_onset_witness_prompt_reads_the_csv)
+{
+    struct engine_config cfg;
+    engine_default_config(&cfg);
+    struct ui_state st;
+    ui_state_init(&st, &cfg, 0);
+    struct model_params p = model_paper_params();
+    struct map_state x = {.phase = 1.2345678901234567, .periods = 3, .s = 0, .v = 0.6789};
+    double a[5] = {p.alpha * 1.001, p.alpha * 0.999, p.alpha, p.alpha * 1.0005, p.alpha * 0.9993};
+    char path[] = "/tmp/rattle_wit_prompt_XXXXXX";
+    int fd = mkstemp(path);
+    REQUIRE(fd >= 0);
+    FILE *f = fdopen(fd, "w");
+    fprintf(f, "n,tau,tau_mod,v,wall,alpha_eff,stuck\n");
+    fprintf(f, "0,%.17g,%.17g,%.17g,0,%.17g,0\n", map_tau(&x), x.phase, x.v, p.alpha);
+    struct map_state y = x;
+    for (int k = 0; k < 5; k++) {
+        struct map_state z;
+        struct map_step_info info;
+        REQUIRE(map_step(&p, a[k], &y, &z, &info) <= MAP_STUCK);
+        fprintf(f, "%d,%.17g,%.17g,%.17g,%d,%.17g,0\n", k + 1, map_tau(&z), z.phase, z.v,
+                map_wall_of(z.v), a[k]);
+        y = z;
+    }
+    fclose(f);
+    char line[128], err[256] = "";
+    snprintf(line, sizeof line, "witness %s", path);
+    CHECK_INT(ui_prompt_parse(&st, line, err, sizeof err), 0);
+    REQUIRE(st.script != NULL);
+    CHECK_INT(st.script_n, 5);
+    CHECK(st.script_start.phase == x.phase && st.script_start.v == x.v && st.script_start.s == 0);
+    CHECK_INT(st.script_start.periods, 3);
+    for (int k = 0; k < 5; k++)
+        CHECK(st.script[k] == a[k]);
+    st.script = 0;
+    /* not an orbit CSV */
+    f = fopen(path, "w");
+    fprintf(f, "x,y\n1,2\n");
+    fclose(f);
+    CHECK_INT(ui_prompt_parse(&st, line, err, sizeof err), -1);
+    CHECK(strstr(err, ":witness") != NULL);
+    CHECK(st.script == NULL);
+    remove(path);
+    CHECK_INT(ui_prompt_parse(&st, line, err, sizeof err), -1);
+    CHECK(st.script == NULL);
 }

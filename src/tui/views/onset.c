@@ -693,6 +693,7 @@ static const char *const ov_help[] = {
     "          band: sigma_safe..sigma_hop (rattle safe --grid 8192); curve: AMS rates",
     "  w       replay the witness (the cheapest way out of the current attractor) in the",
     "          engine: its start, its alpha_eff values, then the current sigma",
+    "          (:witness FILE replays a rattle orbit CSV, e.g. D/witness-A-B.csv)",
     NULL,
 };
 
