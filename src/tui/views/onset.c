@@ -691,9 +691,9 @@ static enum ui_result ov_key(struct view_ctx *ctx, int key)
 static const char *const ov_help[] = {
     "          sweep: sigma/4 .. 4 sigma (0.003 .. 0.04 at sigma 0), 4 seeds x 50000 impacts",
     "          band: sigma_safe..sigma_hop (rattle safe --grid 8192); curve: AMS rates",
-    "  w       replay the witness (the cheapest way out of the current attractor) in the",
-    "          engine: its start, its alpha_eff values, then the current sigma",
-    "          (:witness FILE replays a rattle orbit CSV, e.g. D/witness-A-B.csv)",
+    "w         replay the witness (the cheapest way out of the current attractor) in",
+    "          the engine: its start, its alpha_eff values, then the current sigma",
+    "          (:witness FILE: a rattle orbit CSV, e.g. D/witness-A-B.csv)",
     NULL,
 };
 
