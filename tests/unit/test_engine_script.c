@@ -205,7 +205,7 @@ TEST(engine_script_then_noise_and_refusals)
     s.phase = 7;
     CHECK_INT(engine_script(e, &s, &one, 1), -2);
     s = w.x0;
-    s.v = NAN;
+    s.v = (double)NAN;
     CHECK_INT(engine_script(e, &s, &one, 1), -2);
     double neg = -1;
     CHECK_INT(engine_script(e, &w.x0, &neg, 1), -2);
