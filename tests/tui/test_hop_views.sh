@@ -137,6 +137,6 @@ check "snapshot of the hop view has its counters" sh -c "
     grep -q 'mean residence' $TMPD/hop.txt && grep -q 'hops [1-9]' $TMPD/hop.txt"
 check "snapshot of the onset view has the sentence" sh -c "
     $RATTLE snapshot onset --size 100x30 --impacts 2000 --sigma 0.01 --threads 2 --out $TMPD/on.txt &&
-    grep -q 'no hop below σ = .* per impact, 95%' $TMPD/on.txt"
+    grep -q 'hopping impossible below σ = .* (certified); one hop per 10^[0-9.]* impacts at σ = 0.01' $TMPD/on.txt"
 
 finish
