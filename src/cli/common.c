@@ -14,9 +14,9 @@ void cli_common_defaults(struct cli_common *c)
     c->p = model_paper_params();
     c->sigma = 0;
     c->seed = 1;
-    c->s0 = -0.5;
-    c->v0 = 0.5;
-    c->tau0 = 1.0;
+    c->s0 = MODEL_DEFAULT_S0;
+    c->v0 = MODEL_DEFAULT_V0;
+    c->tau0 = MODEL_DEFAULT_TAU0;
 }
 
 int cli_bad(const char *cmd, const char *fmt, ...)
@@ -235,16 +235,22 @@ void cli_json_string(FILE *f, const char *s)
     fputc('"', f);
 }
 
+void cli_json_model(FILE *f, const struct model_params *p)
+{
+    fputs("\"alpha\":", f);
+    cli_json_double(f, p->alpha);
+    fputs(",\"beta\":", f);
+    cli_json_double(f, p->beta);
+    fputs(",\"gamma\":", f);
+    cli_json_double(f, p->gamma);
+    fputs(",\"r\":", f);
+    cli_json_double(f, p->r);
+}
+
 void cli_json_params(FILE *f, const struct cli_common *c)
 {
-    fputs("\"params\":{\"alpha\":", f);
-    cli_json_double(f, c->p.alpha);
-    fputs(",\"beta\":", f);
-    cli_json_double(f, c->p.beta);
-    fputs(",\"gamma\":", f);
-    cli_json_double(f, c->p.gamma);
-    fputs(",\"r\":", f);
-    cli_json_double(f, c->p.r);
+    fputs("\"params\":{", f);
+    cli_json_model(f, &c->p);
     fputs(",\"sigma\":", f);
     cli_json_double(f, c->sigma);
     fprintf(f, ",\"seed\":%llu", (unsigned long long)c->seed);

@@ -11,6 +11,7 @@
  * frame. */
 #include <errno.h>
 #include <fcntl.h>
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -75,11 +76,13 @@ static void hist_count(uint32_t *hist, const uint32_t *bins, int k, uint64_t *to
                        uint64_t *outside, uint32_t *max)
 {
     uint32_t hmax = *max;
-    uint64_t out = 0;
+    uint64_t out = 0, skipped = 0;
     for (int i = 0; i < k; i++) {
         uint32_t b = bins[i];
         if (b == ENGINE_BIN_OUTSIDE) {
             out++;
+        } else if (b == ENGINE_BIN_TRANSIENT) {
+            skipped++; /* counted nowhere (engine.h TRANSIENT) */
         } else {
             uint32_t c = ++hist[b];
             if (c > hmax)
@@ -87,7 +90,7 @@ static void hist_count(uint32_t *hist, const uint32_t *bins, int k, uint64_t *to
         }
     }
     *outside += out;
-    *total += (uint64_t)k - out;
+    *total += (uint64_t)k - out - skipped;
     *max = hmax;
 }
 
@@ -106,7 +109,7 @@ void engine_pub_publish(struct engine_pub *p, const struct engine_status *s,
     }
     p->seq += (uint64_t)k;
     p->count = p->count + k > p->cap ? p->cap : p->count + k;
-    /* histogram: every staged impact counts */
+    /* histogram: every staged impact after its epoch's transient counts */
     if (k) {
         hist_count(p->hist, bins, k, &p->hist_total, &p->hist_outside, &p->hist_max);
         p->hist_gen++;
@@ -164,6 +167,10 @@ void engine_view_init(struct engine_view *v, int cap)
     v->hist = xcalloc(HIST_CELLS, sizeof *v->hist);
     v->sync = xcalloc(1, sizeof *v->sync);
     v->status.current_label = ENGINE_LABEL_UNKNOWN;
+    /* no step yet: the exponents and the identity are undefined, as in the
+     * engine's own status before its first step (lyap.h) */
+    v->status.lyap[0] = v->status.lyap[1] = (double)NAN;
+    v->status.identity = (double)NAN;
 }
 
 void engine_view_free(struct engine_view *v)

@@ -1,5 +1,5 @@
 #!/bin/sh
-# Issue 5 in the explorer: the hop view (8), the onset view (9), the sigma
+# The explorer: the hop view (8), the onset view (9), the sigma
 # ramp (S), the figure presets (F2..F8, g + digit) and the tour (t), in a
 # detached tmux on a private socket.  Every wait polls the pane until a
 # deadline; no fixed sleep is an assertion.  Run from the repository root.
@@ -65,8 +65,8 @@ check "a manual sigma change stops the ramp" sh -c "
     while [ \$(date +%s) -lt \$end ]; do
         tmux -L $SOCK capture-pane -p -t main | grep -q 'RAMP→' || exit 0
         sleep 0.2; done; exit 1"
-keys main ':ramp 5e-7 0.03' Enter
-check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0.03(+5e-07'
+keys main ':ramp 1e-10 0.03' Enter   # slow enough never to end during the check
+check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0.03(+1e-10'
 keys main ':ramp off' Enter
 
 # ---- presets -------------------------------------------------------------------
