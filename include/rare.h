@@ -73,6 +73,7 @@ struct rare_config {
     uint64_t max_iter;     /* AMS iterations per replica (default 200000) */
     uint64_t seed;
     int threads;
+    atomic_int *cancel;    /* NULL, or set: the estimate stops soon (returns -1) */
 };
 
 struct rare_result {
@@ -87,8 +88,8 @@ struct rare_result {
 
 struct rare_config rare_default_config(void);
 
-/* Estimates the rate.  Returns 0, or -1 for a bad system/config or when
- * phase 1 saw no crossing (out->rate NaN). */
+/* Estimates the rate.  Returns 0, or -1 for a bad system/config, when
+ * phase 1 saw no crossing, or when cfg->cancel was set (out->rate NaN). */
 int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
                   struct rare_result *out);
 

@@ -304,8 +304,12 @@ enum ui_result ui_mouse(struct ui *u, int press_x, int press_y, int x, int y);
 
 /* 1 while some view has background work in progress (redraw periodically). */
 int ui_busy(const struct ui *u);
-/* Runs every view's background work to completion (snapshots): blocks. */
+/* Runs the background work the views drawn so far started to completion
+ * (snapshots): blocks.  A view never drawn starts none here, and a view
+ * that left the screen may have cancelled its own (ui_view_def.hide). */
 void ui_finish_jobs(struct ui *u);
+/* Background jobs the views have started so far (tests). */
+int ui_jobs_started(const struct ui *u);
 
 /* Writes the screen c as base.txt, base.ans and base.svg; the base name
  * (with the extensions) is written to name.  Returns 0 or -1. */

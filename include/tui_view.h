@@ -74,7 +74,15 @@ struct ui_view_def {
     enum ui_result (*handle_key)(struct view_ctx *ctx, int key);          /* NULL: none */
     enum ui_result (*handle_mouse)(struct view_ctx *ctx, const struct ui_mouse *m);
     int (*busy)(void *state);          /* background work running; NULL: never */
-    void (*finish)(struct view_ctx *ctx); /* run background work to the end (snapshots) */
+    /* run the background work update started to the end (snapshots); it
+     * starts none of its own: a view that was never drawn has none */
+    void (*finish)(struct view_ctx *ctx);
+    /* the view left the screen (drawn last frame, not in this one): may
+     * cancel the work only it shows; NULL: nothing */
+    void (*hide)(struct view_ctx *ctx);
+    /* background jobs started so far (tests: which view paid for what);
+     * NULL: none counted */
+    int (*jobs_started)(const void *state);
     int dashboard;      /* 0: not on the dashboard; else its order (1 first) */
 };
 

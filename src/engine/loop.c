@@ -528,7 +528,7 @@ int engine_script(struct engine *e, const struct map_state *start, const double 
         c.list = xmalloc(sizeof(double) * (size_t)n);
         memcpy(c.list, alpha_eff, sizeof(double) * (size_t)n);
     }
-    if (enqueue(e, &c) != 0) {
+    if (enqueue(e, &c, 1) != 0) {
         free(c.list);
         return -1;
     }

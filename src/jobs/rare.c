@@ -64,6 +64,11 @@ static void part_reserve(struct particle *q, size_t sz, size_t n)
     q->cap = c;
 }
 
+static int cancelled(const struct rare_config *cfg)
+{
+    return cfg->cancel && atomic_load(cfg->cancel);
+}
+
 /* Runs a particle on from its last state until T, A0, a failure or the
  * path limit; returns the steps taken. */
 static uint64_t part_run(const struct rare_system *s, const struct rare_config *cfg, double za,
@@ -142,7 +147,7 @@ static void replica_fn(void *vctx, uint64_t r, int worker)
     int *surv = xmalloc(sizeof(int) * (size_t)N);
     int *dead = xmalloc(sizeof(int) * (size_t)N);
     int extinct = 0;
-    for (uint64_t it = 0; it < c->cfg->max_iter; it++) {
+    for (uint64_t it = 0; it < c->cfg->max_iter && !cancelled(c->cfg); it++) {
         double z = 2;
         for (int i = 0; i < N; i++)
             z = fmin(z, P[i].qmax);
@@ -195,6 +200,9 @@ static void replica_fn(void *vctx, uint64_t r, int worker)
 
 /* ---- the estimate ---------------------------------------------------------- */
 
+/* Steps of phase 1 between looks at the cancel flag. */
+#define CANCEL_EVERY 4096
+
 int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
                   struct rare_result *out)
 {
@@ -243,6 +251,8 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
     int armed = 1;
     memcpy(x, sys->start, sz);
     for (uint64_t k = 0; k < cfg->phase1_steps; k++) {
+        if (k % CANCEL_EVERY == 0 && cancelled(cfg))
+            break;
         if (sys->step(sys->ctx, x, &g) != 0) {
             memcpy(x, sys->start, sz);
             armed = 1;
@@ -275,7 +285,7 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
     out->phase1_steps = counted;
     out->phase1_hits = hits;
     out->steps = cfg->phase1_steps;
-    if (crossings == 0 || counted == 0) {
+    if (crossings == 0 || counted == 0 || cancelled(cfg)) {
         free(pool);
         return -1;
     }
@@ -288,7 +298,14 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
     struct rare_config c2 = *cfg;
     for (;;) {
         struct rep_ctx c = {sys, &c2, za, z0, pool, npool, ph, st};
-        jobs_parallel_for((uint64_t)R, cfg->threads, replica_fn, &c, 0, 0);
+        jobs_parallel_for((uint64_t)R, cfg->threads, replica_fn, &c, 0, cfg->cancel);
+        if (cancelled(cfg)) {
+            free(ph);
+            free(st);
+            free(pool);
+            out->rate = (double)NAN;
+            return -1;
+        }
         out->extinct = 0;
         for (int r = 0; r < R; r++) {
             out->extinct += ph[r] == 0;

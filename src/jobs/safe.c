@@ -266,9 +266,17 @@ static void seed_cells(int n, const struct map_state *x, struct kset *R, uint64_
         }
 }
 
-int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
-                 double sigma, int n, int controls, int threads, long max_cells,
-                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+/* Past the deadline (> 0), or cancelled (cancel may be NULL). */
+static int stop_now(double deadline, atomic_int *cancel)
+{
+    return (deadline > 0 && jobs_now() > deadline) || (cancel && atomic_load(cancel));
+}
+
+/* safe_certify, which cancel also stops (as the deadline: -1). */
+static int certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                   double sigma, int n, int controls, int threads, long max_cells,
+                   double deadline, atomic_int *cancel, uint64_t **cells, long *ncells,
+                   char *why, size_t whylen)
 {
     struct kset R;
     kset_init(&R);
@@ -286,7 +294,7 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
             rc = 0;
         }
     while (rc == 1 && done < nall) {
-        if (deadline > 0 && jobs_now() > deadline) {
+        if (stop_now(deadline, cancel)) {
             snprintf(why, whylen, "time limit");
             rc = -1;
             break;
@@ -341,6 +349,14 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
             *ncells = rc == 1 ? nall : 0;
     }
     return rc;
+}
+
+int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                 double sigma, int n, int controls, int threads, long max_cells,
+                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+{
+    return certify(p, set, from, to, sigma, n, controls, threads, max_cells, deadline, 0, cells,
+                   ncells, why, whylen);
 }
 
 /* ---- the witness search ----------------------------------------------------- */
@@ -420,7 +436,7 @@ static void wit_label_fn(void *vctx, uint64_t index, int worker)
 /* 1 found (witness stored in out), 0 exhausted / limit, -1 time-out. */
 static int witness_search(const struct model_params *p, const struct attr_set *set, int from,
                           int to, double sigma, int n, const struct safe_config *cfg,
-                          double deadline, struct safe_result *out)
+                          double deadline, atomic_int *cancel, struct safe_result *out)
 {
     const struct cycle *X = &set->a[from].cyc;
     int ncap = 4096, nn = 0;
@@ -436,7 +452,7 @@ static int witness_search(const struct model_params *p, const struct attr_set *s
     }
     int nc = cfg->controls + 1, found = -1, rc = 0;
     while (nfront > 0 && found < 0) {
-        if (deadline > 0 && jobs_now() > deadline) {
+        if (stop_now(deadline, cancel)) {
             rc = -1;
             break;
         }
@@ -626,7 +642,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         double lo = out->sigma_safe, hi = out->sigma_hop;
         if (!isfinite(hi)) {
             for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
-                int rc = witness_search(p, set, from, to, s, n, cfg, deadline, out);
+                int rc = witness_search(p, set, from, to, s, n, cfg, deadline, cancel, out);
                 if (rc < 0 || (cancel && *cancel)) {
                     timed_out = 1;
                     break;
@@ -643,7 +659,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         int wit_more = n <= cfg->witness_grid && jobs_now() < wit_deadline;
         while (wit_more && !timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
             double s = mid(lo, hi);
-            int rc = witness_search(p, set, from, to, s, n, cfg, wit_deadline, out);
+            int rc = witness_search(p, set, from, to, s, n, cfg, wit_deadline, cancel, out);
             if (cancel && *cancel)
                 timed_out = 1;
             else if (rc < 0)
@@ -669,8 +685,8 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
             long nc = 0;
             char why[96];
             tries++;
-            int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads,
-                                  cfg->max_cells, deadline, 0, &nc, why, sizeof why);
+            int rc = certify(p, set, from, to, s, n, cfg->controls, cfg->threads,
+                             cfg->max_cells, deadline, cancel, 0, &nc, why, sizeof why);
             if (rc < 0 || (cancel && *cancel)) {
                 timed_out = 1;
             } else if (rc == 1) {

@@ -33,6 +33,7 @@ struct ui {
     int help_top;   /* first help row shown */
     int help_page;  /* help rows visible (from the last render) */
     int msg_rows;   /* rows of the message (1, or 2 for a long caption) */
+    unsigned char shown[UI_MAX_VIEWS]; /* drawn in the last laid-out frame */
 };
 
 struct ui *ui_create(const struct engine_config *cfg, const struct ui_options *opt,
@@ -393,6 +394,21 @@ static void paint_theme(struct ui *u, struct canvas *c)
         }
 }
 
+/* Tells the views drawn in the last laid-out frame and not in this one
+ * that they left the screen ("too small" frames draw none and count as
+ * neither: a resize passing through a tiny size hides nothing). */
+static void hide_views(struct ui *u)
+{
+    unsigned char now[UI_MAX_VIEWS] = {0};
+    for (int i = 0; i < u->layout.npanes; i++)
+        now[u->layout.panes[i].view] = 1;
+    for (int i = 0; i < u->nviews; i++) {
+        if (u->shown[i] && !now[i] && ui_view_table[i]->hide)
+            ui_view_table[i]->hide(&u->ctx[i]);
+        u->shown[i] = now[i];
+    }
+}
+
 void ui_render(struct ui *u, struct canvas *c, int w, int h)
 {
     canvas_resize(c, w, h);
@@ -430,6 +446,7 @@ void ui_render(struct ui *u, struct canvas *c, int w, int h)
         fill_row(c, pn->r.x, pn->r.y, pn->r.w);
         header(u, c, pn, x->focused && (u->layout.npanes > 1 || 1));
     }
+    hide_views(u);
     rules(u, c);
     status_area(u, c, rows, nrows);
     if (u->st.help)
@@ -538,6 +555,15 @@ int ui_busy(const struct ui *u)
         if (ui_view_table[i]->busy && ui_view_table[i]->busy(u->ctx[i].state))
             return 1;
     return 0;
+}
+
+int ui_jobs_started(const struct ui *u)
+{
+    int n = 0;
+    for (int i = 0; i < u->nviews; i++)
+        if (ui_view_table[i]->jobs_started)
+            n += ui_view_table[i]->jobs_started(u->ctx[i].state);
+    return n;
 }
 
 void ui_finish_jobs(struct ui *u)

@@ -137,3 +137,54 @@ TEST(tui_onset_witness_prompt_reads_the_csv)
     CHECK_INT(ui_prompt_parse(&st, line, err, sizeof err), -1);
     CHECK(st.script == NULL);
 }
+
+/* The onset view's jobs (the sigma sweep and the safe + rare job) start
+ * only when the view is drawn, counted by ui_jobs_started (the views'
+ * jobs_started): drawing and finishing the time series or the dashboard
+ * starts none, as a `rattle snapshot` of those does; drawing the onset
+ * view starts both; leaving it cancels what runs (nothing is busy right
+ * after, and finishing the jobs then starts none again); coming back
+ * starts what the leave cancelled (the safe + rare job, and the sweep if
+ * it had not ended yet). */
+TEST(tui_onset_jobs_only_while_shown)
+{
+    struct engine_config cfg;
+    engine_default_config(&cfg);
+    cfg.sigma = 0.01;
+    cfg.paused = 1;
+    struct engine_view ev;
+    engine_view_init(&ev, 1 << 14);
+    const char *err = 0;
+    REQUIRE(ui_feed_run(&cfg, 2000, &ev, &err) == 0);
+    struct ui_options uo;
+    ui_options_default(&uo);
+    uo.threads = 1;
+    struct ui *u = ui_create(&cfg, &uo, CANVAS_BRAILLE, CANVAS_DEPTH_256, &ev);
+    REQUIRE(u != NULL);
+    struct canvas *c = canvas_create(120, 36, CANVAS_BRAILLE);
+    REQUIRE(c != NULL);
+    REQUIRE(ui_select(u, "timeseries") == 0);
+    ui_render(u, c, 120, 36);
+    ui_finish_jobs(u);
+    ui_render(u, c, 120, 36);
+    CHECK_INT(ui_jobs_started(u), 0);
+    REQUIRE(ui_select(u, "dashboard") == 0);
+    ui_render(u, c, 160, 48);
+    ui_finish_jobs(u);
+    CHECK_INT(ui_jobs_started(u), 0);
+    REQUIRE(ui_select(u, "onset") == 0);
+    ui_render(u, c, 120, 36);
+    CHECK_INT(ui_jobs_started(u), 2);
+    REQUIRE(ui_select(u, "timeseries") == 0);
+    ui_render(u, c, 120, 36);
+    CHECK_INT(ui_busy(u), 0);
+    ui_finish_jobs(u);
+    CHECK_INT(ui_jobs_started(u), 2);
+    REQUIRE(ui_select(u, "onset") == 0);
+    ui_render(u, c, 120, 36);
+    int n = ui_jobs_started(u);
+    CHECK_MSG(n == 3 || n == 4, "%d jobs started after coming back", n);
+    canvas_free(c);
+    ui_free(u); /* cancels and joins */
+    engine_view_free(&ev);
+}

@@ -92,8 +92,9 @@ struct ov_wit {
 
 struct ov_state {
     struct ov_wit *w, *old;  /* the safe + rare job; a cancelled one finishing */
-    int wit_failed;
     struct hopsweep *hs;
+    int made;                /* a range was made (p, centre, sigma[] valid) */
+    int started_jobs;        /* sweeps and safe + rare jobs started (tests) */
     struct model_params p;   /* the job's parameters */
     double centre;           /* the sigma the range was made for */
     double sigma[OV_NSIGMA];
@@ -134,7 +135,6 @@ static void wit_wait_hold(struct ov_wit *w)
 static int wit_work(struct job *job, void *arg, int threads)
 {
     (void)job;
-    (void)threads;
     struct ov_wit *w = arg;
     wit_wait_hold(w);
     struct attr_config ac = attr_default_config();
@@ -153,7 +153,7 @@ static int wit_work(struct job *job, void *arg, int threads)
         wit_wait_hold(w);
         struct safe_config cfg = safe_default_config();
         cfg.grid = OV_SAFE_GRID;
-        cfg.threads = 1;
+        cfg.threads = threads;
         cfg.time_limit = OV_SAFE_TIME;
         w->safe_ok = safe_run(&w->p, &w->set, w->x, w->y, &cfg, 0, &w->cancel, &w->safe) == 0;
     }
@@ -179,7 +179,8 @@ static int wit_work(struct job *job, void *arg, int threads)
         rare_gear_system(&g, &st, &sys);
         struct rare_config cfg = rare_default_config();
         cfg.seed = OV_RARE_SEED;
-        cfg.threads = 1;
+        cfg.threads = threads;
+        cfg.cancel = &w->cancel;
         struct rare_result r;
         if (rare_estimate(&sys, &cfg, &r) == 0) {
             w->rate[j] = r.rate;
@@ -234,8 +235,9 @@ static void wit_start(struct view_ctx *ctx, struct ov_state *s)
     atomic_init(&w->rare_done, 0);
     w->job = job_new(wit_work, w, 1);
     s->w = w;
-    if (job_start(w->job, 1, NULL) != 0)
-        job_run(w->job, 1, NULL, NULL); /* no thread: here (blocks) */
+    s->started_jobs++;
+    if (job_start(w->job, ctx->threads, NULL) != 0)
+        job_run(w->job, ctx->threads, NULL, NULL); /* no thread: here (blocks) */
 }
 
 static void ov_destroy(void *p)
@@ -284,6 +286,7 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
     char err[200];
     s->p = ev->status.p;
     s->centre = c;
+    s->made = 1;
     s->hs = hopsweep_create(&cfg, &ev->attrs, err, sizeof err);
     if (!s->hs) {
         if (!s->failed)
@@ -292,6 +295,7 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
         return;
     }
     s->failed = 0;
+    s->started_jobs++;
     s->started = jobs_now();
     if (job_start(hopsweep_lifecycle(s->hs), ctx->threads, NULL) != 0)
         hopsweep_run(s->hs, NULL, NULL); /* no thread: here (blocks) */
@@ -401,10 +405,17 @@ static void ov_update(struct view_ctx *ctx, struct canvas_rect r)
     const struct engine_view *ev = ctx->ev;
     if (!ev->attr_ready)
         return;
-    if (!s->hs ? !s->failed || params_differ(&s->p, &ev->status.p)
-               : params_differ(&s->p, &ev->status.p) || (!ev->status.ramp_active && recentre(s, ev->status.sigma))) {
+    int moved = !s->made || params_differ(&s->p, &ev->status.p) ||
+                (!ev->status.ramp_active && recentre(s, ev->status.sigma));
+    if (moved) { /* a new range: both jobs anew */
         start_job(ctx, s);
+        wit_drop(s);
         if (s->hs)
+            wit_start(ctx, s);
+    } else { /* the same range: what a hide cancelled, again */
+        if (!s->hs && !s->failed)
+            start_job(ctx, s);
+        if (s->hs && !s->w)
             wit_start(ctx, s);
     }
     if (s->old && job_finished(s->old->job)) {
@@ -648,20 +659,34 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     ctx->legend = 1;
 }
 
+/* The jobs update started, to their end (a view never drawn has none:
+ * a snapshot of another view pays nothing for this one). */
 static void ov_finish(struct view_ctx *ctx)
 {
     struct ov_state *s = ctx->state;
-    if (!s->hs && ctx->ev->attr_ready) {
-        start_job(ctx, s);
-        if (s->hs)
-            wit_start(ctx, s);
-    }
     if (s->hs)
         job_wait(hopsweep_lifecycle(s->hs));
     if (s->w) {
         atomic_store(&s->w->hold, 0); /* to the end, paused or not */
         job_wait(s->w->job);
     }
+}
+
+/* Off the screen: running jobs are cancelled (the sweep joined, the safe +
+ * rare job left to end on its own, so the UI never waits); finished ones
+ * are kept, and update starts again what is missing once the view is back. */
+static void ov_hide(struct view_ctx *ctx)
+{
+    struct ov_state *s = ctx->state;
+    if (s->hs && !job_finished(hopsweep_lifecycle(s->hs)))
+        drop_job(s);
+    if (s->w && !job_finished(s->w->job))
+        wit_drop(s);
+}
+
+static int ov_jobs_started(const void *p)
+{
+    return ((const struct ov_state *)p)->started_jobs;
 }
 
 /* `w`: the witness of the safe job, as a scripted noise sequence. */
@@ -710,5 +735,7 @@ const struct ui_view_def ui_view_onset = {
     .handle_key = ov_key,
     .busy = ov_busy,
     .finish = ov_finish,
+    .hide = ov_hide,
+    .jobs_started = ov_jobs_started,
     .dashboard = 0,
 };
