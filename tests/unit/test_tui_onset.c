@@ -83,6 +83,12 @@ TEST(tui_onset_witness_key_scripts_the_way_out)
     }
     CHECK_INT(bad, 0);
     CHECK_INT(attr_classify_state(&set, &s, 20000, 0, 0, 0), B);
+    /* both jobs ran to their end: leaving the view and coming back starts
+     * neither again (the bracket is never computed twice) */
+    CHECK_INT(v->jobs_started(x.state), 2);
+    v->hide(&x);
+    v->update(&x, r);
+    CHECK_INT(v->jobs_started(x.state), 2);
     v->destroy(x.state);
     engine_view_free(&ev);
 }

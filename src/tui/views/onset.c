@@ -16,13 +16,13 @@
  * 1.96 sqrt h) / N below); a sigma value without a hop shows its upper
  * bound 3/N as a dim down stroke.
  *
- * THE SAFE LIMIT AND THE RARE-EVENT CURVE.  A second background job (one
- * thread) computes, for the pair X -> Y out of the engine's current
- * attractor (A when it is on none), what `rattle safe --grid 8192
- * --threads 1` computes for it (safe.h, with the attractors of attr_find's
- * default config as the CLI finds them; grid OV_SAFE_GRID, time limit
- * OV_SAFE_TIME, far above the ~8 s the grid needs, so the bracket is the
- * grid's, not the clock's), then AMS escape rates (rare.h, rattle hop
+ * THE SAFE LIMIT AND THE RARE-EVENT CURVE.  A second background job
+ * computes, for the pair X -> Y out of the engine's current attractor (A
+ * when it is on none), what `rattle safe --grid 8192` computes for it
+ * (safe.h, with the attractors of attr_find's default config as the CLI
+ * finds them; grid OV_SAFE_GRID, time limit OV_SAFE_TIME, far above the ~6
+ * CPU-seconds the grid needs, so the bracket is the grid's, not the
+ * clock's), then AMS escape rates (rare.h, rattle hop
  * --rare's settings: default config, seed 1, tol 0.1, confirm 10): first at
  * the current sigma, then at OV_NRARE sigma values from the top of the
  * brute-force range down to sigma_hop (>= sigma*).  The plot shows the
@@ -39,9 +39,20 @@
  * epoch, then goes on at the engine's sigma; the time series and the basin
  * map show the cheapest way out of X.
  *
- * Both jobs run in the background on their own lifecycle (jobs.h).
- * ov_update (re)starts them and takes what is done so far; ov_draw draws
- * it. */
+ * Both jobs run in the background on their own lifecycle (jobs.h), on the
+ * view's threads (safe.h and rare.h: the results do not depend on the
+ * count), and only for a view on screen: ov_update starts them (a view
+ * never drawn has none; ov_finish, for snapshots, only waits for what
+ * update started), takes what is done so far, and ov_draw draws it;
+ * ov_hide, when the view leaves the screen, cancels what still runs (the
+ * sweep at once, the safe + rare job within its cancel checks: a layer of
+ * the safe search, an AMS iteration), keeping the bracket and the AMS
+ * points done, and the next update starts the sweep again and runs the
+ * safe + rare job on from where it stopped.  Cost of the whole, at the paper's
+ * parameters and sigma 0.01: the sweep 2e6 impacts (~0.3 CPU-s), the
+ * bracket ~6 CPU-s, the AMS points ~8 CPU-s, nearly all in the two lowest
+ * (sigma ~0.0033, where phase 2 grows to 1600 particles, and sigma_hop,
+ * where every replica dies out). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -65,7 +76,7 @@
 #define OV_HI 0.04
 #define OV_RECENTRE 0.25 /* relative change of sigma that recentres the range */
 #define OV_SAFE_GRID 8192 /* finest grid of the safe job (rattle safe --grid 8192) */
-#define OV_SAFE_TIME 120.0 /* its time limit (s): far above the grid's ~8 s on one core */
+#define OV_SAFE_TIME 120.0 /* its time limit (s): far above the grid's ~6 CPU-s */
 #define OV_NRARE 6      /* AMS points from the top of the range down to sigma_hop */
 #define OV_HOLD_NS 100000000L /* the paused job looks at its hold flag every 0.1 s */
 #define OV_RARE_SEED 1  /* rattle hop's default --seed */
@@ -88,6 +99,7 @@ struct ov_wit {
     int nr;                   /* AMS points planned (valid once safe_done) */
     double rs[OV_NRARE + 1], rate[OV_NRARE + 1], lo[OV_NRARE + 1], up[OV_NRARE + 1];
     atomic_int rare_done;
+    atomic_int complete;      /* every step done */
 };
 
 struct ov_state {
@@ -132,10 +144,11 @@ static void wit_wait_hold(struct ov_wit *w)
         nanosleep(&ts, 0);
 }
 
-static int wit_work(struct job *job, void *arg, int threads)
+/* The safe phase: the attractors, the pair, the bracket, the AMS sigma
+ * values.  0 when done (safe_done set), -1 when cancelled (nothing kept:
+ * a later run does it again). */
+static int wit_safe(struct ov_wit *w, int threads)
 {
-    (void)job;
-    struct ov_wit *w = arg;
     wit_wait_hold(w);
     struct attr_config ac = attr_default_config();
     w->set_ok = attr_find(&w->p, &ac, &w->set) == 0;
@@ -157,6 +170,11 @@ static int wit_work(struct job *job, void *arg, int threads)
         cfg.time_limit = OV_SAFE_TIME;
         w->safe_ok = safe_run(&w->p, &w->set, w->x, w->y, &cfg, 0, &w->cancel, &w->safe) == 0;
     }
+    if (atomic_load(&w->cancel)) { /* a cut bracket is not the grid's: again later */
+        safe_result_free(&w->safe);
+        memset(&w->safe, 0, sizeof w->safe);
+        return -1;
+    }
     int n = 0;
     if (w->safe_ok) {
         if (w->sigma_now > 0)
@@ -168,10 +186,22 @@ static int wit_work(struct job *job, void *arg, int threads)
     }
     w->nr = n;
     atomic_store(&w->safe_done, 1);
-    for (int j = 0; j < n && !atomic_load(&w->cancel); j++) {
+    return 0;
+}
+
+/* The job: the safe phase unless done, then the AMS points not done yet,
+ * so a run cancelled by a hide goes on where it stopped when run again (a
+ * cancelled AMS point is done again whole). */
+static int wit_work(struct job *job, void *arg, int threads)
+{
+    (void)job;
+    struct ov_wit *w = arg;
+    if (!atomic_load(&w->safe_done) && wit_safe(w, threads) != 0)
+        return -1;
+    for (int j = atomic_load(&w->rare_done); j < w->nr; j++) {
         wit_wait_hold(w);
         if (atomic_load(&w->cancel))
-            break;
+            return -1;
         struct rare_gear g = {w->p, w->rs[j], &w->set.a[w->x].cyc, &w->set.a[w->y].cyc,
                               HOP_DEFAULT_TOL, HOP_DEFAULT_CONFIRM};
         struct rare_gear_state st;
@@ -182,7 +212,10 @@ static int wit_work(struct job *job, void *arg, int threads)
         cfg.threads = threads;
         cfg.cancel = &w->cancel;
         struct rare_result r;
-        if (rare_estimate(&sys, &cfg, &r) == 0) {
+        int rc = rare_estimate(&sys, &cfg, &r);
+        if (atomic_load(&w->cancel))
+            return -1;
+        if (rc == 0) {
             w->rate[j] = r.rate;
             w->lo[j] = r.rate_lo;
             w->up[j] = r.rate_hi;
@@ -191,7 +224,8 @@ static int wit_work(struct job *job, void *arg, int threads)
         }
         atomic_store(&w->rare_done, j + 1);
     }
-    return atomic_load(&w->cancel) ? -1 : 0;
+    atomic_store(&w->complete, 1);
+    return 0;
 }
 
 static void wit_free(struct ov_wit *w)
@@ -233,8 +267,23 @@ static void wit_start(struct view_ctx *ctx, struct ov_state *s)
     atomic_init(&w->hold, ev->status.paused);
     atomic_init(&w->safe_done, 0);
     atomic_init(&w->rare_done, 0);
+    atomic_init(&w->complete, 0);
     w->job = job_new(wit_work, w, 1);
     s->w = w;
+    s->started_jobs++;
+    if (job_start(w->job, ctx->threads, NULL) != 0)
+        job_run(w->job, ctx->threads, NULL, NULL); /* no thread: here (blocks) */
+}
+
+/* Runs again the job a hide cancelled (once that run has returned): it
+ * goes on where it stopped. */
+static void wit_resume(struct view_ctx *ctx, struct ov_state *s)
+{
+    struct ov_wit *w = s->w;
+    if (!atomic_load(&w->cancel) || atomic_load(&w->complete) || !job_finished(w->job))
+        return;
+    atomic_store(&w->cancel, 0);
+    atomic_store(&w->hold, ctx->ev->status.paused);
     s->started_jobs++;
     if (job_start(w->job, ctx->threads, NULL) != 0)
         job_run(w->job, ctx->threads, NULL, NULL); /* no thread: here (blocks) */
@@ -417,6 +466,8 @@ static void ov_update(struct view_ctx *ctx, struct canvas_rect r)
             start_job(ctx, s);
         if (s->hs && !s->w)
             wit_start(ctx, s);
+        else if (s->w)
+            wit_resume(ctx, s);
     }
     if (s->old && job_finished(s->old->job)) {
         wit_free(s->old);
@@ -672,16 +723,18 @@ static void ov_finish(struct view_ctx *ctx)
     }
 }
 
-/* Off the screen: running jobs are cancelled (the sweep joined, the safe +
- * rare job left to end on its own, so the UI never waits); finished ones
- * are kept, and update starts again what is missing once the view is back. */
+/* Off the screen: running jobs are cancelled, the sweep dropped (joined:
+ * it stops at once), the safe + rare job only told to stop (the UI never
+ * waits for it) and kept with what it has done; update starts the sweep
+ * again once the view is back, and runs the other on from where it
+ * stopped (the bracket, once done, is never computed twice). */
 static void ov_hide(struct view_ctx *ctx)
 {
     struct ov_state *s = ctx->state;
     if (s->hs && !job_finished(hopsweep_lifecycle(s->hs)))
         drop_job(s);
     if (s->w && !job_finished(s->w->job))
-        wit_drop(s);
+        atomic_store(&s->w->cancel, 1);
 }
 
 static int ov_jobs_started(const void *p)
