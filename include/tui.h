@@ -173,6 +173,11 @@ struct ui_state {
     /* engine commands produced by the last key (sent by the loop) */
     struct engine_cmd cmds[UI_CMDQ];
     int ncmds;
+    /* a scripted noise sequence for the loop to send after cmds
+     * (engine_script): borrowed from the view that set it, cleared once sent */
+    const double *script;
+    int script_n;
+    struct map_state script_start;
     /* presets, tour and sigma ramp (tui_presets.h) */
     int caption;          /* the message is a preset caption: the next key clears it */
     int preset_fig, preset_panel; /* last preset applied (0: none) */
@@ -299,8 +304,12 @@ enum ui_result ui_mouse(struct ui *u, int press_x, int press_y, int x, int y);
 
 /* 1 while some view has background work in progress (redraw periodically). */
 int ui_busy(const struct ui *u);
-/* Runs every view's background work to completion (snapshots): blocks. */
+/* Runs the background work the views drawn so far started to completion
+ * (snapshots): blocks.  A view never drawn starts none here, and a view
+ * that left the screen may have cancelled its own (ui_view_def.hide). */
 void ui_finish_jobs(struct ui *u);
+/* Background jobs the views have started so far (tests). */
+int ui_jobs_started(const struct ui *u);
 
 /* Writes the screen c as base.txt, base.ans and base.svg; the base name
  * (with the extensions) is written to name.  Returns 0 or -1. */

@@ -344,9 +344,17 @@ static void seed_cells(int n, const struct map_state *x, struct kset *R, uint64_
         }
 }
 
-int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
-                 double sigma, int n, int controls, int threads, long max_cells,
-                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+/* Past the deadline (> 0), or cancelled (cancel may be NULL). */
+static int stop_now(double deadline, atomic_int *cancel)
+{
+    return (deadline > 0 && jobs_now() > deadline) || (cancel && atomic_load(cancel));
+}
+
+/* safe_certify, which cancel also stops (as the deadline: -1). */
+static int certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                   double sigma, int n, int controls, int threads, long max_cells,
+                   double deadline, atomic_int *cancel, uint64_t **cells, long *ncells,
+                   char *why, size_t whylen)
 {
     struct kset R;
     kset_init(&R);
@@ -364,7 +372,7 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
             rc = 0;
         }
     while (rc == 1 && done < nall) {
-        if (deadline > 0 && jobs_now() > deadline) {
+        if (stop_now(deadline, cancel)) {
             snprintf(why, whylen, "time limit");
             rc = -1;
             break;
@@ -419,6 +427,14 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
             *ncells = nall;
     }
     return rc;
+}
+
+int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                 double sigma, int n, int controls, int threads, long max_cells,
+                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+{
+    return certify(p, set, from, to, sigma, n, controls, threads, max_cells, deadline, 0, cells,
+                   ncells, why, whylen);
 }
 
 /* ---- the witness search ----------------------------------------------------- */
@@ -506,7 +522,7 @@ static void wit_label_fn(void *vctx, uint64_t index, int worker)
 static int witness_search(const struct model_params *p, const struct attr_set *set, int from,
                           int to, double sigma, int n, const struct safe_config *cfg,
                           const struct kset *cert, int cert_grid, double deadline,
-                          struct safe_result *out)
+                          atomic_int *cancel, struct safe_result *out)
 {
     const struct cycle *X = &set->a[from].cyc;
     int ncap = 4096, nn = 0;
@@ -522,7 +538,7 @@ static int witness_search(const struct model_params *p, const struct attr_set *s
     }
     int nc = cfg->controls + 1, found = -1, rc = 0;
     while (nfront > 0 && found < 0) {
-        if (deadline > 0 && jobs_now() > deadline) {
+        if (stop_now(deadline, cancel)) {
             rc = -1;
             break;
         }
@@ -718,7 +734,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         if (!isfinite(hi)) {
             for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
                 int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
-                                        out->cert_grid, deadline, out);
+                                        out->cert_grid, deadline, cancel, out);
                 if (rc < 0 || (cancel && *cancel)) {
                     timed_out = 1;
                     break;
@@ -736,7 +752,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         while (wit_more && !timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
             double s = mid(lo, hi);
             int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
-                                    out->cert_grid, wit_deadline, out);
+                                    out->cert_grid, wit_deadline, cancel, out);
             if (cancel && *cancel)
                 timed_out = 1;
             else if (rc < 0)
@@ -773,8 +789,8 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
             first = 0;
             tries++;
             uint64_t *cells = 0;
-            int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads, cap,
-                                  deadline, &cells, &nc, why, sizeof why);
+            int rc = certify(p, set, from, to, s, n, cfg->controls, cfg->threads, cap, deadline,
+                             cancel, &cells, &nc, why, sizeof why);
             if (rc == 1) {
                 kset_free(&cert);
                 kset_init(&cert);
