@@ -27,6 +27,16 @@
  * (the test suite checks this by continuation), and B, with two impacts on
  * s = -1, is born near alpha = 1.98.
  *
+ * EARLY LABELS.  Once the attractors are labelled, attr_find certifies a
+ * trapping neighbourhood of each point of each periodic cycle (trap.h): a
+ * region proven to be mapped into itself by the cycle's return map and to
+ * converge to the cycle, with no other attractor's point near the way.  A
+ * classification whose state enters one is labelled at once (with
+ * *impacts the impact of entry), when the confirmation it would otherwise
+ * wait for is certain to come within the budget: the label is the one the
+ * full rule gives, only reached sooner.  The samples of attr_find itself
+ * run before the neighbourhoods exist, so its counts are the full rule's.
+ *
  * STATE LABELS.  The proximity label of a pre-impact state is the
  * attractor whose cycle has a point within tol of it (attr_proximity); the
  * basin label is where the noiseless map takes it (attr_classify_state).
@@ -41,6 +51,7 @@
 #include "cycle.h"
 #include "map.h"
 #include "model.h"
+#include "trap.h"
 
 #define ATTR_MAX 16
 #define ATTR_LYAP_TAIL 2000
@@ -72,6 +83,8 @@ struct attractor {
     int count;                /* samples that ended here */
     double fraction, fraction_err;
     double mean_impacts;      /* mean impacts to reach it */
+    struct trap trap;         /* periodic: certified trapping neighbourhoods (trap.h;
+                                 trap.q = 0: none, e.g. a set built by hand) */
 };
 
 struct attr_set {

@@ -103,6 +103,19 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
         tail_start = max_impacts / 2;
     int n;
     for (n = 0; n < max_impacts; n++) {
+        /* inside a certified neighbourhood: the confirmation below is
+         * certain within trap.confirm impacts (attr.h, trap.h) */
+        for (int i = 0; i < set->n; i++) {
+            const struct attractor *a = &set->a[i];
+            if (a->kind != ATTR_PERIODIC || a->trap.q == 0)
+                continue;
+            int j = trap_find(&a->trap, &a->cyc, &cur);
+            if (j >= 0 && n + a->trap.confirm[j] < max_impacts) {
+                if (impacts)
+                    *impacts = n;
+                return i;
+            }
+        }
         /* confirmation against known cycles */
         int k = attr_proximity(set, &cur, cfg->match_tol);
         if (k >= 0 && k == candidate) {
@@ -308,6 +321,20 @@ int attr_find(const struct model_params *p, const struct attr_config *cfg,
         }
     for (int i = 0; i < out->n; i++)
         snprintf(out->a[i].label, sizeof out->a[i].label, "%c", 'A' + i);
+    /* trapping neighbourhoods, each kept clear of the other cycles */
+    for (int i = 0; i < out->n; i++) {
+        struct map_state avoid[ATTR_MAX * TRAP_MAX_Q];
+        int navoid = 0, fits = 1;
+        for (int k = 0; k < out->n; k++)
+            for (int m = 0; k != i && m < out->a[k].cyc.q; m++) {
+                if (navoid == ATTR_MAX * TRAP_MAX_Q)
+                    fits = 0; /* too many points to check: no neighbourhood */
+                else
+                    avoid[navoid++] = out->a[k].cyc.pts[m];
+            }
+        if (fits)
+            trap_build(p, &out->a[i].cyc, cfg->match_tol, avoid, navoid, &out->a[i].trap);
+    }
     if (outcome_chaos) {
         /* the spectrum of the chaotic attractor: a run of CHAOS_RUN impacts
          * from the first sample that ended there, after its transient */
