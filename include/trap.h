@@ -22,13 +22,22 @@
  * at least TRAP_VMIN), each image box widened by TRAP_STEP_ERR and cut
  * down to the mean-value enclosure x_{i+1} + [J_i .. J_0] (B_0 - x_0)
  * (widened by the distance of the exact images of x_0 to the computed
- * cycle points), which wraps the box once instead of at every impact.  Over each pair of boxes (B_i, B_{i+1}) the step Jacobian
- * (the formula of map_jacobian: the implicit function theorem on the
- * exact flight) is enclosed in interval arithmetic, with Delta in
- * PH_{i+1} - PH_i; their product encloses DP on B_0, and
- *     K = T_j^{-1} [DP] S
- * is an interval matrix with kappa >= |K|_2 (the bound sqrt(|K|_1 |K|_inf)
- * on the entrywise largest magnitudes).  An orbit computed by the finder
+ * cycle points), which wraps the box once instead of at every impact.
+ * Over each pair of boxes (B_i, B_{i+1}) the step Jacobian (the formula
+ * of map_jacobian: the implicit function theorem on the exact flight) is
+ * enclosed in interval arithmetic, with Delta in PH_{i+1} - PH_i.  For
+ * the derivative of P itself, B_0 is cut into sub-boxes b (split in four
+ * while their bound exceeds TRAP_KAPPA_SPLIT, down to TRAP_SUB_MIN; those
+ * whose image under T_j^{-1} misses the disc are left out), whose images
+ * are enclosed as z_i + [J_{i-1} .. J_0] (b - z) around the computed
+ * orbit z_i of b's centre, cut down to the B_i; the product of the step
+ * Jacobians over them encloses DP on b, and
+ *     K_b = T_j^{-1} [DP on b] S
+ * is an interval matrix with |K|_2 <= kappa_b for each of its matrices
+ * (the midpoint's largest singular value, rounded up, plus
+ * sqrt(|rad|_1 |rad|_inf) of the radii).  kappa = max_b kappa_b: along a
+ * segment from x_j the mean of DP is a convex combination of matrices of
+ * the K_b, and the norm is convex.  An orbit computed by the finder
  * is a pseudo-orbit: each impact off the exact one by at most
  * TRAP_STEP_ERR in v and in phase (map.h locates a crossing to
  * MAP_WALL_TOL in distance, so to 1e-11 in time at speeds >= TRAP_VMIN,
@@ -39,7 +48,7 @@
  * every segment to the cycle point, lies in the widened boxes, which are
  * convex), one period takes y to at most
  *     kappa y + eta,   eta = |T_j^{-1}|_2 sum_i |J_{q-1} .. J_{i+1}|_2 e,
- * e = 2 sqrt(2) TRAP_STEP_ERR + residual.  R_j is certified when kappa <=
+ * e = sqrt(2) (2 TRAP_STEP_ERR + residual).  R_j is certified when kappa <=
  * TRAP_KAPPA_MAX and kappa r_j + eta <= r_j: then every computed orbit that
  * enters R_j stays in it, period after period, and its distance to the
  * cycle falls geometrically to eta / (1 - kappa) (in y), so it is confirmed
