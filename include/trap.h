@@ -43,12 +43,19 @@
  * MAP_WALL_TOL in distance, so to 1e-11 in time at speeds >= TRAP_VMIN,
  * and the velocity to that times |s''| <= |alpha| + beta |c| (~3 here)
  * plus rounding: 3e-11, a third of the bound), and the cycle points
- * repeat under the exact map to that plus the cycle's Newton residual.  By
- * the mean-value theorem along the pseudo-orbit (every point of it, and
- * every segment to the cycle point, lies in the widened boxes, which are
- * convex), one period takes y to at most
+ * repeat under the exact map to that plus the cycle's Newton residual.
+ * For a computed state z in R_j, after q computed impacts z_q:
+ * |z_q - P(z)| <= sum_i |J_{q-1} .. J_{i+1}|_2 sqrt(2) TRAP_STEP_ERR (the
+ * pseudo-orbit stays in the widened boxes, where the whole-box Jacobians
+ * bound the growth of each impact's error), P(z) - P(x_j) is the mean of
+ * DP along the segment from x_j to z (inside the convex R_j) times
+ * z - x_j, so kappa bounds it in the norm y, and |P(x_j) - x_j| is at most
+ * the same sum plus sqrt(2) G times the residual (the closing defect of
+ * the computed cycle, carried through at most the partial products G); so
+ * one period takes y to
+ * at most
  *     kappa y + eta,   eta = |T_j^{-1}|_2 sum_i |J_{q-1} .. J_{i+1}|_2 e,
- * e = sqrt(2) (2 TRAP_STEP_ERR + residual).  R_j is certified when kappa <=
+ * e = sqrt(2) (2 TRAP_STEP_ERR + G residual).  R_j is certified when kappa <=
  * TRAP_KAPPA_MAX and kappa r_j + eta <= r_j: then every computed orbit that
  * enters R_j stays in it, period after period, and its distance to the
  * cycle falls geometrically to eta / (1 - kappa) (in y), so it is confirmed

@@ -180,7 +180,7 @@ static int normal_form(const double m[2][2], double T[2][2])
 }
 
 /* Certifies the neighbourhood of radius r at cycle point j (trap.h).
- * Jc[i]: the cycle's step Jacobians.  Returns 0 and fills kappa and the
+ * Returns 0 and fills the box half-widths, kappa and the
  * confirmation bound, or -1. */
 static int certify(const struct model_params *p, const struct cycle *c, int j,
                    const double tinv[2][2], double r, double match_tol,
@@ -278,9 +278,10 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
     /* The derivative of the return map, enclosed on sub-boxes b of B_0
      * (the excess of an interval enclosure grows with the width of its
      * box), split in four while their bound exceeds TRAP_KAPPA_SPLIT, down
-     * to TRAP_SUB_MIN (where up to TRAP_KAPPA_MAX is accepted).  kappa is the largest bound over the sub-boxes:
-     * along a segment in B_0 the mean of DP is a convex combination of
-     * matrices of the sub-boxes' enclosures, and the norm is convex.
+     * to TRAP_SUB_MIN (where up to TRAP_KAPPA_MAX is accepted).  kappa is
+     * the largest bound over the sub-boxes: along a segment in B_0 the
+     * mean of DP is a convex combination of matrices of the sub-boxes'
+     * enclosures, and the norm is convex.
      * Sub-boxes whose image under T^{-1} misses the disc of radius r are
      * left out (no segment from x_j to R_j passes through them). */
     struct subbox {
@@ -352,7 +353,7 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
             for (int w = -1; w <= 1; w += 2)
                 stack[ns++] = (struct subbox){sb.cv + u * h2, sb.cp + w * p2, h2, p2};
     }
-    double e = up(2.0 * M_SQRT2 * TRAP_STEP_ERR + M_SQRT2 * c->residual);
+    double e = up(2.0 * M_SQRT2 * TRAP_STEP_ERR + M_SQRT2 * up(G * c->residual));
     double nT = imat_norm2(&Ti), nS = imat_norm2(&S);
     double eta = up(nT * up(tails * e));
     if (!(kappa <= TRAP_KAPPA_MAX) || !(up(kappa * r) + eta <= r))

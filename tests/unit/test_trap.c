@@ -148,8 +148,8 @@ TEST(trap_samples_confirmed_within_bound)
         for (int j = 0; j < a->trap.q; j++) {
             int wrong = 0, late = 0;
             for (int ia = 0; ia < 64; ia++) {
-                struct map_state x =
-                    at_y(&a->trap, &a->cyc, j, a->trap.r[j] * TRAP_TEST_FRAC, ia * MODEL_TWO_PI / 64);
+                double rho = a->trap.r[j] * TRAP_TEST_FRAC;
+                struct map_state x = at_y(&a->trap, &a->cyc, j, rho, ia * MODEL_TWO_PI / 64);
                 int used = 0;
                 int k = attr_classify_state(&plain, &x, 20000, &used, 0, 0);
                 wrong += k != i;
