@@ -41,7 +41,13 @@ export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
 if [ "${1:-}" = --one ]; then
     name=$2; shift 2
     t0=$(date +%s)
-    "$@" >"$log/$name.txt" 2>&1
+    # with GNU time installed, the suite's CPU seconds (user + system of it
+    # and its children; the tmux suites add their server's in cpu-NAME.txt)
+    if [ -x /usr/bin/time ]; then
+        /usr/bin/time -f '%U %S' -o "$log/$name.cpu" "$@" >"$log/$name.txt" 2>&1
+    else
+        "$@" >"$log/$name.txt" 2>&1
+    fi
     echo $? >"$log/$name.status"
     t=$(($(date +%s) - t0))
     echo "$t" >"$log/$name.time"
