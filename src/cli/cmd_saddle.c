@@ -401,7 +401,33 @@ static void json_power_fit(int ok, const struct saddle_power *f, int with_chi2)
     printf("}");
 }
 
-static int crisis_main(const char *cmd, const struct sad_opts *o)
+/* What rattle crisis measures, filled stage by stage by crisis_main. */
+struct crisis_data {
+    const struct cont_event *fold;   /* the first fold of segment 0 (in the cont_result) */
+    double af, afb;                  /* its alpha and bracket */
+    int ne;                          /* offsets eps_0 < .. < eps_{ne-1} */
+    /* lifetimes above the fold, at al[e] = af + eps_e; 1/kappa beside <T> */
+    double al[MAX_OFFSETS], tau[MAX_OFFSETS], terr[MAX_OFFSETS];
+    double kap[MAX_OFFSETS], kerr[MAX_OFFSETS], ik[MAX_OFFSETS], ikerr[MAX_OFFSETS];
+    int cens[MAX_OFFSETS];
+    /* laminar phases below the fold, at la[e] = af - eps_e (the first
+     * offsets up to the one that failed when !lam_ok) */
+    double la[MAX_OFFSETS], lm[MAX_OFFSETS], lerr[MAX_OFFSETS];
+    long long lph[MAX_OFFSETS];
+    int lam_ok;
+    struct saddle_power pf, pk, pl;  /* the laws of <T>, 1/kappa, <L> */
+    int fit_ok, kfit_ok, lfit_ok;
+};
+
+/* Offset e of ne, log-spaced from --eps-min to --eps-max. */
+static double crisis_offset(const struct sad_opts *o, int e, int ne)
+{
+    return o->eps_min * pow(o->eps_max / o->eps_min, (double)e / (ne - 1));
+}
+
+/* The periodic attractor --from at the model parameters, refined by
+ * Newton into *start.  0, or the exit status after a message. */
+static int solve_start_orbit(const char *cmd, const struct sad_opts *o, struct cont_orbit *start)
 {
     static struct attr_set set;
     struct attr_config ac = attr_default_config();
@@ -413,225 +439,302 @@ static int crisis_main(const char *cmd, const struct sad_opts *o)
                 o->c.p.alpha);
         return 1;
     }
-    static struct cont_orbit start;
-    if (cont_orbit_solve(&o->c.p, &set.a[ai].cyc.pts[0], set.a[ai].cyc.q, &start) != 0) {
+    if (cont_orbit_solve(&o->c.p, &set.a[ai].cyc.pts[0], set.a[ai].cyc.q, start) != 0) {
         fprintf(stderr, "rattle %s: Newton failed on %s\n", cmd, o->from);
         return 1;
     }
+    return 0;
+}
+
+/* The orbit --from continued down to --to in alpha into *r (no branch
+ * switching: the fold of the orbit itself is wanted), and its first fold
+ * into d.  0, or the exit status after a message (*r freed then). */
+static int continue_to_fold(const char *cmd, const struct sad_opts *o, struct cont_result *r,
+                            struct crisis_data *d)
+{
+    static struct cont_orbit start;
+    int rc = solve_start_orbit(cmd, o, &start);
+    if (rc != 0)
+        return rc;
     struct cont_config cc = cont_default_config(CONT_ALPHA, o->to);
     cc.switch_branches = 0;
-    struct cont_result r;
-    if (cont_run(&start, &cc, &r) != 0)
+    if (cont_run(&start, &cc, r) != 0)
         return 1;
-    int fe = -1;
-    for (int i = 0; i < r.nev; i++)
-        if (r.ev[i].segment == 0 && r.ev[i].type == CONT_EV_FOLD) {
-            fe = i;
-            break;
+    for (int i = 0; i < r->nev; i++)
+        if (r->ev[i].segment == 0 && r->ev[i].type == CONT_EV_FOLD) {
+            d->fold = &r->ev[i];
+            d->af = r->ev[i].param;
+            d->afb = r->ev[i].bracket;
+            return 0;
         }
-    if (fe < 0) {
-        fprintf(stderr, "rattle %s: %s has no fold between alpha %.10g and %.10g\n", cmd,
-                o->from, o->c.p.alpha, o->to);
-        cont_result_free(&r);
-        return 1;
+    fprintf(stderr, "rattle %s: %s has no fold between alpha %.10g and %.10g\n", cmd, o->from,
+            o->c.p.alpha, o->to);
+    cont_result_free(r);
+    return 1;
+}
+
+/* Offset e's row of the lifetime table from a finished job: the mean
+ * lifetime and its standard error (1 where the spread is zero, so that the
+ * fit can weigh it), the censored runs, and kappa (NaN if no run escaped
+ * past --t0). */
+static void record_lifetimes(const struct sad_opts *o, const struct saddle_job *j,
+                             struct crisis_data *d, int e)
+{
+    double s = 0, s2 = 0;
+    d->cens[e] = 0;
+    for (int i = 0; i < j->samples; i++) {
+        s += j->T[i];
+        s2 += (double)j->T[i] * j->T[i];
+        d->cens[e] += j->censored[i];
     }
-    double af = r.ev[fe].param, afb = r.ev[fe].bracket;
-    int ne = (int)o->eps_count;
-    double al[MAX_OFFSETS], tau[MAX_OFFSETS], terr[MAX_OFFSETS], kap[MAX_OFFSETS],
-        kerr[MAX_OFFSETS];
-    int cens[MAX_OFFSETS];
-    for (int e = 0; e < ne; e++) {
-        double eps = o->eps_min * pow(o->eps_max / o->eps_min, (double)e / (ne - 1));
-        al[e] = af + eps;
+    d->tau[e] = s / j->samples;
+    d->terr[e] = sqrt(fmax(s2 / j->samples - d->tau[e] * d->tau[e], 0) / j->samples);
+    if (!(d->terr[e] > 0))
+        d->terr[e] = 1;
+    struct saddle_escape esc;
+    if (saddle_escape_fit(j->T, j->censored, j->samples, (int)o->t0, &esc) == 0) {
+        d->kap[e] = esc.kappa;
+        d->kerr[e] = esc.kappa_err;
+    } else {
+        d->kap[e] = d->kerr[e] = (double)NAN;
+    }
+}
+
+/* The transient lifetimes at alpha_fold + eps for each offset, the
+ * continued orbit there as the only target.  0, or 1 (after a message, or
+ * interrupted). */
+static int measure_lifetimes(const char *cmd, const struct sad_opts *o,
+                             const struct cont_result *r, struct crisis_data *d)
+{
+    for (int e = 0; e < d->ne; e++) {
+        d->al[e] = d->af + crisis_offset(o, e, d->ne);
         struct cont_orbit orb;
-        if (cont_orbit_at(&r, 0, al[e], 1, &orb) != 0) {
-            fprintf(stderr, "rattle %s: no stable orbit %s at alpha %.12g\n", cmd, o->from, al[e]);
-            cont_result_free(&r);
+        if (cont_orbit_at(r, 0, d->al[e], 1, &orb) != 0) {
+            fprintf(stderr, "rattle %s: no stable orbit %s at alpha %.12g\n", cmd, o->from,
+                    d->al[e]);
             return 1;
         }
         struct saddle_target tg;
         tg.q = orb.q;
         memcpy(tg.pts, orb.pts, sizeof tg.pts);
         struct model_params p = o->c.p;
-        p.alpha = al[e];
+        p.alpha = d->al[e];
         struct saddle_job j;
         job_setup(o, &p, &tg, 1, 0, &j);
         char label[48];
-        snprintf(label, sizeof label, "crisis %d/%d", e + 1, ne);
-        if (run_job(o, &j, label) != 0) {
-            cont_result_free(&r);
+        snprintf(label, sizeof label, "crisis %d/%d", e + 1, d->ne);
+        if (run_job(o, &j, label) != 0)
             return 1;
-        }
-        double s = 0, s2 = 0;
-        cens[e] = 0;
-        for (int i = 0; i < j.samples; i++) {
-            s += j.T[i];
-            s2 += (double)j.T[i] * j.T[i];
-            cens[e] += j.censored[i];
-        }
-        tau[e] = s / j.samples;
-        terr[e] = sqrt(fmax(s2 / j.samples - tau[e] * tau[e], 0) / j.samples);
-        if (!(terr[e] > 0))
-            terr[e] = 1;
-        struct saddle_escape esc;
-        if (saddle_escape_fit(j.T, j.censored, j.samples, (int)o->t0, &esc) == 0) {
-            kap[e] = esc.kappa;
-            kerr[e] = esc.kappa_err;
-        } else {
-            kap[e] = kerr[e] = (double)NAN;
-        }
+        record_lifetimes(o, &j, d, e);
         saddle_job_free(&j);
     }
-    struct saddle_power pf;
-    double lo = af - 10 * o->eps_max, hi = al[0] - 1e-3 * o->eps_min;
-    int fit_ok = saddle_power_fit(al, tau, terr, ne, lo, hi, &pf) == 0;
-    /* the same law through 1/kappa, a second estimate of the time scale */
-    double ik[MAX_OFFSETS], ikerr[MAX_OFFSETS];
+    return 0;
+}
+
+/* The power law of <T>, and the same law through 1/kappa (a second
+ * estimate of the time scale, fitted only if every kappa is usable).
+ * alpha_c is searched between 10 eps_max below the fold and just below the
+ * smallest alpha measured. */
+static void fit_lifetimes(const struct sad_opts *o, struct crisis_data *d)
+{
+    double lo = d->af - 10 * o->eps_max, hi = d->al[0] - 1e-3 * o->eps_min;
+    d->fit_ok = saddle_power_fit(d->al, d->tau, d->terr, d->ne, lo, hi, &d->pf) == 0;
     int kok = 1;
-    for (int e = 0; e < ne; e++) {
-        ik[e] = 1 / kap[e];
-        ikerr[e] = kerr[e] / (kap[e] * kap[e]);
-        kok = kok && isfinite(ik[e]) && ikerr[e] > 0;
+    for (int e = 0; e < d->ne; e++) {
+        d->ik[e] = 1 / d->kap[e];
+        d->ikerr[e] = d->kerr[e] / (d->kap[e] * d->kap[e]);
+        kok = kok && isfinite(d->ik[e]) && d->ikerr[e] > 0;
     }
-    struct saddle_power pk;
-    int kfit_ok = kok && saddle_power_fit(al, ik, ikerr, ne, lo, hi, &pk) == 0;
-    /* laminar phases below the fold, near the ghost of the orbit there */
-    double la[MAX_OFFSETS], lm[MAX_OFFSETS], lerr[MAX_OFFSETS];
-    long long lph[MAX_OFFSETS];
+    d->kfit_ok = kok && saddle_power_fit(d->al, d->ik, d->ikerr, d->ne, lo, hi, &d->pk) == 0;
+}
+
+/* The laminar phases of lr[0 .. --lam-runs - 1] at alpha, near the ghost,
+ * with a progress bar.  0, or nonzero if the job failed or was
+ * interrupted (sad_signal says which). */
+static int run_laminar(const struct sad_opts *o, const struct saddle_target *ghost, double alpha,
+                       const char *label, struct saddle_laminar *lr)
+{
+    struct model_params p = o->c.p;
+    p.alpha = alpha;
+    struct cli_progress prog;
+    cli_progress_init(&prog, label, o->quiet);
+    struct job_sink sink = {cli_progress_report, &prog};
+    cli_sig_catch(cancel_job, &sad_cancel);
+    int rc = saddle_job_laminar(&p, ghost, o->lam_radius, (int)o->lam_min, (int)o->lam_runs,
+                                o->c.seed, o->c.s0, o->vmin, o->vmax, 1000, o->lam_impacts,
+                                (int)o->threads, &sink, &sad_cancel, lr);
+    sad_signal = cli_sig_uncatch();
+    cli_progress_done(&prog);
+    return rc != 0 || sad_signal;
+}
+
+/* Offset e's row of the laminar table: the mean phase length over all
+ * runs and its standard error (NaN without two phases).  0, or -1 if fewer
+ * than two phases were counted (no fit then). */
+static int record_laminar(const struct sad_opts *o, const struct saddle_laminar *lr,
+                          struct crisis_data *d, int e)
+{
+    double S = 0, S2 = 0;
+    long long P = 0;
+    for (int i = 0; i < o->lam_runs; i++) {
+        S += lr[i].sum;
+        S2 += lr[i].sum2;
+        P += lr[i].phases;
+    }
+    d->lph[e] = P;
+    d->lm[e] = P ? S / (double)P : (double)NAN;
+    d->lerr[e] = P > 1 ? sqrt(fmax(S2 / (double)P - d->lm[e] * d->lm[e], 0) / (double)P)
+                       : (double)NAN;
+    return P > 1 ? 0 : -1;
+}
+
+/* The laminar phases at alpha_fold - eps for each offset, near the ghost
+ * of the orbit at the fold; d->lam_ok cleared at the first offset that
+ * fails (the later ones are not run). */
+static void measure_laminar(const struct sad_opts *o, struct crisis_data *d)
+{
     struct saddle_target ghost;
-    ghost.q = r.ev[fe].orb.q;
-    memcpy(ghost.pts, r.ev[fe].orb.pts, sizeof ghost.pts);
+    ghost.q = d->fold->orb.q;
+    memcpy(ghost.pts, d->fold->orb.pts, sizeof ghost.pts);
     struct saddle_laminar *lr = calloc((size_t)o->lam_runs, sizeof *lr);
-    int lam_ok = lr != 0;
-    for (int e = 0; e < ne && lam_ok; e++) {
-        double eps = o->eps_min * pow(o->eps_max / o->eps_min, (double)e / (ne - 1));
-        la[e] = af - eps;
-        struct model_params p = o->c.p;
-        p.alpha = la[e];
-        struct cli_progress prog;
+    d->lam_ok = lr != 0;
+    for (int e = 0; e < d->ne && d->lam_ok; e++) {
+        d->la[e] = d->af - crisis_offset(o, e, d->ne);
         char label[48];
-        snprintf(label, sizeof label, "laminar %d/%d", e + 1, ne);
-        cli_progress_init(&prog, label, o->quiet);
-        struct job_sink sink = {cli_progress_report, &prog};
-        cli_sig_catch(cancel_job, &sad_cancel);
-        int rc = saddle_job_laminar(&p, &ghost, o->lam_radius, (int)o->lam_min, (int)o->lam_runs,
-                                    o->c.seed, o->c.s0, o->vmin, o->vmax, 1000, o->lam_impacts,
-                                    (int)o->threads, &sink, &sad_cancel, lr);
-        sad_signal = cli_sig_uncatch();
-        cli_progress_done(&prog);
-        if (rc != 0 || sad_signal) {
-            lam_ok = 0;
-            break;
-        }
-        double S = 0, S2 = 0;
-        long long P = 0;
-        for (int i = 0; i < o->lam_runs; i++) {
-            S += lr[i].sum;
-            S2 += lr[i].sum2;
-            P += lr[i].phases;
-        }
-        lph[e] = P;
-        lm[e] = P ? S / (double)P : (double)NAN;
-        lerr[e] = P > 1 ? sqrt(fmax(S2 / (double)P - lm[e] * lm[e], 0) / (double)P) : (double)NAN;
-        if (!(P > 1))
-            lam_ok = 0;
+        snprintf(label, sizeof label, "laminar %d/%d", e + 1, d->ne);
+        if (run_laminar(o, &ghost, d->la[e], label, lr) != 0 || record_laminar(o, lr, d, e) != 0)
+            d->lam_ok = 0;
     }
     free(lr);
-    if (sad_signal) {
-        cont_result_free(&r);
-        return 1;
+}
+
+/* The power law of <L> below the fold, alpha_c searched between just above
+ * the largest alpha measured and 10 eps_max above the fold. */
+static void fit_laminar(const struct sad_opts *o, struct crisis_data *d)
+{
+    d->lfit_ok = d->lam_ok && saddle_power_fit(d->la, d->lm, d->lerr, d->ne,
+                                               d->af - o->eps_min * (1 - 1e-3),
+                                               d->af + 10 * o->eps_max, &d->pl) == 0;
+}
+
+static void print_crisis_json(const struct sad_opts *o, const struct crisis_data *d)
+{
+    printf("{");
+    cli_json_params(stdout, &o->c);
+    printf(",\"from\":\"%s\",\"fold\":{\"alpha\":", o->from);
+    cli_json_double(stdout, d->af);
+    printf(",\"bracket\":");
+    cli_json_double(stdout, d->afb);
+    printf(",\"multipliers\":[");
+    cli_json_double(stdout, d->fold->orb.mu_re[0]);
+    printf(",");
+    cli_json_double(stdout, d->fold->orb.mu_re[1]);
+    printf("]},\"lifetimes\":[");
+    for (int e = 0; e < d->ne; e++) {
+        printf("%s{\"alpha\":", e ? "," : "");
+        cli_json_double(stdout, d->al[e]);
+        printf(",\"mean\":");
+        cli_json_double(stdout, d->tau[e]);
+        printf(",\"mean_err\":");
+        cli_json_double(stdout, d->terr[e]);
+        printf(",\"kappa\":");
+        cli_json_double(stdout, d->kap[e]);
+        printf(",\"kappa_err\":");
+        cli_json_double(stdout, d->kerr[e]);
+        printf(",\"censored\":%d}", d->cens[e]);
     }
-    struct saddle_power pl;
-    int lfit_ok = lam_ok && saddle_power_fit(la, lm, lerr, ne, af - o->eps_min * (1 - 1e-3),
-                                             af + 10 * o->eps_max, &pl) == 0;
-    if (o->json) {
-        printf("{");
-        cli_json_params(stdout, &o->c);
-        printf(",\"from\":\"%s\",\"fold\":{\"alpha\":", o->from);
-        cli_json_double(stdout, af);
-        printf(",\"bracket\":");
-        cli_json_double(stdout, afb);
-        printf(",\"multipliers\":[");
-        cli_json_double(stdout, r.ev[fe].orb.mu_re[0]);
-        printf(",");
-        cli_json_double(stdout, r.ev[fe].orb.mu_re[1]);
-        printf("]},\"lifetimes\":[");
-        for (int e = 0; e < ne; e++) {
-            printf("%s{\"alpha\":", e ? "," : "");
-            cli_json_double(stdout, al[e]);
-            printf(",\"mean\":");
-            cli_json_double(stdout, tau[e]);
-            printf(",\"mean_err\":");
-            cli_json_double(stdout, terr[e]);
-            printf(",\"kappa\":");
-            cli_json_double(stdout, kap[e]);
-            printf(",\"kappa_err\":");
-            cli_json_double(stdout, kerr[e]);
-            printf(",\"censored\":%d}", cens[e]);
-        }
-        printf("],\"fit\":");
-        json_power_fit(fit_ok, &pf, 1);
-        printf(",\"laminar\":[");
-        for (int e = 0; e < ne && lam_ok; e++) {
-            printf("%s{\"alpha\":", e ? "," : "");
-            cli_json_double(stdout, la[e]);
-            printf(",\"mean\":");
-            cli_json_double(stdout, lm[e]);
-            printf(",\"mean_err\":");
-            cli_json_double(stdout, lerr[e]);
-            printf(",\"phases\":%lld}", lph[e]);
-        }
-        printf("],\"laminar_fit\":");
-        json_power_fit(lfit_ok, &pl, 1);
-        printf(",\"fit_inverse_kappa\":");
-        json_power_fit(kfit_ok, &pk, 0);
-        printf("}\n");
+    printf("],\"fit\":");
+    json_power_fit(d->fit_ok, &d->pf, 1);
+    printf(",\"laminar\":[");
+    for (int e = 0; e < d->ne && d->lam_ok; e++) {
+        printf("%s{\"alpha\":", e ? "," : "");
+        cli_json_double(stdout, d->la[e]);
+        printf(",\"mean\":");
+        cli_json_double(stdout, d->lm[e]);
+        printf(",\"mean_err\":");
+        cli_json_double(stdout, d->lerr[e]);
+        printf(",\"phases\":%lld}", d->lph[e]);
+    }
+    printf("],\"laminar_fit\":");
+    json_power_fit(d->lfit_ok, &d->pl, 1);
+    printf(",\"fit_inverse_kappa\":");
+    json_power_fit(d->kfit_ok, &d->pk, 0);
+    printf("}\n");
+}
+
+static void print_crisis_text(const struct sad_opts *o, const struct crisis_data *d)
+{
+    const struct saddle_power *pf = &d->pf, *pk = &d->pk, *pl = &d->pl;
+    double af = d->af, afb = d->afb;
+    printf("# crisis: the birth of %s (continued from alpha %.10g), beta %.10g, gamma %.10g, "
+           "r %.10g\n",
+           o->from, o->c.p.alpha, o->c.p.beta, o->c.p.gamma, o->c.p.r);
+    printf("fold of %s          alpha_c = %.12f +- %.1e (multipliers %.9f, %.9f)\n", o->from, af,
+           afb, d->fold->orb.mu_re[0], d->fold->orb.mu_re[1]);
+    printf("# %lld initial conditions per alpha on s0 = %g, v0 in [%g, %g]; far %g, capture %g, "
+           "budget %d\n",
+           o->samples, o->c.s0, o->vmin, o->vmax, o->cfg.far_radius, o->cfg.capture_radius,
+           o->cfg.max_impacts);
+    printf("%-18s %-14s %-22s %-22s %s\n", "alpha", "alpha-fold", "<T>", "1/kappa", "censored");
+    for (int e = 0; e < d->ne; e++)
+        printf("%-18.12f %-14.6g %10.2f +- %-8.2f %10.2f +- %-8.2f %d\n", d->al[e], d->al[e] - af,
+               d->tau[e], d->terr[e], d->ik[e], d->ikerr[e], d->cens[e]);
+    if (d->fit_ok)
+        printf("lifetime law       <T> = %.4g (alpha - alpha_c)^(-%.4f +- %.4f), alpha_c = "
+               "%.9f +- %.2g (chi2 %.3g, %d dof)\n",
+               exp(pf->lnC), pf->g, pf->g_err, pf->ac, pf->ac_err, pf->chi2, pf->n - 3);
+    else
+        printf("lifetime law       fit failed\n");
+    if (d->kfit_ok)
+        printf("via 1/kappa        exponent %.4f +- %.4f, alpha_c = %.9f +- %.2g\n", pk->g,
+               pk->g_err, pk->ac, pk->ac_err);
+    if (d->fit_ok)
+        printf("agreement          alpha_c(lifetimes) - alpha_c(fold) = %.3g (%.2f sigma)\n",
+               pf->ac - af, fabs(pf->ac - af) / fmax(pf->ac_err, afb));
+    printf("# laminar phases below the fold: %lld runs of %lld impacts, within %g of the "
+           "orbit at the fold, at least %lld impacts long\n",
+           o->lam_runs, o->lam_impacts, o->lam_radius, o->lam_min);
+    printf("%-18s %-14s %-22s %s\n", "alpha", "fold-alpha", "<L>", "phases");
+    for (int e = 0; e < d->ne && d->lam_ok; e++)
+        printf("%-18.12f %-14.6g %10.2f +- %-8.2f %lld\n", d->la[e], af - d->la[e], d->lm[e],
+               d->lerr[e], d->lph[e]);
+    if (d->lfit_ok) {
+        printf("laminar law        <L> = %.4g (alpha_c - alpha)^(-%.4f +- %.4f), alpha_c = "
+               "%.9f +- %.2g (chi2 %.3g, %d dof)\n",
+               exp(pl->lnC), pl->g, pl->g_err, pl->ac, pl->ac_err, pl->chi2, pl->n - 3);
+        printf("agreement          alpha_c(laminar) - alpha_c(fold) = %.3g (%.2f sigma)\n",
+               pl->ac - af, fabs(pl->ac - af) / fmax(pl->ac_err, afb));
     } else {
-        printf("# crisis: the birth of %s (continued from alpha %.10g), beta %.10g, gamma %.10g, "
-               "r %.10g\n",
-               o->from, o->c.p.alpha, o->c.p.beta, o->c.p.gamma, o->c.p.r);
-        printf("fold of %s          alpha_c = %.12f +- %.1e (multipliers %.9f, %.9f)\n", o->from,
-               af, afb, r.ev[fe].orb.mu_re[0], r.ev[fe].orb.mu_re[1]);
-        printf("# %lld initial conditions per alpha on s0 = %g, v0 in [%g, %g]; far %g, capture %g, "
-               "budget %d\n",
-               o->samples, o->c.s0, o->vmin, o->vmax, o->cfg.far_radius, o->cfg.capture_radius,
-               o->cfg.max_impacts);
-        printf("%-18s %-14s %-22s %-22s %s\n", "alpha", "alpha-fold", "<T>", "1/kappa",
-               "censored");
-        for (int e = 0; e < ne; e++)
-            printf("%-18.12f %-14.6g %10.2f +- %-8.2f %10.2f +- %-8.2f %d\n", al[e], al[e] - af,
-                   tau[e], terr[e], ik[e], ikerr[e], cens[e]);
-        if (fit_ok)
-            printf("lifetime law       <T> = %.4g (alpha - alpha_c)^(-%.4f +- %.4f), alpha_c = "
-                   "%.9f +- %.2g (chi2 %.3g, %d dof)\n",
-                   exp(pf.lnC), pf.g, pf.g_err, pf.ac, pf.ac_err, pf.chi2, pf.n - 3);
-        else
-            printf("lifetime law       fit failed\n");
-        if (kfit_ok)
-            printf("via 1/kappa        exponent %.4f +- %.4f, alpha_c = %.9f +- %.2g\n", pk.g,
-                   pk.g_err, pk.ac, pk.ac_err);
-        if (fit_ok)
-            printf("agreement          alpha_c(lifetimes) - alpha_c(fold) = %.3g (%.2f sigma)\n",
-                   pf.ac - af, fabs(pf.ac - af) / fmax(pf.ac_err, afb));
-        printf("# laminar phases below the fold: %lld runs of %lld impacts, within %g of the "
-               "orbit at the fold, at least %lld impacts long\n",
-               o->lam_runs, o->lam_impacts, o->lam_radius, o->lam_min);
-        printf("%-18s %-14s %-22s %s\n", "alpha", "fold-alpha", "<L>", "phases");
-        for (int e = 0; e < ne && lam_ok; e++)
-            printf("%-18.12f %-14.6g %10.2f +- %-8.2f %lld\n", la[e], af - la[e], lm[e], lerr[e],
-                   lph[e]);
-        if (lfit_ok) {
-            printf("laminar law        <L> = %.4g (alpha_c - alpha)^(-%.4f +- %.4f), alpha_c = "
-                   "%.9f +- %.2g (chi2 %.3g, %d dof)\n",
-                   exp(pl.lnC), pl.g, pl.g_err, pl.ac, pl.ac_err, pl.chi2, pl.n - 3);
-            printf("agreement          alpha_c(laminar) - alpha_c(fold) = %.3g (%.2f sigma)\n",
-                   pl.ac - af, fabs(pl.ac - af) / fmax(pl.ac_err, afb));
-        } else {
-            printf("laminar law        fit failed\n");
+        printf("laminar law        fit failed\n");
+    }
+}
+
+/* The three estimates of the crisis in order: the fold, the lifetimes
+ * above it, the laminar phases below it; then the report.  Exits 1 when
+ * the lifetime law could not be fitted. */
+static int crisis_main(const char *cmd, const struct sad_opts *o)
+{
+    static struct crisis_data d;
+    d.ne = (int)o->eps_count;
+    struct cont_result r;
+    int rc = continue_to_fold(cmd, o, &r, &d);
+    if (rc != 0)
+        return rc;
+    rc = 1;
+    if (measure_lifetimes(cmd, o, &r, &d) == 0) {
+        fit_lifetimes(o, &d);
+        measure_laminar(o, &d);
+        if (!sad_signal) {
+            fit_laminar(o, &d);
+            if (o->json)
+                print_crisis_json(o, &d);
+            else
+                print_crisis_text(o, &d);
+            rc = d.fit_ok ? 0 : 1;
         }
     }
     cont_result_free(&r);
-    return fit_ok ? 0 : 1;
+    return rc;
 }
 
 static int common_main(int argc, char **argv, int crisis)
