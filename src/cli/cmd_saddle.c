@@ -239,142 +239,219 @@ static void job_setup(const struct sad_opts *o, const struct model_params *p,
     j->pts_per_run = pts_per_run;
 }
 
-static int saddle_main(const char *cmd, const struct sad_opts *o)
+/* Window points kept per saddle run (every POINT_STRIDE-th window point),
+ * for the box counting and --points. */
+#define POINTS_PER_RUN 64
+#define POINT_STRIDE 4
+
+/* What rattle saddle reports, from a finished job. */
+struct saddle_report {
+    int ntg;                         /* periodic attractors used as targets */
+    double mean;                     /* mean lifetime (censored runs at their bound) */
+    int cens;                        /* censored runs */
+    struct saddle_escape esc;
+    double lam[2];                   /* saddle Lyapunov exponents */
+    long long wimp;                  /* window impacts behind them */
+    double ident;                    /* 2 ln r - beta <Delta>, their sum by the identity */
+    double du, ds, D1;               /* Kantz-Grassberger */
+    double eps[BOX_SIZES];           /* box sizes, and D1 by box counting */
+    double Dbox, derr;
+    long long np;                    /* window points */
+};
+
+/* The periodic attractors at the model parameters as targets tg[0 .. *ntg-1].
+ * 0, or the exit status after a message (none: a chaotic attractor has no
+ * escape to measure). */
+static int periodic_targets(const char *cmd, const struct sad_opts *o, struct saddle_target *tg,
+                            int *ntg)
 {
     static struct attr_set set;
     struct attr_config ac = attr_default_config();
     if (attr_find(&o->c.p, &ac, &set) != 0)
         return cli_bad(cmd, "parameters refused by attr_find");
-    static struct saddle_target tg[ATTR_MAX];
-    int ntg = 0;
+    *ntg = 0;
     for (int i = 0; i < set.n; i++)
         if (set.a[i].kind == ATTR_PERIODIC) {
-            tg[ntg].q = set.a[i].cyc.q;
-            memcpy(tg[ntg].pts, set.a[i].cyc.pts, sizeof tg[ntg].pts);
-            ntg++;
+            tg[*ntg].q = set.a[i].cyc.q;
+            memcpy(tg[*ntg].pts, set.a[i].cyc.pts, sizeof tg[*ntg].pts);
+            (*ntg)++;
         }
-    if (ntg == 0) {
+    if (*ntg == 0) {
         fprintf(stderr, "rattle %s: no periodic attractor at these parameters (a chaotic "
                         "attractor has no escape)\n", cmd);
         return 1;
     }
-    const int per_run = 64;
-    struct saddle_job j;
-    job_setup(o, &o->c.p, tg, ntg, per_run, &j);
-    j.cfg.point_stride = 4;
-    if (run_job(o, &j, "saddle") != 0)
-        return 1;
-    struct saddle_escape esc;
-    if (saddle_escape_fit(j.T, j.censored, j.samples, (int)o->t0, &esc) != 0) {
-        fprintf(stderr, "rattle %s: no run escaped after t0 = %lld impacts\n", cmd, o->t0);
-        saddle_job_free(&j);
-        return 1;
+    return 0;
+}
+
+/* The window points of all runs in sample order, in one array of *np
+ * (the caller frees it); NULL if out of memory. */
+static struct map_state *gather_window_points(const struct saddle_job *j, long long *np)
+{
+    *np = 0;
+    for (int i = 0; i < j->samples; i++)
+        *np += j->runs[i].npts;
+    struct map_state *all = malloc(sizeof *all * (size_t)(*np > 0 ? *np : 1));
+    if (!all)
+        return 0;
+    long long k = 0;
+    for (int i = 0; i < j->samples; i++)
+        for (int m = 0; m < j->runs[i].npts; m++)
+            all[k++] = j->pts[(size_t)i * (size_t)j->pts_per_run + (size_t)m];
+    return all;
+}
+
+/* --points: the window points as CSV tau,v,wall, written whole or not at
+ * all (outfile), with signals held meanwhile.  0, or 1 after a message. */
+static int write_points_csv(const char *cmd, const char *path, const struct map_state *all,
+                            long long np)
+{
+    struct outfile of;
+    cli_sig_hold();
+    int bad = outfile_open(&of, path) != 0;
+    if (bad) {
+        fprintf(stderr, "rattle %s: cannot write %s: %s\n", cmd, path, strerror(errno));
+    } else {
+        fprintf(of.f, "tau,v,wall\n");
+        for (long long i = 0; i < np; i++)
+            fprintf(of.f, "%.17g,%.17g,%d\n", all[i].phase, all[i].v, map_wall_of(all[i].v));
+        if (outfile_commit(&of) != 0) {
+            fprintf(stderr, "rattle %s: write error on %s: %s\n", cmd, path, strerror(errno));
+            bad = 1;
+        }
     }
-    double lam[2], mdelta;
-    long long wimp;
-    saddle_job_exponents(&j, lam, &wimp, &mdelta);
-    double du = (double)NAN, ds = (double)NAN;
-    double D1 = saddle_kg_dimension(lam[0], lam[1], esc.kappa, &du, &ds);
-    /* gather the window points */
-    long long np = 0;
-    for (int i = 0; i < j.samples; i++)
-        np += j.runs[i].npts;
-    struct map_state *all = malloc(sizeof *all * (size_t)(np > 0 ? np : 1));
+    cli_sig_release();
+    return bad;
+}
+
+/* The window points' information dimension by box counting (NaN with
+ * fewer than two points), and --points. 0, or 1 after a message. */
+static int saddle_points(const char *cmd, const struct sad_opts *o, const struct saddle_job *j,
+                         struct saddle_report *rep)
+{
+    struct map_state *all = gather_window_points(j, &rep->np);
     if (!all) {
-        saddle_job_free(&j);
         fprintf(stderr, "rattle %s: out of memory\n", cmd);
         return 1;
     }
-    long long k = 0;
-    for (int i = 0; i < j.samples; i++)
-        for (int m = 0; m < j.runs[i].npts; m++)
-            all[k++] = j.pts[(size_t)i * per_run + (size_t)m];
-    double eps[BOX_SIZES], derr = (double)NAN;
+    rep->derr = (double)NAN;
     for (int b = 0; b < BOX_SIZES; b++)
-        eps[b] = 0.2 / (double)(1 << b);
-    double Dbox = np > 1 ? saddle_info_dimension(all, (int)np, eps, BOX_SIZES, &derr) : (double)NAN;
-    if (o->points) {
-        struct outfile of;
-        cli_sig_hold();
-        int bad = outfile_open(&of, o->points) != 0;
-        if (bad) {
-            fprintf(stderr, "rattle %s: cannot write %s: %s\n", cmd, o->points, strerror(errno));
-        } else {
-            fprintf(of.f, "tau,v,wall\n");
-            for (long long i = 0; i < np; i++)
-                fprintf(of.f, "%.17g,%.17g,%d\n", all[i].phase, all[i].v, map_wall_of(all[i].v));
-            if (outfile_commit(&of) != 0) {
-                fprintf(stderr, "rattle %s: write error on %s: %s\n", cmd, o->points,
-                        strerror(errno));
-                bad = 1;
-            }
-        }
-        cli_sig_release();
-        if (bad) {
-            free(all);
-            saddle_job_free(&j);
-            return 1;
-        }
-    }
-    double mean = 0;
-    int cens = 0;
-    for (int i = 0; i < j.samples; i++) {
-        mean += j.T[i];
-        cens += j.censored[i];
-    }
-    mean /= j.samples;
-    double ident = 2 * log(o->c.p.r) - o->c.p.beta * mdelta;
-    if (o->json) {
-        printf("{");
-        cli_json_params(stdout, &o->c);
-        printf(",\"samples\":%d,\"attractors\":%d,\"mean_lifetime\":", j.samples, ntg);
-        cli_json_double(stdout, mean);
-        printf(",\"censored\":%d,\"failed\":%d,\"t0\":%lld,\"kappa\":", cens, j.failed, o->t0);
-        cli_json_double(stdout, esc.kappa);
-        printf(",\"kappa_err\":");
-        cli_json_double(stdout, esc.kappa_err);
-        printf(",\"escaped_after_t0\":%d,\"lambda\":[", esc.escaped);
-        cli_json_double(stdout, lam[0]);
-        printf(",");
-        cli_json_double(stdout, lam[1]);
-        printf("],\"window_impacts\":%lld,\"lambda_sum_identity\":", wimp);
-        cli_json_double(stdout, ident);
-        printf(",\"kg\":{\"d_u\":");
-        cli_json_double(stdout, du);
-        printf(",\"d_s\":");
-        cli_json_double(stdout, ds);
-        printf(",\"D1\":");
-        cli_json_double(stdout, D1);
-        printf("},\"box_D1\":");
-        cli_json_double(stdout, Dbox);
-        printf(",\"box_D1_err\":");
-        cli_json_double(stdout, derr);
-        printf(",\"points\":%lld}\n", np);
-    } else {
-        printf("# chaotic saddle at alpha %.10g, beta %.10g, gamma %.10g, r %.10g; %d periodic "
-               "attractors as targets\n",
-               o->c.p.alpha, o->c.p.beta, o->c.p.gamma, o->c.p.r, ntg);
-        printf("# %d initial conditions on s0 = %g, v0 in [%g, %g]; far %g, capture %g, "
-               "budget %d, edge %d\n",
-               j.samples, o->c.s0, o->vmin, o->vmax, o->cfg.far_radius, o->cfg.capture_radius,
-               o->cfg.max_impacts, o->cfg.edge);
-        printf("mean lifetime      %.6g impacts (%d censored, %d failed)\n", mean, cens, j.failed);
-        printf("escape rate kappa  %.6g +- %.2g per impact (T >= %lld: %d escaped, %d censored)\n",
-               esc.kappa, esc.kappa_err, o->t0, esc.escaped, esc.censored);
-        printf("1/kappa            %.6g impacts\n", 1 / esc.kappa);
-        printf("lambda1, lambda2   %.6f, %.6f per impact (%lld window impacts)\n", lam[0], lam[1],
-               wimp);
-        printf("sum check          lambda1 + lambda2 = %.6f, 2 ln r - beta <Delta> = %.6f\n",
-               lam[0] + lam[1], ident);
-        printf("Kantz-Grassberger  d_u = 1 - kappa/lambda1 = %.4f, d_s = (lambda1 - kappa)/|lambda2| "
-               "= %.4f, D1 = %.4f\n",
-               du, ds, D1);
-        printf("box counting       D1 = %.3f +- %.3f (%lld points, eps 0.2 .. %.4g)\n", Dbox, derr,
-               np, eps[BOX_SIZES - 1]);
-    }
+        rep->eps[b] = 0.2 / (double)(1 << b);
+    rep->Dbox = rep->np > 1 ? saddle_info_dimension(all, (int)rep->np, rep->eps, BOX_SIZES,
+                                                    &rep->derr)
+                            : (double)NAN;
+    int rc = o->points ? write_points_csv(cmd, o->points, all, rep->np) : 0;
     free(all);
-    saddle_job_free(&j);
+    return rc;
+}
+
+/* The report from a finished job: escape rate, exponents, dimensions and
+ * the lifetime summary.  0, or 1 after a message (no run escaped past
+ * --t0, out of memory, --points not written). */
+static int saddle_analyse(const char *cmd, const struct sad_opts *o, const struct saddle_job *j,
+                          struct saddle_report *rep)
+{
+    if (saddle_escape_fit(j->T, j->censored, j->samples, (int)o->t0, &rep->esc) != 0) {
+        fprintf(stderr, "rattle %s: no run escaped after t0 = %lld impacts\n", cmd, o->t0);
+        return 1;
+    }
+    double mdelta;
+    saddle_job_exponents(j, rep->lam, &rep->wimp, &mdelta);
+    rep->du = rep->ds = (double)NAN;
+    rep->D1 = saddle_kg_dimension(rep->lam[0], rep->lam[1], rep->esc.kappa, &rep->du, &rep->ds);
+    if (saddle_points(cmd, o, j, rep) != 0)
+        return 1;
+    rep->mean = 0;
+    rep->cens = 0;
+    for (int i = 0; i < j->samples; i++) {
+        rep->mean += j->T[i];
+        rep->cens += j->censored[i];
+    }
+    rep->mean /= j->samples;
+    rep->ident = 2 * log(o->c.p.r) - o->c.p.beta * mdelta;
     return 0;
+}
+
+static void print_saddle_json(const struct sad_opts *o, const struct saddle_job *j,
+                              const struct saddle_report *rep)
+{
+    printf("{");
+    cli_json_params(stdout, &o->c);
+    printf(",\"samples\":%d,\"attractors\":%d,\"mean_lifetime\":", j->samples, rep->ntg);
+    cli_json_double(stdout, rep->mean);
+    printf(",\"censored\":%d,\"failed\":%d,\"t0\":%lld,\"kappa\":", rep->cens, j->failed, o->t0);
+    cli_json_double(stdout, rep->esc.kappa);
+    printf(",\"kappa_err\":");
+    cli_json_double(stdout, rep->esc.kappa_err);
+    printf(",\"escaped_after_t0\":%d,\"lambda\":[", rep->esc.escaped);
+    cli_json_double(stdout, rep->lam[0]);
+    printf(",");
+    cli_json_double(stdout, rep->lam[1]);
+    printf("],\"window_impacts\":%lld,\"lambda_sum_identity\":", rep->wimp);
+    cli_json_double(stdout, rep->ident);
+    printf(",\"kg\":{\"d_u\":");
+    cli_json_double(stdout, rep->du);
+    printf(",\"d_s\":");
+    cli_json_double(stdout, rep->ds);
+    printf(",\"D1\":");
+    cli_json_double(stdout, rep->D1);
+    printf("},\"box_D1\":");
+    cli_json_double(stdout, rep->Dbox);
+    printf(",\"box_D1_err\":");
+    cli_json_double(stdout, rep->derr);
+    printf(",\"points\":%lld}\n", rep->np);
+}
+
+static void print_saddle_text(const struct sad_opts *o, const struct saddle_job *j,
+                              const struct saddle_report *rep)
+{
+    const struct saddle_escape *esc = &rep->esc;
+    printf("# chaotic saddle at alpha %.10g, beta %.10g, gamma %.10g, r %.10g; %d periodic "
+           "attractors as targets\n",
+           o->c.p.alpha, o->c.p.beta, o->c.p.gamma, o->c.p.r, rep->ntg);
+    printf("# %d initial conditions on s0 = %g, v0 in [%g, %g]; far %g, capture %g, "
+           "budget %d, edge %d\n",
+           j->samples, o->c.s0, o->vmin, o->vmax, o->cfg.far_radius, o->cfg.capture_radius,
+           o->cfg.max_impacts, o->cfg.edge);
+    printf("mean lifetime      %.6g impacts (%d censored, %d failed)\n", rep->mean, rep->cens,
+           j->failed);
+    printf("escape rate kappa  %.6g +- %.2g per impact (T >= %lld: %d escaped, %d censored)\n",
+           esc->kappa, esc->kappa_err, o->t0, esc->escaped, esc->censored);
+    printf("1/kappa            %.6g impacts\n", 1 / esc->kappa);
+    printf("lambda1, lambda2   %.6f, %.6f per impact (%lld window impacts)\n", rep->lam[0],
+           rep->lam[1], rep->wimp);
+    printf("sum check          lambda1 + lambda2 = %.6f, 2 ln r - beta <Delta> = %.6f\n",
+           rep->lam[0] + rep->lam[1], rep->ident);
+    printf("Kantz-Grassberger  d_u = 1 - kappa/lambda1 = %.4f, d_s = (lambda1 - kappa)/|lambda2| "
+           "= %.4f, D1 = %.4f\n",
+           rep->du, rep->ds, rep->D1);
+    printf("box counting       D1 = %.3f +- %.3f (%lld points, eps 0.2 .. %.4g)\n", rep->Dbox,
+           rep->derr, rep->np, rep->eps[BOX_SIZES - 1]);
+}
+
+/* The saddle between the periodic attractors: the transients of --samples
+ * initial conditions, then the report. */
+static int saddle_main(const char *cmd, const struct sad_opts *o)
+{
+    static struct saddle_target tg[ATTR_MAX];
+    struct saddle_report rep;
+    int rc = periodic_targets(cmd, o, tg, &rep.ntg);
+    if (rc != 0)
+        return rc;
+    struct saddle_job j;
+    job_setup(o, &o->c.p, tg, rep.ntg, POINTS_PER_RUN, &j);
+    j.cfg.point_stride = POINT_STRIDE;
+    if (run_job(o, &j, "saddle") != 0)
+        return 1;
+    rc = saddle_analyse(cmd, o, &j, &rep);
+    if (rc == 0) {
+        if (o->json)
+            print_saddle_json(o, &j, &rep);
+        else
+            print_saddle_text(o, &j, &rep);
+    }
+    saddle_job_free(&j);
+    return rc;
 }
 
 /* A power-law fit as JSON ({"alpha_c",..,"exponent_err"[,"chi2","dof"]}),
