@@ -21,6 +21,7 @@
 #define BISECT_MAX 200         /* bisection steps of one event location */
 #define BISECT_H_TOL 1e-9      /* ... and the arclength bracket a fold needs (see locate_sign) */
 #define LOOSE_TOL 1e-10        /* |F| accepted when the corrector stagnates just above the tolerance */
+#define VEL_SLOPE_LOOKBACK 200 /* points searched back for the slope of a vanishing impact velocity */
 
 int cont_param_parse(const char *name, enum cont_param *out)
 {
@@ -1133,160 +1134,280 @@ static void refine_grazing(struct cont_event *e, const struct cont_point *b, enu
     e->tangency_wall = gz.wall;
 }
 
-static void run_segment(struct cont_result *r, const struct cont_config *cfg,
-                        const struct pending *pd, int segment, double lam_start,
-                        struct pending *queue, int *nqueue)
+/* One segment's walk along its branch: where it writes, and its state
+ * between steps. */
+struct walk {
+    struct cont_result *r;
+    const struct cont_config *cfg;
+    struct cont_segment *sg;     /* r->seg[segment] */
+    int segment;
+    double lam_start;            /* the parameter where the whole run started */
+    struct seg s;
+    struct cont_point cur;       /* the last point accepted */
+    double h;                    /* the next arclength step */
+    int count;                   /* points of the segment so far */
+    int approach;                /* steps taken towards a tangency (at most MAX_APPROACH) */
+};
+
+/* What follows a step that failed (walk_end). */
+enum end_action {
+    END_RETRY,                   /* nothing at the end of the branch: retry with a shorter step */
+    END_APPROACH,                /* stepped on towards a tangency from a nearer point */
+    END_STOP,                    /* the segment stops at a grazing or sticking */
+};
+
+/* The segment record and the walk from pd: the walls of the start orbit
+ * fixed, the window between lam_start and the target, the start orbit as
+ * the first point.  0, or -1 with the segment stopped (the start orbit is
+ * not regular). */
+static int walk_start(struct walk *w, struct cont_result *r, const struct cont_config *cfg,
+                      const struct pending *pd, int segment, double lam_start)
 {
-    struct cont_segment *sg = &r->seg[segment];
+    w->r = r;
+    w->cfg = cfg;
+    w->segment = segment;
+    w->lam_start = lam_start;
+    struct cont_segment *sg = w->sg = &r->seg[segment];
     memset(sg, 0, sizeof *sg);
     sg->q = pd->start.q;
     sg->first = r->n;
     sg->parent_event = pd->parent_event;
 
-    struct seg s;
-    memset(&s, 0, sizeof s);
-    s.p = pd->start.p;
-    s.k = cfg->param;
-    s.q = pd->start.q;
-    s.m = pd->start.m;
-    for (int i = 0; i < s.q; i++)
-        s.walls[i] = map_wall_of(pd->start.pts[i].v);
-    s.lo = fmin(lam_start, cfg->target);
-    s.hi = fmax(lam_start, cfg->target);
+    struct seg *s = &w->s;
+    memset(s, 0, sizeof *s);
+    s->p = pd->start.p;
+    s->k = cfg->param;
+    s->q = pd->start.q;
+    s->m = pd->start.m;
+    for (int i = 0; i < s->q; i++)
+        s->walls[i] = map_wall_of(pd->start.pts[i].v);
+    s->lo = fmin(lam_start, cfg->target);
+    s->hi = fmax(lam_start, cfg->target);
 
     double y[3] = {pd->start.pts[0].v, pd->start.pts[0].phase,
                    cont_param_get(&pd->start.p, cfg->param)};
     double ref[3] = {0, 0, pd->dir};
-    struct cont_point cur;
-    if (make_point(&s, y, ref, pd->start.residual, segment, &cur) != 0) {
+    if (make_point(s, y, ref, pd->start.residual, segment, &w->cur) != 0) {
         sg->stop = CONT_STOP_FAILED;
         snprintf(sg->stop_detail, sizeof sg->stop_detail, "the start orbit is not regular");
-        return;
+        return -1;
     }
-    push_point(r, &cur);
-    double h = cfg->step;
-    int count = 1, approach = 0;
-    for (;;) {
-        if (count >= cfg->max_points) {
-            sg->stop = CONT_STOP_MAX_POINTS;
-            snprintf(sg->stop_detail, sizeof sg->stop_detail, "%d points", count);
+    push_point(r, &w->cur);
+    w->h = cfg->step;
+    w->count = 1;
+    w->approach = 0;
+    return 0;
+}
+
+/* One predictor-corrector step of w->h from w->cur into *next (corrector
+ * residual *res).  EV_OK; EV_MAP when the map failed or the walls changed;
+ * EV_NUMERIC when the corrector failed or the step jumped across a sharp
+ * turn of the branch (then a shorter one is needed). */
+static enum eval_rc walk_step(struct walk *w, struct cont_point *next, double *res)
+{
+    double y0[3], yn[3];
+    point_y(&w->cur, y0);
+    enum eval_rc rc = correct(&w->s, y0, w->cur.tangent, w->h, yn, res);
+    if (rc == EV_OK && make_point(&w->s, yn, w->cur.tangent, *res, w->segment, next) != 0)
+        rc = EV_MAP;
+    if (rc == EV_OK) {
+        double dot = 0;
+        for (int i = 0; i < 3; i++)
+            dot += next->tangent[i] * w->cur.tangent[i];
+        if (dot < 0.5)
+            rc = EV_NUMERIC;
+    }
+    return rc;
+}
+
+/* The bracket br of a tangency of the impact velocity at b, widened to
+ * the distance to where the velocity would reach 0: the map stops
+ * resolving an impact velocity before it is 0 (chatter thresholds, map.h),
+ * so the tangency lies about g / |dg/dlambda| further on, the slope from b
+ * and the last point of the segment (at most VEL_SLOPE_LOOKBACK back) whose
+ * velocity is clearly larger. */
+static double velocity_tangency_bracket(const struct walk *w, const struct cont_point *b,
+                                        double g, double br)
+{
+    const struct cont_result *r = w->r;
+    for (int i = r->n - 1; b->orb.min_v <= b->orb.min_gap && i >= w->sg->first &&
+                           i >= r->n - VEL_SLOPE_LOOKBACK;
+         i--) {
+        const struct cont_point *pp = &r->pts[i];
+        double gp = pp->orb.min_v;
+        if (gp > 1.5 * g && pp->param != b->param) {
+            br = fmax(br, fabs(g * (b->param - pp->param) / (g - gp)));
             break;
         }
-        double y0[3], yn[3], res;
-        point_y(&cur, y0);
-        enum eval_rc rc = correct(&s, y0, cur.tangent, h, yn, &res);
-        struct cont_point next;
-        if (rc == EV_OK && make_point(&s, yn, cur.tangent, res, segment, &next) != 0)
-            rc = EV_MAP;
-        if (rc == EV_OK) {
-            double dot = 0;
-            for (int i = 0; i < 3; i++)
-                dot += next.tangent[i] * cur.tangent[i];
-            if (dot < 0.5) /* the step jumped across a sharp turn: take it shorter */
-                rc = EV_NUMERIC;
+    }
+    return br;
+}
+
+/* The segment ends at b, within br, at a grazing or sticking (as
+ * classify_end finds from the map status why): b and the event recorded,
+ * a grazing refined by the tangency system, the segment stopped. */
+static void stop_at_tangency(struct walk *w, const struct cont_point *b, double br,
+                             enum map_status why)
+{
+    struct cont_result *r = w->r;
+    struct cont_segment *sg = w->sg;
+    enum cont_event_type type;
+    char detail[112];
+    classify_end(b, why, &type, detail, sizeof detail);
+    push_point(r, b);
+    int ei = push_event(r, type, w->segment, b, br, detail);
+    if (type == CONT_EV_GRAZING && ei >= 0)
+        refine_grazing(&r->ev[ei], b, w->s.k, br);
+    double at = ei >= 0 ? r->ev[ei].param : b->param;
+    sg->stop = type == CONT_EV_STICKING ? CONT_STOP_STICKING : CONT_STOP_GRAZING;
+    snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s at %s = %.12g: %s",
+             cont_event_name(type), cont_param_name(w->s.k), at, detail);
+}
+
+/* After a step that failed with a map event, or any failure next to a
+ * tangency: the smooth branch may end here.  The last regular point b
+ * before the end is located; if b is near a tangency but not yet at it,
+ * the corrector gave up where the branch bends sharply next to it, and the
+ * walk steps on from b (END_APPROACH); at a tangency the segment stops
+ * there (END_STOP); else END_RETRY. */
+static enum end_action walk_end(struct walk *w)
+{
+    struct cont_point b;
+    double br, hv;
+    enum map_status why;
+    locate_end(&w->s, &w->cur, w->h, w->segment, &b, &br, &why, &hv);
+    double g = fmin(b.orb.min_v, b.orb.min_gap);
+    if (g < GRAZE_TOL && g > TANGENCY_DONE && hv > 1e-12 && w->approach < MAX_APPROACH) {
+        push_point(w->r, &b);
+        w->count++;
+        w->cur = b;
+        w->h = fmax(w->cfg->step_min, hv);
+        w->approach++;
+        return END_APPROACH;
+    }
+    if (g < GRAZE_TOL) {
+        br = velocity_tangency_bracket(w, &b, g, br);
+        stop_at_tangency(w, &b, br, why);
+        return END_STOP;
+    }
+    return END_RETRY;
+}
+
+/* Halves the step after a failure.  0, or 1 with the segment stopped when
+ * it falls below the smallest step. */
+static int walk_shorten(struct walk *w)
+{
+    w->h *= 0.5;
+    if (w->h >= w->cfg->step_min)
+        return 0;
+    w->sg->stop = CONT_STOP_FAILED;
+    snprintf(w->sg->stop_detail, sizeof w->sg->stop_detail,
+             "the corrector failed at %s = %.12g with the smallest step", cont_param_name(w->s.k),
+             w->cur.param);
+    return 1;
+}
+
+/* The folds, period doublings and Neimark-Sacker points between w->cur
+ * and next, in arclength order, located and recorded (inside the window);
+ * at a period doubling, when branches are switched and there is room, the
+ * doubled branch is queued as a later segment. */
+static void walk_events(struct walk *w, const struct cont_point *next, struct pending *queue,
+                        int *nqueue)
+{
+    static const struct {
+        double (*test)(const struct cont_point *);
+        enum cont_event_type type;
+    } tests[] = {
+        {test_fold, CONT_EV_FOLD},
+        {test_pd, CONT_EV_PERIOD_DOUBLING},
+        {test_ns, CONT_EV_NEIMARK_SACKER},
+    };
+    for (size_t t = 0; t < sizeof tests / sizeof tests[0]; t++) {
+        if (!sign_change(tests[t].test(&w->cur), tests[t].test(next)))
+            continue;
+        struct cont_point e;
+        double br;
+        if (locate_sign(&w->s, &w->cur, w->h, tests[t].test, w->segment, &e, &br) != 0)
+            continue;
+        if (outside(&w->s, e.param))
+            continue;
+        int ei = push_event(w->r, tests[t].type, w->segment, &e, br, "");
+        if (tests[t].type == CONT_EV_PERIOD_DOUBLING && w->cfg->switch_branches && ei >= 0 &&
+            1 + *nqueue < CONT_MAX_SEGMENTS) {
+            struct pending np;
+            if (find_doubled(&w->s, &e.orb, e.param, &np.start, &np.dir) == 0) {
+                np.parent_event = ei;
+                queue[(*nqueue)++] = np;
+            }
         }
+    }
+}
+
+/* If next lies outside the window, the segment ends on its edge (at the
+ * target, or at the other end when the branch turned back): 1, else 0. */
+static int walk_window(struct walk *w, const struct cont_point *next)
+{
+    const struct seg *s = &w->s;
+    if (!outside(s, next->param))
+        return 0;
+    int past_target =
+        (w->cfg->target >= w->lam_start) ? next->param > s->hi : next->param < s->lo;
+    double edge = next->param > s->hi ? s->hi : s->lo;
+    finish_at(w->r, &w->s, &w->cur, edge, w->segment);
+    w->sg->stop = past_target ? CONT_STOP_TARGET : CONT_STOP_WINDOW;
+    snprintf(w->sg->stop_detail, sizeof w->sg->stop_detail, "%s = %.12g reached",
+             cont_param_name(s->k), edge);
+    return 1;
+}
+
+/* next becomes the current point; the step grows by 1.5 (up to step_max)
+ * after an easy correction or while it is below step_max. */
+static void walk_accept(struct walk *w, const struct cont_point *next, double res)
+{
+    push_point(w->r, next);
+    w->count++;
+    w->cur = *next;
+    w->cur.orb.pts[0].phase = model_reduce_phase(w->cur.orb.pts[0].phase, 0);
+    if (res < 1e-3 * CONT_NEWTON_TOL || w->h < w->cfg->step_max)
+        w->h = fmin(w->cfg->step_max, w->h * 1.5);
+}
+
+/* One segment: the branch through pd->start walked step by step, with its
+ * events, until it leaves the window, ends at a tangency, reaches
+ * max_points or the corrector fails.  Period doublings found on the way
+ * may queue new segments in queue[*nqueue]. */
+static void run_segment(struct cont_result *r, const struct cont_config *cfg,
+                        const struct pending *pd, int segment, double lam_start,
+                        struct pending *queue, int *nqueue)
+{
+    struct walk w;
+    if (walk_start(&w, r, cfg, pd, segment, lam_start) != 0)
+        return;
+    for (;;) {
+        if (w.count >= cfg->max_points) {
+            w.sg->stop = CONT_STOP_MAX_POINTS;
+            snprintf(w.sg->stop_detail, sizeof w.sg->stop_detail, "%d points", w.count);
+            break;
+        }
+        struct cont_point next;
+        double res;
+        enum eval_rc rc = walk_step(&w, &next, &res);
         if (rc != EV_OK) {
-            /* a map event (walls changed, sticking) or any failure next to a
-             * tangency: the smooth branch may end here */
-            if (rc == EV_MAP || fmin(cur.orb.min_v, cur.orb.min_gap) < GRAZE_TOL) {
-                struct cont_point b;
-                double br;
-                enum map_status why;
-                double hv;
-                locate_end(&s, &cur, h, segment, &b, &br, &why, &hv);
-                double g = fmin(b.orb.min_v, b.orb.min_gap);
-                if (g < GRAZE_TOL && g > TANGENCY_DONE && hv > 1e-12 && approach < MAX_APPROACH) {
-                    /* not yet at the tangency: the corrector gave up where the
-                     * branch bends sharply next to it; step on from there */
-                    push_point(r, &b);
-                    count++;
-                    cur = b;
-                    h = fmax(cfg->step_min, hv);
-                    approach++;
-                    continue;
-                }
-                if (g < GRAZE_TOL) {
-                    /* an impact velocity that has not reached 0 when the map
-                     * stops resolving it (chatter thresholds, map.h): the
-                     * tangency lies about g / |dg/dlambda| further on, from
-                     * the last two points; the bracket says so */
-                    for (int i = r->n - 1; b.orb.min_v <= b.orb.min_gap && i >= sg->first &&
-                                           i >= r->n - 200;
-                         i--) {
-                        const struct cont_point *pp = &r->pts[i];
-                        double gp = pp->orb.min_v;
-                        if (gp > 1.5 * g && pp->param != b.param) {
-                            br = fmax(br, fabs(g * (b.param - pp->param) / (g - gp)));
-                            break;
-                        }
-                    }
-                    enum cont_event_type type;
-                    char detail[112];
-                    classify_end(&b, why, &type, detail, sizeof detail);
-                    push_point(r, &b);
-                    int ei = push_event(r, type, segment, &b, br, detail);
-                    if (type == CONT_EV_GRAZING && ei >= 0)
-                        refine_grazing(&r->ev[ei], &b, s.k, br);
-                    double at = ei >= 0 ? r->ev[ei].param : b.param;
-                    sg->stop = type == CONT_EV_STICKING ? CONT_STOP_STICKING : CONT_STOP_GRAZING;
-                    snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s at %s = %.12g: %s",
-                             cont_event_name(type), cont_param_name(s.k), at, detail);
-                    break;
-                }
-            }
-            h *= 0.5;
-            if (h < cfg->step_min) {
-                sg->stop = CONT_STOP_FAILED;
-                snprintf(sg->stop_detail, sizeof sg->stop_detail,
-                         "the corrector failed at %s = %.12g with the smallest step",
-                         cont_param_name(s.k), cur.param);
+            enum end_action a = END_RETRY;
+            if (rc == EV_MAP || fmin(w.cur.orb.min_v, w.cur.orb.min_gap) < GRAZE_TOL)
+                a = walk_end(&w);
+            if (a == END_APPROACH)
+                continue;
+            if (a == END_STOP || walk_shorten(&w))
                 break;
-            }
             continue;
         }
-        /* events between cur and next, in arclength order */
-        struct { double (*test)(const struct cont_point *); enum cont_event_type type; } tests[] = {
-            {test_fold, CONT_EV_FOLD},
-            {test_pd, CONT_EV_PERIOD_DOUBLING},
-            {test_ns, CONT_EV_NEIMARK_SACKER},
-        };
-        for (size_t t = 0; t < sizeof tests / sizeof tests[0]; t++) {
-            if (!sign_change(tests[t].test(&cur), tests[t].test(&next)))
-                continue;
-            struct cont_point e;
-            double br;
-            if (locate_sign(&s, &cur, h, tests[t].test, segment, &e, &br) != 0)
-                continue;
-            if (outside(&s, e.param))
-                continue;
-            int ei = push_event(r, tests[t].type, segment, &e, br, "");
-            if (tests[t].type == CONT_EV_PERIOD_DOUBLING && cfg->switch_branches && ei >= 0 &&
-                1 + *nqueue < CONT_MAX_SEGMENTS) {
-                struct pending np;
-                if (find_doubled(&s, &e.orb, e.param, &np.start, &np.dir) == 0) {
-                    np.parent_event = ei;
-                    queue[(*nqueue)++] = np;
-                }
-            }
-        }
-        /* the window */
-        if (outside(&s, next.param)) {
-            int past_target = (cfg->target >= lam_start) ? next.param > s.hi : next.param < s.lo;
-            double edge = next.param > s.hi ? s.hi : s.lo;
-            finish_at(r, &s, &cur, edge, segment);
-            sg->stop = past_target ? CONT_STOP_TARGET : CONT_STOP_WINDOW;
-            snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s = %.12g reached",
-                     cont_param_name(s.k), edge);
+        walk_events(&w, &next, queue, nqueue);
+        if (walk_window(&w, &next))
             break;
-        }
-        push_point(r, &next);
-        count++;
-        cur = next;
-        cur.orb.pts[0].phase = model_reduce_phase(cur.orb.pts[0].phase, 0);
-        if (res < 1e-3 * CONT_NEWTON_TOL || h < cfg->step_max)
-            h = fmin(cfg->step_max, h * 1.5);
+        walk_accept(&w, &next, res);
     }
-    sg->count = r->n - sg->first;
+    w.sg->count = r->n - w.sg->first;
 }
 
 int cont_run(const struct cont_orbit *start, const struct cont_config *cfg,
