@@ -108,6 +108,23 @@ static void part_start(const struct rare_system *s, struct particle *q, const vo
     q->hit = q->score[0] >= 1.0;
 }
 
+/* dst becomes a copy of src up to and including its first state scored
+ * above z, the branch point dst runs on from (src->qmax > z: there is one). */
+static void part_branch(struct particle *dst, const struct particle *src, double z, size_t sz)
+{
+    size_t m = 0;
+    while (m < src->len && !(src->score[m] > z))
+        m++;
+    part_reserve(dst, sz, m + 1);
+    memcpy(dst->st, src->st, sz * (m + 1));
+    memcpy(dst->score, src->score, sizeof(double) * (m + 1));
+    dst->len = m + 1;
+    dst->qmax = 0;
+    for (size_t k = 0; k <= m; k++)
+        dst->qmax = fmax(dst->qmax, dst->score[k]);
+    dst->hit = dst->score[m] >= 1.0;
+}
+
 /* ---- one replica ---------------------------------------------------------- */
 
 struct rep_ctx {
@@ -162,19 +179,8 @@ static void replica_fn(void *vctx, uint64_t r, int worker)
         logp += log1p(-(double)nd / N);
         for (int d = 0; d < nd; d++) {
             int j = surv[(int)(rng_uniform(&g) * ns) % ns];
-            struct particle *src = &P[j], *dst = &P[dead[d]];
-            size_t m = 0;
-            while (m < src->len && !(src->score[m] > z))
-                m++;
-            /* m < len: src->qmax > z */
-            part_reserve(dst, sz, m + 1);
-            memcpy(dst->st, src->st, sz * (m + 1));
-            memcpy(dst->score, src->score, sizeof(double) * (m + 1));
-            dst->len = m + 1;
-            dst->qmax = 0;
-            for (size_t k = 0; k <= m; k++)
-                dst->qmax = fmax(dst->qmax, dst->score[k]);
-            dst->hit = dst->score[m] >= 1.0;
+            struct particle *dst = &P[dead[d]];
+            part_branch(dst, &P[j], z, sz);
             if (!dst->hit)
                 steps += part_run(s, c->cfg, c->za, dst, &g);
         }
@@ -195,52 +201,55 @@ static void replica_fn(void *vctx, uint64_t r, int worker)
 
 /* ---- the estimate ---------------------------------------------------------- */
 
-int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
-                  struct rare_result *out)
+/* Automatic levels from a separate run of LEVEL_PRERUN steps near X
+ * (restarted at the start on a failure or a hit): za the Q_CORE and z0 the
+ * Q_EXIT quantile of the scores seen, z0 kept above za.  0, or -1 if fewer
+ * than 100 scores were seen. */
+static int auto_levels(const struct rare_system *sys, const struct rare_config *cfg, double *za,
+                       double *z0)
 {
-    memset(out, 0, sizeof *out);
-    out->rate = out->rate_lo = out->rate_hi = (double)NAN;
-    if (!sys || !sys->step || !sys->score || !sys->in_target || !sys->start ||
-        sys->state_size == 0 || cfg->particles < 2 || cfg->replicas < 2 ||
-        cfg->phase1_steps < 1)
-        return -1;
     size_t sz = sys->state_size;
     unsigned char *x = xmalloc(sz);
     struct rng g;
-    double za = cfg->za, z0 = cfg->z0;
-    if (za < 0 || z0 < 0) {
-        /* automatic levels from a separate run near X */
-        rng_seed(&g, cfg->seed, 0x5eedULL << 32);
-        double *sc = xmalloc(sizeof(double) * LEVEL_PRERUN);
-        int n = 0;
-        memcpy(x, sys->start, sz);
-        for (int k = 0; k < LEVEL_PRERUN; k++) {
-            if (sys->step(sys->ctx, x, &g) != 0 || sys->in_target(sys->ctx, x)) {
-                memcpy(x, sys->start, sz);
-                continue;
-            }
-            sc[n++] = sys->score(sys->ctx, x);
+    rng_seed(&g, cfg->seed, 0x5eedULL << 32);
+    double *sc = xmalloc(sizeof(double) * LEVEL_PRERUN);
+    int n = 0;
+    memcpy(x, sys->start, sz);
+    for (int k = 0; k < LEVEL_PRERUN; k++) {
+        if (sys->step(sys->ctx, x, &g) != 0 || sys->in_target(sys->ctx, x)) {
+            memcpy(x, sys->start, sz);
+            continue;
         }
-        if (n < 100) {
-            free(sc);
-            free(x);
-            return -1;
-        }
-        qsort(sc, (size_t)n, sizeof *sc, cmp_d);
-        za = sc[(int)(Q_CORE * n)];
-        z0 = sc[(int)(Q_EXIT * n)];
-        if (!(z0 > za))
-            z0 = za + 1e-9;
-        free(sc);
+        sc[n++] = sys->score(sys->ctx, x);
     }
-    out->za = za;
-    out->z0 = z0;
-    /* phase 1: the flux through z0 from A0 */
+    free(x);
+    if (n < 100) {
+        free(sc);
+        return -1;
+    }
+    qsort(sc, (size_t)n, sizeof *sc, cmp_d);
+    *za = sc[(int)(Q_CORE * n)];
+    *z0 = sc[(int)(Q_EXIT * n)];
+    if (!(*z0 > *za))
+        *z0 = *za + 1e-9;
+    free(sc);
+    return 0;
+}
+
+/* Phase 1: one long run from the start (restarted there after a failure
+ * or a hit of the target) counts the crossings of z0 from below za, and
+ * keeps a uniform sample of up to POOL_MAX crossing states in pool
+ * (reservoir sampling; *npool of them).  The counts go to out. */
+static void phase1_flux(const struct rare_system *sys, const struct rare_config *cfg, double za,
+                        double z0, unsigned char *pool, size_t *npool, struct rare_result *out)
+{
+    size_t sz = sys->state_size;
+    unsigned char *x = xmalloc(sz);
+    struct rng g;
     rng_seed(&g, cfg->seed, 0);
-    unsigned char *pool = xmalloc(sz * POOL_MAX);
-    size_t npool = 0;
     uint64_t crossings = 0, hits = 0, counted = 0;
     int armed = 1;
+    *npool = 0;
     memcpy(x, sys->start, sz);
     for (uint64_t k = 0; k < cfg->phase1_steps; k++) {
         if (sys->step(sys->ctx, x, &g) != 0) {
@@ -261,8 +270,8 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
         } else if (armed && z >= z0) {
             armed = 0;
             crossings++;
-            if (npool < POOL_MAX) {
-                memcpy(pool + sz * npool++, x, sz);
+            if (*npool < POOL_MAX) {
+                memcpy(pool + sz * (*npool)++, x, sz);
             } else {
                 uint64_t j = rng_next(&g) % crossings;
                 if (j < POOL_MAX)
@@ -274,16 +283,16 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
     out->crossings = crossings;
     out->phase1_steps = counted;
     out->phase1_hits = hits;
-    out->steps = cfg->phase1_steps;
-    if (crossings == 0 || counted == 0) {
-        free(pool);
-        return -1;
-    }
-    out->flux = (double)crossings / (double)counted;
-    /* phase 2: the replicas; again with 4 x the particles while some
-     * replica died out (up to particles_max) */
+}
+
+/* Phase 2: the replicas' probabilities ph[0 .. replicas-1], run again with
+ * 4 x the particles while some replica died out (up to particles_max);
+ * their steps, the extinct replicas and the particles used go to out. */
+static void phase2_replicas(const struct rare_system *sys, const struct rare_config *cfg,
+                            double za, double z0, const unsigned char *pool, size_t npool,
+                            double *ph, struct rare_result *out)
+{
     int R = cfg->replicas;
-    double *ph = xcalloc((size_t)R, sizeof *ph);
     uint64_t *st = xcalloc((size_t)R, sizeof *st);
     struct rare_config c2 = *cfg;
     for (;;) {
@@ -299,6 +308,15 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
         c2.particles *= 4;
     }
     out->particles = c2.particles;
+    free(st);
+}
+
+/* The rate flux * p from the R replicas' probabilities ph, with the
+ * standard error of p and the 95% interval on log scale (Student t with
+ * R - 1 degrees of freedom on the replicas' spread, combined with the
+ * counting error 1/crossings of the flux). */
+static void rate_interval(const double *ph, int R, struct rare_result *out)
+{
     double sum = 0, sum2 = 0;
     for (int r = 0; r < R; r++)
         sum += ph[r];
@@ -310,7 +328,8 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
     out->replicas = R;
     out->rate = out->flux * mean;
     if (mean > 0) {
-        double rel = sqrt((out->p_se / mean) * (out->p_se / mean) + 1.0 / (double)crossings);
+        double rel =
+            sqrt((out->p_se / mean) * (out->p_se / mean) + 1.0 / (double)out->crossings);
         double t = t975(R - 1);
         out->rate_lo = out->rate * exp(-t * rel);
         out->rate_hi = out->rate * exp(t * rel);
@@ -320,8 +339,35 @@ int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
         out->rate_lo = 0;
         out->rate_hi = (double)INFINITY;
     }
+}
+
+int rare_estimate(const struct rare_system *sys, const struct rare_config *cfg,
+                  struct rare_result *out)
+{
+    memset(out, 0, sizeof *out);
+    out->rate = out->rate_lo = out->rate_hi = (double)NAN;
+    if (!sys || !sys->step || !sys->score || !sys->in_target || !sys->start ||
+        sys->state_size == 0 || cfg->particles < 2 || cfg->replicas < 2 ||
+        cfg->phase1_steps < 1)
+        return -1;
+    double za = cfg->za, z0 = cfg->z0;
+    if ((za < 0 || z0 < 0) && auto_levels(sys, cfg, &za, &z0) != 0)
+        return -1;
+    out->za = za;
+    out->z0 = z0;
+    unsigned char *pool = xmalloc(sys->state_size * POOL_MAX);
+    size_t npool;
+    phase1_flux(sys, cfg, za, z0, pool, &npool, out);
+    out->steps = cfg->phase1_steps;
+    if (out->crossings == 0 || out->phase1_steps == 0) {
+        free(pool);
+        return -1;
+    }
+    out->flux = (double)out->crossings / (double)out->phase1_steps;
+    double *ph = xcalloc((size_t)cfg->replicas, sizeof *ph);
+    phase2_replicas(sys, cfg, za, z0, pool, npool, ph, out);
+    rate_interval(ph, cfg->replicas, out);
     free(ph);
-    free(st);
     free(pool);
     return 0;
 }
