@@ -768,8 +768,119 @@ struct graze_problem {
     int m;                     /* forcing periods of the whole loop */
 };
 
-/* R(y) and DR(y), y = (tau_g, t, lambda); 0 or -1 (a map step failed,
- * walls changed, or the tangency is pressed into its wall). */
+/* The map from the tangency to the launch of the closing flight: where the
+ * closing flight leaves from, with its derivatives in the state at the
+ * tangency and the parameter. */
+struct graze_leg {
+    double M[2][2];            /* d(v_e, ph_e) / d(v, tau) at the tangency */
+    double dp[2];              /* d(v_e, ph_e) / dlambda */
+    double v_e, tau_e, ph_e;   /* the last impact: velocity, time, phase */
+    int wall_e;                /* and its wall */
+};
+
+/* The g->n map steps at p from the tangency state st0 to the last impact
+ * before the closing flight (none when n = 0: the flight leaves from the
+ * tangency itself), arriving at the walls g->walls.  0, or -1 if a step
+ * failed or the walls changed. */
+static int graze_leg(const struct graze_problem *g, const struct model_params *p,
+                     const struct map_state *st0, struct graze_leg *L)
+{
+    const double al = p->alpha;
+    L->M[0][0] = L->M[1][1] = 1;
+    L->M[0][1] = L->M[1][0] = 0;
+    L->dp[0] = L->dp[1] = 0;
+    L->v_e = 0;
+    L->tau_e = L->ph_e = st0->phase;
+    L->wall_e = g->wall;
+    if (g->n < 1)
+        return 0;
+    struct map_state x1;
+    struct map_step_info info;
+    if (map_step(p, al, st0, &x1, &info) != MAP_OK || map_wall_of(x1.v) != g->walls[0])
+        return -1;
+    struct map_state pre = *st0;
+    pre.v = g->wall == 0 ? GRAZE_TINY_V : -GRAZE_TINY_V; /* map_jacobian refuses v = 0 */
+    double J1[2][2], b1[2];
+    if (map_jacobian(p, al, &pre, &x1, &info, J1) != 0)
+        return -1;
+    step_param_derivative(p, g->k, &pre, &x1, &info, b1);
+    memcpy(L->M, J1, sizeof L->M);
+    L->dp[0] = b1[0];
+    L->dp[1] = b1[1];
+    struct map_state end = x1;
+    double tau1 = map_tau(&x1);
+    L->tau_e = tau1;
+    if (g->n >= 2) {
+        struct map_state x = x1;
+        x.periods = 0;
+        double Mr[2][2], dr[2];
+        int walls[CYCLE_MAX_Q];
+        if (cont_return_map(p, g->k, &x, g->n - 1, &end, Mr, dr, walls) != MAP_OK)
+            return -1;
+        for (int i = 0; i < g->n - 1; i++)
+            if (walls[i] != g->walls[i + 1])
+                return -1;
+        for (int a = 0; a < 2; a++) {
+            for (int c = 0; c < 2; c++)
+                L->M[a][c] = Mr[a][0] * J1[0][c] + Mr[a][1] * J1[1][c];
+            L->dp[a] = Mr[a][0] * b1[0] + Mr[a][1] * b1[1] + dr[a];
+        }
+        L->tau_e = tau1 - x1.phase + map_tau(&end);
+    }
+    L->v_e = end.v;
+    L->ph_e = end.phase;
+    L->wall_e = map_wall_of(L->v_e);
+    return 0;
+}
+
+/* Partials of the closing flight's (v(t), s(t)) in its launch phase
+ * theta0 = ph_e (_th), the velocity v_e of the impact it leaves (_ve), its
+ * duration t (_t) and the parameter lambda (_l). */
+struct closing_partials {
+    double v_th, s_th, v_ve, s_ve, v_t, s_t, v_l, s_l;
+};
+
+/* The partials from the closed form of the flight f at p (flight.h),
+ * evaluated at t into fp, launched from an impact of velocity v_e. */
+static void closing_partials(const struct model_params *p, enum cont_param k,
+                             const struct flight *f, const struct flight_point *fp, double t,
+                             double v_e, struct closing_partials *d)
+{
+    const double al = p->alpha, be = p->beta, r = p->r, gob = p->gamma / be;
+    double s0 = f->sin0, c0 = f->cos0, st = fp->sn, ct = fp->cs, E = fp->E;
+    double phi1 = -expm1(-be * t) / be;
+    double c = f->c;
+    d->v_th = -al * st + al * s0 * E;
+    d->s_th = al * (ct - c0) + al * s0 * phi1;
+    d->v_ve = -r * E;
+    d->s_ve = -r * phi1;
+    d->v_t = fp->acc;
+    d->s_t = fp->v;
+    d->v_l = 0;
+    d->s_l = 0;
+    switch (k) {
+    case CONT_ALPHA:
+        d->v_l = ct - c0 * E;
+        d->s_l = st - s0 - c0 * phi1;
+        break;
+    case CONT_GAMMA:
+        d->v_l = phi1;
+        d->s_l = (t - phi1) / be;
+        break;
+    case CONT_R:
+        d->v_l = -v_e * E;
+        d->s_l = -v_e * phi1;
+        break;
+    case CONT_BETA:
+        d->v_l = -gob / be * (1 - E) - c * t * E;
+        d->s_l = -gob / be * (t - phi1) + c * (t * E - phi1) / be;
+        break;
+    }
+}
+
+/* R(y) and DR(y), y = (tau_g, t, lambda); *accel (if non-NULL) the
+ * acceleration at the end of the closing flight.  0 or -1 (a map step
+ * failed, walls changed, or the tangency is pressed into its wall). */
 static int graze_eval(const struct graze_problem *g, const double y[3], double R[3],
                       double D[3][3], double *accel)
 {
@@ -777,102 +888,39 @@ static int graze_eval(const struct graze_problem *g, const double y[3], double R
     cont_param_set(&p, g->k, y[2]);
     if (model_params_check(&p, 0) != 0 || !(y[1] > 0))
         return -1;
-    const double al = p.alpha, be = p.beta, r = p.r, gob = p.gamma / be;
     struct map_state st0 = {0};
     st0.phase = model_reduce_phase(y[0], 0);
     st0.s = g->wall;
     st0.v = 0;
-    double a0 = model_free_accel(al, be, p.gamma, st0.phase);
+    double a0 = model_free_accel(p.alpha, p.beta, p.gamma, st0.phase);
     if (g->wall == 0 ? a0 >= 0 : a0 <= 0)
         return -1; /* pressed in (or neutral): sticking, not a grazing */
-    double M[2][2] = {{1, 0}, {0, 1}}, dp[2] = {0, 0};
-    double v_e = 0, tau_e = st0.phase, ph_e = st0.phase;
-    int wall_e = g->wall;
-    if (g->n >= 1) {
-        struct map_state x1;
-        struct map_step_info info;
-        if (map_step(&p, al, &st0, &x1, &info) != MAP_OK || map_wall_of(x1.v) != g->walls[0])
-            return -1;
-        struct map_state pre = st0;
-        pre.v = g->wall == 0 ? GRAZE_TINY_V : -GRAZE_TINY_V; /* map_jacobian refuses v = 0 */
-        double J1[2][2], b1[2];
-        if (map_jacobian(&p, al, &pre, &x1, &info, J1) != 0)
-            return -1;
-        step_param_derivative(&p, g->k, &pre, &x1, &info, b1);
-        memcpy(M, J1, sizeof M);
-        dp[0] = b1[0];
-        dp[1] = b1[1];
-        struct map_state end = x1;
-        double tau1 = map_tau(&x1);
-        tau_e = tau1;
-        if (g->n >= 2) {
-            struct map_state x = x1;
-            x.periods = 0;
-            double Mr[2][2], dr[2];
-            int walls[CYCLE_MAX_Q];
-            if (cont_return_map(&p, g->k, &x, g->n - 1, &end, Mr, dr, walls) != MAP_OK)
-                return -1;
-            for (int i = 0; i < g->n - 1; i++)
-                if (walls[i] != g->walls[i + 1])
-                    return -1;
-            for (int a = 0; a < 2; a++) {
-                for (int c = 0; c < 2; c++)
-                    M[a][c] = Mr[a][0] * J1[0][c] + Mr[a][1] * J1[1][c];
-                dp[a] = Mr[a][0] * b1[0] + Mr[a][1] * b1[1] + dr[a];
-            }
-            tau_e = tau1 - x1.phase + map_tau(&end);
-        }
-        v_e = end.v;
-        ph_e = end.phase;
-        wall_e = map_wall_of(v_e);
-    }
+    struct graze_leg L;
+    if (graze_leg(g, &p, &st0, &L) != 0)
+        return -1;
     /* the closing flight, launched from wall_e with -r v_e at ph_e */
     const double t = y[1];
     struct flight f;
-    flight_init(&f, al, be, p.gamma, ph_e, wall_e, -r * v_e);
+    flight_init(&f, p.alpha, p.beta, p.gamma, L.ph_e, L.wall_e, -p.r * L.v_e);
     struct flight_point fp;
     flight_eval(&f, t, &fp);
     R[0] = fp.v;
-    R[1] = wall_e + fp.ds - g->wall;
-    R[2] = tau_e + t - st0.phase - MODEL_TWO_PI * g->m;
+    R[1] = L.wall_e + fp.ds - g->wall;
+    R[2] = L.tau_e + t - st0.phase - MODEL_TWO_PI * g->m;
     if (accel)
         *accel = fp.acc;
-    /* partials of (v(t), s(t)) in theta0 = ph_e, v_e, t and lambda */
-    double s0 = f.sin0, c0 = f.cos0, st = fp.sn, ct = fp.cs, E = fp.E;
-    double phi1 = -expm1(-be * t) / be;
-    double c = f.c;
-    double v_th = -al * st + al * s0 * E, s_th = al * (ct - c0) + al * s0 * phi1;
-    double v_ve = -r * E, s_ve = -r * phi1;
-    double v_t = fp.acc, s_t = fp.v;
-    double v_l = 0, s_l = 0;
-    switch (g->k) {
-    case CONT_ALPHA:
-        v_l = ct - c0 * E;
-        s_l = st - s0 - c0 * phi1;
-        break;
-    case CONT_GAMMA:
-        v_l = phi1;
-        s_l = (t - phi1) / be;
-        break;
-    case CONT_R:
-        v_l = -v_e * E;
-        s_l = -v_e * phi1;
-        break;
-    case CONT_BETA:
-        v_l = -gob / be * (1 - E) - c * t * E;
-        s_l = -gob / be * (t - phi1) + c * (t * E - phi1) / be;
-        break;
-    }
+    struct closing_partials d;
+    closing_partials(&p, g->k, &f, &fp, t, L.v_e, &d);
     /* chain: (v_e, theta0) depend on (tau_g, lambda) through M and dp */
-    D[0][0] = v_ve * M[0][1] + v_th * M[1][1];
-    D[0][1] = v_t;
-    D[0][2] = v_ve * dp[0] + v_th * dp[1] + v_l;
-    D[1][0] = s_ve * M[0][1] + s_th * M[1][1];
-    D[1][1] = s_t;
-    D[1][2] = s_ve * dp[0] + s_th * dp[1] + s_l;
-    D[2][0] = M[1][1] - 1;
+    D[0][0] = d.v_ve * L.M[0][1] + d.v_th * L.M[1][1];
+    D[0][1] = d.v_t;
+    D[0][2] = d.v_ve * L.dp[0] + d.v_th * L.dp[1] + d.v_l;
+    D[1][0] = d.s_ve * L.M[0][1] + d.s_th * L.M[1][1];
+    D[1][1] = d.s_t;
+    D[1][2] = d.s_ve * L.dp[0] + d.s_th * L.dp[1] + d.s_l;
+    D[2][0] = L.M[1][1] - 1;
     D[2][1] = 1;
-    D[2][2] = dp[1];
+    D[2][2] = L.dp[1];
     for (int i = 0; i < 3; i++)
         if (!isfinite(R[i]) || !isfinite(D[i][0]) || !isfinite(D[i][1]) || !isfinite(D[i][2]))
             return -1;
@@ -913,18 +961,18 @@ static int closing_leaves_gap(const struct graze_problem *g, const double y[3])
     return 0;
 }
 
-int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
-                       struct cont_grazing *out)
+/* The problem *g and the guess y for the grazing of kind `kind` of the
+ * orbit o in parameter k: a vanishing impact velocity starts at that
+ * impact (its phase, and the flight time into it), a turning point at the
+ * touching flight's extremum.  0, or -1 if o has no such point. */
+static int graze_setup(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct graze_problem *g, double y[3])
 {
-    if (!o || !out || o->q < 1 || o->q > CYCLE_MAX_Q || (int)k < 0 || (int)k > 3)
-        return -1;
     const int q = o->q;
-    struct graze_problem g;
-    memset(&g, 0, sizeof g);
-    g.p = o->p;
-    g.k = k;
-    g.m = o->m;
-    double y[3];
+    memset(g, 0, sizeof *g);
+    g->p = o->p;
+    g->k = k;
+    g->m = o->m;
     y[2] = cont_param_get(&o->p, k);
     int first; /* orbit index of arrival 1 */
     if (kind == CONT_GRAZE_VELOCITY) {
@@ -936,8 +984,8 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
         struct map_step_info info;
         if (map_step(&o->p, o->p.alpha, xp, &nx, &info) != MAP_OK)
             return -1;
-        g.wall = map_wall_of(x->v);
-        g.n = q - 1;
+        g->wall = map_wall_of(x->v);
+        g->n = q - 1;
         first = (i + 1) % q;
         y[0] = x->phase;
         y[1] = info.delta;
@@ -946,18 +994,28 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
         if (j < 0 || j >= q || !isfinite(o->min_gap))
             return -1;
         const struct map_state *xp = &o->pts[(j + q - 1) % q];
-        g.wall = o->min_gap_wall;
-        g.n = q;
+        g->wall = o->min_gap_wall;
+        g->n = q;
         first = j;
         y[0] = model_reduce_phase(xp->phase + o->min_gap_time, 0);
         y[1] = o->min_gap_time;
     }
-    for (int i = 0; i < g.n; i++)
-        g.walls[i] = map_wall_of(o->pts[(first + i) % q].v);
+    for (int i = 0; i < g->n; i++)
+        g->walls[i] = map_wall_of(o->pts[(first + i) % q].v);
+    return 0;
+}
+
+/* Newton on R(y) = 0 from y, updates damped to GRAZE_MAX_DY, until the
+ * residual is at the floor and the update at the level of its rounding
+ * noise (quadratic convergence gets there in one step from |R| ~ 1e-6),
+ * or GRAZE_MAX_ITERS; *iters the iterations done.  0, or -1 if an
+ * evaluation failed or the Jacobian is singular. */
+static int graze_newton(const struct graze_problem *g, double y[3], int *iters)
+{
     double R[3], D[3][3], acc = 0, res = HUGE_VAL;
     int it, done = 0;
     for (it = 0; it < GRAZE_MAX_ITERS && !done; it++) {
-        if (graze_eval(&g, y, R, D, &acc) != 0)
+        if (graze_eval(g, y, R, D, &acc) != 0)
             return -1;
         res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
         double A[3][3], b[3] = {-R[0], -R[1], -R[2]}, dy[3];
@@ -970,26 +1028,47 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
                 dy[c] *= GRAZE_MAX_DY / sz;
         for (int c = 0; c < 3; c++)
             y[c] += dy[c];
-        /* done once the residual is at the floor and the update at the
-         * level of its rounding noise (quadratic convergence gets there
-         * in one step from |R| ~ 1e-6) */
         done = res < GRAZE_RES_FLOOR && sz < GRAZE_DONE_DY;
     }
-    if (graze_eval(&g, y, R, D, &acc) != 0)
-        return -1;
-    res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
-    if (!(res < GRAZE_ACCEPT) || closing_leaves_gap(&g, y) != 0)
-        return -1;
-    /* the error bound: row lambda of D^-1 against |R| + the floor */
-    double err = 0;
+    *iters = it;
+    return 0;
+}
+
+/* The error bound on lambda: row lambda of D^-1 against |R| + the floor.
+ * 0, or -1 if D is singular. */
+static int graze_error_bound(const double D[3][3], const double R[3], double *err)
+{
+    *err = 0;
     for (int c = 0; c < 3; c++) {
         double A[3][3], b[3] = {0, 0, 0}, z[3];
         memcpy(A, D, sizeof A);
         b[c] = 1;
         if (solve3(A, b, z) != 0)
             return -1;
-        err += fabs(z[2]) * (fabs(R[c]) + GRAZE_RES_FLOOR);
+        *err += fabs(z[2]) * (fabs(R[c]) + GRAZE_RES_FLOOR);
     }
+    return 0;
+}
+
+int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct cont_grazing *out)
+{
+    if (!o || !out || o->q < 1 || o->q > CYCLE_MAX_Q || (int)k < 0 || (int)k > 3)
+        return -1;
+    struct graze_problem g;
+    double y[3];
+    int it;
+    if (graze_setup(o, k, kind, &g, y) != 0 || graze_newton(&g, y, &it) != 0)
+        return -1;
+    double R[3], D[3][3], acc = 0;
+    if (graze_eval(&g, y, R, D, &acc) != 0)
+        return -1;
+    double res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
+    if (!(res < GRAZE_ACCEPT) || closing_leaves_gap(&g, y) != 0)
+        return -1;
+    double err;
+    if (graze_error_bound(D, R, &err) != 0)
+        return -1;
     memset(out, 0, sizeof *out);
     out->kind = kind;
     out->param = y[2];
