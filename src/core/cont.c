@@ -21,6 +21,7 @@
 #define BISECT_MAX 200         /* bisection steps of one event location */
 #define BISECT_H_TOL 1e-9      /* ... and the arclength bracket a fold needs (see locate_sign) */
 #define LOOSE_TOL 1e-10        /* |F| accepted when the corrector stagnates just above the tolerance */
+#define VEL_SLOPE_LOOKBACK 200 /* points searched back for the slope of a vanishing impact velocity */
 
 int cont_param_parse(const char *name, enum cont_param *out)
 {
@@ -767,8 +768,119 @@ struct graze_problem {
     int m;                     /* forcing periods of the whole loop */
 };
 
-/* R(y) and DR(y), y = (tau_g, t, lambda); 0 or -1 (a map step failed,
- * walls changed, or the tangency is pressed into its wall). */
+/* The map from the tangency to the launch of the closing flight: where the
+ * closing flight leaves from, with its derivatives in the state at the
+ * tangency and the parameter. */
+struct graze_leg {
+    double M[2][2];            /* d(v_e, ph_e) / d(v, tau) at the tangency */
+    double dp[2];              /* d(v_e, ph_e) / dlambda */
+    double v_e, tau_e, ph_e;   /* the last impact: velocity, time, phase */
+    int wall_e;                /* and its wall */
+};
+
+/* The g->n map steps at p from the tangency state st0 to the last impact
+ * before the closing flight (none when n = 0: the flight leaves from the
+ * tangency itself), arriving at the walls g->walls.  0, or -1 if a step
+ * failed or the walls changed. */
+static int graze_leg(const struct graze_problem *g, const struct model_params *p,
+                     const struct map_state *st0, struct graze_leg *L)
+{
+    const double al = p->alpha;
+    L->M[0][0] = L->M[1][1] = 1;
+    L->M[0][1] = L->M[1][0] = 0;
+    L->dp[0] = L->dp[1] = 0;
+    L->v_e = 0;
+    L->tau_e = L->ph_e = st0->phase;
+    L->wall_e = g->wall;
+    if (g->n < 1)
+        return 0;
+    struct map_state x1;
+    struct map_step_info info;
+    if (map_step(p, al, st0, &x1, &info) != MAP_OK || map_wall_of(x1.v) != g->walls[0])
+        return -1;
+    struct map_state pre = *st0;
+    pre.v = g->wall == 0 ? GRAZE_TINY_V : -GRAZE_TINY_V; /* map_jacobian refuses v = 0 */
+    double J1[2][2], b1[2];
+    if (map_jacobian(p, al, &pre, &x1, &info, J1) != 0)
+        return -1;
+    step_param_derivative(p, g->k, &pre, &x1, &info, b1);
+    memcpy(L->M, J1, sizeof L->M);
+    L->dp[0] = b1[0];
+    L->dp[1] = b1[1];
+    struct map_state end = x1;
+    double tau1 = map_tau(&x1);
+    L->tau_e = tau1;
+    if (g->n >= 2) {
+        struct map_state x = x1;
+        x.periods = 0;
+        double Mr[2][2], dr[2];
+        int walls[CYCLE_MAX_Q];
+        if (cont_return_map(p, g->k, &x, g->n - 1, &end, Mr, dr, walls) != MAP_OK)
+            return -1;
+        for (int i = 0; i < g->n - 1; i++)
+            if (walls[i] != g->walls[i + 1])
+                return -1;
+        for (int a = 0; a < 2; a++) {
+            for (int c = 0; c < 2; c++)
+                L->M[a][c] = Mr[a][0] * J1[0][c] + Mr[a][1] * J1[1][c];
+            L->dp[a] = Mr[a][0] * b1[0] + Mr[a][1] * b1[1] + dr[a];
+        }
+        L->tau_e = tau1 - x1.phase + map_tau(&end);
+    }
+    L->v_e = end.v;
+    L->ph_e = end.phase;
+    L->wall_e = map_wall_of(L->v_e);
+    return 0;
+}
+
+/* Partials of the closing flight's (v(t), s(t)) in its launch phase
+ * theta0 = ph_e (_th), the velocity v_e of the impact it leaves (_ve), its
+ * duration t (_t) and the parameter lambda (_l). */
+struct closing_partials {
+    double v_th, s_th, v_ve, s_ve, v_t, s_t, v_l, s_l;
+};
+
+/* The partials from the closed form of the flight f at p (flight.h),
+ * evaluated at t into fp, launched from an impact of velocity v_e. */
+static void closing_partials(const struct model_params *p, enum cont_param k,
+                             const struct flight *f, const struct flight_point *fp, double t,
+                             double v_e, struct closing_partials *d)
+{
+    const double al = p->alpha, be = p->beta, r = p->r, gob = p->gamma / be;
+    double s0 = f->sin0, c0 = f->cos0, st = fp->sn, ct = fp->cs, E = fp->E;
+    double phi1 = -expm1(-be * t) / be;
+    double c = f->c;
+    d->v_th = -al * st + al * s0 * E;
+    d->s_th = al * (ct - c0) + al * s0 * phi1;
+    d->v_ve = -r * E;
+    d->s_ve = -r * phi1;
+    d->v_t = fp->acc;
+    d->s_t = fp->v;
+    d->v_l = 0;
+    d->s_l = 0;
+    switch (k) {
+    case CONT_ALPHA:
+        d->v_l = ct - c0 * E;
+        d->s_l = st - s0 - c0 * phi1;
+        break;
+    case CONT_GAMMA:
+        d->v_l = phi1;
+        d->s_l = (t - phi1) / be;
+        break;
+    case CONT_R:
+        d->v_l = -v_e * E;
+        d->s_l = -v_e * phi1;
+        break;
+    case CONT_BETA:
+        d->v_l = -gob / be * (1 - E) - c * t * E;
+        d->s_l = -gob / be * (t - phi1) + c * (t * E - phi1) / be;
+        break;
+    }
+}
+
+/* R(y) and DR(y), y = (tau_g, t, lambda); *accel (if non-NULL) the
+ * acceleration at the end of the closing flight.  0 or -1 (a map step
+ * failed, walls changed, or the tangency is pressed into its wall). */
 static int graze_eval(const struct graze_problem *g, const double y[3], double R[3],
                       double D[3][3], double *accel)
 {
@@ -776,102 +888,39 @@ static int graze_eval(const struct graze_problem *g, const double y[3], double R
     cont_param_set(&p, g->k, y[2]);
     if (model_params_check(&p, 0) != 0 || !(y[1] > 0))
         return -1;
-    const double al = p.alpha, be = p.beta, r = p.r, gob = p.gamma / be;
     struct map_state st0 = {0};
     st0.phase = model_reduce_phase(y[0], 0);
     st0.s = g->wall;
     st0.v = 0;
-    double a0 = model_free_accel(al, be, p.gamma, st0.phase);
+    double a0 = model_free_accel(p.alpha, p.beta, p.gamma, st0.phase);
     if (g->wall == 0 ? a0 >= 0 : a0 <= 0)
         return -1; /* pressed in (or neutral): sticking, not a grazing */
-    double M[2][2] = {{1, 0}, {0, 1}}, dp[2] = {0, 0};
-    double v_e = 0, tau_e = st0.phase, ph_e = st0.phase;
-    int wall_e = g->wall;
-    if (g->n >= 1) {
-        struct map_state x1;
-        struct map_step_info info;
-        if (map_step(&p, al, &st0, &x1, &info) != MAP_OK || map_wall_of(x1.v) != g->walls[0])
-            return -1;
-        struct map_state pre = st0;
-        pre.v = g->wall == 0 ? GRAZE_TINY_V : -GRAZE_TINY_V; /* map_jacobian refuses v = 0 */
-        double J1[2][2], b1[2];
-        if (map_jacobian(&p, al, &pre, &x1, &info, J1) != 0)
-            return -1;
-        step_param_derivative(&p, g->k, &pre, &x1, &info, b1);
-        memcpy(M, J1, sizeof M);
-        dp[0] = b1[0];
-        dp[1] = b1[1];
-        struct map_state end = x1;
-        double tau1 = map_tau(&x1);
-        tau_e = tau1;
-        if (g->n >= 2) {
-            struct map_state x = x1;
-            x.periods = 0;
-            double Mr[2][2], dr[2];
-            int walls[CYCLE_MAX_Q];
-            if (cont_return_map(&p, g->k, &x, g->n - 1, &end, Mr, dr, walls) != MAP_OK)
-                return -1;
-            for (int i = 0; i < g->n - 1; i++)
-                if (walls[i] != g->walls[i + 1])
-                    return -1;
-            for (int a = 0; a < 2; a++) {
-                for (int c = 0; c < 2; c++)
-                    M[a][c] = Mr[a][0] * J1[0][c] + Mr[a][1] * J1[1][c];
-                dp[a] = Mr[a][0] * b1[0] + Mr[a][1] * b1[1] + dr[a];
-            }
-            tau_e = tau1 - x1.phase + map_tau(&end);
-        }
-        v_e = end.v;
-        ph_e = end.phase;
-        wall_e = map_wall_of(v_e);
-    }
+    struct graze_leg L;
+    if (graze_leg(g, &p, &st0, &L) != 0)
+        return -1;
     /* the closing flight, launched from wall_e with -r v_e at ph_e */
     const double t = y[1];
     struct flight f;
-    flight_init(&f, al, be, p.gamma, ph_e, wall_e, -r * v_e);
+    flight_init(&f, p.alpha, p.beta, p.gamma, L.ph_e, L.wall_e, -p.r * L.v_e);
     struct flight_point fp;
     flight_eval(&f, t, &fp);
     R[0] = fp.v;
-    R[1] = wall_e + fp.ds - g->wall;
-    R[2] = tau_e + t - st0.phase - MODEL_TWO_PI * g->m;
+    R[1] = L.wall_e + fp.ds - g->wall;
+    R[2] = L.tau_e + t - st0.phase - MODEL_TWO_PI * g->m;
     if (accel)
         *accel = fp.acc;
-    /* partials of (v(t), s(t)) in theta0 = ph_e, v_e, t and lambda */
-    double s0 = f.sin0, c0 = f.cos0, st = fp.sn, ct = fp.cs, E = fp.E;
-    double phi1 = -expm1(-be * t) / be;
-    double c = f.c;
-    double v_th = -al * st + al * s0 * E, s_th = al * (ct - c0) + al * s0 * phi1;
-    double v_ve = -r * E, s_ve = -r * phi1;
-    double v_t = fp.acc, s_t = fp.v;
-    double v_l = 0, s_l = 0;
-    switch (g->k) {
-    case CONT_ALPHA:
-        v_l = ct - c0 * E;
-        s_l = st - s0 - c0 * phi1;
-        break;
-    case CONT_GAMMA:
-        v_l = phi1;
-        s_l = (t - phi1) / be;
-        break;
-    case CONT_R:
-        v_l = -v_e * E;
-        s_l = -v_e * phi1;
-        break;
-    case CONT_BETA:
-        v_l = -gob / be * (1 - E) - c * t * E;
-        s_l = -gob / be * (t - phi1) + c * (t * E - phi1) / be;
-        break;
-    }
+    struct closing_partials d;
+    closing_partials(&p, g->k, &f, &fp, t, L.v_e, &d);
     /* chain: (v_e, theta0) depend on (tau_g, lambda) through M and dp */
-    D[0][0] = v_ve * M[0][1] + v_th * M[1][1];
-    D[0][1] = v_t;
-    D[0][2] = v_ve * dp[0] + v_th * dp[1] + v_l;
-    D[1][0] = s_ve * M[0][1] + s_th * M[1][1];
-    D[1][1] = s_t;
-    D[1][2] = s_ve * dp[0] + s_th * dp[1] + s_l;
-    D[2][0] = M[1][1] - 1;
+    D[0][0] = d.v_ve * L.M[0][1] + d.v_th * L.M[1][1];
+    D[0][1] = d.v_t;
+    D[0][2] = d.v_ve * L.dp[0] + d.v_th * L.dp[1] + d.v_l;
+    D[1][0] = d.s_ve * L.M[0][1] + d.s_th * L.M[1][1];
+    D[1][1] = d.s_t;
+    D[1][2] = d.s_ve * L.dp[0] + d.s_th * L.dp[1] + d.s_l;
+    D[2][0] = L.M[1][1] - 1;
     D[2][1] = 1;
-    D[2][2] = dp[1];
+    D[2][2] = L.dp[1];
     for (int i = 0; i < 3; i++)
         if (!isfinite(R[i]) || !isfinite(D[i][0]) || !isfinite(D[i][1]) || !isfinite(D[i][2]))
             return -1;
@@ -912,18 +961,18 @@ static int closing_leaves_gap(const struct graze_problem *g, const double y[3])
     return 0;
 }
 
-int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
-                       struct cont_grazing *out)
+/* The problem *g and the guess y for the grazing of kind `kind` of the
+ * orbit o in parameter k: a vanishing impact velocity starts at that
+ * impact (its phase, and the flight time into it), a turning point at the
+ * touching flight's extremum.  0, or -1 if o has no such point. */
+static int graze_setup(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct graze_problem *g, double y[3])
 {
-    if (!o || !out || o->q < 1 || o->q > CYCLE_MAX_Q || (int)k < 0 || (int)k > 3)
-        return -1;
     const int q = o->q;
-    struct graze_problem g;
-    memset(&g, 0, sizeof g);
-    g.p = o->p;
-    g.k = k;
-    g.m = o->m;
-    double y[3];
+    memset(g, 0, sizeof *g);
+    g->p = o->p;
+    g->k = k;
+    g->m = o->m;
     y[2] = cont_param_get(&o->p, k);
     int first; /* orbit index of arrival 1 */
     if (kind == CONT_GRAZE_VELOCITY) {
@@ -935,8 +984,8 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
         struct map_step_info info;
         if (map_step(&o->p, o->p.alpha, xp, &nx, &info) != MAP_OK)
             return -1;
-        g.wall = map_wall_of(x->v);
-        g.n = q - 1;
+        g->wall = map_wall_of(x->v);
+        g->n = q - 1;
         first = (i + 1) % q;
         y[0] = x->phase;
         y[1] = info.delta;
@@ -945,18 +994,28 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
         if (j < 0 || j >= q || !isfinite(o->min_gap))
             return -1;
         const struct map_state *xp = &o->pts[(j + q - 1) % q];
-        g.wall = o->min_gap_wall;
-        g.n = q;
+        g->wall = o->min_gap_wall;
+        g->n = q;
         first = j;
         y[0] = model_reduce_phase(xp->phase + o->min_gap_time, 0);
         y[1] = o->min_gap_time;
     }
-    for (int i = 0; i < g.n; i++)
-        g.walls[i] = map_wall_of(o->pts[(first + i) % q].v);
+    for (int i = 0; i < g->n; i++)
+        g->walls[i] = map_wall_of(o->pts[(first + i) % q].v);
+    return 0;
+}
+
+/* Newton on R(y) = 0 from y, updates damped to GRAZE_MAX_DY, until the
+ * residual is at the floor and the update at the level of its rounding
+ * noise (quadratic convergence gets there in one step from |R| ~ 1e-6),
+ * or GRAZE_MAX_ITERS; *iters the iterations done.  0, or -1 if an
+ * evaluation failed or the Jacobian is singular. */
+static int graze_newton(const struct graze_problem *g, double y[3], int *iters)
+{
     double R[3], D[3][3], acc = 0, res = HUGE_VAL;
     int it, done = 0;
     for (it = 0; it < GRAZE_MAX_ITERS && !done; it++) {
-        if (graze_eval(&g, y, R, D, &acc) != 0)
+        if (graze_eval(g, y, R, D, &acc) != 0)
             return -1;
         res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
         double A[3][3], b[3] = {-R[0], -R[1], -R[2]}, dy[3];
@@ -969,26 +1028,47 @@ int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_
                 dy[c] *= GRAZE_MAX_DY / sz;
         for (int c = 0; c < 3; c++)
             y[c] += dy[c];
-        /* done once the residual is at the floor and the update at the
-         * level of its rounding noise (quadratic convergence gets there
-         * in one step from |R| ~ 1e-6) */
         done = res < GRAZE_RES_FLOOR && sz < GRAZE_DONE_DY;
     }
-    if (graze_eval(&g, y, R, D, &acc) != 0)
-        return -1;
-    res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
-    if (!(res < GRAZE_ACCEPT) || closing_leaves_gap(&g, y) != 0)
-        return -1;
-    /* the error bound: row lambda of D^-1 against |R| + the floor */
-    double err = 0;
+    *iters = it;
+    return 0;
+}
+
+/* The error bound on lambda: row lambda of D^-1 against |R| + the floor.
+ * 0, or -1 if D is singular. */
+static int graze_error_bound(const double D[3][3], const double R[3], double *err)
+{
+    *err = 0;
     for (int c = 0; c < 3; c++) {
         double A[3][3], b[3] = {0, 0, 0}, z[3];
         memcpy(A, D, sizeof A);
         b[c] = 1;
         if (solve3(A, b, z) != 0)
             return -1;
-        err += fabs(z[2]) * (fabs(R[c]) + GRAZE_RES_FLOOR);
+        *err += fabs(z[2]) * (fabs(R[c]) + GRAZE_RES_FLOOR);
     }
+    return 0;
+}
+
+int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct cont_grazing *out)
+{
+    if (!o || !out || o->q < 1 || o->q > CYCLE_MAX_Q || (int)k < 0 || (int)k > 3)
+        return -1;
+    struct graze_problem g;
+    double y[3];
+    int it;
+    if (graze_setup(o, k, kind, &g, y) != 0 || graze_newton(&g, y, &it) != 0)
+        return -1;
+    double R[3], D[3][3], acc = 0;
+    if (graze_eval(&g, y, R, D, &acc) != 0)
+        return -1;
+    double res = fmax(fmax(fabs(R[0]), fabs(R[1])), fabs(R[2]));
+    if (!(res < GRAZE_ACCEPT) || closing_leaves_gap(&g, y) != 0)
+        return -1;
+    double err;
+    if (graze_error_bound(D, R, &err) != 0)
+        return -1;
     memset(out, 0, sizeof *out);
     out->kind = kind;
     out->param = y[2];
@@ -1133,160 +1213,280 @@ static void refine_grazing(struct cont_event *e, const struct cont_point *b, enu
     e->tangency_wall = gz.wall;
 }
 
-static void run_segment(struct cont_result *r, const struct cont_config *cfg,
-                        const struct pending *pd, int segment, double lam_start,
-                        struct pending *queue, int *nqueue)
+/* One segment's walk along its branch: where it writes, and its state
+ * between steps. */
+struct walk {
+    struct cont_result *r;
+    const struct cont_config *cfg;
+    struct cont_segment *sg;     /* r->seg[segment] */
+    int segment;
+    double lam_start;            /* the parameter where the whole run started */
+    struct seg s;
+    struct cont_point cur;       /* the last point accepted */
+    double h;                    /* the next arclength step */
+    int count;                   /* points of the segment so far */
+    int approach;                /* steps taken towards a tangency (at most MAX_APPROACH) */
+};
+
+/* What follows a step that failed (walk_end). */
+enum end_action {
+    END_RETRY,                   /* nothing at the end of the branch: retry with a shorter step */
+    END_APPROACH,                /* stepped on towards a tangency from a nearer point */
+    END_STOP,                    /* the segment stops at a grazing or sticking */
+};
+
+/* The segment record and the walk from pd: the walls of the start orbit
+ * fixed, the window between lam_start and the target, the start orbit as
+ * the first point.  0, or -1 with the segment stopped (the start orbit is
+ * not regular). */
+static int walk_start(struct walk *w, struct cont_result *r, const struct cont_config *cfg,
+                      const struct pending *pd, int segment, double lam_start)
 {
-    struct cont_segment *sg = &r->seg[segment];
+    w->r = r;
+    w->cfg = cfg;
+    w->segment = segment;
+    w->lam_start = lam_start;
+    struct cont_segment *sg = w->sg = &r->seg[segment];
     memset(sg, 0, sizeof *sg);
     sg->q = pd->start.q;
     sg->first = r->n;
     sg->parent_event = pd->parent_event;
 
-    struct seg s;
-    memset(&s, 0, sizeof s);
-    s.p = pd->start.p;
-    s.k = cfg->param;
-    s.q = pd->start.q;
-    s.m = pd->start.m;
-    for (int i = 0; i < s.q; i++)
-        s.walls[i] = map_wall_of(pd->start.pts[i].v);
-    s.lo = fmin(lam_start, cfg->target);
-    s.hi = fmax(lam_start, cfg->target);
+    struct seg *s = &w->s;
+    memset(s, 0, sizeof *s);
+    s->p = pd->start.p;
+    s->k = cfg->param;
+    s->q = pd->start.q;
+    s->m = pd->start.m;
+    for (int i = 0; i < s->q; i++)
+        s->walls[i] = map_wall_of(pd->start.pts[i].v);
+    s->lo = fmin(lam_start, cfg->target);
+    s->hi = fmax(lam_start, cfg->target);
 
     double y[3] = {pd->start.pts[0].v, pd->start.pts[0].phase,
                    cont_param_get(&pd->start.p, cfg->param)};
     double ref[3] = {0, 0, pd->dir};
-    struct cont_point cur;
-    if (make_point(&s, y, ref, pd->start.residual, segment, &cur) != 0) {
+    if (make_point(s, y, ref, pd->start.residual, segment, &w->cur) != 0) {
         sg->stop = CONT_STOP_FAILED;
         snprintf(sg->stop_detail, sizeof sg->stop_detail, "the start orbit is not regular");
-        return;
+        return -1;
     }
-    push_point(r, &cur);
-    double h = cfg->step;
-    int count = 1, approach = 0;
-    for (;;) {
-        if (count >= cfg->max_points) {
-            sg->stop = CONT_STOP_MAX_POINTS;
-            snprintf(sg->stop_detail, sizeof sg->stop_detail, "%d points", count);
+    push_point(r, &w->cur);
+    w->h = cfg->step;
+    w->count = 1;
+    w->approach = 0;
+    return 0;
+}
+
+/* One predictor-corrector step of w->h from w->cur into *next (corrector
+ * residual *res).  EV_OK; EV_MAP when the map failed or the walls changed;
+ * EV_NUMERIC when the corrector failed or the step jumped across a sharp
+ * turn of the branch (then a shorter one is needed). */
+static enum eval_rc walk_step(struct walk *w, struct cont_point *next, double *res)
+{
+    double y0[3], yn[3];
+    point_y(&w->cur, y0);
+    enum eval_rc rc = correct(&w->s, y0, w->cur.tangent, w->h, yn, res);
+    if (rc == EV_OK && make_point(&w->s, yn, w->cur.tangent, *res, w->segment, next) != 0)
+        rc = EV_MAP;
+    if (rc == EV_OK) {
+        double dot = 0;
+        for (int i = 0; i < 3; i++)
+            dot += next->tangent[i] * w->cur.tangent[i];
+        if (dot < 0.5)
+            rc = EV_NUMERIC;
+    }
+    return rc;
+}
+
+/* The bracket br of a tangency of the impact velocity at b, widened to
+ * the distance to where the velocity would reach 0: the map stops
+ * resolving an impact velocity before it is 0 (chatter thresholds, map.h),
+ * so the tangency lies about g / |dg/dlambda| further on, the slope from b
+ * and the last point of the segment (at most VEL_SLOPE_LOOKBACK back) whose
+ * velocity is clearly larger. */
+static double velocity_tangency_bracket(const struct walk *w, const struct cont_point *b,
+                                        double g, double br)
+{
+    const struct cont_result *r = w->r;
+    for (int i = r->n - 1; b->orb.min_v <= b->orb.min_gap && i >= w->sg->first &&
+                           i >= r->n - VEL_SLOPE_LOOKBACK;
+         i--) {
+        const struct cont_point *pp = &r->pts[i];
+        double gp = pp->orb.min_v;
+        if (gp > 1.5 * g && pp->param != b->param) {
+            br = fmax(br, fabs(g * (b->param - pp->param) / (g - gp)));
             break;
         }
-        double y0[3], yn[3], res;
-        point_y(&cur, y0);
-        enum eval_rc rc = correct(&s, y0, cur.tangent, h, yn, &res);
-        struct cont_point next;
-        if (rc == EV_OK && make_point(&s, yn, cur.tangent, res, segment, &next) != 0)
-            rc = EV_MAP;
-        if (rc == EV_OK) {
-            double dot = 0;
-            for (int i = 0; i < 3; i++)
-                dot += next.tangent[i] * cur.tangent[i];
-            if (dot < 0.5) /* the step jumped across a sharp turn: take it shorter */
-                rc = EV_NUMERIC;
+    }
+    return br;
+}
+
+/* The segment ends at b, within br, at a grazing or sticking (as
+ * classify_end finds from the map status why): b and the event recorded,
+ * a grazing refined by the tangency system, the segment stopped. */
+static void stop_at_tangency(struct walk *w, const struct cont_point *b, double br,
+                             enum map_status why)
+{
+    struct cont_result *r = w->r;
+    struct cont_segment *sg = w->sg;
+    enum cont_event_type type;
+    char detail[112];
+    classify_end(b, why, &type, detail, sizeof detail);
+    push_point(r, b);
+    int ei = push_event(r, type, w->segment, b, br, detail);
+    if (type == CONT_EV_GRAZING && ei >= 0)
+        refine_grazing(&r->ev[ei], b, w->s.k, br);
+    double at = ei >= 0 ? r->ev[ei].param : b->param;
+    sg->stop = type == CONT_EV_STICKING ? CONT_STOP_STICKING : CONT_STOP_GRAZING;
+    snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s at %s = %.12g: %s",
+             cont_event_name(type), cont_param_name(w->s.k), at, detail);
+}
+
+/* After a step that failed with a map event, or any failure next to a
+ * tangency: the smooth branch may end here.  The last regular point b
+ * before the end is located; if b is near a tangency but not yet at it,
+ * the corrector gave up where the branch bends sharply next to it, and the
+ * walk steps on from b (END_APPROACH); at a tangency the segment stops
+ * there (END_STOP); else END_RETRY. */
+static enum end_action walk_end(struct walk *w)
+{
+    struct cont_point b;
+    double br, hv;
+    enum map_status why;
+    locate_end(&w->s, &w->cur, w->h, w->segment, &b, &br, &why, &hv);
+    double g = fmin(b.orb.min_v, b.orb.min_gap);
+    if (g < GRAZE_TOL && g > TANGENCY_DONE && hv > 1e-12 && w->approach < MAX_APPROACH) {
+        push_point(w->r, &b);
+        w->count++;
+        w->cur = b;
+        w->h = fmax(w->cfg->step_min, hv);
+        w->approach++;
+        return END_APPROACH;
+    }
+    if (g < GRAZE_TOL) {
+        br = velocity_tangency_bracket(w, &b, g, br);
+        stop_at_tangency(w, &b, br, why);
+        return END_STOP;
+    }
+    return END_RETRY;
+}
+
+/* Halves the step after a failure.  0, or 1 with the segment stopped when
+ * it falls below the smallest step. */
+static int walk_shorten(struct walk *w)
+{
+    w->h *= 0.5;
+    if (w->h >= w->cfg->step_min)
+        return 0;
+    w->sg->stop = CONT_STOP_FAILED;
+    snprintf(w->sg->stop_detail, sizeof w->sg->stop_detail,
+             "the corrector failed at %s = %.12g with the smallest step", cont_param_name(w->s.k),
+             w->cur.param);
+    return 1;
+}
+
+/* The folds, period doublings and Neimark-Sacker points between w->cur
+ * and next, in arclength order, located and recorded (inside the window);
+ * at a period doubling, when branches are switched and there is room, the
+ * doubled branch is queued as a later segment. */
+static void walk_events(struct walk *w, const struct cont_point *next, struct pending *queue,
+                        int *nqueue)
+{
+    static const struct {
+        double (*test)(const struct cont_point *);
+        enum cont_event_type type;
+    } tests[] = {
+        {test_fold, CONT_EV_FOLD},
+        {test_pd, CONT_EV_PERIOD_DOUBLING},
+        {test_ns, CONT_EV_NEIMARK_SACKER},
+    };
+    for (size_t t = 0; t < sizeof tests / sizeof tests[0]; t++) {
+        if (!sign_change(tests[t].test(&w->cur), tests[t].test(next)))
+            continue;
+        struct cont_point e;
+        double br;
+        if (locate_sign(&w->s, &w->cur, w->h, tests[t].test, w->segment, &e, &br) != 0)
+            continue;
+        if (outside(&w->s, e.param))
+            continue;
+        int ei = push_event(w->r, tests[t].type, w->segment, &e, br, "");
+        if (tests[t].type == CONT_EV_PERIOD_DOUBLING && w->cfg->switch_branches && ei >= 0 &&
+            1 + *nqueue < CONT_MAX_SEGMENTS) {
+            struct pending np;
+            if (find_doubled(&w->s, &e.orb, e.param, &np.start, &np.dir) == 0) {
+                np.parent_event = ei;
+                queue[(*nqueue)++] = np;
+            }
         }
+    }
+}
+
+/* If next lies outside the window, the segment ends on its edge (at the
+ * target, or at the other end when the branch turned back): 1, else 0. */
+static int walk_window(struct walk *w, const struct cont_point *next)
+{
+    const struct seg *s = &w->s;
+    if (!outside(s, next->param))
+        return 0;
+    int past_target =
+        (w->cfg->target >= w->lam_start) ? next->param > s->hi : next->param < s->lo;
+    double edge = next->param > s->hi ? s->hi : s->lo;
+    finish_at(w->r, &w->s, &w->cur, edge, w->segment);
+    w->sg->stop = past_target ? CONT_STOP_TARGET : CONT_STOP_WINDOW;
+    snprintf(w->sg->stop_detail, sizeof w->sg->stop_detail, "%s = %.12g reached",
+             cont_param_name(s->k), edge);
+    return 1;
+}
+
+/* next becomes the current point; the step grows by 1.5 (up to step_max)
+ * after an easy correction or while it is below step_max. */
+static void walk_accept(struct walk *w, const struct cont_point *next, double res)
+{
+    push_point(w->r, next);
+    w->count++;
+    w->cur = *next;
+    w->cur.orb.pts[0].phase = model_reduce_phase(w->cur.orb.pts[0].phase, 0);
+    if (res < 1e-3 * CONT_NEWTON_TOL || w->h < w->cfg->step_max)
+        w->h = fmin(w->cfg->step_max, w->h * 1.5);
+}
+
+/* One segment: the branch through pd->start walked step by step, with its
+ * events, until it leaves the window, ends at a tangency, reaches
+ * max_points or the corrector fails.  Period doublings found on the way
+ * may queue new segments in queue[*nqueue]. */
+static void run_segment(struct cont_result *r, const struct cont_config *cfg,
+                        const struct pending *pd, int segment, double lam_start,
+                        struct pending *queue, int *nqueue)
+{
+    struct walk w;
+    if (walk_start(&w, r, cfg, pd, segment, lam_start) != 0)
+        return;
+    for (;;) {
+        if (w.count >= cfg->max_points) {
+            w.sg->stop = CONT_STOP_MAX_POINTS;
+            snprintf(w.sg->stop_detail, sizeof w.sg->stop_detail, "%d points", w.count);
+            break;
+        }
+        struct cont_point next;
+        double res;
+        enum eval_rc rc = walk_step(&w, &next, &res);
         if (rc != EV_OK) {
-            /* a map event (walls changed, sticking) or any failure next to a
-             * tangency: the smooth branch may end here */
-            if (rc == EV_MAP || fmin(cur.orb.min_v, cur.orb.min_gap) < GRAZE_TOL) {
-                struct cont_point b;
-                double br;
-                enum map_status why;
-                double hv;
-                locate_end(&s, &cur, h, segment, &b, &br, &why, &hv);
-                double g = fmin(b.orb.min_v, b.orb.min_gap);
-                if (g < GRAZE_TOL && g > TANGENCY_DONE && hv > 1e-12 && approach < MAX_APPROACH) {
-                    /* not yet at the tangency: the corrector gave up where the
-                     * branch bends sharply next to it; step on from there */
-                    push_point(r, &b);
-                    count++;
-                    cur = b;
-                    h = fmax(cfg->step_min, hv);
-                    approach++;
-                    continue;
-                }
-                if (g < GRAZE_TOL) {
-                    /* an impact velocity that has not reached 0 when the map
-                     * stops resolving it (chatter thresholds, map.h): the
-                     * tangency lies about g / |dg/dlambda| further on, from
-                     * the last two points; the bracket says so */
-                    for (int i = r->n - 1; b.orb.min_v <= b.orb.min_gap && i >= sg->first &&
-                                           i >= r->n - 200;
-                         i--) {
-                        const struct cont_point *pp = &r->pts[i];
-                        double gp = pp->orb.min_v;
-                        if (gp > 1.5 * g && pp->param != b.param) {
-                            br = fmax(br, fabs(g * (b.param - pp->param) / (g - gp)));
-                            break;
-                        }
-                    }
-                    enum cont_event_type type;
-                    char detail[112];
-                    classify_end(&b, why, &type, detail, sizeof detail);
-                    push_point(r, &b);
-                    int ei = push_event(r, type, segment, &b, br, detail);
-                    if (type == CONT_EV_GRAZING && ei >= 0)
-                        refine_grazing(&r->ev[ei], &b, s.k, br);
-                    double at = ei >= 0 ? r->ev[ei].param : b.param;
-                    sg->stop = type == CONT_EV_STICKING ? CONT_STOP_STICKING : CONT_STOP_GRAZING;
-                    snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s at %s = %.12g: %s",
-                             cont_event_name(type), cont_param_name(s.k), at, detail);
-                    break;
-                }
-            }
-            h *= 0.5;
-            if (h < cfg->step_min) {
-                sg->stop = CONT_STOP_FAILED;
-                snprintf(sg->stop_detail, sizeof sg->stop_detail,
-                         "the corrector failed at %s = %.12g with the smallest step",
-                         cont_param_name(s.k), cur.param);
+            enum end_action a = END_RETRY;
+            if (rc == EV_MAP || fmin(w.cur.orb.min_v, w.cur.orb.min_gap) < GRAZE_TOL)
+                a = walk_end(&w);
+            if (a == END_APPROACH)
+                continue;
+            if (a == END_STOP || walk_shorten(&w))
                 break;
-            }
             continue;
         }
-        /* events between cur and next, in arclength order */
-        struct { double (*test)(const struct cont_point *); enum cont_event_type type; } tests[] = {
-            {test_fold, CONT_EV_FOLD},
-            {test_pd, CONT_EV_PERIOD_DOUBLING},
-            {test_ns, CONT_EV_NEIMARK_SACKER},
-        };
-        for (size_t t = 0; t < sizeof tests / sizeof tests[0]; t++) {
-            if (!sign_change(tests[t].test(&cur), tests[t].test(&next)))
-                continue;
-            struct cont_point e;
-            double br;
-            if (locate_sign(&s, &cur, h, tests[t].test, segment, &e, &br) != 0)
-                continue;
-            if (outside(&s, e.param))
-                continue;
-            int ei = push_event(r, tests[t].type, segment, &e, br, "");
-            if (tests[t].type == CONT_EV_PERIOD_DOUBLING && cfg->switch_branches && ei >= 0 &&
-                1 + *nqueue < CONT_MAX_SEGMENTS) {
-                struct pending np;
-                if (find_doubled(&s, &e.orb, e.param, &np.start, &np.dir) == 0) {
-                    np.parent_event = ei;
-                    queue[(*nqueue)++] = np;
-                }
-            }
-        }
-        /* the window */
-        if (outside(&s, next.param)) {
-            int past_target = (cfg->target >= lam_start) ? next.param > s.hi : next.param < s.lo;
-            double edge = next.param > s.hi ? s.hi : s.lo;
-            finish_at(r, &s, &cur, edge, segment);
-            sg->stop = past_target ? CONT_STOP_TARGET : CONT_STOP_WINDOW;
-            snprintf(sg->stop_detail, sizeof sg->stop_detail, "%s = %.12g reached",
-                     cont_param_name(s.k), edge);
+        walk_events(&w, &next, queue, nqueue);
+        if (walk_window(&w, &next))
             break;
-        }
-        push_point(r, &next);
-        count++;
-        cur = next;
-        cur.orb.pts[0].phase = model_reduce_phase(cur.orb.pts[0].phase, 0);
-        if (res < 1e-3 * CONT_NEWTON_TOL || h < cfg->step_max)
-            h = fmin(cfg->step_max, h * 1.5);
+        walk_accept(&w, &next, res);
     }
-    sg->count = r->n - sg->first;
+    w.sg->count = r->n - w.sg->first;
 }
 
 int cont_run(const struct cont_orbit *start, const struct cont_config *cfg,
