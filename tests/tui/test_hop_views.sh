@@ -135,8 +135,7 @@ check "explore --help lists the tour and ramp keys" sh -c "$RATTLE explore --hel
 check "snapshot of the hop view has its counters" sh -c "
     $RATTLE snapshot hop --size 100x30 --impacts 20000 --sigma 0.01 --out $TMPD/hop.txt &&
     grep -q 'mean residence' $TMPD/hop.txt && grep -q 'hops [1-9]' $TMPD/hop.txt"
-check "snapshot of the onset view has the sentence" sh -c "
-    $RATTLE snapshot onset --size 100x30 --impacts 2000 --sigma 0.01 --threads 2 --out $TMPD/on.txt &&
-    grep -q 'hopping impossible below σ = .* (certified); one hop per 10^[0-9.]* impacts at σ = 0.01' $TMPD/on.txt"
+# (the onset view's snapshot, with its sentence's numbers checked against
+# rattle safe and rattle hop --rare, is tests/cli/test_hop_onset.sh)
 
 finish

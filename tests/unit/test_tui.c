@@ -326,7 +326,9 @@ TEST(tui_render_screens)
      * finished state is drawn at every size in braille and at 100x30 in
      * ASCII (the jobs' results do not depend on the glyph mode, and each
      * finish costs a full job).  Under a sanitizer the jobs are finished
-     * once, at the first size in braille. */
+     * once, at the first size in braille.  The onset view's jobs (a safe
+     * bracket and the AMS curve, about 12 CPU-s) are never finished here:
+     * test_tui_onset.c runs them to the end and checks the finished view. */
     struct engine_config cfg = paper_cfg();
     struct engine_view ev;
     engine_view_init(&ev, 4096);
@@ -345,6 +347,8 @@ TEST(tui_render_screens)
             for (int v = -1; v < ui_view_count; v++) {
                 ui_select(u, v < 0 ? "dashboard" : ui_view_table[v]->name);
                 int finish = TEST_SANITIZED ? mode == 0 && k == 0 : mode == 0 || k == 1;
+                if (v >= 0 && !strcmp(ui_view_table[v]->name, "onset"))
+                    finish = 0;
                 ui_render(u, c, sizes[k][0], sizes[k][1]);
                 if (finish) {
                     ui_finish_jobs(u);

@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "attr.h"
+#include "canvas.h"
 #include "engine.h"
 #include "map.h"
 #include "testlib.h"
@@ -20,6 +21,11 @@
 #include "tui_feed.h"
 #include "tui_view.h"
 
+/* Not in the sanitizer trees: it runs the view's jobs to the end (about 12
+ * CPU-s plain, four times that under ASan); the safe and AMS code they run
+ * is under the sanitizers in test_safe.c and test_rare.c, the view's own in
+ * tui_onset_jobs_only_while_shown and tui_render_screens. */
+#if !TEST_SANITIZED
 TEST(tui_onset_witness_key_scripts_the_way_out)
 {
     struct engine_config cfg;
@@ -50,6 +56,23 @@ TEST(tui_onset_witness_key_scripts_the_way_out)
     v->update(&x, r);
     v->finish(&x);
     v->update(&x, r);
+    /* the finished view is settled: drawing, updating and drawing again
+     * gives the same cells (the view contract of test_tui_views.c) */
+    struct canvas *ca = canvas_create(100, 30, CANVAS_BRAILLE), *cb = canvas_create(100, 30, CANVAS_BRAILLE);
+    REQUIRE(ca && cb);
+    v->draw(&x, ca, r);
+    v->update(&x, r);
+    v->draw(&x, cb, r);
+    int differ = 0;
+    for (int yy = 0; yy < 30; yy++)
+        for (int xx = 0; xx < 100; xx++) {
+            const struct canvas_cell *p = canvas_cell(ca, xx, yy), *q = canvas_cell(cb, xx, yy);
+            differ += p->glyph != q->glyph || p->fg != q->fg || p->bg != q->bg || p->attr != q->attr;
+        }
+    CHECK_INT(differ, 0);
+    CHECK_INT(v->busy(x.state), 0);
+    canvas_free(ca);
+    canvas_free(cb);
     REQUIRE(v->handle_key(&x, 'w') != UI_PASS);
     CHECK_MSG(st.script != NULL && st.script_n > 0, "no script: '%s'", st.message);
     REQUIRE(st.script != NULL && st.script_n > 0);
@@ -92,6 +115,7 @@ TEST(tui_onset_witness_key_scripts_the_way_out)
     v->destroy(x.state);
     engine_view_free(&ev);
 }
+#endif
 
 /* :witness FILE reads a `rattle orbit` CSV: row 0 the start, rows 1.. the
  * alpha_eff values; the file is written here with %.17g from known values,

@@ -70,8 +70,10 @@ TEST(tui_views_update_apart_from_draw)
         if (v->update)
             v->update(&x, r);
         /* under a sanitizer the views' jobs are not run to the end (their
-         * numerics are the job tests'): the draws are checked while they run */
-        int finish = v->finish && !TEST_SANITIZED;
+         * numerics are the job tests'): the draws are checked while they run;
+         * nor are the onset view's (about 12 CPU-s): test_tui_onset.c runs
+         * them to the end and checks that view settled */
+        int finish = v->finish && !TEST_SANITIZED && strcmp(v->name, "onset") != 0;
         if (finish) {
             v->finish(&x);
             if (v->update)
