@@ -39,6 +39,7 @@ struct contjob_seed {
     struct cont_orbit orb;
     struct model_params p;
     double tau;
+    double max_dist;             /* find: an impact within this of tau (mod 2 pi) */
     int owner;                   /* the caller's tag, returned with each run */
 };
 
@@ -57,9 +58,10 @@ double contjob_lo(const struct contjob *j);
 double contjob_hi(const struct contjob *j);
 
 /* After the run: find request k: 0 and *out the orbit found (*dist its
- * phase distance to tau, *candidates the orbits looked among), or -1 (no
- * orbit found at all: *candidates 0) -- also -1 for a seed that was an
- * orbit. */
+ * phase distance to tau, *candidates the orbits looked among); 1 when the
+ * nearest orbit is farther than max_dist (*out, *dist that one; it is not
+ * continued); -1 when no orbit was found at all (*candidates 0), and for a
+ * seed that was an orbit.  Any pointer may be NULL. */
 int contjob_found(const struct contjob *j, int k, struct cont_orbit *out, double *dist,
                   int *candidates);
 

@@ -51,10 +51,13 @@
  * by q.  Returns how many (0 .. cap), or -1 for bad input. */
 int seek_orbits(const struct model_params *p, int qmax, struct cont_orbit *out, int cap);
 
-/* Of orbits[0 .. n-1], the one with an impact whose phase is nearest tau
- * (distance mod 2 pi; ties to the stable one, then the lower q): its index,
- * *dist the phase distance; -1 if n < 1. */
-int seek_nearest(const struct cont_orbit *orbits, int n, double tau, double *dist);
+/* Of orbits[0 .. n-1], the one "under" the phase tau: among those with an
+ * impact within tol of tau (distance mod 2 pi), a stable one first, then
+ * the least period, then the nearest (what a bifurcation diagram shows at
+ * tau is the attractor, and of the many unstable orbits of a chaotic
+ * saddle the simplest); if none is within tol, the nearest of all.  Its
+ * index, *dist (may be NULL) its phase distance; -1 if n < 1. */
+int seek_nearest(const struct cont_orbit *orbits, int n, double tau, double tol, double *dist);
 
 /* 1 when a and b are the same orbit (see above). */
 int seek_same_orbit(const struct cont_orbit *a, const struct cont_orbit *b);

@@ -75,6 +75,10 @@ struct ui_view_def {
     enum ui_result (*handle_mouse)(struct view_ctx *ctx, const struct ui_mouse *m);
     int (*busy)(void *state);          /* background work running; NULL: never */
     void (*finish)(struct view_ctx *ctx); /* run background work to the end (snapshots) */
+    /* the view left the screen (it was in the last frame's layout and is
+     * not in this one): cancel the work it only does while shown.  NULL:
+     * nothing to do.  Quitting destroys every view instead. */
+    void (*hide)(struct view_ctx *ctx);
     int dashboard;      /* 0: not on the dashboard; else its order (1 first) */
 };
 

@@ -219,22 +219,29 @@ int seek_orbits(const struct model_params *p, int qmax, struct cont_orbit *out, 
     return nout;
 }
 
-int seek_nearest(const struct cont_orbit *orbits, int n, double tau, double *dist)
+int seek_nearest(const struct cont_orbit *orbits, int n, double tau, double tol, double *dist)
 {
     int best = -1;
     double bd = HUGE_VAL;
+    int best_in = 0;
     for (int k = 0; k < n; k++) {
         double d = HUGE_VAL;
         for (int i = 0; i < orbits[k].q; i++)
             d = fmin(d, phase_dist(orbits[k].pts[i].phase, tau));
-        /* ties (within rounding) to the stable one, then the lower q */
-        int better = best < 0 || d < bd - 1e-12 ||
-                     (fabs(d - bd) <= 1e-12 &&
-                      (orbits[k].stable > orbits[best].stable ||
-                       (orbits[k].stable == orbits[best].stable && orbits[k].q < orbits[best].q)));
+        int in = d <= tol;
+        int better;
+        if (best < 0 || in != best_in)
+            better = best < 0 || in;
+        else if (in && orbits[k].stable != orbits[best].stable)
+            better = orbits[k].stable;
+        else if (in && orbits[k].q != orbits[best].q)
+            better = orbits[k].q < orbits[best].q;
+        else
+            better = d < bd;
         if (better) {
             best = k;
             bd = d;
+            best_in = in;
         }
     }
     if (dist)

@@ -12,7 +12,8 @@
 enum { SLOTS_PER_SEED = 4 };
 
 struct found {
-    int ok;
+    int ok;                 /* within max_dist: continued */
+    int near;               /* an orbit found, too far */
     struct cont_orbit orb;
     double dist;
     int candidates;
@@ -48,10 +49,11 @@ static void find_item(void *ctx, uint64_t i, int worker)
     struct cont_orbit *orbs = xcalloc(CONTJOB_FIND_CAP, sizeof *orbs);
     int n = seek_orbits(&sd->p, CONTJOB_FIND_QMAX, orbs, CONTJOB_FIND_CAP);
     f->candidates = n > 0 ? n : 0;
-    int b = n > 0 ? seek_nearest(orbs, n, sd->tau, &f->dist) : -1;
+    int b = n > 0 ? seek_nearest(orbs, n, sd->tau, sd->max_dist, &f->dist) : -1;
     if (b >= 0) {
         f->orb = orbs[b];
-        f->ok = 1;
+        f->ok = f->dist <= sd->max_dist;
+        f->near = !f->ok;
     }
     free(orbs);
 }
@@ -149,13 +151,13 @@ int contjob_found(const struct contjob *j, int k, struct cont_orbit *out, double
     const struct found *f = &j->found[k];
     if (candidates)
         *candidates = f->candidates;
-    if (!f->ok)
+    if (!f->ok && !f->near)
         return -1;
     if (out)
         *out = f->orb;
     if (dist)
         *dist = f->dist;
-    return 0;
+    return f->ok ? 0 : 1;
 }
 
 int contjob_nruns(const struct contjob *j) { return j->n * SLOTS_PER_SEED; }

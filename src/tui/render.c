@@ -33,6 +33,7 @@ struct ui {
     int help_top;   /* first help row shown */
     int help_page;  /* help rows visible (from the last render) */
     int msg_rows;   /* rows of the message (1, or 2 for a long caption) */
+    unsigned char shown[UI_MAX_VIEWS]; /* in the last frame's layout (for hide) */
 };
 
 struct ui *ui_create(const struct engine_config *cfg, const struct ui_options *opt,
@@ -393,6 +394,20 @@ static void paint_theme(struct ui *u, struct canvas *c)
         }
 }
 
+/* Views that were in the last frame's layout and are not in this one are
+ * told so (their hide). */
+static void note_shown(struct ui *u)
+{
+    unsigned char now[UI_MAX_VIEWS] = {0};
+    for (int i = 0; i < u->layout.npanes; i++)
+        now[u->layout.panes[i].view] = 1;
+    for (int i = 0; i < u->nviews; i++) {
+        if (u->shown[i] && !now[i] && ui_view_table[i]->hide)
+            ui_view_table[i]->hide(&u->ctx[i]);
+        u->shown[i] = now[i];
+    }
+}
+
 void ui_render(struct ui *u, struct canvas *c, int w, int h)
 {
     canvas_resize(c, w, h);
@@ -403,6 +418,7 @@ void ui_render(struct ui *u, struct canvas *c, int w, int h)
         u->layout.w = w;
         u->layout.h = h;
         u->layout.too_small = 1;
+        note_shown(u);
         too_small(u, c, w, h);
         paint_theme(u, c);
         return;
@@ -417,6 +433,7 @@ void ui_render(struct ui *u, struct canvas *c, int w, int h)
                           nrows < UI_MAX_STATUS_ROWS ? 2 : 1;
     ui_layout_compute(w, h, nrows + u->msg_rows - 1, u->dash, u->ndash, u->st.focus,
                       u->st.maximised, &u->layout);
+    note_shown(u);
     for (int i = 0; i < u->layout.npanes; i++) {
         const struct ui_pane *pn = &u->layout.panes[i];
         struct view_ctx *x = &u->ctx[pn->view];

@@ -18,15 +18,45 @@
  * picture, with more points per column as it narrows).  `u` goes back one
  * zoom, `H` to the full range.  A click sets alpha.
  *
- * bv_update starts and restarts the job and adds the columns done since the
- * last frame to the cached picture; bv_draw draws the picture, the alpha
- * line, the box and the note, and changes nothing. */
+ * BRANCHES (`b` on / off, on by default).  Over the diagram the continued
+ * branches (contjob.h: pseudo-arclength continuation, cont.h) of the
+ * periodic attractors of the engine's parameters, and of the orbits
+ * continued from the cursor, across the view's alpha range: stable parts
+ * solid, unstable parts dotted, events marked (a diamond on each impact of
+ * the orbit there) and named (fold, PD, NS, graze, stick), with a legend.
+ * With colour and braille they are braille lines (stable in the bright
+ * foreground, unstable in magenta); without colour or in ASCII, cell
+ * glyphs: filled for stable ('●', '@' in ASCII), open for unstable ('○',
+ * 'o'), every other cell for unstable.  Only the orbit's branch and its
+ * first period doubling are drawn (BV_SHOWN_SEGMENTS; the deeper doublings
+ * crowd the cascade).  The continuation is one background job, started
+ * when the view is shown and the attractors are known, restarted when
+ * beta, gamma, r, the attractor set or the alpha range change (the
+ * branches drawn stay until the new ones are done), cancelled when the
+ * view leaves the screen (hide) and when it is destroyed.
+ *
+ * CURSOR.  A cursor (alpha, tau) follows the engine's alpha; while the view
+ * has the focus the arrows move it by one braille pixel (instead of the
+ * initial condition), a click puts it there (and sets alpha, as before).
+ * Enter continues the orbit under the cursor: the periodic orbit of at most
+ * CONTJOB_FIND_QMAX impacts at the cursor's alpha with an impact within
+ * BV_FIND_DIST of its tau (seek.h: settled cycles and close returns of
+ * trajectories from a lattice of initial conditions, then Newton; a stable
+ * one first, then the least period) is continued both ways across the
+ * range; the message says what was found (impacts, periods, stability,
+ * multipliers, exponent) or why nothing was.
+ *
+ * bv_update starts and restarts the jobs, adds the columns done since the
+ * last frame to the cached picture and takes the finished continuation;
+ * bv_draw draws the picture, the branches, the alpha line, the cursor, the
+ * box and the note, and changes nothing. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "bifurcation.h"
+#include "contjob.h"
 #include "jobs.h"
 #include "tui_view.h"
 #include "xalloc.h"
@@ -35,7 +65,36 @@ enum {
     BV_MAX_COLUMNS = 1000,      /* columns of a job at most ... */
     BV_MIN_COLUMNS = 20,        /* ... and at least (one per braille pixel column between) */
     BV_MAX_POINTS_MULT = 8,     /* a zoom in tau records up to 8 x BIF_POINTS per column */
-    BV_RESTART_COLUMNS = 200    /* columns of a zoom before any job ran */
+    BV_RESTART_COLUMNS = 200,   /* columns of a zoom before any job ran */
+    BV_MAX_USER = 8,            /* orbits continued from the cursor, kept */
+    BV_LEGEND_MIN_W = 40,       /* the branch legend needs this plot area */
+    BV_LEGEND_MIN_H = 10
+};
+
+#define BV_FIND_DIST 0.15       /* Enter: an impact within this of the cursor's tau
+                                   (about 2 braille rows of a 30-row pane) */
+#define BV_OWNER_USER 100       /* contjob owner tags: attractor index, or this + user k */
+#define BV_OWNER_FIND (-1)
+#define BV_SHOWN_SEGMENTS 2     /* branches drawn: the orbit's and its first doubling
+                                   (the deeper doublings crowd the cascade) */
+#define BV_DOT_PIXELS 3         /* unstable: a braille dot every 3 pixels */
+
+/* The branch overlay: its job, what is drawn, the cursor's orbits. */
+struct bv_overlay {
+    int on;
+    struct contjob *job;        /* running, or finished and not yet taken */
+    struct contjob *shown;      /* the finished one drawn */
+    int started;                /* a job was started for the values below */
+    struct model_params p;      /* beta, gamma, r of that job ... */
+    uint64_t attr_gen;          /* ... the attractor set ... */
+    double lo, hi;              /* ... and the alpha range */
+    int incomplete;             /* the last job was cancelled: run again when shown */
+    int hidden;                 /* the view is off screen (hide, until the next update) */
+    struct cont_orbit user[BV_MAX_USER];
+    int nuser;
+    int find_pending;           /* Enter was pressed: find at (find_alpha, find_tau) */
+    double find_alpha, find_tau;
+    int find_in_job;            /* the running job carries the find */
 };
 
 struct bv_state {
@@ -50,12 +109,18 @@ struct bv_state {
     uint64_t attr_gen;
     double started;
     struct canvas_axes ax;      /* this frame's axes (laid out by update) */
+    struct bv_overlay ov;
+    double ca, ct;              /* the cursor: alpha, tau */
+    double seen_alpha;          /* the engine's alpha the cursor last followed */
 };
 
 static void *bv_create(void)
 {
     struct bv_state *s = xcalloc(1, sizeof *s);
     ui_zoom_init(&s->zoom, (struct ui_box){BIF_ALPHA_LO, BIF_ALPHA_HI, 0, MODEL_TWO_PI});
+    s->ov.on = 1;
+    s->seen_alpha = (double)NAN;
+    s->ct = 0.5 * MODEL_TWO_PI;
     return s;
 }
 
@@ -82,13 +147,18 @@ static void bv_destroy(void *p)
     if (!s)
         return;
     drop_job(s);
+    contjob_free(s->ov.job); /* cancels and joins */
+    contjob_free(s->ov.shown);
     free(s);
 }
 
 static int bv_busy(void *p)
 {
     struct bv_state *s = p;
-    return s->job && job_running(bif_lifecycle(s->job));
+    /* a finished continuation is taken by the next update: busy until then,
+     * unless the view is off screen (no update comes) */
+    int ov = s->ov.job && (job_running(contjob_lifecycle(s->ov.job)) || !s->ov.hidden);
+    return (s->job && job_running(bif_lifecycle(s->job))) || ov;
 }
 
 static void start_job(struct view_ctx *ctx, struct bv_state *s, int columns)
@@ -188,10 +258,335 @@ static void add_columns(struct view_ctx *ctx, struct bv_state *s, const struct c
     }
 }
 
+/* ------------------------------------------------------------ the branches */
+
+static double orbit_exponent(const struct cont_orbit *o)
+{
+    /* per impact: ln |mu1| / q (a complex pair: both have that modulus) */
+    return log(hypot(o->mu_re[0], o->mu_im[0])) / o->q;
+}
+
+/* "5 impacts, 1 period, stable, multipliers -0.5465+-0.1441i (|mu| 0.5652),
+ * exponent -0.114125 per impact" */
+static void describe_orbit(const struct cont_orbit *o, char *buf, size_t cap)
+{
+    const char *kind = "stable";
+    if (!o->stable) {
+        int out = (hypot(o->mu_re[0], o->mu_im[0]) > 1) + (hypot(o->mu_re[1], o->mu_im[1]) > 1);
+        kind = out == 2 ? "unstable (a repeller)" : "unstable (a saddle)";
+    }
+    char mu[96];
+    if (o->complex_pair)
+        snprintf(mu, sizeof mu, "%.4f+-%.4fi (|mu| %.4f)", o->mu_re[0], fabs(o->mu_im[0]),
+                 hypot(o->mu_re[0], o->mu_im[0]));
+    else
+        snprintf(mu, sizeof mu, "%.4g, %.4g", o->mu_re[0], o->mu_re[1]);
+    snprintf(buf, cap, "%d impacts, %d period%s, %s, multipliers %s, exponent %.6f per impact",
+             o->q, o->m, o->m == 1 ? "" : "s", kind, mu, orbit_exponent(o));
+}
+
+/* The finished job becomes the one drawn; the message of its find. */
+static void ov_take(struct view_ctx *ctx, struct bv_state *s)
+{
+    struct bv_overlay *ov = &s->ov;
+    struct contjob *j = ov->job;
+    ov->job = NULL;
+    if (job_cancelled(contjob_lifecycle(j))) {
+        ov->incomplete = 1;
+        contjob_free(j);
+        return;
+    }
+    contjob_free(ov->shown);
+    ov->shown = j;
+    if (!ov->find_in_job)
+        return;
+    ov->find_in_job = 0;
+    ov->find_pending = 0;
+    int k = contjob_nseeds(j) - 1; /* the find is the last seed */
+    struct cont_orbit o;
+    double dist = 0;
+    int cand = 0;
+    int rc = contjob_found(j, k, &o, &dist, &cand);
+    char what[200];
+    const char *a = ui_txt(ctx, "α", "alpha"), *t = ui_txt(ctx, "τ", "tau");
+    if (rc < 0) {
+        ui_state_message(ctx->st, 1,
+                         "continue: no periodic orbit (up to %d impacts) at %s %.6g: no "
+                         "trajectory settled and no close return converged",
+                         CONTJOB_FIND_QMAX, a, ov->find_alpha);
+        return;
+    }
+    describe_orbit(&o, what, sizeof what);
+    if (rc == 1) {
+        ui_state_message(ctx->st, 1,
+                         "continue: no orbit at %s %.6g has an impact within %.2g of %s %.3f "
+                         "(%d found; nearest %.3f away: %s)",
+                         a, ov->find_alpha, BV_FIND_DIST, t, ov->find_tau, cand, dist, what);
+        return;
+    }
+    if (ov->nuser < BV_MAX_USER)
+        ov->user[ov->nuser++] = o;
+    else {
+        memmove(ov->user, ov->user + 1, (BV_MAX_USER - 1) * sizeof ov->user[0]);
+        ov->user[BV_MAX_USER - 1] = o;
+    }
+    ui_state_message(ctx->st, 0, "continued the orbit at %s %.6g, %s %.3f: %s", a, ov->find_alpha,
+                     t, o.pts[0].phase, what);
+}
+
+/* A new continuation job over [lo, hi]: the periodic attractors, the
+ * cursor's orbits, and the find if one is pending. */
+static void ov_start(struct view_ctx *ctx, struct bv_state *s, double lo, double hi)
+{
+    const struct engine_view *ev = ctx->ev;
+    struct bv_overlay *ov = &s->ov;
+    static struct contjob_seed seeds[CONTJOB_MAX_SEEDS]; /* large: not on the stack */
+    int n = 0;
+    for (int a = 0; a < ev->attrs.n && n < CONTJOB_MAX_SEEDS - 1 - ov->nuser; a++) {
+        const struct attractor *at = &ev->attrs.a[a];
+        if (at->kind != ATTR_PERIODIC)
+            continue;
+        memset(&seeds[n], 0, sizeof seeds[n]);
+        if (cont_orbit_solve(&ev->attrs.p, &at->cyc.pts[0], at->cyc.q, &seeds[n].orb) != 0)
+            continue;
+        seeds[n++].owner = a;
+    }
+    for (int k = 0; k < ov->nuser; k++) {
+        memset(&seeds[n], 0, sizeof seeds[n]);
+        seeds[n].orb = ov->user[k];
+        seeds[n++].owner = BV_OWNER_USER + k;
+    }
+    ov->find_in_job = 0;
+    if (ov->find_pending) {
+        memset(&seeds[n], 0, sizeof seeds[n]);
+        seeds[n].find = 1;
+        seeds[n].p = ev->status.p;
+        seeds[n].p.alpha = ov->find_alpha;
+        seeds[n].tau = ov->find_tau;
+        seeds[n].max_dist = BV_FIND_DIST;
+        seeds[n++].owner = BV_OWNER_FIND;
+        ov->find_in_job = 1;
+    }
+    ov->started = 1;
+    ov->p = ev->status.p;
+    ov->attr_gen = ev->attr_generation;
+    ov->lo = lo;
+    ov->hi = hi;
+    ov->incomplete = 0;
+    if (n == 0) { /* nothing to continue: nothing drawn */
+        contjob_free(ov->shown);
+        ov->shown = NULL;
+        return;
+    }
+    ov->job = contjob_new(seeds, n, lo, hi);
+    if (!ov->job)
+        return;
+    if (job_start(contjob_lifecycle(ov->job), ctx->threads, NULL) != 0)
+        job_run(contjob_lifecycle(ov->job), 1, NULL, NULL); /* no thread: here */
+}
+
+/* Starts, restarts (cancelling first) and takes the continuation job. */
+static void ov_sync(struct view_ctx *ctx, struct bv_state *s)
+{
+    const struct engine_view *ev = ctx->ev;
+    struct bv_overlay *ov = &s->ov;
+    const struct ui_box *b = ui_zoom_view(&s->zoom);
+    if (ov->job && !job_running(contjob_lifecycle(ov->job)))
+        ov_take(ctx, s);
+    if (!ov->on || !ev->attr_ready)
+        return;
+    int params = ov->p.beta != ev->status.p.beta || ov->p.gamma != ev->status.p.gamma ||
+                 ov->p.r != ev->status.p.r;
+    if (ov->started && params)
+        ov->nuser = 0; /* the cursor's orbits were of other parameters */
+    int want = !ov->started || params || ov->attr_gen != ev->attr_generation ||
+               ov->lo != b->x0 || ov->hi != b->x1 || ov->incomplete ||
+               (ov->find_pending && !ov->find_in_job);
+    if (!want)
+        return;
+    if (ov->job)
+        job_cancel(contjob_lifecycle(ov->job)); /* taken when it stops, then restarted */
+    else
+        ov_start(ctx, s, b->x0, b->x1);
+}
+
+static const char *ev_name(enum cont_event_type t)
+{
+    switch (t) {
+    case CONT_EV_FOLD: return "fold";
+    case CONT_EV_PERIOD_DOUBLING: return "PD";
+    case CONT_EV_NEIMARK_SACKER: return "NS";
+    case CONT_EV_GRAZING: return "graze";
+    case CONT_EV_STICKING: return "stick";
+    }
+    return "?";
+}
+
+/* How the branches look at this canvas mode and depth. */
+struct bv_style {
+    int glyphs;                 /* cell glyphs (no colour or ASCII) instead of braille */
+    uint32_t g_stable, g_unstable, g_event;
+    int c_stable, c_unstable, c_event;
+};
+
+static struct bv_style branch_style(const struct view_ctx *ctx)
+{
+    struct bv_style st;
+    int ascii = ctx->mode == CANVAS_ASCII;
+    st.glyphs = ascii || ctx->depth == CANVAS_DEPTH_NONE;
+    st.g_stable = ascii ? '@' : 0x25CF;   /* ● */
+    st.g_unstable = ascii ? 'o' : 0x25CB; /* ○ */
+    st.g_event = ascii ? '+' : 0x25C6;    /* ◆ */
+    st.c_stable = ctx->theme->light ? 16 : 231;
+    st.c_unstable = ctx->theme->light ? 127 : 201;
+    st.c_event = ctx->theme->reference;
+    return st;
+}
+
+/* Cell of a data point as a real position (cell units from the area's
+ * corner, x right, y down), for walking a segment cell by cell. */
+static void cell_pos(const struct canvas_map *m, double a, double t, double *x, double *y)
+{
+    *x = (a - m->x0) / (m->x1 - m->x0) * m->area.w;
+    *y = (m->y1 - t) / (m->y1 - m->y0) * m->area.h;
+}
+
+/* One branch segment between two consecutive points: braille pixels into p
+ * (solid, or every BV_DOT_PIXELS-th pixel column, or row where it is
+ * steep), or cell glyphs (every cell, or every other cell column, or row).
+ * The dots sit on fixed pixel (cell) parities, so branches that overlap
+ * keep their gaps. */
+static void draw_piece(struct canvas *c, struct canvas_plot *p, const struct canvas_map *m,
+                       const struct bv_style *st, double a0, double t0, double a1, double t1,
+                       int stable)
+{
+    double x0, y0, x1, y1;
+    cell_pos(m, a0, t0, &x0, &y0);
+    cell_pos(m, a1, t1, &x1, &y1);
+    if (!st->glyphs) {
+        if (stable) {
+            canvas_plot_line(p, a0, t0, a1, t1, st->c_stable);
+            return;
+        }
+        x0 *= 2, x1 *= 2, y0 *= 4, y1 *= 4; /* braille pixels */
+    }
+    int steep = fabs(y1 - y0) > fabs(x1 - x0);
+    int steps = (int)ceil(fmax(fabs(x1 - x0), fabs(y1 - y0)));
+    int period = st->glyphs ? 2 : BV_DOT_PIXELS;
+    for (int k = 0; k <= steps; k++) {
+        double u = steps > 0 ? (double)k / steps : 0;
+        int cx = (int)floor(x0 + u * (x1 - x0)), cy = (int)floor(y0 + u * (y1 - y0));
+        if (!stable && (steep ? cy : cx) % period != 0)
+            continue;
+        if (!st->glyphs) {
+            canvas_plot_pixel(p, cx, cy, st->c_unstable);
+            continue;
+        }
+        if (cx < 0 || cy < 0 || cx >= m->area.w || cy >= m->area.h)
+            continue;
+        canvas_set_cell(c, m->area.x + cx, m->area.y + cy, stable ? st->g_stable : st->g_unstable,
+                        stable ? st->c_stable : st->c_unstable, CANVAS_COLOR_DEFAULT, 0);
+    }
+}
+
+/* Every run of the shown job: the branches, then the events on top. */
+static void draw_branches(struct view_ctx *ctx, const struct bv_state *s, struct canvas *c,
+                          const struct canvas_map *m, int *nev)
+{
+    const struct contjob *j = s->ov.shown;
+    struct bv_style st = branch_style(ctx);
+    struct canvas_plot *p = st.glyphs ? NULL : canvas_plot_create(m, CANVAS_PLOT_DOTS);
+    int nr = contjob_nruns(j);
+    for (int pass = 0; pass < 2; pass++) /* unstable first, stable on top */
+        for (int i = 0; i < nr; i++) {
+            const struct cont_result *res = contjob_run(j, i, NULL);
+            for (int k = 1; res && k < res->n; k++) {
+                const struct cont_point *a = &res->pts[k - 1], *b = &res->pts[k];
+                if (a->segment != b->segment || a->orb.q != b->orb.q ||
+                    a->segment >= BV_SHOWN_SEGMENTS)
+                    continue;
+                int stable = a->orb.stable && b->orb.stable;
+                if (stable != pass)
+                    continue;
+                for (int q = 0; q < a->orb.q; q++) {
+                    double ta = a->orb.pts[q].phase, tb = b->orb.pts[q].phase;
+                    if (fabs(ta - tb) > 0.5 * MODEL_TWO_PI)
+                        continue; /* wraps round 2 pi */
+                    draw_piece(c, p, m, &st, a->param, ta, b->param, tb, stable);
+                }
+            }
+        }
+    if (p) {
+        canvas_plot_render(p, c);
+        canvas_plot_free(p);
+    }
+    /* the events: a diamond on each impact, then each name once where it
+     * fits (right of a diamond, clear of the other names and diamonds) */
+    int w = m->area.w, h = m->area.h;
+    unsigned char *taken = xcalloc((size_t)w * (size_t)h, 1);
+    *nev = 0;
+    for (int pass = 0; pass < 2; pass++)
+        for (int i = 0; i < nr; i++) {
+            const struct cont_result *res = contjob_run(j, i, NULL);
+            for (int e = 0; res && e < res->nev; e++) {
+                const struct cont_event *E = &res->ev[e];
+                int named = 0, any = 0;
+                if (E->segment >= BV_SHOWN_SEGMENTS)
+                    continue;
+                for (int q = 0; q < E->orb.q && !named; q++) {
+                    int cx, cy;
+                    if (!canvas_map_cell(m, E->param, E->orb.pts[q].phase, &cx, &cy))
+                        continue;
+                    any = 1;
+                    int y = cy - m->area.y;
+                    if (pass == 0) {
+                        canvas_set_cell(c, cx, cy, st.g_event, st.c_event, CANVAS_COLOR_DEFAULT,
+                                        CANVAS_ATTR_BOLD);
+                        taken[(size_t)y * (size_t)w + (size_t)(cx - m->area.x)] = 1;
+                        continue;
+                    }
+                    const char *name = ev_name(E->type);
+                    int len = (int)strlen(name), x0 = cx + 1 - m->area.x;
+                    if (x0 + len > w)
+                        x0 = cx - len - m->area.x; /* on the left near the right edge */
+                    if (x0 < 0)
+                        continue;
+                    int clear = 1;
+                    for (int k = 0; k < len && clear; k++)
+                        clear = !taken[(size_t)y * (size_t)w + (size_t)(x0 + k)];
+                    if (!clear)
+                        continue;
+                    canvas_text(c, m->area.x + x0, cy, name, len, st.c_event, CANVAS_COLOR_DEFAULT,
+                                CANVAS_ATTR_BOLD);
+                    for (int k = 0; k < len; k++)
+                        taken[(size_t)y * (size_t)w + (size_t)(x0 + k)] = 1;
+                    named = 1;
+                }
+                if (pass == 0)
+                    *nev += any;
+            }
+        }
+    free(taken);
+    if (w >= BV_LEGEND_MIN_W && h >= BV_LEGEND_MIN_H) {
+        uint32_t ls = st.glyphs ? st.g_stable : 0x2500, lu = st.glyphs ? st.g_unstable : 0x2504;
+        struct canvas_legend_entry le[3] = {
+            {"stable", st.c_stable, ls},
+            {"unstable", st.c_unstable, lu},
+            {"event: fold PD graze", st.c_event, st.g_event},
+        };
+        canvas_legend(c, &m->area, le, 3, ctx->theme->dim);
+    }
+}
+
 static void bv_update(struct view_ctx *ctx, struct canvas_rect r)
 {
     struct bv_state *s = ctx->state;
     const struct ui_box *b = ui_zoom_view(&s->zoom);
+    s->ov.hidden = 0;
+    if (ctx->ev->status.p.alpha != s->seen_alpha) { /* the cursor follows alpha */
+        s->seen_alpha = ctx->ev->status.p.alpha;
+        s->ca = s->seen_alpha;
+    }
     ui_axes_layout(ctx, r, b->x0, b->x1, b->y0, b->y1, ui_txt(ctx, "α", "alpha"),
                    ui_txt(ctx, "τ mod 2π", "tau mod 2pi"), &s->ax);
     const struct canvas_rect *area = &s->ax.map.area;
@@ -205,6 +600,7 @@ static void bv_update(struct view_ctx *ctx, struct canvas_rect r)
     sync_job(ctx, s, want_cols);
     if (s->job)
         add_columns(ctx, s, &s->ax.map);
+    ov_sync(ctx, s);
 }
 
 static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
@@ -219,6 +615,14 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         return;
     canvas_plot_render(s->plot, c);
     canvas_vline(c, &ax->map, ev->status.p.alpha, ctx->theme->epoch, CANVAS_LINE_DASHED);
+    int nev = 0;
+    int branches = s->ov.on && s->ov.shown;
+    if (branches)
+        draw_branches(ctx, s, c, &ax->map, &nev);
+    int cx, cy;
+    if (canvas_map_cell(&ax->map, s->ca, s->ct, &cx, &cy))
+        canvas_set_cell(c, cx, cy, ctx->mode == CANVAS_BRAILLE ? 0x253C : 'X', ctx->theme->focus,
+                        CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
     if (s->zoom.editing)
         ui_zoom_draw_box(ctx, c, &ax->map, &s->zoom.edit, 0);
     const struct job *life = bif_lifecycle(s->job);
@@ -234,8 +638,15 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     } else if (s->zoom.editing) {
         snprintf(ctx->note, sizeof ctx->note, "box: arrows move, + - size, Enter zoom, Esc");
     } else {
-        snprintf(ctx->note, sizeof ctx->note, "%s  zoom %d%s", range, s->zoom.depth,
-                 s->zoom.depth ? " (u back)" : " (drag or x)");
+        char br[48] = "";
+        if (!s->ov.on)
+            snprintf(br, sizeof br, "  branches off (b)");
+        else if (s->ov.job)
+            snprintf(br, sizeof br, "  continuing ...");
+        else if (branches)
+            snprintf(br, sizeof br, "  %d events", nev);
+        snprintf(ctx->note, sizeof ctx->note, "%s  zoom %d%s%s", range, s->zoom.depth,
+                 s->zoom.depth ? " (u back)" : " (drag or x)", br);
     }
 }
 
@@ -252,6 +663,29 @@ static void zoom_done(struct view_ctx *ctx, struct bv_state *s, enum ui_zoom_eve
         s->restart = 1;
 }
 
+/* Moves the cursor by (dx, dy) braille pixels of the view (dy up), inside it. */
+static void move_cursor(struct bv_state *s, int dx, int dy)
+{
+    const struct ui_box *v = ui_zoom_view(&s->zoom);
+    const struct canvas_rect *area = &s->ax.map.area;
+    int pw = 2 * (area->w > 0 ? area->w : 1), ph = 4 * (area->h > 0 ? area->h : 1);
+    s->ca = fmin(v->x1, fmax(v->x0, s->ca + dx * (v->x1 - v->x0) / pw));
+    s->ct = fmin(v->y1, fmax(v->y0, s->ct + dy * (v->y1 - v->y0) / ph));
+}
+
+/* Enter: find the orbit under the cursor and continue it (the next update
+ * starts the job; its end says what came out). */
+static void continue_at_cursor(struct view_ctx *ctx, struct bv_state *s)
+{
+    s->ov.on = 1;
+    s->ov.find_pending = 1;
+    s->ov.find_alpha = s->ca;
+    s->ov.find_tau = s->ct;
+    s->ov.find_in_job = 0;
+    ui_state_message(ctx->st, 0, "continue: looking for a periodic orbit at %s %.6g near %s %.3f ...",
+                     ui_txt(ctx, "α", "alpha"), s->ca, ui_txt(ctx, "τ", "tau"), s->ct);
+}
+
 static enum ui_result bv_key(struct view_ctx *ctx, int key)
 {
     struct bv_state *s = ctx->state;
@@ -262,7 +696,24 @@ static enum ui_result bv_key(struct view_ctx *ctx, int key)
     enum ui_result r = ui_zoom_key(&s->zoom, key, ctx->ev->status.p.alpha, 0.5 * (v->y0 + v->y1),
                                    2 * area->w, 4 * area->h, &e);
     zoom_done(ctx, s, e);
-    return r;
+    if (r != UI_PASS || s->zoom.editing)
+        return r;
+    switch (key) {
+    case 'b':
+        s->ov.on = !s->ov.on;
+        ui_state_message(ctx->st, 0, "bifurcation: continued branches %s", s->ov.on ? "on" : "off");
+        return UI_REDRAW;
+    case UI_KEY_LEFT: move_cursor(s, -1, 0); return UI_REDRAW;
+    case UI_KEY_RIGHT: move_cursor(s, 1, 0); return UI_REDRAW;
+    case UI_KEY_UP: move_cursor(s, 0, 1); return UI_REDRAW;
+    case UI_KEY_DOWN: move_cursor(s, 0, -1); return UI_REDRAW;
+    case UI_KEY_ENTER:
+    case '\r':
+        continue_at_cursor(ctx, s);
+        return UI_REDRAW;
+    default:
+        return UI_PASS;
+    }
 }
 
 /* Cell -> data through the last map (cell centres). */
@@ -293,6 +744,8 @@ static enum ui_result bv_mouse(struct view_ctx *ctx, const struct ui_mouse *me)
         if (cmd.x[0] < 0)
             cmd.x[0] = 0;
         ui_state_send(ctx->st, &cmd);
+        s->ca = cmd.x[0]; /* the cursor there */
+        s->ct = t0;
         ui_state_message(ctx->st, 0, "alpha %g (from the bifurcation diagram)", cmd.x[0]);
         return UI_REDRAW;
     }
@@ -313,10 +766,30 @@ static void bv_finish(struct view_ctx *ctx)
     struct bv_state *s = ctx->state;
     if (s->job)
         job_wait(bif_lifecycle(s->job));
+    /* the continuation: started (after a cancelled one stops) and waited for */
+    for (int k = 0; k < 3; k++) {
+        ov_sync(ctx, s);
+        if (!s->ov.job)
+            break;
+        job_wait(contjob_lifecycle(s->ov.job));
+    }
+    ov_sync(ctx, s);
+}
+
+/* Off screen: the continuation stops (it runs again when shown). */
+static void bv_hide(struct view_ctx *ctx)
+{
+    struct bv_state *s = ctx->state;
+    s->ov.hidden = 1;
+    if (s->ov.job)
+        job_cancel(contjob_lifecycle(s->ov.job));
 }
 
 static const char *const bv_help[] = {
-    "drag      zoom into the box (mouse); click: alpha there",
+    "arrows    move the cursor by one pixel (instead of the initial condition)",
+    "Enter     continue the periodic orbit under the cursor across the range",
+    "b         continued branches on / off (solid stable, dotted unstable)",
+    "drag      zoom into the box (mouse); click: alpha and the cursor there",
     "x         zoom box: arrows move, + - size, Enter zoom, Esc cancel",
     "u / H     back one zoom / full range",
     NULL,
@@ -336,5 +809,6 @@ const struct ui_view_def ui_view_bifurcation = {
     .handle_mouse = bv_mouse,
     .busy = bv_busy,
     .finish = bv_finish,
+    .hide = bv_hide,
     .dashboard = 5,
 };
