@@ -1,7 +1,6 @@
 /* contjob: continuation of periodic orbits across an alpha window on the
- * job lifecycle (jobs.h), for the explorer's bifurcation overlay; and the
- * search for periodic orbits (seek.h) as a background job, for its
- * "continue the orbit under the cursor" and the basin view's saddle orbits.
+ * job lifecycle (jobs.h), for the explorer's bifurcation overlay and its
+ * "continue the orbit under the cursor".
  *
  * A contjob takes seeds, each either an orbit (cont.h, from
  * cont_orbit_solve) or a request to find one: the orbit of period at most
@@ -18,9 +17,6 @@
  *      window too, not only back to where the stable half started.
  * Results are stored by run slot, so they do not depend on the thread
  * count; read them (contjob_run) only once job_finished and not cancelled.
- *
- * The seek job (contjob_seek_new) finds the orbits of period at most qmax
- * at one parameter set: one item.
  */
 #ifndef RATTLE_CONTJOB_H
 #define RATTLE_CONTJOB_H
@@ -69,15 +65,5 @@ int contjob_found(const struct contjob *j, int k, struct cont_orbit *out, double
  * NULL if unused, else its result; *owner the seed's tag. */
 int contjob_nruns(const struct contjob *j);
 const struct cont_result *contjob_run(const struct contjob *j, int i, int *owner);
-
-/* ---- the seek job ---- */
-struct contjob_seek;
-/* Orbits of period 1 .. qmax at p (seek_orbits), at most cap. */
-struct contjob_seek *contjob_seek_new(const struct model_params *p, int qmax, int cap);
-void contjob_seek_free(struct contjob_seek *s);
-struct job *contjob_seek_lifecycle(struct contjob_seek *s);
-const struct model_params *contjob_seek_params(const struct contjob_seek *s);
-/* After the run: the orbits (NULL with *n 0 before, or if cancelled). */
-const struct cont_orbit *contjob_seek_orbits(const struct contjob_seek *s, int *n);
 
 #endif

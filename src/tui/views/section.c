@@ -15,12 +15,25 @@
  * grows at once, shrinks only when the data use under a third of it).
  * Mouse: a click in the plot starts the trajectory there (v0, tau0 from
  * the click, s0 unchanged): ENGINE_SET_IC.
+ * SADDLE (`m` on / off, off by default).  Under the orbit, the natural
+ * measure of the chaotic saddle of the noiseless map at the engine's
+ * parameters (saddleview.h: the window points of SADDLEVIEW_SAMPLES chaotic
+ * transients, the sprinkler method of saddle.h, with the periodic
+ * attractors as the targets that end them): the paper's Fig. 7b against
+ * the saddle the noisy orbit wanders on.  Computed by a background job when
+ * switched on and again when the parameters change; drawn as braille dots
+ * in a steel blue the density ramp does not use, or, without colour and in
+ * ASCII, as '·' (',') in the cells the orbit leaves empty; the legend gives
+ * the saddle's escape rate and largest exponent.
  * sec_update gathers the epoch's points (or bins the histogram onto the
- * plot's pixels) and tracks the range; sec_draw draws them. */
+ * plot's pixels), tracks the range and runs the saddle job; sec_draw draws
+ * them. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
+#include "saddleview.h"
 #include "tui_view.h"
 #include "xalloc.h"
 
@@ -37,6 +50,9 @@ struct sec_state {
     int nt;            /* transient points in txs, tys */
     int from_hist;     /* draw the binned histogram (grid) instead */
     struct canvas_axes ax;
+    /* the saddle's measure */
+    int saddle_on;
+    struct saddleview *sv;
 };
 
 static void *sec_create(void)
@@ -58,7 +74,58 @@ static void sec_destroy(void *p)
     free(s->txs);
     free(s->tys);
     free(s->grid);
+    saddleview_free(s->sv);
     free(s);
+}
+
+static int sec_busy(void *p)
+{
+    struct sec_state *s = p;
+    return s->sv && job_running(saddleview_lifecycle(s->sv));
+}
+
+static int same_params(const struct model_params *a, const struct model_params *b)
+{
+    return a->alpha == b->alpha && a->beta == b->beta && a->gamma == b->gamma && a->r == b->r;
+}
+
+/* The saddle job: at the engine's parameters once its attractors are known
+ * (their periodic ones end the transients). */
+static void saddle_sync(struct view_ctx *ctx, struct sec_state *s)
+{
+    const struct engine_view *ev = ctx->ev;
+    if (!s->saddle_on) {
+        saddleview_free(s->sv);
+        s->sv = NULL;
+        return;
+    }
+    if (s->sv && same_params(saddleview_params(s->sv), &ev->status.p))
+        return;
+    if (!ev->attr_ready || !same_params(&ev->attrs.p, &ev->status.p))
+        return; /* wait for the attractors of these parameters */
+    saddleview_free(s->sv);
+    struct saddle_target tg[8];
+    int ntg = 0;
+    for (int k = 0; k < ev->attrs.n && ntg < 8; k++) {
+        const struct attractor *a = &ev->attrs.a[k];
+        if (a->kind != ATTR_PERIODIC)
+            continue;
+        tg[ntg].q = a->cyc.q;
+        memcpy(tg[ntg].pts, a->cyc.pts, (size_t)a->cyc.q * sizeof a->cyc.pts[0]);
+        ntg++;
+    }
+    double s0 = ev->status.s0 > -1 && ev->status.s0 < 0 ? ev->status.s0 : -0.5;
+    s->sv = saddleview_measure_new(&ev->status.p, tg, ntg, s0, 1);
+    if (s->sv && job_start(saddleview_lifecycle(s->sv), ctx->threads, NULL) != 0)
+        job_run(saddleview_lifecycle(s->sv), 1, NULL, NULL); /* no thread: here */
+}
+
+static void sec_finish(struct view_ctx *ctx)
+{
+    struct sec_state *s = ctx->state;
+    saddle_sync(ctx, s);
+    if (s->sv)
+        job_wait(saddleview_lifecycle(s->sv));
 }
 
 /* Bins of the engine's epoch histogram -> braille pixels of the map: each
@@ -164,6 +231,44 @@ static void sec_update(struct view_ctx *ctx, struct canvas_rect r)
     s->from_hist = ev->hist && ev->hist_total > (uint64_t)n;
     if (s->from_hist)
         hist_bin(ctx, s, &s->ax.map);
+    saddle_sync(ctx, s);
+}
+
+/* The saddle's points under the orbit (see the top), and its legend. */
+static void draw_saddle(struct view_ctx *ctx, const struct sec_state *s, struct canvas *c)
+{
+    const struct canvas_map *m = &s->ax.map;
+    int n = 0;
+    const struct map_state *pts = s->sv ? saddleview_points(s->sv, &n) : NULL;
+    int glyphs = ctx->mode == CANVAS_ASCII || ctx->depth == CANVAS_DEPTH_NONE;
+    int col = ctx->theme->light ? 110 : 67;
+    if (pts && !glyphs) {
+        struct canvas_plot *p = canvas_plot_create(m, CANVAS_PLOT_DOTS);
+        for (int i = 0; i < n; i++)
+            canvas_plot_point(p, pts[i].phase, pts[i].v, col);
+        canvas_plot_render(p, c);
+        canvas_plot_free(p);
+    } else if (pts) {
+        uint32_t g = ctx->mode == CANVAS_ASCII ? ',' : 0x00B7;
+        for (int i = 0; i < n; i++) {
+            int cx, cy;
+            if (canvas_map_cell(m, pts[i].phase, pts[i].v, &cx, &cy))
+                canvas_set_cell(c, cx, cy, g, col, CANVAS_COLOR_DEFAULT, 0);
+        }
+    }
+    char text[64];
+    if (pts) {
+        double kappa, lam[2];
+        saddleview_stats(s->sv, &kappa, lam, NULL);
+        snprintf(text, sizeof text, "saddle: %s=%.4f %s=%.3f", ui_txt(ctx, "κ", "kappa"), kappa,
+                 ui_txt(ctx, "λ1", "l1"), lam[0]);
+    } else {
+        snprintf(text, sizeof text, "saddle: computing ...");
+    }
+    uint32_t mark = glyphs ? (ctx->mode == CANVAS_ASCII ? ',' : 0x00B7) : 0x28FF;
+    struct canvas_legend_entry le = {text, col, mark};
+    if (m->area.w >= 40 && m->area.h >= 6)
+        canvas_legend(c, &m->area, &le, 1, ctx->theme->dim);
 }
 
 static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
@@ -175,6 +280,8 @@ static void sec_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect 
     ui_axes_draw(ctx, c, &s->ax);
     ctx->legend = UI_LEGEND_DENSITY; /* the header explains the shading */
     canvas_hline(c, m, 0.0, ctx->theme->dim, CANVAS_LINE_DASHED | CANVAS_LINE_UNDER);
+    if (s->saddle_on)
+        draw_saddle(ctx, s, c);
     /* the transient, dim, while it is all there is (without colour dim
      * cannot tell it apart: left out) */
     int show_tr = s->nt > 0 && n == 0 && ctx->depth != CANVAS_DEPTH_NONE;
@@ -236,16 +343,32 @@ static enum ui_result sec_mouse(struct view_ctx *ctx, const struct ui_mouse *m)
     return UI_REDRAW;
 }
 
+static enum ui_result sec_key(struct view_ctx *ctx, int key)
+{
+    struct sec_state *s = ctx->state;
+    if (key != 'm')
+        return UI_PASS;
+    s->saddle_on = !s->saddle_on;
+    ui_state_message(ctx->st, 0, "section: the chaotic saddle's measure %s",
+                     s->saddle_on ? "on (computed in the background)" : "off");
+    return UI_REDRAW;
+}
+
 const struct ui_view_def ui_view_section = {
     .name = "section",
     .title = "impact section v_n vs τ_n mod 2π",
     .title_ascii = "impact section v_n vs tau_n mod 2pi",
     .key = '2',
-    .help = (const char *const[]){"click     start the trajectory at (v0, tau0)", NULL},
+    .help = (const char *const[]){"click     start the trajectory at (v0, tau0)",
+                                  "m         the chaotic saddle's natural measure under the orbit",
+                                  NULL},
     .create = sec_create,
     .destroy = sec_destroy,
     .update = sec_update,
     .draw = sec_draw,
+    .handle_key = sec_key,
     .handle_mouse = sec_mouse,
+    .busy = sec_busy,
+    .finish = sec_finish,
     .dashboard = 2,
 };
