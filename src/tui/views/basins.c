@@ -35,6 +35,14 @@
  * (yellow in A, white in B), the last BS_CROSS_KEEP of them; a new epoch
  * clears them.
  *
+ * SADDLE ORBITS (`s`, off by default).  The unstable periodic orbits of
+ * the chaotic saddle at the engine's parameters (saddleview.h: periods up
+ * to SADDLEVIEW_ORBIT_QMAX, found by close returns of transients and
+ * Newton, seek.h), drawn where their flights cross s = s0: a bold '×'
+ * ('&' in ASCII) on the basin colour of its cell.  The saddle lies on the
+ * boundary between the basins, so these points sit on it.  Computed by a
+ * background job when switched on and when the parameters change.
+ *
  * UPDATE AND DRAW.  bs_update does everything that changes the view's
  * state: the section and the cursor follow the engine, the layout gives
  * the grid, the job is (re)started, new crossings are found, and the cells
@@ -49,6 +57,7 @@
 #include "basin.h"
 #include "jobs.h"
 #include "map.h"
+#include "saddleview.h"
 #include "section.h"
 #include "tui_basins.h"
 #include "tui_view.h"
@@ -71,6 +80,11 @@ struct bs_mark {
     int px, py, color;
 };
 
+/* A saddle orbit's crossing in the frame: its pixel. */
+struct bs_smark {
+    int px, py;
+};
+
 /* What bs_update prepares for bs_draw. */
 struct bs_frame {
     struct canvas_rect plot, side;  /* the pane: plot and legend column (w 0: none) */
@@ -83,6 +97,8 @@ struct bs_frame {
     long long exact;
     struct bs_mark marks[BS_CROSS_KEEP];
     int nmarks;
+    struct bs_smark smarks[SADDLEVIEW_MAX_CROSS];
+    int nsmarks;
     int cursor_in;                  /* the cursor is inside the box ... */
     int ci, cj;                     /* ... in this cell */
     int cursor_code;                /* the code shown at its cell */
@@ -120,6 +136,9 @@ struct bs_state {
     uint32_t cepoch;
     uint64_t clast_n;           /* impact number of the last impact scanned */
     int cvalid;
+    /* saddle orbits */
+    int saddle_on;
+    struct saddleview *so;
     struct bs_frame fr;         /* the picture of this frame */
 };
 
@@ -214,6 +233,7 @@ static void bs_destroy(void *p)
     if (!s)
         return;
     drop_job(s);
+    saddleview_free(s->so);
     free(s->fr.shown);
     free(s);
 }
@@ -224,6 +244,8 @@ static int bs_busy(void *p)
     /* running, or finished and not yet shown while the view is on screen
      * (one more frame, so "99%" is not left up; a hidden view is not drawn,
      * so it does not keep the loop awake) */
+    if (s->so && job_running(saddleview_lifecycle(s->so)))
+        return 1;
     if (!s->job || s->drawn_done)
         return 0;
     return !job_finished(basin_lifecycle(s->job)) || jobs_now() - s->last_draw < 1.0;
@@ -310,7 +332,22 @@ static void cross_update(struct view_ctx *ctx, struct bs_state *s)
     }
 }
 
-/* ------------------------------------------------------------------ drawing */
+/* The saddle orbits' job: at the engine's parameters and the section. */
+static void saddle_sync(struct view_ctx *ctx, struct bs_state *s)
+{
+    const struct model_params *p = &ctx->ev->status.p;
+    if (!s->saddle_on) {
+        saddleview_free(s->so);
+        s->so = NULL;
+        return;
+    }
+    if (s->so && same_params(saddleview_params(s->so), p))
+        return;
+    saddleview_free(s->so);
+    s->so = saddleview_orbits_new(p, s->s_sec);
+    if (s->so && job_start(saddleview_lifecycle(s->so), 1, NULL) != 0)
+        job_run(saddleview_lifecycle(s->so), 1, NULL, NULL); /* no thread: here */
+}
 
 /* ------------------------------------------------------------------ update */
 
@@ -455,6 +492,20 @@ static void copy_picture(struct bs_state *s, const struct basin_spec *spec)
         s->drawn_done = 1;
 }
 
+/* The saddle orbits' crossings in this frame's grid. */
+static void saddle_marks(struct bs_state *s, const struct basin_spec *spec)
+{
+    struct bs_frame *f = &s->fr;
+    f->nsmarks = 0;
+    int nx = 0;
+    const double *x = s->so ? saddleview_crossings(s->so, &nx) : NULL;
+    for (int k = 0; x && k < nx && f->nsmarks < SADDLEVIEW_MAX_CROSS; k++) {
+        int i, j;
+        if (basin_spec_locate(spec, x[2 * k], x[2 * k + 1], &i, &j) == 0)
+            f->smarks[f->nsmarks++] = (struct bs_smark){i, f->ph - 1 - j};
+    }
+}
+
 static void bs_update(struct view_ctx *ctx, struct canvas_rect r)
 {
     struct bs_state *s = ctx->state;
@@ -497,6 +548,8 @@ static void bs_update(struct view_ctx *ctx, struct canvas_rect r)
         copy_picture(s, &spec);
         progress_text(s, f->prog, sizeof f->prog);
     }
+    saddle_sync(ctx, s);
+    saddle_marks(s, &spec);
     f->cursor_code = BASIN_PENDING;
     f->cursor_in = basin_spec_locate(&spec, s->cv, s->ct, &f->ci, &f->cj) == 0;
     if (f->cursor_in && s->job)
@@ -566,6 +619,18 @@ static void draw_map(struct view_ctx *ctx, const struct bs_state *s, struct canv
             canvas_plot_pixel(p, f->marks[k].px, f->marks[k].py, f->marks[k].color);
         canvas_plot_render(p, c);
         canvas_plot_free(p);
+    }
+    /* the saddle orbits: a cross on the basin colour of the point's pixel */
+    for (int k = 0; k < f->nsmarks; k++) {
+        const struct bs_smark *q = &f->smarks[k];
+        int code = s->job ? f->shown[(size_t)q->py * (size_t)f->pw + (size_t)q->px] : BASIN_PENDING;
+        int bg = code != BASIN_PENDING ? ui_basin_fill_color(ctx->theme, code, s->chaotic)
+                                       : CANVAS_COLOR_DEFAULT;
+        if (ctx->depth == CANVAS_DEPTH_NONE || ctx->mode == CANVAS_ASCII)
+            bg = CANVAS_COLOR_DEFAULT;
+        canvas_set_cell(c, m->area.x + q->px, m->area.y + q->py / 2,
+                        ctx->mode == CANVAS_BRAILLE ? 0x00D7 : '&', ctx->theme->light ? 16 : 231, bg,
+                        CANVAS_ATTR_BOLD);
     }
     if (f->cursor_in) {
         int x = m->area.x + f->ci, y = m->area.y + (f->ph - 1 - f->cj) / 2;
@@ -690,8 +755,17 @@ static void draw_side_cursor(struct view_ctx *ctx, const struct bs_state *s, str
         row++;
         snprintf(line, sizeof line, "epoch %u: %llu", (unsigned)ctx->ev->status.epoch,
                  (unsigned long long)s->ctotal);
-        side_line(ctx, c, side, row, line, th->epoch);
+        row = side_line(ctx, c, side, row, line, th->epoch);
     }
+    if (!s->saddle_on)
+        return;
+    row = side_line(ctx, c, side, row + 1, "saddle orbits (s) on", th->title);
+    if (s->so && saddleview_ready(s->so))
+        snprintf(line, sizeof line, "%s %d orbits, %d pts", ui_txt(ctx, "×", "&"),
+                 saddleview_orbit_count(s->so), s->fr.nsmarks);
+    else
+        snprintf(line, sizeof line, "finding them ...");
+    side_line(ctx, c, side, row, line, th->fg);
 }
 
 static void bs_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
@@ -772,6 +846,11 @@ static enum ui_result bs_key(struct view_ctx *ctx, int key)
         s->overlay = !s->overlay;
         ui_state_message(ctx->st, 0, "basins: overlay %s", s->overlay ? "on" : "off");
         return UI_REDRAW;
+    case 's':
+        s->saddle_on = !s->saddle_on;
+        ui_state_message(ctx->st, 0, "basins: the saddle's periodic orbits %s",
+                         s->saddle_on ? "on" : "off");
+        return UI_REDRAW;
     case UI_KEY_LEFT: return move_cursor(s, -1, 0) ? UI_REDRAW : UI_PASS;
     case UI_KEY_RIGHT: return move_cursor(s, 1, 0) ? UI_REDRAW : UI_PASS;
     case UI_KEY_UP: return move_cursor(s, 0, 1) ? UI_REDRAW : UI_PASS;
@@ -814,6 +893,9 @@ static void bs_finish(struct view_ctx *ctx)
     struct bs_state *s = ctx->state;
     if (s->job)
         job_wait(basin_lifecycle(s->job));
+    saddle_sync(ctx, s);
+    if (s->so)
+        job_wait(saddleview_lifecycle(s->so));
 }
 
 static const char *const bs_help[] = {
@@ -823,6 +905,7 @@ static const char *const bs_help[] = {
     "x         zoom box: arrows move, + - size, Enter zoom, Esc cancel",
     "u / H     back one zoom / the whole section",
     "o         overlay of the trajectory's section crossings on / off",
+    "s         the chaotic saddle's periodic orbits on the boundary on / off",
     NULL,
 };
 
