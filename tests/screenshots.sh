@@ -9,7 +9,10 @@
 #                        0.035; the chaotic attractor at alpha 1.95)
 #   phase-A, phase-B     Fig. 3a/b: phase portraits of A and B
 #   lyapunov-*           Figs. 3c, 7d: exponents of A, and at sigma 0.035
-#   bifurcation          Fig. 2
+#   bifurcation          Fig. 2, with the continued branches of A and B (stable solid,
+#                        unstable dotted, folds and period doublings marked)
+#   section-A-sigma0.035-saddle  Fig. 7b against the chaotic saddle's natural measure (m)
+#   basins-saddle        the saddle's periodic orbits on the basin boundary (s)
 #   basins, basins-zoom  Fig. 4a/b: basins of A and B on s0 = -0.5, and the box at the
 #                        edge of a smooth band of B (cursor at v0 0.8, tau0 3.2; x, 8 x -, Enter)
 #   basins-sigma0.02     the overlay: section crossings of a noisy orbit, in A (yellow) and B (white)
@@ -82,6 +85,7 @@ shot timeseries-sigma0.035 timeseries 120x30 20000 --sigma 0.035
 shot section-A-sigma0.005 section 100x36 50000 --sigma 0.005
 shot section-A-sigma0.035 section 100x36 50000 --sigma 0.035
 shot section-chaotic-alpha1.95 section 100x36 50000 --alpha 1.95
+shot section-A-sigma0.035-saddle section 100x36 50000 --sigma 0.035 --keys m
 shot phase-A phase 100x36 5000
 shot phase-B phase 100x36 5000 $B_IC
 shot lyapunov-A lyapunov 100x30 20000
@@ -90,6 +94,7 @@ shot bifurcation bifurcation 160x48 1000
 shot basins basins 160x48 20000
 shot basins-zoom basins 160x48 20000 --v0 0.8 --tau0 3.2 --keys 'x--------<Enter>'
 shot basins-sigma0.02 basins 160x48 50000 --sigma 0.02
+shot basins-saddle basins 160x48 20000 --keys s
 shot uncertainty uncertainty 120x36 2000
 shot hop hop 120x36 50000 --sigma 0.01
 shot onset onset 120x36 2000 --sigma 0.01

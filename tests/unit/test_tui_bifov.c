@@ -248,17 +248,16 @@ TEST(tui_bifurcation_cursor_continues_a)
     CHECK(strstr(b.st.message, "looking for") != NULL);
     bench_settle(&b);
     const char *msg = b.st.message;
-    CHECK_MSG(strstr(msg, "continued the orbit") != NULL, "message: %s", msg);
-    CHECK(strstr(msg, "5 impacts, 1 period, stable") != NULL);
+    CHECK_MSG(strstr(msg, "continued α=1.985 τ=2.925: q=5 m=1 stable") != NULL, "message: %s", msg);
     /* A's multipliers from the attractor search (cycle_refine), and the
      * closed form of the exponent of a complex pair */
     const struct cycle *A = &b.ev.attrs.a[0].cyc;
     char mu[64];
-    snprintf(mu, sizeof mu, "%.4f+-%.4fi", A->mu_re[0], fabs(A->mu_im[0]));
+    snprintf(mu, sizeof mu, "μ=%.4f±%.4fi", A->mu_re[0], fabs(A->mu_im[0]));
     CHECK_MSG(strstr(msg, mu) != NULL, "message '%s' lacks %s", msg, mu);
-    const char *e = strstr(msg, "exponent ");
+    const char *e = strstr(msg, "λ=");
     REQUIRE(e != NULL);
-    double lam = strtod(e + 9, NULL);
+    double lam = strtod(e + strlen("λ="), NULL);
     double closed = (2 * log(PAPER.r) - MODEL_TWO_PI * PAPER.beta / 5) / 2;
     CHECK_NEAR(closed, -0.114125, 1e-6);
     CHECK_NEAR(lam, closed, 1e-6);

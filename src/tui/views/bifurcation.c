@@ -266,23 +266,41 @@ static double orbit_exponent(const struct cont_orbit *o)
     return log(hypot(o->mu_re[0], o->mu_im[0])) / o->q;
 }
 
-/* "5 impacts, 1 period, stable, multipliers -0.5465+-0.1441i (|mu| 0.5652),
- * exponent -0.114125 per impact" */
-static void describe_orbit(const struct cont_orbit *o, char *buf, size_t cap)
+/* "q=5 m=1 stable, mu=-0.5465+-0.1441i (|mu|=0.5652), lambda=-0.114125 per
+ * impact" (UTF-8 symbols on a braille canvas): short enough for the message
+ * row of a 120-column screen with the position before it. */
+static void describe_orbit(const struct view_ctx *ctx, const struct cont_orbit *o, char *buf,
+                           size_t cap)
 {
     const char *kind = "stable";
     if (!o->stable) {
         int out = (hypot(o->mu_re[0], o->mu_im[0]) > 1) + (hypot(o->mu_re[1], o->mu_im[1]) > 1);
-        kind = out == 2 ? "unstable (a repeller)" : "unstable (a saddle)";
+        kind = out == 2 ? "unstable (repeller)" : "unstable (saddle)";
     }
-    char mu[96];
+    const char *mu = ui_txt(ctx, "μ", "mu"), *pm = ui_txt(ctx, "±", "+-");
+    char mus[96];
     if (o->complex_pair)
-        snprintf(mu, sizeof mu, "%.4f+-%.4fi (|mu| %.4f)", o->mu_re[0], fabs(o->mu_im[0]),
-                 hypot(o->mu_re[0], o->mu_im[0]));
+        snprintf(mus, sizeof mus, "%s=%.4f%s%.4fi (|%s|=%.4f)", mu, o->mu_re[0], pm,
+                 fabs(o->mu_im[0]), mu, hypot(o->mu_re[0], o->mu_im[0]));
     else
-        snprintf(mu, sizeof mu, "%.4g, %.4g", o->mu_re[0], o->mu_re[1]);
-    snprintf(buf, cap, "%d impacts, %d period%s, %s, multipliers %s, exponent %.6f per impact",
-             o->q, o->m, o->m == 1 ? "" : "s", kind, mu, orbit_exponent(o));
+        snprintf(mus, sizeof mus, "%s=%.4g, %.4g", mu, o->mu_re[0], o->mu_re[1]);
+    snprintf(buf, cap, "q=%d m=%d %s, %s, %s=%.6f per impact", o->q, o->m, kind, mus,
+             ui_txt(ctx, "λ", "lambda"), orbit_exponent(o));
+}
+
+/* The phase of the impact of o nearest tau. */
+static double nearest_phase(const struct cont_orbit *o, double tau)
+{
+    double best = o->pts[0].phase, bd = HUGE_VAL;
+    for (int i = 0; i < o->q; i++) {
+        double d = fabs(o->pts[i].phase - tau);
+        d = fmin(d, MODEL_TWO_PI - d);
+        if (d < bd) {
+            bd = d;
+            best = o->pts[i].phase;
+        }
+    }
+    return best;
 }
 
 /* The finished job becomes the one drawn; the message of its find. */
@@ -311,17 +329,18 @@ static void ov_take(struct view_ctx *ctx, struct bv_state *s)
     const char *a = ui_txt(ctx, "α", "alpha"), *t = ui_txt(ctx, "τ", "tau");
     if (rc < 0) {
         ui_state_message(ctx->st, 1,
-                         "continue: no periodic orbit (up to %d impacts) at %s %.6g: no "
+                         "continue: no periodic orbit (up to %d impacts) at %s=%.6g: no "
                          "trajectory settled and no close return converged",
                          CONTJOB_FIND_QMAX, a, ov->find_alpha);
         return;
     }
-    describe_orbit(&o, what, sizeof what);
+    describe_orbit(ctx, &o, what, sizeof what);
     if (rc == 1) {
         ui_state_message(ctx->st, 1,
-                         "continue: no orbit at %s %.6g has an impact within %.2g of %s %.3f "
-                         "(%d found; nearest %.3f away: %s)",
-                         a, ov->find_alpha, BV_FIND_DIST, t, ov->find_tau, cand, dist, what);
+                         "continue: none of the %d orbits found at %s=%.6g has an impact within "
+                         "%.2g of %s=%.3f (nearest: %.3f away, %s=%.3f, %s)",
+                         cand, a, ov->find_alpha, BV_FIND_DIST, t, ov->find_tau, dist, t,
+                         nearest_phase(&o, ov->find_tau), what);
         return;
     }
     if (ov->nuser < BV_MAX_USER)
@@ -330,8 +349,8 @@ static void ov_take(struct view_ctx *ctx, struct bv_state *s)
         memmove(ov->user, ov->user + 1, (BV_MAX_USER - 1) * sizeof ov->user[0]);
         ov->user[BV_MAX_USER - 1] = o;
     }
-    ui_state_message(ctx->st, 0, "continued the orbit at %s %.6g, %s %.3f: %s", a, ov->find_alpha,
-                     t, o.pts[0].phase, what);
+    ui_state_message(ctx->st, 0, "continued %s=%.6g %s=%.3f: %s", a, ov->find_alpha, t,
+                     nearest_phase(&o, ov->find_tau), what);
 }
 
 /* A new continuation job over [lo, hi]: the periodic attractors, the

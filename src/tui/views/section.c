@@ -263,7 +263,7 @@ static void draw_saddle(struct view_ctx *ctx, const struct sec_state *s, struct 
         snprintf(text, sizeof text, "saddle: %s=%.4f %s=%.3f", ui_txt(ctx, "κ", "kappa"), kappa,
                  ui_txt(ctx, "λ1", "l1"), lam[0]);
     } else {
-        snprintf(text, sizeof text, "saddle: computing ...");
+        snprintf(text, sizeof text, "saddle: %s", s->sv ? "computing ..." : "waiting for the attractors");
     }
     uint32_t mark = glyphs ? (ctx->mode == CANVAS_ASCII ? ',' : 0x00B7) : 0x28FF;
     struct canvas_legend_entry le = {text, col, mark};
