@@ -43,7 +43,8 @@ static const char *const global_help[] = {
     "  click in the impact section: start the trajectory there (v0, tau0)",
     "  drag a box in the bifurcation diagram: zoom into it",
     "  click in the basin map: start there; drag a box: zoom into it",
-    "  (the basin map 6 takes the arrows for its cursor, Enter starts there)",
+    "  (the basin map 6 takes the arrows for its cursor, Enter starts there;",
+    "  the bifurcation diagram 5 too, Enter continues the orbit under it)",
 };
 enum { N_GLOBAL = sizeof global_help / sizeof global_help[0] };
 

@@ -34,14 +34,14 @@ keys main 'b'
 check "... and on again" wait_gone main 'branches off (b)'
 
 # ---- 2: the saddle's measure ----------------------------------------------------------
-keys main '2' 'z'
+keys main '2'
 check "2 shows the impact section (full screen)" wait_for main 'impact section'
 keys main 'm'
 check "m computes the saddle's measure: its escape rate and exponent" \
     wait_for main 'saddle: κ=0\.0[0-9]* λ1=0\.[0-9]*' 180
 
 # ---- 6: the saddle's orbits -----------------------------------------------------------
-keys main '6' 'z'
+keys main '6'
 check "6 shows the basin map" wait_for main 'basins of attraction'
 keys main 's'
 check "s draws the saddle's periodic orbits" wait_for main 'saddle orbits (s) on' 30

@@ -783,8 +783,9 @@ static enum ui_result bv_mouse(struct view_ctx *ctx, const struct ui_mouse *me)
 static void bv_finish(struct view_ctx *ctx)
 {
     struct bv_state *s = ctx->state;
-    if (s->job)
-        job_wait(bif_lifecycle(s->job));
+    if (!s->job)
+        return; /* never shown: nothing runs (the snapshot of another view) */
+    job_wait(bif_lifecycle(s->job));
     /* the continuation: started (after a cancelled one stops) and waited for */
     for (int k = 0; k < 3; k++) {
         ov_sync(ctx, s);
