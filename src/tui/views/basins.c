@@ -139,6 +139,7 @@ struct bs_state {
     /* saddle orbits */
     int saddle_on;
     struct saddleview *so;
+    int so_drawn;               /* a frame was drawn with the finished job */
     struct bs_frame fr;         /* the picture of this frame */
 };
 
@@ -244,7 +245,8 @@ static int bs_busy(void *p)
     /* running, or finished and not yet shown while the view is on screen
      * (one more frame, so "99%" is not left up; a hidden view is not drawn,
      * so it does not keep the loop awake) */
-    if (s->so && job_running(saddleview_lifecycle(s->so)))
+    if (s->so && !s->so_drawn &&
+        (job_running(saddleview_lifecycle(s->so)) || jobs_now() - s->last_draw < 1.0))
         return 1;
     if (!s->job || s->drawn_done)
         return 0;
@@ -344,6 +346,7 @@ static void saddle_sync(struct view_ctx *ctx, struct bs_state *s)
     if (s->so && same_params(saddleview_params(s->so), p))
         return;
     saddleview_free(s->so);
+    s->so_drawn = 0;
     s->so = saddleview_orbits_new(p, s->s_sec);
     if (s->so && job_start(saddleview_lifecycle(s->so), 1, NULL) != 0)
         job_run(saddleview_lifecycle(s->so), 1, NULL, NULL); /* no thread: here */
@@ -550,6 +553,8 @@ static void bs_update(struct view_ctx *ctx, struct canvas_rect r)
     }
     saddle_sync(ctx, s);
     saddle_marks(s, &spec);
+    if (s->so && saddleview_ready(s->so))
+        s->so_drawn = 1; /* this frame draws them */
     f->cursor_code = BASIN_PENDING;
     f->cursor_in = basin_spec_locate(&spec, s->cv, s->ct, &f->ci, &f->cj) == 0;
     if (f->cursor_in && s->job)

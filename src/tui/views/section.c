@@ -53,6 +53,8 @@ struct sec_state {
     /* the saddle's measure */
     int saddle_on;
     struct saddleview *sv;
+    int sv_drawn;      /* a frame was drawn with the finished job */
+    double last_update; /* jobs_now() of the last frame */
 };
 
 static void *sec_create(void)
@@ -81,7 +83,11 @@ static void sec_destroy(void *p)
 static int sec_busy(void *p)
 {
     struct sec_state *s = p;
-    return s->sv && job_running(saddleview_lifecycle(s->sv));
+    /* running, or finished and not yet drawn while the view is on screen (a
+     * hidden view is not drawn: it does not keep the loop awake) */
+    if (!s->sv || s->sv_drawn)
+        return 0;
+    return job_running(saddleview_lifecycle(s->sv)) || jobs_now() - s->last_update < 1.0;
 }
 
 static int same_params(const struct model_params *a, const struct model_params *b)
@@ -104,6 +110,7 @@ static void saddle_sync(struct view_ctx *ctx, struct sec_state *s)
     if (!ev->attr_ready || !same_params(&ev->attrs.p, &ev->status.p))
         return; /* wait for the attractors of these parameters */
     saddleview_free(s->sv);
+    s->sv_drawn = 0;
     struct saddle_target tg[8];
     int ntg = 0;
     for (int k = 0; k < ev->attrs.n && ntg < 8; k++) {
@@ -232,6 +239,9 @@ static void sec_update(struct view_ctx *ctx, struct canvas_rect r)
     if (s->from_hist)
         hist_bin(ctx, s, &s->ax.map);
     saddle_sync(ctx, s);
+    s->last_update = jobs_now();
+    if (s->sv && saddleview_ready(s->sv))
+        s->sv_drawn = 1; /* this frame draws it */
 }
 
 /* The saddle's points under the orbit (see the top), and its legend. */
