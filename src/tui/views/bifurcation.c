@@ -359,7 +359,7 @@ static void ov_start(struct view_ctx *ctx, struct bv_state *s, double lo, double
 {
     const struct engine_view *ev = ctx->ev;
     struct bv_overlay *ov = &s->ov;
-    static struct contjob_seed seeds[CONTJOB_MAX_SEEDS]; /* large: not on the stack */
+    struct contjob_seed *seeds = xcalloc(CONTJOB_MAX_SEEDS, sizeof *seeds); /* large */
     int n = 0;
     for (int a = 0; a < ev->attrs.n && n < CONTJOB_MAX_SEEDS - 1 - ov->nuser; a++) {
         const struct attractor *at = &ev->attrs.a[a];
@@ -395,9 +395,11 @@ static void ov_start(struct view_ctx *ctx, struct bv_state *s, double lo, double
     if (n == 0) { /* nothing to continue: nothing drawn */
         contjob_free(ov->shown);
         ov->shown = NULL;
+        free(seeds);
         return;
     }
     ov->job = contjob_new(seeds, n, lo, hi);
+    free(seeds);
     if (!ov->job)
         return;
     if (job_start(contjob_lifecycle(ov->job), ctx->threads, NULL) != 0)
