@@ -50,8 +50,21 @@ check "... as crosses on the map" sh -c "tmux -L $SOCK capture-pane -p -t main |
 
 # ---- help -----------------------------------------------------------------------------
 keys main '?'
-check "the help lists the new keys" wait_for main 'continue the periodic orbit under the cursor'
+check "the help opens" wait_for main 'Keys (everywhere)'
+# page down until the bifurcation view's keys show (at most 6 pages)
+help_has() {
+    for _i in 1 2 3 4 5 6; do
+        cap main | grep -q "$1" && return 0
+        keys main NPage
+        sleep 0.3
+    done
+    cap main | grep -q "$1"
+}
+check "the help lists Enter: continue the orbit under the cursor" \
+    help_has 'continue the periodic orbit under the cursor'
+check "... and b, the branches" help_has 'continued branches on / off'
 keys main 'q'
+check "q closes the help" wait_gone main 'Keys (everywhere)'
 keys main 'q'
 check "q exits with status 0" wait_for main 'EXIT=0' 30
 finish
