@@ -12,6 +12,7 @@
 #include "contjob.h"
 #include "cycle.h"
 #include "engine.h"
+#include "jobs.h"
 #include "map.h"
 #include "seek.h"
 #include "testlib.h"
@@ -311,4 +312,42 @@ TEST(contjob_window_and_cancel)
     contjob_free(j);
     CHECK(contjob_new(&sd, 0, 1.9, 2.0) == NULL);
     CHECK(contjob_new(&sd, 1, 2.0, 1.9) == NULL);
+}
+
+/* The continuation runs only while the view is on screen: a render without
+ * it hides it (the hide hook cancels the job), the hidden view stops
+ * keeping the loop awake, and shown again it continues anew and draws. */
+TEST(tui_bifurcation_job_cancelled_off_screen)
+{
+    struct engine_config cfg;
+    engine_default_config(&cfg);
+    struct engine_view ev;
+    engine_view_init(&ev, 1 << 12);
+    const char *err = 0;
+    CHECK_INT(ui_feed_run(&cfg, 2000, &ev, &err), 0);
+    struct ui_options uo;
+    ui_options_default(&uo);
+    uo.threads = 2;
+    struct ui *u = ui_create(&cfg, &uo, CANVAS_BRAILLE, CANVAS_DEPTH_NONE, &ev);
+    struct canvas *c = canvas_create(100, 30, CANVAS_BRAILLE);
+    canvas_set_depth(c, CANVAS_DEPTH_NONE);
+    ui_select(u, "bifurcation");
+    ui_render(u, c, 100, 30);
+    CHECK(ui_busy(u));
+    ui_select(u, "timeseries");
+    ui_render(u, c, 100, 30); /* the bifurcation view is hidden */
+    double end = jobs_now() + 120;
+    while (ui_busy(u) && jobs_now() < end)
+        ui_render(u, c, 100, 30);
+    CHECK(!ui_busy(u)); /* its cancelled continuation does not keep the loop awake */
+    ui_select(u, "bifurcation");
+    ui_render(u, c, 100, 30);
+    CHECK(ui_busy(u)); /* continued anew */
+    ui_finish_jobs(u);
+    ui_render(u, c, 100, 30);
+    CHECK(!ui_busy(u));
+    CHECK(count_glyph(c, 0x25CF) > 20);
+    canvas_free(c);
+    ui_free(u);
+    engine_view_free(&ev);
 }

@@ -130,7 +130,7 @@ TEST(tui_section_saddle_measure_under_the_orbit)
     /* the escape rate against rattle saddle's 20000 samples (README:
      * 0.006575 +- 0.000054); 1000 samples: about +-3% */
     char row[4 * 512 + 1];
-    double kappa = NAN;
+    double kappa = (double)NAN;
     for (int y = 0; y < 30; y++) {
         canvas_row_utf8(c, y, row, sizeof row);
         const char *k = strstr(row, "κ=");

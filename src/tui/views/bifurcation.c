@@ -659,14 +659,14 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     } else if (s->zoom.editing) {
         snprintf(ctx->note, sizeof ctx->note, "box: arrows move, + - size, Enter zoom, Esc");
     } else {
-        char br[48] = "";
+        char br[24] = "";
         if (!s->ov.on)
             snprintf(br, sizeof br, "  branches off (b)");
         else if (s->ov.job)
             snprintf(br, sizeof br, "  continuing ...");
         else if (branches)
             snprintf(br, sizeof br, "  %d events", nev);
-        snprintf(ctx->note, sizeof ctx->note, "%s  zoom %d%s%s", range, s->zoom.depth,
+        snprintf(ctx->note, sizeof ctx->note, "%.44s  zoom %d%s%.20s", range, s->zoom.depth,
                  s->zoom.depth ? " (u back)" : " (drag or x)", br);
     }
 }
