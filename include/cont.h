@@ -172,6 +172,8 @@ struct cont_config {
     double step_max;         /* (default 5e-3) */
     int max_points;          /* per segment (default 5000) */
     int switch_branches;     /* follow doubled branches at period doublings (default 1) */
+    int max_segments;        /* segments at most, the start one included
+                                (1 .. CONT_MAX_SEGMENTS; 0 counts as CONT_MAX_SEGMENTS) */
 };
 
 /* Defaults above, towards target for parameter k. */

@@ -9,7 +9,7 @@
  * job_for items, cancellable between items (one cont_run, at most a few
  * tenths of a second):
  *   1. each find request is resolved (contjob_found says what came out);
- *   2. each orbit is continued (cont_run, doubled branches followed) down
+ *   2. each orbit is continued (cont_run, its first doubled branch followed) down
  *      to lo and up to hi: two runs, or one when it lies at or past an end;
  *   3. a run whose first segment folded and came back to the start value
  *      (stop "window") is continued on from that end point to the far end of
@@ -29,6 +29,9 @@
 #define CONTJOB_FIND_QMAX 12     /* periods searched by a find request */
 #define CONTJOB_FIND_CAP 96      /* orbits a find request looks among */
 #define CONTJOB_STEP_MAX 2e-3    /* the continuation's largest step (the view's resolution) */
+#define CONTJOB_SEGMENTS 2       /* the orbit's branch and its first doubling (the deeper
+                                    doublings, 20 and 40 impacts, cost 4x as much and
+                                    crowd the cascade) */
 
 struct contjob_seed {
     int find;                    /* 0: orb is the start; 1: find it at (p, tau) */

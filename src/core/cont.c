@@ -824,6 +824,13 @@ static void classify_end(const struct cont_point *b, enum map_status why,
     }
 }
 
+/* Segments allowed by cfg (its max_segments, 0 or out of range: all). */
+static int seg_limit(const struct cont_config *cfg)
+{
+    int m = cfg->max_segments;
+    return m >= 1 && m <= CONT_MAX_SEGMENTS ? m : CONT_MAX_SEGMENTS;
+}
+
 static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                         const struct pending *pd, int segment, double lam_start,
                         struct pending *queue, int *nqueue)
@@ -949,7 +956,7 @@ static void run_segment(struct cont_result *r, const struct cont_config *cfg,
                 continue;
             int ei = push_event(r, tests[t].type, segment, &e, br, "");
             if (tests[t].type == CONT_EV_PERIOD_DOUBLING && cfg->switch_branches && ei >= 0 &&
-                1 + *nqueue < CONT_MAX_SEGMENTS) {
+                1 + *nqueue < seg_limit(cfg)) {
                 struct pending np;
                 if (find_doubled(&s, &e.orb, e.param, &np.start, &np.dir) == 0) {
                     np.parent_event = ei;
@@ -992,7 +999,7 @@ int cont_run(const struct cont_orbit *start, const struct cont_config *cfg,
     struct pending first = {*start, cfg->target >= lam0 ? 1.0 : -1.0, -1};
     run_segment(out, cfg, &first, 0, lam0, queue, &nq);
     out->nseg = 1;
-    for (int i = 0; i < nq && out->nseg < CONT_MAX_SEGMENTS; i++) {
+    for (int i = 0; i < nq && out->nseg < seg_limit(cfg); i++) {
         run_segment(out, cfg, &queue[i], out->nseg, lam0, queue, &nq);
         out->nseg++;
     }

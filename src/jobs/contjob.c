@@ -62,6 +62,7 @@ static void run_slot(struct contjob *j, int slot, const struct cont_orbit *start
 {
     struct cont_config cfg = cont_default_config(CONT_ALPHA, target);
     cfg.step_max = CONTJOB_STEP_MAX;
+    cfg.max_segments = CONTJOB_SEGMENTS;
     if (cont_run(start, &cfg, &j->res[slot]) == 0)
         j->used[slot] = 1;
 }
