@@ -62,11 +62,20 @@
  * bracket 1e-13); if that point is not yet within 1e-10 of the tangency
  * (min_v or min_gap) the continuation steps on from it, up to 100 times,
  * and the segment stops with the reason (stop, stop_detail) once no nearer
- * point converges.  A flight's turning point reaching a wall is then
- * located to ~1e-13; an impact velocity only down to what the map
- * resolves (its wall tolerance and chatter thresholds, map.h: ~1e-7 ..
- * 1e-5), so the event's bracket is widened to the linear extrapolation of
- * min_v to 0 from an earlier point and says how far it is known.
+ * point converges.  The map resolves a flight's turning point near a wall
+ * to ~1e-13, but an impact velocity only down to ~3e-7 (below that its
+ * wall tolerance turns the arrival into a touch, map.h), so that bracket
+ * says little of a vanishing impact velocity.  A grazing is therefore
+ * located last by cont_grazing_solve from the last resolved orbit: the
+ * orbit cut at the tangency (a point on the wall at zero relative
+ * velocity), n transversal impacts by the map and the closed-form flight
+ * back to the tangency, three smooth equations in (tangency phase, flight
+ * time, parameter) solved by Newton on their exact Jacobian (cont.c).  Its
+ * parameter is the event's (error bound in bracket, ~1e-13, and residual);
+ * if it fails, or lands farther than 10 map brackets away, the map's
+ * bracket stands (widened to the linear extrapolation of min_v to 0 from
+ * an earlier point, residual 0).  The event's orbit is the last resolved
+ * one (at a vanishing impact velocity one multiplier grows like 1/v).
  *
  * WINDOW.  A segment stops when the parameter reaches the target (the
  * last point is solved at the target exactly), or leaves the interval
@@ -110,6 +119,7 @@ struct cont_orbit {
     double min_gap;              /* smallest wall distance of a flight's turning point ... */
     int min_gap_index;           /* ... in the flight that ends at this point (-1 if none) */
     int min_gap_wall;            /* ... the wall it approaches */
+    double min_gap_time;         /* ... and the time of that turning point after the flight's launch */
     double residual;             /* |F| */
 };
 
@@ -141,9 +151,15 @@ struct cont_event {
     enum cont_event_type type;
     int segment;
     double param;
-    double bracket;          /* width of the final parameter bracket */
-    struct cont_orbit orb;   /* the orbit at the event */
+    double bracket;          /* width of the final parameter bracket (grazing: error bound) */
+    struct cont_orbit orb;   /* the orbit at the event (grazing: the last one the map resolves) */
     char detail[112];        /* which impact / wall, for grazing and sticking */
+    /* grazing, located by the tangency system (cont_grazing_solve): its
+     * largest residual (0 for other events or when it was not solved),
+     * and the tangency's phase (tau mod 2 pi) and wall */
+    double residual;
+    double tangency_phase;
+    int tangency_wall;
 };
 
 struct cont_segment {
@@ -194,6 +210,33 @@ enum map_status cont_return_map(const struct model_params *p, enum cont_param k,
  * (no convergence in 40 iterations, sticking, change of walls). */
 int cont_orbit_solve(const struct model_params *p, const struct map_state *x, int q,
                      struct cont_orbit *out);
+
+/* A grazing solved as a smooth system (method in cont.c's header comment
+ * of cont_grazing_solve; summary in EVENTS above). */
+enum cont_graze_kind {
+    CONT_GRAZE_VELOCITY = 0, /* impact o->min_v_index arrives with velocity -> 0 */
+    CONT_GRAZE_TURNING = 1   /* the flight ending at o->min_gap_index turns on its wall */
+};
+
+struct cont_grazing {
+    enum cont_graze_kind kind;
+    double param;            /* the parameter of the tangency */
+    double error;            /* error bound on param (residual floor through the inverse Jacobian) */
+    double residual;         /* largest |residual| of the three equations at the solution */
+    double phase;            /* tau mod 2 pi of the tangency */
+    double flight_time;      /* time from the last impact before the tangency to it */
+    double accel;            /* s'' there (points away from the wall at a grazing) */
+    int wall;                /* the wall touched */
+    int iterations;
+};
+
+/* Locates the grazing of `kind` next to the orbit *o (an orbit on the
+ * smooth side of it, from cont_orbit_solve or a branch point), continuing
+ * parameter k.  Returns 0 and *out, or -1 (Newton did not converge, a map
+ * step failed or changed walls, the acceleration at the tangency pushes
+ * into the wall: sticking, not grazing). */
+int cont_grazing_solve(const struct cont_orbit *o, enum cont_param k, enum cont_graze_kind kind,
+                       struct cont_grazing *out);
 
 /* Continues the orbit *start (from cont_orbit_solve) as configured and
  * fills *out (caller frees with cont_result_free).  Returns 0 (see the

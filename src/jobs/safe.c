@@ -19,6 +19,9 @@
 #define SAFE_WITNESS_SHARE 0.4 /* of the time limit, at most, for refining the witness */
 #define SAFE_COARSE_TRIES 2    /* certificate attempts on a grid that is not the finest */
 #define SAFE_FLOOR (1.0 / 32)  /* the lowest sigma tried: sigma_hop times this */
+#define SAFE_GOAL_ABOVE 1e-3   /* the first attempt: this far above target * sigma_hop */
+#define SAFE_CAP_FACTOR 3.0    /* an attempt's region: at most this times the last closed one */
+#define SAFE_CAP_MIN 20000.0   /* ... but never capped below this many cells */
 #define SAFE_PROBE_EVERY 16  /* one cell in this many has its centre classified ... */
 #define SAFE_PROBE_BUDGET 1500 /* ... with this impact budget (early failure only) */
 
@@ -108,6 +111,18 @@ static int kset_add(struct kset *s, uint64_t k)
     return 1;
 }
 
+/* 1 if present (read-only: safe from several threads at once) */
+static int kset_has(const struct kset *s, uint64_t k)
+{
+    size_t m = s->cap - 1, i = mix(k) & m;
+    while (s->slot[i]) {
+        if (s->slot[i] == k + 1)
+            return 1;
+        i = (i + 1) & m;
+    }
+    return 0;
+}
+
 /* ---- the certificate ---------------------------------------------------------- */
 
 struct cert_item {
@@ -143,27 +158,90 @@ static uint64_t item_cell(const struct cert_item *it, int i)
     return i < 64 ? it->cells[i] : it->extra[i - 64];
 }
 
-/* The cells meeting an image box; -1 if too many or out of the grid. */
+/* Does the cell with signed-v centre qv, phase centre qp and half-sizes
+ * av, ap meet the affine enclosure (enclose.h (6)) with centre (cv, cp)
+ * (phase already shifted to the cell's frame)?  The enclosure widened by
+ * the cell is the zonotope of the three generators and the two axis
+ * vectors (rem + half-size); a point lies in a plane zonotope iff, along
+ * the normal of every generator, its offset is at most the zonotope's
+ * support.  The test errs on the side of "meets": ZONO_SLACK of every
+ * support and of the offset's magnitude covers the rounding. */
+#define ZONO_SLACK 1e-9
+static int zono_meets(const struct enc_image *im, double cv, double cp, double qv, double qp,
+                      double av, double ap)
+{
+    double dv = qv - cv, dp = qp - cp;
+    double rv = av + im->rem[0], rp = ap + im->rem[1];
+    double sv = rv, sp = rp;
+    for (int j = 0; j < 3; j++) {
+        sv += fabs(im->gen[0][j]);
+        sp += fabs(im->gen[1][j]);
+    }
+    if (fabs(dv) > sv * (1 + ZONO_SLACK) || fabs(dp) > sp * (1 + ZONO_SLACK))
+        return 0;
+    for (int j = 0; j < 3; j++) {
+        double nv = -im->gen[1][j], np = im->gen[0][j];
+        if (nv == 0 && np == 0)
+            continue;
+        double off = fabs(nv * dv + np * dp);
+        double sup = fabs(nv) * rv + fabs(np) * rp;
+        for (int k = 0; k < 3; k++)
+            sup += fabs(nv * im->gen[0][k] + np * im->gen[1][k]);
+        double mag = fabs(nv * dv) + fabs(np * dp);
+        if (off > sup * (1 + ZONO_SLACK) + mag * ZONO_SLACK)
+            return 0;
+    }
+    return 1;
+}
+
+#define PHASE_SHIFT_SLACK 1e-12 /* the rounding of a phase shifted by k 2 pi */
+#define SAFE_MAX_IMAGE_TESTS (1L << 20) /* cells of an image's bounding box tested */
+
+/* The cells meeting an image: those of its box (enclose.h (5)) that meet
+ * its affine enclosure (6); -1 if too many or out of the grid. */
 static int image_cells(int n, const struct enc_image *im, struct cert_item *it)
 {
     double hv = cell_hv(n), hph = cell_hph(n);
-    double a0 = fabs(im->v.lo), a1 = fabs(im->v.hi);
+    /* the box, cut to the affine form's bounding box */
+    double wv = im->rem[0], wp = im->rem[1];
+    for (int j = 0; j < 3; j++) {
+        wv += fabs(im->gen[0][j]);
+        wp += fabs(im->gen[1][j]);
+    }
+    wv = wv * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    wp = wp * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    double bvlo = fmax(im->v.lo, im->centre[0] - wv), bvhi = fmin(im->v.hi, im->centre[0] + wv);
+    double bplo = fmax(im->phase.lo, im->centre[1] - wp);
+    double bphi = fmin(im->phase.hi, im->centre[1] + wp);
+    if (!(bvlo <= bvhi && bplo <= bphi))
+        return -1; /* cannot happen for a sound enclosure: refuse */
+    double a0 = fabs(bvlo), a1 = fabs(bvhi);
     double vlo = fmin(a0, a1), vhi = fmax(a0, a1);
     if (vhi > SAFE_VMAX)
         return -1;
     long i0 = (long)floor(vlo / hv), i1 = (long)floor(vhi / hv);
-    double k = floor(im->phase.lo / MODEL_TWO_PI);
-    double plo = im->phase.lo - k * MODEL_TWO_PI, phi = im->phase.hi - k * MODEL_TWO_PI;
+    double k = floor(bplo / MODEL_TWO_PI);
+    double plo = bplo - k * MODEL_TWO_PI, phi = bphi - k * MODEL_TWO_PI;
     if (!(phi - plo < MODEL_TWO_PI - hph))
         return -1;
     long j0 = (long)floor(plo / hph), j1 = (long)floor(phi / hph);
-    if ((i1 - i0 + 1) * (j1 - j0 + 1) + it->ncells > SAFE_MAX_IMAGE_CELLS)
+    if ((i1 - i0 + 1) * (j1 - j0 + 1) > SAFE_MAX_IMAGE_TESTS)
         return -1;
-    for (long i = i0; i <= i1; i++)
+    double cp = im->centre[1] - k * MODEL_TWO_PI;
+    double sgn = im->wall == 0 ? 1 : -1;
+    double av = 0.5 * hv * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    double ap = 0.5 * hph * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    for (long i = i0; i <= i1; i++) {
+        double qv = sgn * (i + 0.5) * hv;
         for (long j = j0; j <= j1; j++) {
+            if (!zono_meets(im, im->centre[0], cp, qv, (j + 0.5) * hph, av, ap))
+                continue;
+            if (it->ncells >= SAFE_MAX_IMAGE_CELLS)
+                return -1;
             long jj = ((j % n) + n) % n;
             push_cell(it, make_key(im->wall, i, jj));
         }
+    }
     return 0;
 }
 
@@ -266,9 +344,17 @@ static void seed_cells(int n, const struct map_state *x, struct kset *R, uint64_
         }
 }
 
-int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
-                 double sigma, int n, int controls, int threads, long max_cells,
-                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+/* Past the deadline (> 0), or cancelled (cancel may be NULL). */
+static int stop_now(double deadline, atomic_int *cancel)
+{
+    return (deadline > 0 && jobs_now() > deadline) || (cancel && atomic_load(cancel));
+}
+
+/* safe_certify, which cancel also stops (as the deadline: -1). */
+static int certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                   double sigma, int n, int controls, int threads, long max_cells,
+                   double deadline, atomic_int *cancel, uint64_t **cells, long *ncells,
+                   char *why, size_t whylen)
 {
     struct kset R;
     kset_init(&R);
@@ -286,7 +372,7 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
             rc = 0;
         }
     while (rc == 1 && done < nall) {
-        if (deadline > 0 && jobs_now() > deadline) {
+        if (stop_now(deadline, cancel)) {
             snprintf(why, whylen, "time limit");
             rc = -1;
             break;
@@ -338,9 +424,17 @@ int safe_certify(const struct model_params *p, const struct attr_set *set, int f
     } else {
         free(all);
         if (ncells)
-            *ncells = rc == 1 ? nall : 0;
+            *ncells = nall;
     }
     return rc;
+}
+
+int safe_certify(const struct model_params *p, const struct attr_set *set, int from, int to,
+                 double sigma, int n, int controls, int threads, long max_cells,
+                 double deadline, uint64_t **cells, long *ncells, char *why, size_t whylen)
+{
+    return certify(p, set, from, to, sigma, n, controls, threads, max_cells, deadline, 0, cells,
+                   ncells, why, whylen);
 }
 
 /* ---- the witness search ----------------------------------------------------- */
@@ -363,6 +457,8 @@ struct wit_ctx {
     int *child_ok;
     const int *fresh;        /* node indices to label */
     int *label;
+    const struct kset *cert; /* a closed certificate's cells (or NULL) ... */
+    int cert_grid;           /* ... on this grid */
 };
 
 static double control_value(double sigma, int k, int controls)
@@ -413,6 +509,11 @@ static void wit_label_fn(void *vctx, uint64_t index, int worker)
 {
     struct wit_ctx *c = vctx;
     const struct map_state *x = &c->nodes[c->fresh[index]].st;
+    /* a point of a closed certificate is proven outside Y's basin (safe.h) */
+    if (c->cert && kset_has(c->cert, safe_cell_key(c->cert_grid, x))) {
+        c->label[index] = 0;
+        return;
+    }
     int q = quick_label(c->p, &c->set->a[c->from].cyc, &c->set->a[c->to].cyc, x, c->budget);
     c->label[index] = q == 1 && attr_classify_state(c->set, x, c->budget, 0, 0, 0) == c->to;
 }
@@ -420,7 +521,8 @@ static void wit_label_fn(void *vctx, uint64_t index, int worker)
 /* 1 found (witness stored in out), 0 exhausted / limit, -1 time-out. */
 static int witness_search(const struct model_params *p, const struct attr_set *set, int from,
                           int to, double sigma, int n, const struct safe_config *cfg,
-                          double deadline, struct safe_result *out)
+                          const struct kset *cert, int cert_grid, double deadline,
+                          atomic_int *cancel, struct safe_result *out)
 {
     const struct cycle *X = &set->a[from].cyc;
     int ncap = 4096, nn = 0;
@@ -436,14 +538,14 @@ static int witness_search(const struct model_params *p, const struct attr_set *s
     }
     int nc = cfg->controls + 1, found = -1, rc = 0;
     while (nfront > 0 && found < 0) {
-        if (deadline > 0 && jobs_now() > deadline) {
+        if (stop_now(deadline, cancel)) {
             rc = -1;
             break;
         }
         size_t nchild = (size_t)nfront * (size_t)nc;
         struct wit_ctx c = {p, set, from, to, cfg->controls, cfg->classify_budget, sigma, nodes, front,
                             xmalloc(sizeof(struct map_state) * nchild),
-                            xmalloc(sizeof(int) * nchild), 0, 0};
+                            xmalloc(sizeof(int) * nchild), 0, 0, cert, cert_grid};
         jobs_parallel_for(nchild, cfg->threads, wit_step_fn, &c, 0, 0);
         int *fresh = xmalloc(sizeof(int) * nchild), nfresh = 0;
         for (size_t i = 0; i < nchild && nn < SAFE_MAX_NODES; i++) {
@@ -574,7 +676,7 @@ static double polish_witness(const struct model_params *p, const struct attr_set
 struct safe_config safe_default_config(void)
 {
     return (struct safe_config){.grid_start = 4096, .grid = 32768, .controls = 2, .threads = 0,
-                                .time_limit = 25, .target_ratio = 0.7, .max_cells = 300000,
+                                .time_limit = 25, .target_ratio = 0.7, .max_cells = 1500000,
                                 .classify_budget = 3000, .witness_grid = 8192};
 }
 
@@ -617,7 +719,12 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
     snprintf(out->stop, sizeof out->stop, "grid");
     snprintf(out->cert_fail, sizeof out->cert_fail, "none tried");
     const char *xl = set->a[from].label, *yl = set->a[to].label;
-    int timed_out = 0;
+    int timed_out = 0, fail_grid = 0;
+    /* the last closed certificate's cells: the witness search need not
+     * label a node inside it (it is proven outside Y's basin) */
+    struct kset cert;
+    int cert_ok = 0;
+    kset_init(&cert);
     double wit_deadline = t0 + SAFE_WITNESS_SHARE * cfg->time_limit;
     for (int n = cfg->grid_start; n <= cfg->grid && !timed_out; n *= 2) {
         out->grid = n;
@@ -626,7 +733,8 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         double lo = out->sigma_safe, hi = out->sigma_hop;
         if (!isfinite(hi)) {
             for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
-                int rc = witness_search(p, set, from, to, s, n, cfg, deadline, out);
+                int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
+                                        out->cert_grid, deadline, cancel, out);
                 if (rc < 0 || (cancel && *cancel)) {
                     timed_out = 1;
                     break;
@@ -643,7 +751,8 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         int wit_more = n <= cfg->witness_grid && jobs_now() < wit_deadline;
         while (wit_more && !timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
             double s = mid(lo, hi);
-            int rc = witness_search(p, set, from, to, s, n, cfg, wit_deadline, out);
+            int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
+                                    out->cert_grid, wit_deadline, cancel, out);
             if (cancel && *cancel)
                 timed_out = 1;
             else if (rc < 0)
@@ -658,27 +767,52 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
             out->sigma_hop = fmin(out->sigma_hop, polish_witness(p, set, to, cfg, out));
         note(sink, "%s->%s grid %d: sigma_hop <= %.6g (witness of %d impacts), %.1f s", xl, yl,
              n, out->sigma_hop, out->witness_n, jobs_now() - t0);
-        /* the certificate: bisection between sigma_safe (or a floor) and
-         * sigma_hop; a coarse grid gets SAFE_COARSE_TRIES attempts */
+        /* the certificate: first the sigma that reaches the target ratio,
+         * then bisection between sigma_safe (or a floor) and the lowest
+         * failure; a coarse grid gets SAFE_COARSE_TRIES attempts.  An
+         * attempt whose region outgrows SAFE_CAP_FACTOR times the last
+         * closed one (scaled to this grid) is counted as failed. */
         double clo = out->sigma_safe > 0 ? out->sigma_safe : out->sigma_hop * SAFE_FLOOR;
         double chi = out->sigma_hop;
-        int tries = 0;
-        while (!timed_out && chi > clo * (1 + SAFE_BISECT_REL) &&
+        double goal = cfg->target_ratio * out->sigma_hop * (1 + SAFE_GOAL_ABOVE);
+        int tries = 0, first = clo < goal && goal < chi;
+        while (!timed_out && clo < goal && chi > clo * (1 + SAFE_BISECT_REL) &&
                (last || tries < SAFE_COARSE_TRIES)) {
-            double s = sqrt(clo * chi);
-            long nc = 0;
+            double s = first ? goal : sqrt(clo * chi);
+            long nc = 0, cap = cfg->max_cells;
+            if (out->cert_cells > 0) {
+                double scale = (double)n / out->cert_grid;
+                double c = SAFE_CAP_FACTOR * scale * scale * (double)out->cert_cells;
+                cap = (long)fmin((double)cap, fmax(SAFE_CAP_MIN, c));
+            }
             char why[96];
+            first = 0;
             tries++;
-            int rc = safe_certify(p, set, from, to, s, n, cfg->controls, cfg->threads,
-                                  cfg->max_cells, deadline, 0, &nc, why, sizeof why);
+            uint64_t *cells = 0;
+            int rc = certify(p, set, from, to, s, n, cfg->controls, cfg->threads, cap, deadline,
+                             cancel, &cells, &nc, why, sizeof why);
+            if (rc == 1) {
+                kset_free(&cert);
+                kset_init(&cert);
+                for (long i = 0; i < nc; i++)
+                    kset_add(&cert, cells[i]);
+                cert_ok = 1;
+            }
+            free(cells);
+            note(sink, "%s->%s grid %d: certificate at sigma %.6g: %s (%ld cells), %.1f s", xl,
+                 yl, n, s, rc == 1 ? "closed" : rc < 0 ? "time out" : why, nc, jobs_now() - t0);
             if (rc < 0 || (cancel && *cancel)) {
                 timed_out = 1;
             } else if (rc == 1) {
                 clo = out->sigma_safe = s;
                 out->cert_cells = nc;
                 out->cert_grid = n;
+                if (fail_grid != n) /* a failure on a coarser grid says nothing here */
+                    snprintf(out->cert_fail, sizeof out->cert_fail,
+                             "none tried on grid %d", n);
             } else {
                 chi = s;
+                fail_grid = n;
                 snprintf(out->cert_fail, sizeof out->cert_fail, "%s", why);
             }
         }
@@ -691,6 +825,7 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
     }
     if (timed_out)
         snprintf(out->stop, sizeof out->stop, "time");
+    kset_free(&cert);
     out->seconds = jobs_now() - t0;
     return 0;
 }

@@ -5,7 +5,12 @@
  *   gamma G    |G| <= 1e6           r R        0 < R < 1
  *   sigma S    0 <= S < 1           seed N     0 .. 2^64-1
  *   ic S0 V0 TAU0   -1 <= S0 <= 0   speed X|max   X >= 1 impacts/s
+ *   transient N   0 .. 1e9 impacts of each epoch kept out of the statistics
  *   view NAME  pause  resume  reset  clear  quit
+ *   witness FILE   a `rattle orbit` CSV (e.g. D/witness-A-B.csv of `rattle
+ *                  safe --witness-dir D`): row 0 the start, rows 1.. the
+ *                  alpha_eff flown, sent as a scripted noise sequence
+ *                  (engine_script); exact word, at most WIT_MAX_ROWS rows
  * The ranges are the command line's (src/cli/common.c).  Bad input is
  * reported in one line and nothing is applied.  Words may be shortened to
  * any unique prefix of at least 1 letter ("a 1.95", "sig 0.01"). */
@@ -21,10 +26,70 @@
 #include <string.h>
 
 enum { MAX_WORDS = 6 };
+#define WIT_MAX_ROWS 100000 /* rows of a :witness file (a witness has a few hundred) */
+
+/* The list of the last :witness, borrowed by st->script until the loop has
+ * sent it (engine_script copies it); replaced by the next :witness. */
+static double *wit_list;
+
+/* :witness FILE: the start state and the alpha_eff of rows 1.. into
+ * st->script_start / st->script.  0, or -1 with err. */
+static int witness_file(struct ui_state *st, const char *path, char *err, size_t cap)
+{
+    FILE *f = fopen(path, "r");
+    if (!f) {
+        snprintf(err, cap, ":witness '%s': cannot open it (allowed: a readable orbit CSV)", path);
+        return -1;
+    }
+    char line[512];
+    if (!fgets(line, sizeof line, f) || strcmp(line, "n,tau,tau_mod,v,wall,alpha_eff,stuck\n")) {
+        fclose(f);
+        snprintf(err, cap, ":witness '%s': not a rattle orbit CSV (allowed: the header "
+                 "n,tau,tau_mod,v,wall,alpha_eff,stuck)", path);
+        return -1;
+    }
+    double *list = malloc(sizeof(double) * WIT_MAX_ROWS);
+    struct map_state x0 = {0};
+    long long row = 0;
+    int bad = 0;
+    while (!bad && fgets(line, sizeof line, f)) {
+        long long n;
+        double tau, ph, v, a;
+        int wall, stuck;
+        if (row > WIT_MAX_ROWS || sscanf(line, "%lld,%lf,%lf,%lf,%d,%lf,%d", &n, &tau, &ph, &v,
+                                          &wall, &a, &stuck) != 7 || n != row || !isfinite(ph) ||
+            !(ph >= 0 && ph < MODEL_TWO_PI) || !isfinite(v) || !isfinite(tau) || !(a > 0) ||
+            !isfinite(a) || (wall != 0 && wall != -1)) {
+            bad = 1;
+            break;
+        }
+        if (row == 0)
+            x0 = (struct map_state){.phase = ph, .periods = llround((tau - ph) / MODEL_TWO_PI),
+                                    .s = wall, .v = v};
+        else
+            list[row - 1] = a;
+        row++;
+    }
+    fclose(f);
+    if (bad || row < 2) {
+        free(list);
+        snprintf(err, cap, ":witness '%s': %s (allowed: rows 0..N, N <= %d, of the orbit CSV)",
+                 path, bad ? "bad row" : "no flights", WIT_MAX_ROWS);
+        return -1;
+    }
+    free(wit_list);
+    wit_list = list;
+    st->script_start = x0;
+    st->script = wit_list;
+    st->script_n = (int)(row - 1);
+    ui_state_message(st, 0, "witness %s: %d scripted impacts, then sigma as set", path,
+                     st->script_n);
+    return 0;
+}
 
 static const char *const verbs[] = {"alpha", "beta",  "gamma", "r",     "sigma",  "seed",
                                     "ic",    "speed", "view",  "pause", "resume", "reset",
-                                    "clear", "quit"};
+                                    "clear", "quit",  "transient"};
 enum { N_VERBS = sizeof verbs / sizeof verbs[0] };
 
 /* Exact match first ("r" is not a prefix of "reset" here), then a unique
@@ -119,6 +184,13 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
     }
     if (!strcmp(w[0], "ramp")) /* sigma ramp (tui_presets.h) */
         return ui_presets_prompt_ramp(st, w + 1, n - 1, err, cap);
+    if (!strcmp(w[0], "witness")) {
+        if (n != 2) {
+            snprintf(err, cap, ":witness: needs one FILE (a rattle orbit CSV)");
+            return -1;
+        }
+        return witness_file(st, w[1], err, cap);
+    }
     int v = find_verb(w[0]);
     if (v == -2) {
         snprintf(err, cap, ":%s: ambiguous (alpha beta gamma r sigma seed ic speed view ...)", w[0]);
@@ -126,13 +198,13 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
     }
     if (v < 0) {
         snprintf(err, cap,
-                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed view pause "
-                 "resume reset clear quit)",
+                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed transient view "
+                 "pause resume reset clear quit)",
                  w[0]);
         return -1;
     }
     const char *verb = verbs[v];
-    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0};
+    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0, 1};
     if (n - 1 != nargs[v]) {
         if (nargs[v] == 0)
             snprintf(err, cap, ":%s takes no value", verb);
@@ -140,7 +212,8 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
             snprintf(err, cap, ":ic needs three numbers: s0 v0 tau0 (e.g. :ic -0.5 0.3 1.0)");
         else
             snprintf(err, cap, ":%s needs one value (e.g. :%s %s)", verb, verb,
-                     v == 5 ? "7" : v == 7 ? "max" : v == 8 ? "timeseries" : "1.985");
+                     v == 5 ? "7" : v == 7 ? "max" : v == 8 ? "timeseries" : v == 14 ? "5000"
+                                                                             : "1.985");
         return -1;
     }
     struct engine_cmd c = {0};
@@ -227,6 +300,14 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
     case 11: c.kind = ENGINE_RESET; break;
     case 12: c.kind = ENGINE_CLEAR; break;
     case 13: return 1;
+    case 14:
+        if (parse_u64(w[1], &c.u) || c.u > ENGINE_TRANSIENT_MAX) {
+            snprintf(err, cap, ":transient '%s': %s (allowed: 0 to 1000000000)", w[1],
+                     parse_u64(w[1], &c.u) ? "not a whole number" : "out of range");
+            return -1;
+        }
+        c.kind = ENGINE_SET_TRANSIENT;
+        break;
     }
     if (ui_state_send(st, &c)) {
         snprintf(err, cap, "too many commands queued; try again");

@@ -17,14 +17,16 @@ set -f # needles and arguments are literal words, never globs
 BIN=$RATTLE
 ROWS=0
 O="$TMPD/o"
+mkdir -p "$O"
 
 # bad "needle needle ..." ARGS...
 bad() {
     needles=$1
     shift
     ROWS=$((ROWS + 1))
-    rm -rf "$O"
-    mkdir -p "$O"
+    # the output directory is emptied only when a row left something in it
+    # (the check below runs in the shell: no process per row)
+    leftover "$O" && { rm -rf "$O"; mkdir -p "$O"; }
     envset=""
     case $1 in env:*) envset=${1#env:}; shift ;; esac
     # {O} -> the output directory
@@ -50,7 +52,7 @@ bad() {
     why=""
     [ "$st" -eq 2 ] || why="$why status=$st"
     [ -s "$TMPD/out" ] && why="$why stdout-not-empty"
-    [ -z "$(ls -A "$O")" ] || why="$why files-left"
+    leftover "$O" && why="$why files-left"
     nl=0
     msg=""
     while IFS= read -r line; do
@@ -69,6 +71,19 @@ bad() {
     else
         fail "${BIN#./} $* ->$why: $msg"
     fi
+}
+
+# leftover DIR: true if DIR holds any entry (dotfiles too), by globbing
+leftover() {
+    set +f
+    for f in "$1"/* "$1"/.[!.]* "$1"/..?*; do
+        if [ -e "$f" ] || [ -L "$f" ]; then
+            set -f
+            return 0
+        fi
+    done
+    set -f
+    return 1
 }
 
 # Runs every row of the table on stdin.
@@ -355,6 +370,12 @@ theme blue allowed dark light|snapshot|dashboard|--theme|blue|--out|{O}/x.txt|
 depth 16 allowed|snapshot|dashboard|--depth|16|--out|{O}/x.txt|
 impacts -1 allowed|snapshot|dashboard|--impacts|-1|--out|{O}/x.txt|
 format png allowed txt|snapshot|dashboard|--format|png|--out|{O}/x.txt|
+transient -1 allowed 0 1000000000|snapshot|lyapunov|--transient|-1|--out|{O}/x.txt|
+transient 1e10 allowed 0 1000000000|snapshot|lyapunov|--transient|1e10|--out|{O}/x.txt|
+transient 2000000000 allowed|snapshot|section|--transient|2000000000|--out|{O}/x.txt|
+transient 5k whole allowed|snapshot|section|--transient|5k|--out|{O}/x.txt|
+transient|snapshot|section|--out|{O}/x.txt|--transient|
+transient allowed|snapshot|section|--transient||--out|{O}/x.txt|
 # --- the explorer (checked before the terminal is touched) ---------------------------
 theme blue allowed dark light|explore|--theme|blue|
 theme blue allowed|--theme|blue|
@@ -367,6 +388,9 @@ snapshot-dir /nonexistent no such directory|explore|--snapshot-dir|/nonexistent|
 snapshot-dir /etc/hostname not a directory|explore|--snapshot-dir|/etc/hostname|
 max-rate -1 allowed|explore|--max-rate|-1|
 frames 0 allowed|explore|--frames|0|
+transient -1 allowed 0 1000000000|explore|--transient|-1|
+transient 1.5 whole allowed|--transient|1.5|
+transient 1000000001 allowed|explore|--transient|1000000001|
 fps RATTLE_FPS 500 allowed|env:RATTLE_FPS=500|explore|
 theme RATTLE_THEME blue allowed|env:RATTLE_THEME=blue|explore|
 fps RATTLE_FPS 20x allowed|env:RATTLE_FPS=20x|
