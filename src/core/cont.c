@@ -1191,6 +1191,13 @@ static void classify_end(const struct cont_point *b, enum map_status why,
     }
 }
 
+/* Segments allowed by cfg (its max_segments, 0 or out of range: all). */
+static int seg_limit(const struct cont_config *cfg)
+{
+    int m = cfg->max_segments;
+    return m >= 1 && m <= CONT_MAX_SEGMENTS ? m : CONT_MAX_SEGMENTS;
+}
+
 /* The grazing event *e, bracketed by the map at the branch point *b (to
  * within br): solved as the tangency system (cont_grazing_solve) and kept
  * if the solution lies within the map's bracket (a generous multiple of
@@ -1412,7 +1419,7 @@ static void walk_events(struct walk *w, const struct cont_point *next, struct pe
             continue;
         int ei = push_event(w->r, tests[t].type, w->segment, &e, br, "");
         if (tests[t].type == CONT_EV_PERIOD_DOUBLING && w->cfg->switch_branches && ei >= 0 &&
-            1 + *nqueue < CONT_MAX_SEGMENTS) {
+            1 + *nqueue < seg_limit(w->cfg)) {
             struct pending np;
             if (find_doubled(&w->s, &e.orb, e.param, &np.start, &np.dir) == 0) {
                 np.parent_event = ei;
@@ -1504,7 +1511,7 @@ int cont_run(const struct cont_orbit *start, const struct cont_config *cfg,
     struct pending first = {*start, cfg->target >= lam0 ? 1.0 : -1.0, -1};
     run_segment(out, cfg, &first, 0, lam0, queue, &nq);
     out->nseg = 1;
-    for (int i = 0; i < nq && out->nseg < CONT_MAX_SEGMENTS; i++) {
+    for (int i = 0; i < nq && out->nseg < seg_limit(cfg); i++) {
         run_segment(out, cfg, &queue[i], out->nseg, lam0, queue, &nq);
         out->nseg++;
     }
