@@ -13,8 +13,9 @@
  * exist gives one row with from/to empty; the sigma_rate columns are the
  * noise levels of an AMS escape rate of 1e-6 and 1e-9 per impact, empty
  * when outside 1 .. 8 sigma_hop), or with --json {"params":{...},
- * "chart":[{"alpha":..,"pairs":[...]},...]}.  Progress on stderr unless
- * --quiet. */
+ * "chart":[{"alpha":..,"pairs":[...]},...]}; --plot FILE also draws the
+ * chart (safe_plot.h) into FILE (.txt, .ans or .svg by extension).
+ * Progress on stderr unless --quiet. */
 #include <errno.h>
 #include <math.h>
 #include <stdatomic.h>
@@ -29,10 +30,12 @@
 #include "outfile.h"
 #include "rare.h"
 #include "safe.h"
+#include "safe_plot.h"
 #include "xalloc.h"
 
 #define CMD "safe"
 #define CHART_MAX 200
+#define PLOT_MAX_DIM 1000
 #define MIN_PAIR_SECONDS 0.001 /* a pair started after the time is up: at once timed out */
 
 /* --alpha: a plain value (the model's alpha) or a chart LO:HI:N. */
@@ -46,11 +49,33 @@ struct safe_args {
     struct safe_alpha alpha;
     long long grid, grid_start, controls, threads;
     double time_limit, target;
-    const char *witdir;
+    const char *witdir, *plot;
+    int size[2];
     int json, quiet;
 };
 
 static int parse_chart(const char *arg, double *lo, double *hi, int *n);
+
+static int parse_size(const char *cmd, const char *arg, void *dst)
+{
+    int *w = (int *)dst, *h = w + 1;
+    char *end = 0;
+    long a = -1, b = -1;
+    if (*arg >= '0' && *arg <= '9') {
+        a = strtol(arg, &end, 10);
+        if (*end == 'x' && end[1] >= '0' && end[1] <= '9') {
+            b = strtol(end + 1, &end, 10);
+            if (*end)
+                b = -1;
+        }
+    }
+    if (a < SAFE_PLOT_MIN_W || b < SAFE_PLOT_MIN_H || a > PLOT_MAX_DIM || b > PLOT_MAX_DIM)
+        return cli_bad(cmd, "--size '%s': expected WxH (allowed: %dx%d to %dx%d)", arg,
+                       SAFE_PLOT_MIN_W, SAFE_PLOT_MIN_H, PLOT_MAX_DIM, PLOT_MAX_DIM);
+    *w = (int)a;
+    *h = (int)b;
+    return 0;
+}
 
 static int parse_alpha(const char *cmd, const char *arg, void *dst)
 {
@@ -88,6 +113,11 @@ static const struct cli_opt opts[] = {
     {"witness-dir", CLI_DIR, A(witdir), "D", 0, "write D/witness-X-Y.csv (D must exist)",
      .flags = 0},
     {"json", CLI_FLAG, A(json), 0, 0, "JSON instead of the table / CSV", .flags = 0},
+    {"plot", CLI_OUTPUT, A(plot), "FILE", 0,
+     "with --alpha LO:HI:N: also draw the chart into FILE (.txt, .ans or .svg)",
+     .flags = CLI_NO_STDOUT},
+    {"size", CLI_CUSTOM, A(size), "WxH", "100x30", "size of the --plot chart in cells",
+     .allowed = "40x12 to 1000x1000", .parse = parse_size},
     CLI_OPT_QUIET(A(quiet)),
     {0},
 };
@@ -115,7 +145,8 @@ const struct cli_command cli_cmd_safe = {
     .common_off = offsetof(struct safe_args, c),
     .size = sizeof(struct safe_args),
     .examples = "  rattle safe --witness-dir . --json\n"
-                "  rattle safe --alpha 1.98:1.99:3 --grid 4096\n",
+                "  rattle safe --alpha 1.98:1.99:3 --grid 4096\n"
+                "  rattle safe --alpha 1.98:1.99:3 --grid 4096 --plot chart.svg\n",
     .main = cli_safe_main,
 };
 
@@ -354,6 +385,26 @@ static int parse_chart(const char *arg, double *lo, double *hi, int *n)
     return 0;
 }
 
+/* The chart to path, whole or not at all, the stop signals held meanwhile
+ * (so no temporary is left).  0, or 1 after the message. */
+static int write_plot(const struct canvas *cv, const char *path, int fmt)
+{
+    struct outfile of;
+    int rc = 0;
+    cli_sig_hold();
+    if (outfile_open(&of, path) != 0) {
+        fprintf(stderr, "rattle %s: --plot '%s': cannot write: %s\n", CMD, path, strerror(errno));
+        rc = 1;
+    } else if (canvas_export(cv, of.f, (enum canvas_format)fmt) != 0 || outfile_commit(&of) != 0) {
+        int e = errno ? errno : EIO;
+        outfile_abort(&of);
+        fprintf(stderr, "rattle %s: --plot '%s': cannot write: %s\n", CMD, path, strerror(e));
+        rc = 1;
+    }
+    cli_sig_release();
+    return rc;
+}
+
 int cli_safe_main(int argc, char **argv)
 {
     struct safe_args a;
@@ -381,6 +432,13 @@ int cli_safe_main(int argc, char **argv)
     if (cfg.grid_start > cfg.grid)
         return cli_bad(CMD, "--grid-start %d: above --grid %d (allowed: grid-start <= grid)",
                        cfg.grid_start, cfg.grid);
+    const char *plot = a.plot;
+    int plot_fmt = plot ? canvas_format_from_path(plot) : 0;
+    if (plot && !chart)
+        return cli_bad(CMD, "--plot '%s': the chart needs --alpha LO:HI:N (allowed: --plot "
+                       "only with --alpha LO:HI:N)", plot);
+    if (plot_fmt < 0)
+        return cli_bad(CMD, "--plot '%s': unknown format (allowed: .txt, .ans, .svg)", plot);
 
     if (!chart) {
         struct pair_out *o;
@@ -426,6 +484,8 @@ int cli_safe_main(int argc, char **argv)
     }
 
     /* the chart: each alpha gets time_limit / N */
+    struct safe_plot_row *prow = 0;
+    int nprow = 0, capprow = 0;
     struct safe_config ccfg = cfg;
     ccfg.time_limit = cfg.time_limit / chart_n;
     if (json) {
@@ -446,15 +506,31 @@ int cli_safe_main(int argc, char **argv)
         int n = run_pairs(&p, &ccfg, 0, quiet, 1, &o);
         if (n < 0) {
             cli_sig_uncatch();
+            free(prow);
             return 1;
         }
         if (atomic_load(&safe_cancel)) {
             for (int i = 0; i < n; i++)
                 safe_result_free(&o[i].r);
             free(o);
+            free(prow);
             return interrupted();
         }
         cli_sig_uncatch();
+        for (int i = 0; plot && i < n; i++) {
+            if (nprow == capprow) {
+                capprow = capprow ? 2 * capprow : 16;
+                prow = xrealloc(prow, (size_t)capprow * sizeof *prow);
+            }
+            struct safe_plot_row *r = &prow[nprow++];
+            r->alpha = p.alpha;
+            snprintf(r->from, sizeof r->from, "%s", o[i].from);
+            snprintf(r->to, sizeof r->to, "%s", o[i].to);
+            r->s[0] = o[i].r.sigma_safe;
+            r->s[1] = o[i].r.sigma_hop;
+            r->s[2] = o[i].sigma_rate[0];
+            r->s[3] = o[i].sigma_rate[1];
+        }
         if (json) {
             fprintf(stdout, "%s{\"alpha\":", k ? "," : "");
             cli_json_double(stdout, p.alpha);
@@ -482,5 +558,14 @@ int cli_safe_main(int argc, char **argv)
     }
     if (json)
         fputs("]}\n", stdout);
-    return cli_finish(CMD, 0);
+    int rc = 0;
+    if (plot) {
+        struct canvas *cv = safe_plot_render(prow, nprow, chart_lo, chart_hi, a.size[0],
+                                             a.size[1], plot_fmt == CANVAS_FMT_TXT
+                                                            ? CANVAS_ASCII : CANVAS_BRAILLE);
+        rc = write_plot(cv, plot, plot_fmt);
+        canvas_free(cv);
+    }
+    free(prow);
+    return cli_finish(CMD, rc);
 }

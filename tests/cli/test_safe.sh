@@ -131,4 +131,89 @@ check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
     "alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,witness_impacts,grid,seconds"
 check "chart has rows for both alphas" test "$(grep -c '^1\.9[89]' "$TMPD/chart.csv")" -ge 2
 
+# the chart drawn (--plot), checked against the CSV of the same run by awk,
+# not by the program's plot code: every marker glyph (v sigma_safe, ^
+# sigma_hop, * rate 1e-6, # rate 1e-9) lies within one row of where the
+# y tick labels (log scale, read from the picture) put its CSV value, in the
+# left panel for the first pair and the right one for the second, the k-th
+# marker column of a panel being the k-th alpha; every sigma_hop is drawn,
+# no series has more markers than values, sigma_hop sits above sigma_safe.
+cat >"$TMPD/plot.awk" <<'AWK'
+BEGIN { FS = ","; G["v"] = 4; G["^"] = 5; G["*"] = 6; G["#"] = 7 }
+FNR == NR {
+    if (FNR == 1 || $2 == "") next
+    key = $2 "->" $3
+    if (!(key in P)) { P[key] = ++np; PK[np] = key }
+    p = P[key]; na[p]++
+    for (c = 4; c <= 7; c++) { V[p, na[p], c] = $c; if ($c != "" && $c > 0) want[p, c]++ }
+    next
+}
+{ L[FNR] = $0; nl = FNR }
+END {
+    half = 50; axis = 0
+    for (r = 3; r <= nl && !axis; r++) if (L[r] ~ /\+-/) axis = r
+    if (!axis) { print "    no x axis line"; exit 1 }
+    # tick labels at the start of rows: row, log10 value
+    for (r = 3; r < axis; r++)
+        if (match(L[r], /^ *[0-9][0-9.e-]*\+/)) {
+            s = substr(L[r], 1, RLENGTH - 1); gsub(/ /, "", s)
+            nt++; TR[nt] = r; TV[nt] = log(s + 0) / log(10)
+        }
+    if (nt < 2) { print "    fewer than two y tick labels"; exit 1 }
+    for (r = 3; r < axis; r++)
+        for (c = 1; c <= length(L[r]); c++) {
+            ch = substr(L[r], c, 1)
+            if (!(ch in G)) continue
+            p = c <= half ? 1 : 2
+            nm++; MR[nm] = r; MC[nm] = c; MG[nm] = G[ch]; MP[nm] = p
+            if (!((p, c) in seen)) { seen[p, c] = 1; cols[p] = cols[p] " " c }
+        }
+    bad = 0
+    for (p = 1; p <= np; p++) {
+        n = split(cols[p], cc, " ")
+        # sort the marker columns: the k-th is the k-th alpha
+        for (i = 1; i <= n; i++) for (j = i + 1; j <= n; j++) if (cc[j] + 0 < cc[i] + 0) { t = cc[i]; cc[i] = cc[j]; cc[j] = t }
+        if (n != na[p]) { print "    " PK[p] ": " n " marker columns for " na[p] " alphas"; bad = 1 }
+        for (i = 1; i <= n; i++) K[p, cc[i]] = i
+    }
+    for (m = 1; m <= nm; m++) {
+        p = MP[m]; k = K[p, MC[m]]; v = V[p, k, MG[m]]
+        got[p, MG[m]]++
+        if (v == "" || v <= 0) { print "    marker at row " MR[m] " col " MC[m] " has no value in the CSV"; bad = 1; continue }
+        lv = log(v) / log(10)
+        pr = TR[1] + (lv - TV[1]) * (TR[nt] - TR[1]) / (TV[nt] - TV[1])
+        if (pr - MR[m] > 1 || MR[m] - pr > 1) { print "    " PK[p] " value " v " at row " MR[m] ", ticks put it at " pr; bad = 1 }
+    }
+    for (p = 1; p <= np; p++) {
+        if (got[p, 5] != want[p, 5]) { print "    " PK[p] ": " got[p, 5] " sigma_hop markers, " want[p, 5] " in the CSV"; bad = 1 }
+        for (c = 4; c <= 7; c++) if (got[p, c] > want[p, c]) { print "    " PK[p] ": too many markers of column " c; bad = 1 }
+        if (want[p, 5] == 0) { print "    " PK[p] ": no sigma_hop in the CSV"; bad = 1 }
+    }
+    # sigma_hop above sigma_safe in every column holding both
+    for (m = 1; m <= nm; m++) for (q = 1; q <= nm; q++)
+        if (MC[m] == MC[q] && MG[m] == 5 && MG[q] == 4 && MR[m] >= MR[q]) { print "    sigma_hop not above sigma_safe at col " MC[m]; bad = 1 }
+    exit bad
+}
+AWK
+"$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet --plot "$TMPD/chart.txt" \
+    >"$TMPD/chart2.csv"
+check "safe --plot exits 0 and writes a non-empty text file" \
+    test $? -eq 0 -a -s "$TMPD/chart.txt"
+check "the plot is text (printable ASCII lines)" sh -c "! LC_ALL=C grep -q '[^ -~]' '$TMPD/chart.txt'"
+check "the plot has the title" grep -q '^ *safe-operation chart: ' "$TMPD/chart.txt"
+check "the plot has the legend" grep -q \
+    '^ *v sigma_safe  ^ sigma_hop  [*] sigma at rate 1e-6  # sigma at rate 1e-9' "$TMPD/chart.txt"
+check "the plot has a panel per pair" grep -q 'A -> B.*B -> A' "$TMPD/chart.txt"
+check "the markers sit where the CSV puts them" awk -f "$TMPD/plot.awk" "$TMPD/chart2.csv" \
+    "$TMPD/chart.txt"
+# the checker itself: a sigma_hop marker removed must fail it
+awk 'NR > 2 && !done && /\^/ { sub(/\^/, " "); done = 1 } { print }' "$TMPD/chart.txt" \
+    >"$TMPD/chart-b.txt"
+if awk -f "$TMPD/plot.awk" "$TMPD/chart2.csv" "$TMPD/chart-b.txt" >/dev/null; then
+    fail "broken: a removed sigma_hop marker passes the plot checker"
+else pass "broken: a removed sigma_hop marker fails the plot checker"; fi
+bad safe --plot "$TMPD/p.txt"
+bad safe --alpha 1.98:1.99:2 --plot "$TMPD/p.png"
+bad safe --alpha 1.98:1.99:2 --plot "$TMPD/p.txt" --size 10x5
+
 finish
