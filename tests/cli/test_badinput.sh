@@ -342,6 +342,12 @@ witness-dir /etc/hostname not a directory|safe|--witness-dir|/etc/hostname|
 alpha 1.9:1.8:4 LO:HI:N allowed|safe|--alpha|1.9:1.8:4|
 alpha 1.9:2.0:1 LO:HI:N allowed|safe|--alpha|1.9:2.0:1|
 alpha 1.9:2.0 LO:HI:N allowed|safe|--alpha|1.9:2.0|
+plot LO:HI:N allowed|safe|--plot|{O}/p.txt|
+plot p.png format allowed|safe|--alpha|1.98:1.99:2|--plot|{O}/p.png|
+plot - allowed|safe|--alpha|1.98:1.99:2|--plot|-|
+plot /nonexistent no such directory|safe|--alpha|1.98:1.99:2|--plot|/nonexistent/p.txt|
+size 10x5 allowed|safe|--size|10x5|
+size 100 allowed|safe|--size|100|
 # --- bifurcation ---------------------------------------------------------------------
 alpha alpha-min alpha-max|bifurcation|--alpha|2|
 alpha-min -1 allowed|bifurcation|--alpha-min|-1|
@@ -423,6 +429,12 @@ fps RATTLE_FPS 500 allowed|env:RATTLE_FPS=500|explore|
 unknown shell fish bash zsh|completion|fish|
 max-step step allowed|continue|--to|1.9|--step|0.01|--max-step|0.001|
 alpha 1.9:2.0 LO:HI:N allowed|safe|--alpha|1.9:2.0|
+plot LO:HI:N allowed|safe|--plot|{O}/p.txt|
+plot p.png format allowed|safe|--alpha|1.98:1.99:2|--plot|{O}/p.png|
+plot - allowed|safe|--alpha|1.98:1.99:2|--plot|-|
+plot /nonexistent no such directory|safe|--alpha|1.98:1.99:2|--plot|/nonexistent/p.txt|
+size 10x5 allowed|safe|--size|10x5|
+size 100 allowed|safe|--size|100|
 replay /etc/hostname not a rattle orbit CSV allowed|orbit|--replay|/etc/hostname|
 nosuch|nosuch|
 ROWS
