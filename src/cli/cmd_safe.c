@@ -405,6 +405,110 @@ static int write_plot(const struct canvas *cv, const char *path, int fmt)
     return rc;
 }
 
+/* The chart's values at one alpha appended to *rows (grown as needed). */
+static void add_plot_rows(struct safe_plot_row **rows, int *n, int *cap, double alpha,
+                          const struct pair_out *o, int npairs)
+{
+    for (int i = 0; i < npairs; i++) {
+        if (*n == *cap) {
+            *cap = *cap ? 2 * *cap : 16;
+            *rows = xrealloc(*rows, (size_t)*cap * sizeof **rows);
+        }
+        struct safe_plot_row *r = &(*rows)[(*n)++];
+        r->alpha = alpha;
+        snprintf(r->from, sizeof r->from, "%s", o[i].from);
+        snprintf(r->to, sizeof r->to, "%s", o[i].to);
+        r->s[0] = o[i].r.sigma_safe;
+        r->s[1] = o[i].r.sigma_hop;
+        r->s[2] = o[i].sigma_rate[0];
+        r->s[3] = o[i].sigma_rate[1];
+    }
+}
+
+/* The chart against alpha (CSV or JSON, and the picture with --plot): each
+ * alpha gets time_limit / N.  The exit status. */
+static int run_chart(const struct cli_common *cc, const struct safe_config *cfg0,
+                     const struct safe_args *a, int plot_fmt)
+{
+    struct cli_common c = *cc;
+    struct safe_config cfg = *cfg0;
+    int json = a->json, quiet = a->quiet, chart_n = a->alpha.n;
+    double chart_lo = a->alpha.lo, chart_hi = a->alpha.hi;
+    const char *plot = a->plot;
+    struct safe_plot_row *prow = 0;
+    int nprow = 0, capprow = 0;
+    struct safe_config ccfg = cfg;
+    ccfg.time_limit = cfg.time_limit / chart_n;
+    if (json) {
+        fputc('{', stdout);
+        cli_json_params(stdout, &c);
+        fputs(",\"chart\":[", stdout);
+    } else {
+        printf("alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,"
+               "witness_impacts,grid,seconds\n");
+    }
+    for (int k = 0; k < chart_n; k++) {
+        struct model_params p = c.p;
+        p.alpha = chart_lo + (chart_hi - chart_lo) * k / (chart_n - 1);
+        if (!quiet)
+            fprintf(stderr, "rattle safe: alpha %.6g (%d of %d)\n", p.alpha, k + 1, chart_n);
+        struct pair_out *o;
+        cli_sig_catch(cancel_safe, &safe_cancel);
+        int n = run_pairs(&p, &ccfg, 0, quiet, 1, &o);
+        if (n < 0) {
+            cli_sig_uncatch();
+            free(prow);
+            return 1;
+        }
+        if (atomic_load(&safe_cancel)) {
+            for (int i = 0; i < n; i++)
+                safe_result_free(&o[i].r);
+            free(o);
+            free(prow);
+            return interrupted();
+        }
+        cli_sig_uncatch();
+        if (plot)
+            add_plot_rows(&prow, &nprow, &capprow, p.alpha, o, n);
+        if (json) {
+            fprintf(stdout, "%s{\"alpha\":", k ? "," : "");
+            cli_json_double(stdout, p.alpha);
+            fputc(',', stdout);
+            json_pairs(stdout, o, n, 1);
+            fputc('}', stdout);
+        } else if (n == 0) {
+            printf("%.17g,,,,,,,,,\n", p.alpha);
+        } else {
+            for (int i = 0; i < n; i++) {
+                printf("%.17g,%s,%s,%.17g,%.17g,", p.alpha, o[i].from, o[i].to,
+                       o[i].r.sigma_safe, o[i].r.sigma_hop);
+                for (int m = 0; m < 2; m++)
+                    if (isfinite(o[i].sigma_rate[m]))
+                        printf("%.6g,", o[i].sigma_rate[m]);
+                    else
+                        printf(",");
+                printf("%d,%d,%.3f\n", o[i].r.witness_n, o[i].r.grid, o[i].r.seconds);
+            }
+        }
+        fflush(stdout);
+        for (int i = 0; i < n; i++)
+            safe_result_free(&o[i].r);
+        free(o);
+    }
+    if (json)
+        fputs("]}\n", stdout);
+    int rc = 0;
+    if (plot) {
+        struct canvas *cv = safe_plot_render(prow, nprow, chart_lo, chart_hi, a->size[0],
+                                             a->size[1], plot_fmt == CANVAS_FMT_TXT
+                                                            ? CANVAS_ASCII : CANVAS_BRAILLE);
+        rc = write_plot(cv, plot, plot_fmt);
+        canvas_free(cv);
+    }
+    free(prow);
+    return cli_finish(CMD, rc);
+}
+
 int cli_safe_main(int argc, char **argv)
 {
     struct safe_args a;
@@ -421,9 +525,8 @@ int cli_safe_main(int argc, char **argv)
     cfg.threads = (int)a.threads;
     cfg.time_limit = a.time_limit;
     cfg.target_ratio = a.target;
-    int json = a.json, quiet = a.quiet, chart = a.alpha.chart, chart_n = a.alpha.n;
+    int json = a.json, quiet = a.quiet, chart = a.alpha.chart;
     int grid_start = (int)a.grid_start;
-    double chart_lo = a.alpha.lo, chart_hi = a.alpha.hi;
     const char *witdir = a.witdir;
     const char *why = 0;
     if (model_params_check(&c.p, &why) != 0)
@@ -483,89 +586,5 @@ int cli_safe_main(int argc, char **argv)
         return cli_finish(CMD, 0);
     }
 
-    /* the chart: each alpha gets time_limit / N */
-    struct safe_plot_row *prow = 0;
-    int nprow = 0, capprow = 0;
-    struct safe_config ccfg = cfg;
-    ccfg.time_limit = cfg.time_limit / chart_n;
-    if (json) {
-        fputc('{', stdout);
-        cli_json_params(stdout, &c);
-        fputs(",\"chart\":[", stdout);
-    } else {
-        printf("alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,"
-               "witness_impacts,grid,seconds\n");
-    }
-    for (int k = 0; k < chart_n; k++) {
-        struct model_params p = c.p;
-        p.alpha = chart_lo + (chart_hi - chart_lo) * k / (chart_n - 1);
-        if (!quiet)
-            fprintf(stderr, "rattle safe: alpha %.6g (%d of %d)\n", p.alpha, k + 1, chart_n);
-        struct pair_out *o;
-        cli_sig_catch(cancel_safe, &safe_cancel);
-        int n = run_pairs(&p, &ccfg, 0, quiet, 1, &o);
-        if (n < 0) {
-            cli_sig_uncatch();
-            free(prow);
-            return 1;
-        }
-        if (atomic_load(&safe_cancel)) {
-            for (int i = 0; i < n; i++)
-                safe_result_free(&o[i].r);
-            free(o);
-            free(prow);
-            return interrupted();
-        }
-        cli_sig_uncatch();
-        for (int i = 0; plot && i < n; i++) {
-            if (nprow == capprow) {
-                capprow = capprow ? 2 * capprow : 16;
-                prow = xrealloc(prow, (size_t)capprow * sizeof *prow);
-            }
-            struct safe_plot_row *r = &prow[nprow++];
-            r->alpha = p.alpha;
-            snprintf(r->from, sizeof r->from, "%s", o[i].from);
-            snprintf(r->to, sizeof r->to, "%s", o[i].to);
-            r->s[0] = o[i].r.sigma_safe;
-            r->s[1] = o[i].r.sigma_hop;
-            r->s[2] = o[i].sigma_rate[0];
-            r->s[3] = o[i].sigma_rate[1];
-        }
-        if (json) {
-            fprintf(stdout, "%s{\"alpha\":", k ? "," : "");
-            cli_json_double(stdout, p.alpha);
-            fputc(',', stdout);
-            json_pairs(stdout, o, n, 1);
-            fputc('}', stdout);
-        } else if (n == 0) {
-            printf("%.17g,,,,,,,,,\n", p.alpha);
-        } else {
-            for (int i = 0; i < n; i++) {
-                printf("%.17g,%s,%s,%.17g,%.17g,", p.alpha, o[i].from, o[i].to,
-                       o[i].r.sigma_safe, o[i].r.sigma_hop);
-                for (int m = 0; m < 2; m++)
-                    if (isfinite(o[i].sigma_rate[m]))
-                        printf("%.6g,", o[i].sigma_rate[m]);
-                    else
-                        printf(",");
-                printf("%d,%d,%.3f\n", o[i].r.witness_n, o[i].r.grid, o[i].r.seconds);
-            }
-        }
-        fflush(stdout);
-        for (int i = 0; i < n; i++)
-            safe_result_free(&o[i].r);
-        free(o);
-    }
-    if (json)
-        fputs("]}\n", stdout);
-    int rc = 0;
-    if (plot) {
-        struct canvas *cv = safe_plot_render(prow, nprow, chart_lo, chart_hi, a.size[0],
-                                             a.size[1], plot_fmt == CANVAS_FMT_TXT
-                                                            ? CANVAS_ASCII : CANVAS_BRAILLE);
-        rc = write_plot(cv, plot, plot_fmt);
-        canvas_free(cv);
-    }
-    free(prow);
-    return cli_finish(CMD, rc);
+    return run_chart(&c, &cfg, &a, plot_fmt);
 }
