@@ -17,7 +17,7 @@
 static const char series_glyph[SAFE_PLOT_SERIES] = {'v', '^', '*', '#'};
 static const int series_fg[SAFE_PLOT_SERIES] = {46, 196, 214, 45};
 static const char *const series_name[SAFE_PLOT_SERIES] = {
-    "sigma_safe", "sigma_hop", "sigma at rate 1e-6", "sigma at rate 1e-9"};
+    "sigma_safe", "sigma_hop", "sigma(rate 1e-6)", "sigma(rate 1e-9)"};
 static const int draw_order[SAFE_PLOT_SERIES] = {3, 2, 0, 1};
 
 static int usable(double s)
@@ -142,7 +142,7 @@ static void draw_legend(struct canvas *c, int y, int w)
                              CANVAS_COLOR_DEFAULT, 0) + 2;
     }
     canvas_set_cell(c, x, y, BAND_GLYPH, BAND_FG, CANVAS_COLOR_DEFAULT, 0);
-    canvas_text(c, x + 2, y, "sigma_safe .. sigma_hop", w - x - 2, CANVAS_COLOR_DEFAULT,
+    canvas_text(c, x + 2, y, "bracket", w - x - 2, CANVAS_COLOR_DEFAULT,
                 CANVAS_COLOR_DEFAULT, 0);
 }
 
@@ -160,8 +160,8 @@ struct canvas *safe_plot_render(const struct safe_plot_row *rows, int n, double 
     int np = find_pairs(rows, n, pair, first);
     double ylo, yhi;
     y_range(rows, n, &ylo, &yhi);
-    const char *title = "safe-operation chart: the noise bracket sigma_safe <= sigma* <= "
-                        "sigma_hop and the escape-rate levels against alpha";
+    const char *title = "safe-operation chart: sigma_safe, sigma_hop, rate 1e-6/1e-9 levels "
+                        "vs alpha";
     int tl = canvas_utf8_len(title);
     canvas_text(c, tl < w ? (w - tl) / 2 : 0, 0, title, w, CANVAS_COLOR_DEFAULT,
                 CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);

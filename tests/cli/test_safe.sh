@@ -202,7 +202,8 @@ check "safe --plot exits 0 and writes a non-empty text file" \
 check "the plot is text (printable ASCII lines)" sh -c "! LC_ALL=C grep -q '[^ -~]' '$TMPD/chart.txt'"
 check "the plot has the title" grep -q '^ *safe-operation chart: ' "$TMPD/chart.txt"
 check "the plot has the legend" grep -q \
-    '^ *v sigma_safe  ^ sigma_hop  [*] sigma at rate 1e-6  # sigma at rate 1e-9' "$TMPD/chart.txt"
+    '^ *v sigma_safe  ^ sigma_hop  [*] sigma(rate 1e-6)  # sigma(rate 1e-9)  : bracket' \
+    "$TMPD/chart.txt"
 check "the plot has a panel per pair" grep -q 'A -> B.*B -> A' "$TMPD/chart.txt"
 check "the markers sit where the CSV puts them" awk -f "$TMPD/plot.awk" "$TMPD/chart2.csv" \
     "$TMPD/chart.txt"
