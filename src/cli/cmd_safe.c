@@ -138,8 +138,8 @@ const struct cli_command cli_cmd_safe = {
         "  sigma_safe: certified: a union of grid cells holding X's cycle, mapped into\n"
         "             itself for every |u| <= sigma_safe by rigorous outer enclosures of\n"
         "             the cells' images, holding no point of Y's basin.\n"
-        "With --alpha LO:HI:N, a CSV chart against alpha (a single --alpha A is the\n"
-        "usual parameter).\n",
+        "With --alpha LO:HI:N, a CSV chart against alpha, drawn with --plot FILE (a\n"
+        "single --alpha A is the usual parameter).\n",
     .opts = opts,
     .common = CLI_COMMON_ALL,
     .common_off = offsetof(struct safe_args, c),
