@@ -2,7 +2,7 @@
  * --plot FILE` drawn on a canvas (CLI-private; the numbers are safe.h's and
  * cmd_safe.c's).
  *
- * One panel per ordered pair of attractors (side by side, two to a row),
+ * One panel per ordered pair of attractors (the first 12; side by side, two to a row),
  * alpha on the x axis, log10 sigma on the y axis (labelled with sigma, one
  * scale for all panels), the band sigma_safe .. sigma_hop shaded with ':'
  * (interpolated linearly in log sigma between neighbouring alphas where
