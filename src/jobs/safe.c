@@ -704,6 +704,168 @@ static void note(const struct safe_sink *s, const char *fmt, ...)
 
 static double mid(double lo, double hi) { return lo > 0 ? sqrt(lo * hi) : 0.5 * hi; }
 
+/* One safe_run: its inputs, its clock and what the grids so far have
+ * established. */
+struct run {
+    const struct model_params *p;
+    const struct attr_set *set;
+    int from, to;
+    const struct safe_config *cfg;
+    const struct safe_sink *sink;
+    atomic_int *cancel;
+    struct safe_result *out;
+    const char *xl, *yl;
+    double t0, deadline, wit_deadline;
+    int timed_out;
+    int fail_grid; /* the grid of the lowest certificate failure so far */
+    /* the last closed certificate's cells: the witness search need not
+     * label a node inside it (it is proven outside Y's basin) */
+    struct kset cert;
+    int cert_ok;
+};
+
+static int run_witness(struct run *r, double s, int n, double deadline)
+{
+    return witness_search(r->p, r->set, r->from, r->to, s, n, r->cfg, r->cert_ok ? &r->cert : 0,
+                          r->out->cert_grid, deadline, r->cancel, r->out);
+}
+
+/* Doubles sigma from 0.002 up to SAFE_SIGMA_MAX until a witness hops, which
+ * sets sigma_hop and *hi; each sigma without one raises *lo.  A time out or
+ * a cancel sets timed_out. */
+static void hop_scan_up(struct run *r, int n, double *lo, double *hi)
+{
+    for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
+        int rc = run_witness(r, s, n, r->deadline);
+        if (rc < 0 || (r->cancel && *r->cancel)) {
+            r->timed_out = 1;
+            return;
+        }
+        if (rc == 1) {
+            *hi = r->out->sigma_hop = s;
+            return;
+        }
+        *lo = s;
+    }
+}
+
+/* Bisects (lo, hi] for the lowest sigma with a witness, lowering sigma_hop;
+ * only on grids up to witness_grid and within the witness share of the time. */
+static void hop_bisect(struct run *r, int n, double lo, double hi)
+{
+    int wit_more = n <= r->cfg->witness_grid && jobs_now() < r->wit_deadline;
+    while (wit_more && !r->timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
+        double s = mid(lo, hi);
+        int rc = run_witness(r, s, n, r->wit_deadline);
+        if (r->cancel && *r->cancel)
+            r->timed_out = 1;
+        else if (rc < 0)
+            break; /* the witness share of the time is used up */
+        else if (rc == 1)
+            hi = r->out->sigma_hop = s;
+        else
+            lo = s;
+    }
+}
+
+/* The witness on grid n: first an upper sigma (when none is known yet),
+ * then bisection from sigma_safe, then the witness found last with its noise
+ * scaled down.  Returns 0 when no sigma up to SAFE_SIGMA_MAX gave a witness. */
+static int hop_on_grid(struct run *r, int n)
+{
+    struct safe_result *out = r->out;
+    double lo = out->sigma_safe, hi = out->sigma_hop;
+    if (!isfinite(hi)) {
+        hop_scan_up(r, n, &lo, &hi);
+        if (!isfinite(hi))
+            return 0;
+    }
+    hop_bisect(r, n, lo, hi);
+    if (out->witness_n > 0 && out->witness_grid == n)
+        out->sigma_hop = fmin(out->sigma_hop, polish_witness(r->p, r->set, r->to, r->cfg, out));
+    note(r->sink, "%s->%s grid %d: sigma_hop <= %.6g (witness of %d impacts), %.1f s", r->xl,
+         r->yl, n, out->sigma_hop, out->witness_n, jobs_now() - r->t0);
+    return 1;
+}
+
+/* The region cap of a certificate attempt on grid n: max_cells, or
+ * SAFE_CAP_FACTOR times the last closed certificate scaled to this grid
+ * (never below SAFE_CAP_MIN) when that is smaller. */
+static long cert_cap(const struct run *r, int n)
+{
+    long cap = r->cfg->max_cells;
+    if (r->out->cert_cells > 0) {
+        double scale = (double)n / r->out->cert_grid;
+        double c = SAFE_CAP_FACTOR * scale * scale * (double)r->out->cert_cells;
+        cap = (long)fmin((double)cap, fmax(SAFE_CAP_MIN, c));
+    }
+    return cap;
+}
+
+/* Replaces the kept certificate with the nc cells of a closed one. */
+static void keep_cert(struct run *r, const uint64_t *cells, long nc)
+{
+    kset_free(&r->cert);
+    kset_init(&r->cert);
+    for (long i = 0; i < nc; i++)
+        kset_add(&r->cert, cells[i]);
+    r->cert_ok = 1;
+}
+
+/* One certificate attempt at sigma s on grid n.  A closed one raises
+ * sigma_safe and *clo, a failed one lowers *chi and records why; a time
+ * out or a cancel sets timed_out. */
+static void cert_try(struct run *r, int n, double s, double *clo, double *chi)
+{
+    struct safe_result *out = r->out;
+    long nc = 0, cap = cert_cap(r, n);
+    char why[96];
+    uint64_t *cells = 0;
+    int rc = certify(r->p, r->set, r->from, r->to, s, n, r->cfg->controls, r->cfg->threads, cap,
+                     r->deadline, r->cancel, &cells, &nc, why, sizeof why);
+    if (rc == 1)
+        keep_cert(r, cells, nc);
+    free(cells);
+    note(r->sink, "%s->%s grid %d: certificate at sigma %.6g: %s (%ld cells), %.1f s", r->xl,
+         r->yl, n, s, rc == 1 ? "closed" : rc < 0 ? "time out" : why, nc, jobs_now() - r->t0);
+    if (rc < 0 || (r->cancel && *r->cancel)) {
+        r->timed_out = 1;
+    } else if (rc == 1) {
+        *clo = out->sigma_safe = s;
+        out->cert_cells = nc;
+        out->cert_grid = n;
+        if (r->fail_grid != n) /* a failure on a coarser grid says nothing here */
+            snprintf(out->cert_fail, sizeof out->cert_fail, "none tried on grid %d", n);
+    } else {
+        *chi = s;
+        r->fail_grid = n;
+        snprintf(out->cert_fail, sizeof out->cert_fail, "%s", why);
+    }
+}
+
+/* The certificate on grid n: first the sigma that reaches the target ratio,
+ * then bisection between sigma_safe (or a floor) and the lowest failure; a
+ * coarse grid (not the last) gets SAFE_COARSE_TRIES attempts.  An attempt
+ * whose region outgrows SAFE_CAP_FACTOR times the last closed one (scaled to
+ * this grid) is counted as failed. */
+static void cert_on_grid(struct run *r, int n, int last)
+{
+    struct safe_result *out = r->out;
+    double clo = out->sigma_safe > 0 ? out->sigma_safe : out->sigma_hop * SAFE_FLOOR;
+    double chi = out->sigma_hop;
+    double goal = r->cfg->target_ratio * out->sigma_hop * (1 + SAFE_GOAL_ABOVE);
+    int tries = 0, first = clo < goal && goal < chi;
+    while (!r->timed_out && clo < goal && chi > clo * (1 + SAFE_BISECT_REL) &&
+           (last || tries < SAFE_COARSE_TRIES)) {
+        double s = first ? goal : sqrt(clo * chi);
+        first = 0;
+        tries++;
+        cert_try(r, n, s, &clo, &chi);
+    }
+    note(r->sink, "%s->%s grid %d: sigma_safe >= %.6g (%ld cells), %.1f s", r->xl, r->yl, n,
+         out->sigma_safe, out->cert_cells, jobs_now() - r->t0);
+}
+
 int safe_run(const struct model_params *p, const struct attr_set *set, int from, int to,
              const struct safe_config *cfg, const struct safe_sink *sink,
              atomic_int *cancel, struct safe_result *out)
@@ -714,118 +876,30 @@ int safe_run(const struct model_params *p, const struct attr_set *set, int from,
         set->a[from].kind != ATTR_PERIODIC || set->a[to].kind != ATTR_PERIODIC ||
         cfg->grid_start < 8 || cfg->grid < cfg->grid_start || cfg->controls < 1)
         return -1;
-    double t0 = jobs_now();
-    double deadline = t0 + cfg->time_limit;
+    struct run r = {.p = p, .set = set, .from = from, .to = to, .cfg = cfg, .sink = sink,
+                    .cancel = cancel, .out = out};
+    r.t0 = jobs_now();
+    r.deadline = r.t0 + cfg->time_limit;
     snprintf(out->stop, sizeof out->stop, "grid");
     snprintf(out->cert_fail, sizeof out->cert_fail, "none tried");
-    const char *xl = set->a[from].label, *yl = set->a[to].label;
-    int timed_out = 0, fail_grid = 0;
-    /* the last closed certificate's cells: the witness search need not
-     * label a node inside it (it is proven outside Y's basin) */
-    struct kset cert;
-    int cert_ok = 0;
-    kset_init(&cert);
-    double wit_deadline = t0 + SAFE_WITNESS_SHARE * cfg->time_limit;
-    for (int n = cfg->grid_start; n <= cfg->grid && !timed_out; n *= 2) {
+    r.xl = set->a[from].label;
+    r.yl = set->a[to].label;
+    kset_init(&r.cert);
+    r.wit_deadline = r.t0 + SAFE_WITNESS_SHARE * cfg->time_limit;
+    for (int n = cfg->grid_start; n <= cfg->grid && !r.timed_out; n *= 2) {
         out->grid = n;
         int last = 2 * n > cfg->grid;
-        /* the witness: first an upper sigma, then bisection from sigma_safe */
-        double lo = out->sigma_safe, hi = out->sigma_hop;
-        if (!isfinite(hi)) {
-            for (double s = 0.002; s <= SAFE_SIGMA_MAX; s *= 2) {
-                int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
-                                        out->cert_grid, deadline, cancel, out);
-                if (rc < 0 || (cancel && *cancel)) {
-                    timed_out = 1;
-                    break;
-                }
-                if (rc == 1) {
-                    hi = out->sigma_hop = s;
-                    break;
-                }
-                lo = s;
-            }
-            if (!isfinite(hi))
-                break;
-        }
-        int wit_more = n <= cfg->witness_grid && jobs_now() < wit_deadline;
-        while (wit_more && !timed_out && hi > lo * (1 + SAFE_BISECT_REL)) {
-            double s = mid(lo, hi);
-            int rc = witness_search(p, set, from, to, s, n, cfg, cert_ok ? &cert : 0,
-                                    out->cert_grid, wit_deadline, cancel, out);
-            if (cancel && *cancel)
-                timed_out = 1;
-            else if (rc < 0)
-                break; /* the witness share of the time is used up */
-            else if (rc == 1)
-                hi = out->sigma_hop = s;
-            else
-                lo = s;
-        }
-        /* the witness found last (at sigma_hop) with its noise scaled down */
-        if (out->witness_n > 0 && out->witness_grid == n)
-            out->sigma_hop = fmin(out->sigma_hop, polish_witness(p, set, to, cfg, out));
-        note(sink, "%s->%s grid %d: sigma_hop <= %.6g (witness of %d impacts), %.1f s", xl, yl,
-             n, out->sigma_hop, out->witness_n, jobs_now() - t0);
-        /* the certificate: first the sigma that reaches the target ratio,
-         * then bisection between sigma_safe (or a floor) and the lowest
-         * failure; a coarse grid gets SAFE_COARSE_TRIES attempts.  An
-         * attempt whose region outgrows SAFE_CAP_FACTOR times the last
-         * closed one (scaled to this grid) is counted as failed. */
-        double clo = out->sigma_safe > 0 ? out->sigma_safe : out->sigma_hop * SAFE_FLOOR;
-        double chi = out->sigma_hop;
-        double goal = cfg->target_ratio * out->sigma_hop * (1 + SAFE_GOAL_ABOVE);
-        int tries = 0, first = clo < goal && goal < chi;
-        while (!timed_out && clo < goal && chi > clo * (1 + SAFE_BISECT_REL) &&
-               (last || tries < SAFE_COARSE_TRIES)) {
-            double s = first ? goal : sqrt(clo * chi);
-            long nc = 0, cap = cfg->max_cells;
-            if (out->cert_cells > 0) {
-                double scale = (double)n / out->cert_grid;
-                double c = SAFE_CAP_FACTOR * scale * scale * (double)out->cert_cells;
-                cap = (long)fmin((double)cap, fmax(SAFE_CAP_MIN, c));
-            }
-            char why[96];
-            first = 0;
-            tries++;
-            uint64_t *cells = 0;
-            int rc = certify(p, set, from, to, s, n, cfg->controls, cfg->threads, cap, deadline,
-                             cancel, &cells, &nc, why, sizeof why);
-            if (rc == 1) {
-                kset_free(&cert);
-                kset_init(&cert);
-                for (long i = 0; i < nc; i++)
-                    kset_add(&cert, cells[i]);
-                cert_ok = 1;
-            }
-            free(cells);
-            note(sink, "%s->%s grid %d: certificate at sigma %.6g: %s (%ld cells), %.1f s", xl,
-                 yl, n, s, rc == 1 ? "closed" : rc < 0 ? "time out" : why, nc, jobs_now() - t0);
-            if (rc < 0 || (cancel && *cancel)) {
-                timed_out = 1;
-            } else if (rc == 1) {
-                clo = out->sigma_safe = s;
-                out->cert_cells = nc;
-                out->cert_grid = n;
-                if (fail_grid != n) /* a failure on a coarser grid says nothing here */
-                    snprintf(out->cert_fail, sizeof out->cert_fail,
-                             "none tried on grid %d", n);
-            } else {
-                chi = s;
-                fail_grid = n;
-                snprintf(out->cert_fail, sizeof out->cert_fail, "%s", why);
-            }
-        }
-        note(sink, "%s->%s grid %d: sigma_safe >= %.6g (%ld cells), %.1f s", xl, yl, n,
-             out->sigma_safe, out->cert_cells, jobs_now() - t0);
+        if (!hop_on_grid(&r, n))
+            break;
+        cert_on_grid(&r, n, last);
         if (out->sigma_safe >= cfg->target_ratio * out->sigma_hop) {
             snprintf(out->stop, sizeof out->stop, "ratio");
             break;
         }
     }
-    if (timed_out)
+    if (r.timed_out)
         snprintf(out->stop, sizeof out->stop, "time");
-    kset_free(&cert);
-    out->seconds = jobs_now() - t0;
+    kset_free(&r.cert);
+    out->seconds = jobs_now() - r.t0;
     return 0;
 }
