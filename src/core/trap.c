@@ -179,87 +179,116 @@ static int normal_form(const double m[2][2], double T[2][2])
     return fabs(dt) > 1e-3 ? 0 : -1;
 }
 
-/* Certifies the neighbourhood of radius r at cycle point j (trap.h).
- * Returns 0 and fills the box half-widths, kappa and the
- * confirmation bound, or -1. */
-static int certify(const struct model_params *p, const struct cycle *c, int j,
-                   const double tinv[2][2], double r, double match_tol,
-                   const struct map_state *avoid, int navoid, double *hv, double *hp,
-                   double *kappa_out, int *confirm)
+/* S = tinv^{-1}, enclosed, and Ti = tinv as intervals.  Returns -1 when
+ * the enclosed determinant contains 0. */
+static int inverse_enclosed(const double tinv[2][2], imat *Ti, imat *S)
 {
-    const int q = c->q;
-    /* S = tinv^{-1}, enclosed */
-    imat Ti = imat_point(tinv);
-    iv det = sub(mul(Ti.m[0][0], Ti.m[1][1]), mul(Ti.m[0][1], Ti.m[1][0]));
+    *Ti = imat_point(tinv);
+    iv det = sub(mul(Ti->m[0][0], Ti->m[1][1]), mul(Ti->m[0][1], Ti->m[1][0]));
     if (!(det.lo > 0 || det.hi < 0))
         FAIL("det");
-    imat S;
-    S.m[0][0] = divi(Ti.m[1][1], det);
-    S.m[0][1] = divi(neg(Ti.m[0][1]), det);
-    S.m[1][0] = divi(neg(Ti.m[1][0]), det);
-    S.m[1][1] = divi(Ti.m[0][0], det);
-    /* the box B_0 around the ellipse: |dx_i| <= r |row i of S|_2 */
-    double a0 = mag(S.m[0][0]), a1 = mag(S.m[0][1]), b0 = mag(S.m[1][0]), b1 = mag(S.m[1][1]);
-    *hv = up(r * up(sqrt(up(a0 * a0 + a1 * a1))));
-    *hp = up(r * up(sqrt(up(b0 * b0 + b1 * b1))));
-    const struct map_state *x = &c->pts[j];
-    iv V = mk(x->v - *hv, x->v + *hv), PH = mk(x->phase - *hp, x->phase + *hp);
+    S->m[0][0] = divi(Ti->m[1][1], det);
+    S->m[0][1] = divi(neg(Ti->m[0][1]), det);
+    S->m[1][0] = divi(neg(Ti->m[1][0]), det);
+    S->m[1][1] = divi(Ti->m[0][0], det);
+    return 0;
+}
+
+/* Does some other attractor's point lie near the pre-impact box V x PH
+ * (same wall, within 2 match_tol)? */
+static int meets_avoided(const struct map_state *avoid, int navoid, iv V, iv PH,
+                         double match_tol)
+{
+    for (int k = 0; k < navoid; k++) {
+        const struct map_state *y = &avoid[k];
+        if ((y->s > -0.5) == (V.hi > 0) && y->v >= V.lo - 2 * match_tol &&
+            y->v <= V.hi + 2 * match_tol && phase_near(y->phase, PH, 2 * match_tol))
+            return 1;
+    }
+    return 0;
+}
+
+/* The boxes B_i along the cycle from B_0 and what the sub-boxes reuse. */
+struct chain {
+    imat Jb[TRAP_MAX_Q];                        /* J_i enclosed over B_i */
+    imat Lall[TRAP_MAX_Q + 1];                  /* J_{i-1} .. J_0 over the boxes */
+    iv Bv[TRAP_MAX_Q + 1], Bph[TRAP_MAX_Q + 1]; /* B_i */
+    double eacc[TRAP_MAX_Q + 1]; /* |exact image of x_0 - cycle point|_2 after i steps */
+};
+
+/* Cuts the image box V1 x PH1 of step i down to the mean-value enclosure
+ * x_{i+1} + Ln D_0 (D_0 = D0v x D0p), widened by the distance e_acc of the
+ * exact images to the computed points.  Returns -1 if the cut is empty. */
+static int mean_value_cut(const struct cycle *c, int i, const imat *Ln, double e_acc, iv D0v,
+                          iv D0p, iv *V1, iv *PH1)
+{
+    const struct map_state *xn = &c->pts[(i + 1) % c->q];
+    double mid = 0.5 * (PH1->lo + PH1->hi);
+    double kk = nearbyint((mid - xn->phase) / MODEL_TWO_PI);
+    iv xph = widen(add(pt(xn->phase), mul(pt(kk), pt(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
+    double ew = 2.0 * e_acc + TRAP_STEP_ERR;
+    iv cv = widen(add(pt(xn->v), add(mul(Ln->m[0][0], D0v), mul(Ln->m[0][1], D0p))), ew);
+    iv cp = widen(add(xph, add(mul(Ln->m[1][0], D0v), mul(Ln->m[1][1], D0p))), ew);
+    V1->lo = fmax(V1->lo, cv.lo);
+    V1->hi = fmin(V1->hi, cv.hi);
+    PH1->lo = fmax(PH1->lo, cp.lo);
+    PH1->hi = fmin(PH1->hi, cp.hi);
+    if (!(V1->lo <= V1->hi && PH1->lo <= PH1->hi))
+        FAIL("empty"); /* cannot happen for true enclosures */
+    return 0;
+}
+
+/* Maps the box B_0 = x +- (hv, hp) once around the cycle, filling ch.
+ * Returns -1 if a box comes near an avoided point, cannot be enclosed or
+ * reaches the slow impacts. */
+static int chain_boxes(const struct model_params *p, const struct cycle *c,
+                       const struct map_state *x, double hv, double hp, double match_tol,
+                       const struct map_state *avoid, int navoid, struct chain *ch)
+{
+    const int q = c->q;
+    iv V = mk(x->v - hv, x->v + hv), PH = mk(x->phase - hp, x->phase + hp);
     iv AL = pt(p->alpha);
-    imat Jb[TRAP_MAX_Q];
-    imat L = imat_id();     /* J_{i-1} .. J_0 over the boxes so far */
-    imat Lall[TRAP_MAX_Q + 1];
-    iv Bv[TRAP_MAX_Q + 1], Bph[TRAP_MAX_Q + 1];
-    double eacc[TRAP_MAX_Q + 1];
-    Lall[0] = L;
-    Bv[0] = V;
-    Bph[0] = PH;
-    eacc[0] = 0;
-    iv D0v = mk(-*hv, *hv), D0p = mk(-*hp, *hp);
-    double e_acc = 0;       /* |exact image of x_0 - cycle point|_2 so far */
+    imat L = imat_id(); /* J_{i-1} .. J_0 over the boxes so far */
+    ch->Lall[0] = L;
+    ch->Bv[0] = V;
+    ch->Bph[0] = PH;
+    ch->eacc[0] = 0;
+    iv D0v = mk(-hv, hv), D0p = mk(-hp, hp);
+    double e_acc = 0; /* |exact image of x_0 - cycle point|_2 so far */
     for (int i = 0; i < q; i++) {
         /* no other attractor's point near the pre-impact states on the way */
-        for (int k = 0; k < navoid; k++) {
-            const struct map_state *y = &avoid[k];
-            if ((y->s > -0.5) == (V.hi > 0) && y->v >= V.lo - 2 * match_tol &&
-                y->v <= V.hi + 2 * match_tol && phase_near(y->phase, PH, 2 * match_tol))
-                FAIL("avoid");
-        }
+        if (meets_avoided(avoid, navoid, V, PH, match_tol))
+            FAIL("avoid");
         struct enc_image im;
         if (enc_image_box(p, V, PH, AL, &im) != ENC_OK)
             FAIL("enc");
         iv V1 = widen(im.v, TRAP_STEP_ERR), PH1 = widen(im.phase, TRAP_STEP_ERR);
         if (!(V1.lo >= TRAP_VMIN || V1.hi <= -TRAP_VMIN))
             FAIL("slow");
-        Jb[i] = step_jacobian(p, V, PH, V1, PH1);
-        /* the mean-value enclosure x_{i+1} + (J_i .. J_0) D_0, widened by
-         * the distance of the exact images to the computed points, cuts
-         * the box down (one box wrapping instead of one per impact) */
-        imat Ln = imat_mul(&Jb[i], &L);
-        e_acc = up(up(imat_norm2(&Jb[i]) * e_acc) + M_SQRT2 * TRAP_STEP_ERR);
-        const struct map_state *xn = &c->pts[(i + 1) % q];
-        double mid = 0.5 * (PH1.lo + PH1.hi);
-        double kk = nearbyint((mid - xn->phase) / MODEL_TWO_PI);
-        iv xph = widen(add(pt(xn->phase), mul(pt(kk), pt(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
-        double ew = 2.0 * e_acc + TRAP_STEP_ERR;
-        iv cv = widen(add(pt(xn->v), add(mul(Ln.m[0][0], D0v), mul(Ln.m[0][1], D0p))), ew);
-        iv cp = widen(add(xph, add(mul(Ln.m[1][0], D0v), mul(Ln.m[1][1], D0p))), ew);
-        V1.lo = fmax(V1.lo, cv.lo);
-        V1.hi = fmin(V1.hi, cv.hi);
-        PH1.lo = fmax(PH1.lo, cp.lo);
-        PH1.hi = fmin(PH1.hi, cp.hi);
-        if (!(V1.lo <= V1.hi && PH1.lo <= PH1.hi))
-            FAIL("empty"); /* cannot happen for true enclosures */
-        Jb[i] = step_jacobian(p, V, PH, V1, PH1);
-        L = imat_mul(&Jb[i], &L);
+        ch->Jb[i] = step_jacobian(p, V, PH, V1, PH1);
+        /* the mean-value enclosure cuts the box down (one box wrapping
+         * instead of one per impact) */
+        imat Ln = imat_mul(&ch->Jb[i], &L);
+        e_acc = up(up(imat_norm2(&ch->Jb[i]) * e_acc) + M_SQRT2 * TRAP_STEP_ERR);
+        if (mean_value_cut(c, i, &Ln, e_acc, D0v, D0p, &V1, &PH1) != 0)
+            return -1;
+        ch->Jb[i] = step_jacobian(p, V, PH, V1, PH1);
+        L = imat_mul(&ch->Jb[i], &L);
         V = V1;
         PH = PH1;
-        Lall[i + 1] = L;
-        Bv[i + 1] = V;
-        Bph[i + 1] = PH;
-        eacc[i + 1] = e_acc;
+        ch->Lall[i + 1] = L;
+        ch->Bv[i + 1] = V;
+        ch->Bph[i + 1] = PH;
+        ch->eacc[i + 1] = e_acc;
     }
-    /* bounds over the whole box: partial products and tails (errors) */
-    double G = 1.0; /* bound on every partial product J_{i-1} .. J_l */
+    return 0;
+}
+
+/* A bound on every partial product J_{i-1} .. J_l of the q step Jacobians
+ * (at least 1). */
+static double partial_products_bound(const imat *Jb, int q)
+{
+    double G = 1.0;
     for (int l = 0; l < q; l++) {
         imat Q = imat_id();
         for (int i = l; i < q; i++) {
@@ -267,28 +296,96 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
             G = fmax(G, imat_norm2(&Q));
         }
     }
-    double tails = 0; /* sum_i |J_{q-1} .. J_{i+1}| */
-    {
-        imat Q = imat_id();
-        for (int i = q - 1; i >= 0; i--) {
-            tails = up(tails + imat_norm2(&Q));
-            Q = imat_mul(&Q, &Jb[i]);
-        }
+    return G;
+}
+
+/* sum_i |J_{q-1} .. J_{i+1}|: the weights of the step errors (tails). */
+static double tails_bound(const imat *Jb, int q)
+{
+    double tails = 0;
+    imat Q = imat_id();
+    for (int i = q - 1; i >= 0; i--) {
+        tails = up(tails + imat_norm2(&Q));
+        Q = imat_mul(&Q, &Jb[i]);
     }
-    /* The derivative of the return map, enclosed on sub-boxes b of B_0
-     * (the excess of an interval enclosure grows with the width of its
-     * box), split in four while their bound exceeds TRAP_KAPPA_SPLIT, down
-     * to TRAP_SUB_MIN (where up to TRAP_KAPPA_MAX is accepted).  kappa is
-     * the largest bound over the sub-boxes: along a segment in B_0 the
-     * mean of DP is a convex combination of matrices of the sub-boxes'
-     * enclosures, and the norm is convex.
-     * Sub-boxes whose image under T^{-1} misses the disc of radius r are
-     * left out (no segment from x_j to R_j passes through them). */
-    struct subbox {
-        double cv, cp, hb, hpb;
-    } stack[4 * 64];
+    return tails;
+}
+
+/* A sub-box of B_0: centre offset (cv, cp) from x_0, half-widths (hb, hpb). */
+struct subbox {
+    double cv, cp, hb, hpb;
+};
+
+/* Does y = T^{-1} dx over the sub-box (dx = centre + dbv x dbp) miss the
+ * disc of radius r? */
+static int subbox_misses_disc(const imat *Ti, const struct subbox *sb, iv dbv, iv dbp, double r)
+{
+    iv dxv = add(pt(sb->cv), dbv), dxp = add(pt(sb->cp), dbp);
+    iv y0 = add(mul(Ti->m[0][0], dxv), mul(Ti->m[0][1], dxp));
+    iv y1 = add(mul(Ti->m[1][0], dxv), mul(Ti->m[1][1], dxp));
+    double m0 = y0.lo > 0 ? y0.lo : y0.hi < 0 ? -y0.hi : 0;
+    double m1 = y1.lo > 0 ? y1.lo : y1.hi < 0 ? -y1.hi : 0;
+    return dn(dn(m0 * m0) + dn(m1 * m1)) > up(r * r);
+}
+
+/* The derivative of the return map enclosed over the sub-box: the sub-box's
+ * centre mapped point by point, its boxes cut by the mean-value enclosure
+ * around each mapped centre and by the chain's boxes.  Returns -1 if a
+ * centre cannot be mapped or a cut is empty. */
+static int subbox_derivative(const struct model_params *p, const struct map_state *x, int q,
+                             const struct chain *ch, const struct subbox *sb, iv dbv, iv dbp,
+                             imat *Pb)
+{
+    struct map_state z = *x;
+    z.v = x->v + sb->cv;
+    z.phase = model_reduce_phase(x->phase + sb->cp, 0);
+    iv bv = widen(add(pt(x->v), pt(sb->cv)), sb->hb);
+    iv bp = widen(add(pt(x->phase), pt(sb->cp)), sb->hpb);
+    *Pb = imat_id();
+    for (int i = 0; i < q; i++) {
+        struct map_state zn;
+        struct map_step_info info;
+        if (map_step(p, p->alpha, &z, &zn, &info) != MAP_OK)
+            FAIL("centre");
+        double kk =
+            nearbyint((0.5 * (ch->Bph[i + 1].lo + ch->Bph[i + 1].hi) - zn.phase) / MODEL_TWO_PI);
+        iv zph = widen(add(pt(zn.phase), mul(pt(kk), pt(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
+        double ew = 2.0 * ch->eacc[i + 1] + TRAP_STEP_ERR;
+        const imat *Li = &ch->Lall[i + 1];
+        iv nv = widen(add(pt(zn.v), add(mul(Li->m[0][0], dbv), mul(Li->m[0][1], dbp))), ew);
+        iv np = widen(add(zph, add(mul(Li->m[1][0], dbv), mul(Li->m[1][1], dbp))), ew);
+        nv.lo = fmax(nv.lo, ch->Bv[i + 1].lo);
+        nv.hi = fmin(nv.hi, ch->Bv[i + 1].hi);
+        np.lo = fmax(np.lo, ch->Bph[i + 1].lo);
+        np.hi = fmin(np.hi, ch->Bph[i + 1].hi);
+        if (!(nv.lo <= nv.hi && np.lo <= np.hi))
+            FAIL("empty sub"); /* cannot happen for true enclosures */
+        imat Jsub = step_jacobian(p, bv, bp, nv, np);
+        *Pb = imat_mul(&Jsub, Pb);
+        bv = nv;
+        bp = np;
+        z = zn;
+    }
+    return 0;
+}
+
+/* The derivative of the return map, enclosed on sub-boxes b of B_0
+ * (the excess of an interval enclosure grows with the width of its
+ * box), split in four while their bound exceeds TRAP_KAPPA_SPLIT, down
+ * to TRAP_SUB_MIN (where up to TRAP_KAPPA_MAX is accepted).  kappa is
+ * the largest bound over the sub-boxes: along a segment in B_0 the
+ * mean of DP is a convex combination of matrices of the sub-boxes'
+ * enclosures, and the norm is convex.
+ * Sub-boxes whose image under T^{-1} misses the disc of radius r are
+ * left out (no segment from x_j to R_j passes through them).
+ * Returns 0 and *kappa, or -1. */
+static int kappa_over_subboxes(const struct model_params *p, const struct map_state *x, int q,
+                               const struct chain *ch, const imat *Ti, const imat *S,
+                               double hv, double hp, double r, double *kappa_out)
+{
+    struct subbox stack[4 * 64];
     int ns = 0;
-    stack[ns++] = (struct subbox){0, 0, *hv, *hp};
+    stack[ns++] = (struct subbox){0, 0, hv, hp};
     double kappa = 0;
     int boxes = 0;
     while (ns > 0) {
@@ -296,48 +393,13 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
         if (++boxes > TRAP_SUB_BOXES)
             FAIL("boxes");
         iv dbv = mk(-sb.hb, sb.hb), dbp = mk(-sb.hpb, sb.hpb);
-        {   /* y = T^{-1} dx over the sub-box: does it reach the disc? */
-            iv dxv = add(pt(sb.cv), dbv), dxp = add(pt(sb.cp), dbp);
-            iv y0 = add(mul(Ti.m[0][0], dxv), mul(Ti.m[0][1], dxp));
-            iv y1 = add(mul(Ti.m[1][0], dxv), mul(Ti.m[1][1], dxp));
-            double m0 = y0.lo > 0 ? y0.lo : y0.hi < 0 ? -y0.hi : 0;
-            double m1 = y1.lo > 0 ? y1.lo : y1.hi < 0 ? -y1.hi : 0;
-            if (dn(dn(m0 * m0) + dn(m1 * m1)) > up(r * r))
-                continue;
-        }
-        struct map_state z = *x;
-        z.v = x->v + sb.cv;
-        z.phase = model_reduce_phase(x->phase + sb.cp, 0);
-        iv bv = widen(add(pt(x->v), pt(sb.cv)), sb.hb);
-        iv bp = widen(add(pt(x->phase), pt(sb.cp)), sb.hpb);
-        imat Pb = imat_id();
-        for (int i = 0; i < q; i++) {
-            struct map_state zn;
-            struct map_step_info info;
-            if (map_step(p, p->alpha, &z, &zn, &info) != MAP_OK)
-                FAIL("centre");
-            double kk =
-                nearbyint((0.5 * (Bph[i + 1].lo + Bph[i + 1].hi) - zn.phase) / MODEL_TWO_PI);
-            iv zph = widen(add(pt(zn.phase), mul(pt(kk), pt(MODEL_TWO_PI))),
-                           1e-15 * (1 + fabs(kk)));
-            double ew = 2.0 * eacc[i + 1] + TRAP_STEP_ERR;
-            const imat *Li = &Lall[i + 1];
-            iv nv = widen(add(pt(zn.v), add(mul(Li->m[0][0], dbv), mul(Li->m[0][1], dbp))), ew);
-            iv np = widen(add(zph, add(mul(Li->m[1][0], dbv), mul(Li->m[1][1], dbp))), ew);
-            nv.lo = fmax(nv.lo, Bv[i + 1].lo);
-            nv.hi = fmin(nv.hi, Bv[i + 1].hi);
-            np.lo = fmax(np.lo, Bph[i + 1].lo);
-            np.hi = fmin(np.hi, Bph[i + 1].hi);
-            if (!(nv.lo <= nv.hi && np.lo <= np.hi))
-                FAIL("empty sub"); /* cannot happen for true enclosures */
-            imat Jsub = step_jacobian(p, bv, bp, nv, np);
-            Pb = imat_mul(&Jsub, &Pb);
-            bv = nv;
-            bp = np;
-            z = zn;
-        }
-        imat TPb = imat_mul(&Ti, &Pb);
-        imat Kb = imat_mul(&TPb, &S);
+        if (subbox_misses_disc(Ti, &sb, dbv, dbp, r))
+            continue;
+        imat Pb;
+        if (subbox_derivative(p, x, q, ch, &sb, dbv, dbp, &Pb) != 0)
+            return -1;
+        imat TPb = imat_mul(Ti, &Pb);
+        imat Kb = imat_mul(&TPb, S);
         double kb = imat_norm2(&Kb);
         int smallest = sb.hb < TRAP_SUB_MIN * 2 && sb.hpb < TRAP_SUB_MIN * 2;
         if (kb <= TRAP_KAPPA_SPLIT || (smallest && kb <= TRAP_KAPPA_MAX)) {
@@ -353,6 +415,36 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
             for (int w = -1; w <= 1; w += 2)
                 stack[ns++] = (struct subbox){sb.cv + u * h2, sb.cp + w * p2, h2, p2};
     }
+    *kappa_out = kappa;
+    return 0;
+}
+
+/* Certifies the neighbourhood of radius r at cycle point j (trap.h).
+ * Returns 0 and fills the box half-widths, kappa and the
+ * confirmation bound, or -1. */
+static int certify(const struct model_params *p, const struct cycle *c, int j,
+                   const double tinv[2][2], double r, double match_tol,
+                   const struct map_state *avoid, int navoid, double *hv, double *hp,
+                   double *kappa_out, int *confirm)
+{
+    const int q = c->q;
+    imat Ti, S;
+    if (inverse_enclosed(tinv, &Ti, &S) != 0)
+        return -1;
+    /* the box B_0 around the ellipse: |dx_i| <= r |row i of S|_2 */
+    double a0 = mag(S.m[0][0]), a1 = mag(S.m[0][1]), b0 = mag(S.m[1][0]), b1 = mag(S.m[1][1]);
+    *hv = up(r * up(sqrt(up(a0 * a0 + a1 * a1))));
+    *hp = up(r * up(sqrt(up(b0 * b0 + b1 * b1))));
+    const struct map_state *x = &c->pts[j];
+    struct chain ch;
+    if (chain_boxes(p, c, x, *hv, *hp, match_tol, avoid, navoid, &ch) != 0)
+        return -1;
+    /* bounds over the whole box: partial products and tails (errors) */
+    double G = partial_products_bound(ch.Jb, q);
+    double tails = tails_bound(ch.Jb, q);
+    double kappa;
+    if (kappa_over_subboxes(p, x, q, &ch, &Ti, &S, *hv, *hp, r, &kappa) != 0)
+        return -1;
     double e = up(2.0 * M_SQRT2 * TRAP_STEP_ERR + M_SQRT2 * up(G * c->residual));
     double nT = imat_norm2(&Ti), nS = imat_norm2(&S);
     double eta = up(nT * up(tails * e));
