@@ -192,8 +192,10 @@ static int clear_of_walls(double s0, iv ds)
     return s.lo > -1 + ENC_MARGIN && s.hi < -ENC_MARGIN;
 }
 
-enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
-                              struct enc_iv PH, struct enc_iv AL, struct enc_image *out)
+/* The input check: ENC_BAD for a malformed box or parameters, ENC_SLOW
+ * when |v| may fall below ENC_VMIN; else ENC_OK and the least |v| in V. */
+static enum enc_status check_input(const struct model_params *p, iv V, iv PH, iv AL,
+                                   double *vmin_out)
 {
     if (!(V.lo <= V.hi && PH.lo <= PH.hi && AL.lo <= AL.hi) || !isfinite(V.lo) ||
         !isfinite(V.hi) || !isfinite(PH.lo) || !isfinite(PH.hi) || !isfinite(AL.lo) ||
@@ -204,24 +206,35 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         vmin_abs = 0;
     if (!(vmin_abs >= ENC_VMIN))
         return ENC_SLOW;
-    int w = V.hi > 0 ? 0 : -1;
-    const double r = p->r, beta = p->beta;
-    struct ctx k = {.beta = beta, .gob = divi(pt(p->gamma), pt(beta)), .s0 = (double)w};
-    struct box b;
-    b.P[0] = mul(pt(-r), V);
-    b.P[1] = PH;
-    b.P[2] = AL;
+    *vmin_out = vmin_abs;
+    return ENC_OK;
+}
+
+/* The launch box (-r V, PH, AL) as centre +- radius, with the sines and
+ * cosines of its phases. */
+static void box_init(struct box *b, double r, iv V, iv PH, iv AL)
+{
+    b->P[0] = mul(pt(-r), V);
+    b->P[1] = PH;
+    b->P[2] = AL;
     for (int i = 0; i < 3; i++) {
-        b.c[i] = 0.5 * (b.P[i].lo + b.P[i].hi);
-        double rad = fmax(up(b.c[i] - b.P[i].lo), up(b.P[i].hi - b.c[i]));
-        b.dP[i] = sym(rad);
+        b->c[i] = 0.5 * (b->P[i].lo + b->P[i].hi);
+        double rad = fmax(up(b->c[i] - b->P[i].lo), up(b->P[i].hi - b->c[i]));
+        b->dP[i] = sym(rad);
         /* the box actually used: centre +- rad (contains P) */
-        b.P[i] = mk(b.c[i] - rad, b.c[i] + rad);
+        b->P[i] = mk(b->c[i] - rad, b->c[i] + rad);
     }
-    b.tP = (struct trig){enc_sin(b.P[1]), enc_cos(b.P[1])};
-    b.tc = (struct trig){enc_sin(pt(b.c[1])), enc_cos(pt(b.c[1]))};
-    /* (1) the Taylor start */
-    double v0max = fmax(fabs(b.P[0].lo), fabs(b.P[0].hi));
+    b->tP = (struct trig){enc_sin(b->P[1]), enc_cos(b->P[1])};
+    b->tc = (struct trig){enc_sin(pt(b->c[1])), enc_cos(pt(b->c[1]))};
+}
+
+/* (1) the Taylor start: a time h0 before which no flight from the box
+ * can reach a wall (speed at least r vmin_abs, acceleration at most M). */
+static double taylor_start(const struct model_params *p, const struct box *b, iv AL,
+                           double vmin_abs)
+{
+    const double r = p->r, beta = p->beta;
+    double v0max = fmax(fabs(b->P[0].lo), fabs(b->P[0].hi));
     double v0min = r * vmin_abs * (1 - 1e-12);
     double amax = fmax(fabs(AL.lo), fabs(AL.hi)) * (1 + 1e-12);
     double cmax = (v0max + amax + fabs(p->gamma) / beta) * (1 + 1e-12);
@@ -229,138 +242,227 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
     double h0 = ENC_START_FRAC * v0min / M;
     if (h0 * (v0max + M) > 0.5)
         h0 = 0.5 / (v0max + M);
-    /* the centre's crossing (a guess, verified below) */
-    double tc, vc;
-    int wc, steps;
-    if (map_find_impact(p, b.c[2], b.c[1], (double)w, b.c[0], &tc, &vc, &wc, &steps) != MAP_OK ||
+    return h0;
+}
+
+/* The centre's crossing time tc (a guess, verified later), its impact
+ * speed vc and wall wc, refined by three Newton steps on the closed-form
+ * flight.  Returns ENC_LONG when it is not found after h0 and within
+ * ENC_T_MAX. */
+static enum enc_status centre_crossing(const struct model_params *p, const struct box *b, int w,
+                                       double h0, double *tc_out, double *vc, int *wc)
+{
+    double tc;
+    int steps;
+    if (map_find_impact(p, b->c[2], b->c[1], (double)w, b->c[0], &tc, vc, wc, &steps) !=
+            MAP_OK ||
         !(tc > h0) || tc > ENC_T_MAX)
         return ENC_LONG;
     struct flight f;
-    flight_init(&f, b.c[2], beta, p->gamma, b.c[1], (double)w, b.c[0]);
+    flight_init(&f, b->c[2], p->beta, p->gamma, b->c[1], (double)w, b->c[0]);
     for (int it = 0; it < 3; it++) {
         struct flight_point fp;
         flight_eval(&f, tc, &fp);
         if (fabs(fp.v) > 0)
-            tc -= ((double)w + fp.ds - (double)wc) / fp.v;
+            tc -= ((double)w + fp.ds - (double)*wc) / fp.v;
     }
-    int sg = wc == 0 ? 1 : -1;
-    /* spread estimate of the crossing time over the box */
-    double d;
-    {
-        struct fbox fc;
-        fbox_c(&k, &b, pt(tc), FB_DSI, &fc);
-        double spread = 0;
+    *tc_out = tc;
+    return ENC_OK;
+}
+
+/* The spread estimate of the crossing time over the box: the zone's
+ * first half-width. */
+static double crossing_spread(const struct ctx *k, const struct box *b, double tc, double vc)
+{
+    struct fbox fc;
+    fbox_c(k, b, pt(tc), FB_DSI, &fc);
+    double spread = 0;
+    for (int i = 0; i < 3; i++)
+        spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b->dP[i].hi;
+    double vabs = fmax(fabs(vc), ENC_VMIN);
+    return 2 * spread / vabs + 1e-9;
+}
+
+/* (2) marches *t up to tz_lo in slabs clear of both walls, the step *h
+ * doubling after a clear slab and halving after one that is not.
+ * Returns ENC_GRAZE when the step falls below ENC_H_MIN or the slabs
+ * exceed 100000, else ENC_OK. */
+static enum enc_status march_clear(const struct ctx *k, const struct box *b, double tz_lo,
+                                   double *t, double *h, int *slabs)
+{
+    while (*t < tz_lo) {
+        double hh = fmin(*h, tz_lo - *t);
+        iv ds = s_slab(k, b, (iv){*t, *t + hh});
+        (*slabs)++;
+        if (clear_of_walls(k->s0, ds)) {
+            *t += hh;
+            *h = fmin(2 * hh, ENC_H_MAX);
+        } else {
+            *h = 0.5 * hh;
+            if (*h < ENC_H_MIN)
+                return ENC_GRAZE;
+        }
+        if (*slabs > 100000)
+            return ENC_GRAZE;
+    }
+    return ENC_OK;
+}
+
+/* (3) does every flight from the box cross the wall (sign sg) exactly
+ * once in the zone Tz: speed towards it above ENC_VMIN throughout, past
+ * it at the zone's end, clear of the other wall?  Fills fz, the flight
+ * over Tz x P. */
+static int zone_crosses(const struct ctx *k, const struct box *b, iv Tz, int sg,
+                        struct fbox *fz)
+{
+    double ta = Tz.lo, tb = Tz.hi;
+    struct fbox fca;
+    fbox_P(k, b, Tz, FB_ALL, fz);
+    fbox_c(k, b, pt(ta), FB_V, &fca);
+    iv vz = add(fca.v, mul(fz->acc, mk(0, tb - ta)));
+    for (int i = 0; i < 3; i++)
+        vz = add(vz, mul(fz->v_i[i], b->dP[i]));
+    iv svz = sg > 0 ? vz : neg(vz);
+    if (!(svz.lo > ENC_VMIN))
+        return 0;
+    iv send = add(pt(k->s0), s_at(k, b, tb));
+    iv past = sg > 0 ? sub(send, pt(0.0)) : sub(pt(-1.0), send);
+    if (!(past.lo > ENC_MARGIN))
+        return 0;
+    iv szone = add(pt(k->s0), s_slab(k, b, Tz));
+    if (sg > 0 ? !(szone.lo > -1 + ENC_MARGIN) : !(szone.hi < -ENC_MARGIN))
+        return 0;
+    return 1;
+}
+
+/* (4) the centre's crossing time enclosed: tc +- eps, verified by the
+ * sign change of the centre's distance to wall wc, inside the zone Tz.
+ * Returns 0 if not verified. */
+static int centre_crossing_enclosed(const struct ctx *k, const struct box *b, double tc,
+                                    double vc, int wc, int sg, iv Tz, iv *Tc)
+{
+    double eps = 1e-11 / fmax(fabs(vc), ENC_VMIN) + 1e-13;
+    struct fbox f1, f2;
+    fbox_c(k, b, pt(tc - eps), FB_DS, &f1);
+    fbox_c(k, b, pt(tc + eps), FB_DS, &f2);
+    iv s1 = sub(add(pt(k->s0), f1.ds), pt((double)wc));
+    iv s2 = sub(add(pt(k->s0), f2.ds), pt((double)wc));
+    if (sg < 0) {
+        s1 = neg(s1);
+        s2 = neg(s2);
+    }
+    if (!(s1.hi < -ENC_MARGIN && s2.lo > ENC_MARGIN) || !(tc - eps > Tz.lo && tc + eps < Tz.hi))
+        return 0;
+    *Tc = (iv){tc - eps, tc + eps};
+    return 1;
+}
+
+/* (6) the affine form: centre, generators m_i r_i (m the midpoint of J,
+ * r_i the radius of P_i), remainder sum_i rad(J_i) r_i plus the centre's
+ * width, the generators' rounding and the margin.  cen: the centre's
+ * image (v', phase'). */
+static void affine_form(const struct box *b, const iv cen[2], const iv J[2][3],
+                        struct enc_image *out)
+{
+    for (int row = 0; row < 2; row++) {
+        double c = 0.5 * (cen[row].lo + cen[row].hi);
+        double rem = fmax(up(c - cen[row].lo), up(cen[row].hi - c));
+        for (int i = 0; i < 3; i++) {
+            double ri = b->dP[i].hi;
+            double m = 0.5 * (J[row][i].lo + J[row][i].hi);
+            double rad = fmax(up(m - J[row][i].lo), up(J[row][i].hi - m));
+            double g = m * ri;
+            out->gen[row][i] = g;
+            rem = up(rem + up(rad * ri) + up(fabs(g) * AFFINE_ROUND));
+        }
+        out->centre[row] = c;
+        out->rem[row] = up(rem + ENC_MARGIN);
+    }
+}
+
+static int image_finite(const struct enc_image *out)
+{
+    int finite = isfinite(out->v.lo) && isfinite(out->v.hi) && isfinite(out->phase.lo) &&
+                 isfinite(out->phase.hi);
+    for (int row = 0; row < 2; row++) {
+        finite = finite && isfinite(out->centre[row]) && isfinite(out->rem[row]);
         for (int i = 0; i < 3; i++)
-            spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b.dP[i].hi;
-        double vabs = fmax(fabs(vc), ENC_VMIN);
-        d = 2 * spread / vabs + 1e-9;
+            finite = finite && isfinite(out->gen[row][i]);
     }
+    return finite;
+}
+
+/* (5) the image: the centre's image (vc0, pc0) at its crossing Tc and the
+ * Jacobian enclosures J[0][i] (v') and J[1][i] (phase') over the zone
+ * (fz: the flight over Tz x P), then the affine form.  Returns ENC_SLOW
+ * when the image speed may fall below ENC_VMIN, ENC_GRAZE when a bound is
+ * not finite, else ENC_OK. */
+static enum enc_status zone_image(const struct ctx *k, const struct box *b,
+                                  const struct fbox *fz, iv Tc, int sg, int wc, int slabs,
+                                  struct enc_image *out)
+{
+    iv vc0, pc0 = add(pt(b->c[1]), Tc), J[2][3];
+    {
+        struct fbox fcc;
+        fbox_c(k, b, Tc, FB_V, &fcc);
+        vc0 = fcc.v;
+    }
+    iv vimg = vc0, ph = pc0;
+    for (int i = 0; i < 3; i++) {
+        iv ti = neg(divi(fz->ds_i[i], fz->v));
+        J[0][i] = add(fz->v_i[i], mul(fz->acc, ti));
+        J[1][i] = i == 1 ? add(pt(1.0), ti) : ti;
+        vimg = add(vimg, mul(J[0][i], b->dP[i]));
+        ph = add(ph, mul(J[1][i], b->dP[i]));
+    }
+    iv svi = sg > 0 ? vimg : neg(vimg);
+    if (!(svi.lo > ENC_VMIN))
+        return ENC_SLOW;
+    out->wall = wc;
+    out->v = (iv){vimg.lo - ENC_MARGIN, vimg.hi + ENC_MARGIN};
+    out->phase = (iv){ph.lo - ENC_MARGIN, ph.hi + ENC_MARGIN};
+    out->slabs = slabs;
+    const iv cen[2] = {vc0, pc0};
+    affine_form(b, cen, (const iv(*)[3])J, out);
+    return image_finite(out) ? ENC_OK : ENC_GRAZE;
+}
+
+enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
+                              struct enc_iv PH, struct enc_iv AL, struct enc_image *out)
+{
+    double vmin_abs;
+    enum enc_status st = check_input(p, V, PH, AL, &vmin_abs);
+    if (st != ENC_OK)
+        return st;
+    int w = V.hi > 0 ? 0 : -1;
+    const double beta = p->beta;
+    struct ctx k = {.beta = beta, .gob = divi(pt(p->gamma), pt(beta)), .s0 = (double)w};
+    struct box b;
+    box_init(&b, p->r, V, PH, AL);
+    double h0 = taylor_start(p, &b, AL, vmin_abs);
+    double tc, vc;
+    int wc;
+    st = centre_crossing(p, &b, w, h0, &tc, &vc, &wc);
+    if (st != ENC_OK)
+        return st;
+    int sg = wc == 0 ? 1 : -1;
+    double d = crossing_spread(&k, &b, tc, vc);
     int slabs = 0;
     double t = h0, h = ENC_H_START;
-    double ta = 0;
     for (int tries = 0; tries < ENC_ZONE_TRIES; tries++, d *= 2) {
         double tz_lo = tc - d;
         if (tz_lo < h0)
             return ENC_GRAZE;
-        /* (2) march up to tz_lo (t only grows across tries) */
-        while (t < tz_lo) {
-            double hh = fmin(h, tz_lo - t);
-            iv ds = s_slab(&k, &b, (iv){t, t + hh});
-            slabs++;
-            if (clear_of_walls(k.s0, ds)) {
-                t += hh;
-                h = fmin(2 * hh, ENC_H_MAX);
-            } else {
-                h = 0.5 * hh;
-                if (h < ENC_H_MIN)
-                    return ENC_GRAZE;
-            }
-            if (slabs > 100000)
-                return ENC_GRAZE;
-        }
-        ta = t;
-        double tb = tc + d;
-        iv Tz = {ta, tb};
-        /* (3) the zone */
-        struct fbox fz, fca;
-        fbox_P(&k, &b, Tz, FB_ALL, &fz);
-        fbox_c(&k, &b, pt(ta), FB_V, &fca);
-        iv vz = add(fca.v, mul(fz.acc, mk(0, tb - ta)));
-        for (int i = 0; i < 3; i++)
-            vz = add(vz, mul(fz.v_i[i], b.dP[i]));
-        iv svz = sg > 0 ? vz : neg(vz);
-        if (!(svz.lo > ENC_VMIN))
+        /* t only grows across tries */
+        if (march_clear(&k, &b, tz_lo, &t, &h, &slabs) != ENC_OK)
+            return ENC_GRAZE;
+        iv Tz = {t, tc + d};
+        struct fbox fz;
+        iv Tc;
+        if (!zone_crosses(&k, &b, Tz, sg, &fz) ||
+            !centre_crossing_enclosed(&k, &b, tc, vc, wc, sg, Tz, &Tc))
             continue;
-        iv send = add(pt(k.s0), s_at(&k, &b, tb));
-        iv past = sg > 0 ? sub(send, pt(0.0)) : sub(pt(-1.0), send);
-        if (!(past.lo > ENC_MARGIN))
-            continue;
-        iv szone = add(pt(k.s0), s_slab(&k, &b, Tz));
-        if (sg > 0 ? !(szone.lo > -1 + ENC_MARGIN) : !(szone.hi < -ENC_MARGIN))
-            continue;
-        /* (4) the centre's crossing time */
-        double eps = 1e-11 / fmax(fabs(vc), ENC_VMIN) + 1e-13;
-        struct fbox f1, f2;
-        fbox_c(&k, &b, pt(tc - eps), FB_DS, &f1);
-        fbox_c(&k, &b, pt(tc + eps), FB_DS, &f2);
-        iv s1 = sub(add(pt(k.s0), f1.ds), pt((double)wc));
-        iv s2 = sub(add(pt(k.s0), f2.ds), pt((double)wc));
-        if (sg < 0) {
-            s1 = neg(s1);
-            s2 = neg(s2);
-        }
-        if (!(s1.hi < -ENC_MARGIN && s2.lo > ENC_MARGIN) || !(tc - eps > ta && tc + eps < tb))
-            continue;
-        iv Tc = {tc - eps, tc + eps};
-        /* (5) the image: the centre's image (vc0, pc0) and the Jacobian
-         * enclosures J[0][i] (v') and J[1][i] (phase') over Tz x P */
-        iv vc0, pc0 = add(pt(b.c[1]), Tc), J[2][3];
-        {
-            struct fbox fcc;
-            fbox_c(&k, &b, Tc, FB_V, &fcc);
-            vc0 = fcc.v;
-        }
-        iv vimg = vc0, ph = pc0;
-        for (int i = 0; i < 3; i++) {
-            iv ti = neg(divi(fz.ds_i[i], fz.v));
-            J[0][i] = add(fz.v_i[i], mul(fz.acc, ti));
-            J[1][i] = i == 1 ? add(pt(1.0), ti) : ti;
-            vimg = add(vimg, mul(J[0][i], b.dP[i]));
-            ph = add(ph, mul(J[1][i], b.dP[i]));
-        }
-        iv svi = sg > 0 ? vimg : neg(vimg);
-        if (!(svi.lo > ENC_VMIN))
-            return ENC_SLOW;
-        out->wall = wc;
-        out->v = (iv){vimg.lo - ENC_MARGIN, vimg.hi + ENC_MARGIN};
-        out->phase = (iv){ph.lo - ENC_MARGIN, ph.hi + ENC_MARGIN};
-        out->slabs = slabs;
-        /* (6) the affine form: centre, generators m_i r_i (m the midpoint
-         * of J, r_i the radius of P_i), remainder sum_i rad(J_i) r_i plus
-         * the centre's width, the generators' rounding and the margin */
-        const iv cen[2] = {vc0, pc0};
-        for (int row = 0; row < 2; row++) {
-            double c = 0.5 * (cen[row].lo + cen[row].hi);
-            double rem = fmax(up(c - cen[row].lo), up(cen[row].hi - c));
-            for (int i = 0; i < 3; i++) {
-                double ri = b.dP[i].hi;
-                double m = 0.5 * (J[row][i].lo + J[row][i].hi);
-                double rad = fmax(up(m - J[row][i].lo), up(J[row][i].hi - m));
-                double g = m * ri;
-                out->gen[row][i] = g;
-                rem = up(rem + up(rad * ri) + up(fabs(g) * AFFINE_ROUND));
-            }
-            out->centre[row] = c;
-            out->rem[row] = up(rem + ENC_MARGIN);
-        }
-        int finite = isfinite(out->v.lo) && isfinite(out->v.hi) && isfinite(out->phase.lo) &&
-                     isfinite(out->phase.hi);
-        for (int row = 0; row < 2; row++) {
-            finite = finite && isfinite(out->centre[row]) && isfinite(out->rem[row]);
-            for (int i = 0; i < 3; i++)
-                finite = finite && isfinite(out->gen[row][i]);
-        }
-        return finite ? ENC_OK : ENC_GRAZE;
+        return zone_image(&k, &b, &fz, Tc, sg, wc, slabs, out);
     }
     return ENC_GRAZE;
 }
