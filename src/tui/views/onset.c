@@ -584,24 +584,11 @@ static void rare_curve(const struct view_ctx *ctx, struct canvas_plot *p, const 
     }
 }
 
-static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+/* The sigma axis (log10): the sweep's range, from below sigma_safe (or
+ * sigma_hop) once the safe job is done, padded by 4% each side. */
+static void sigma_axis(const struct ov_state *s, double *x0_out, double *x1_out)
 {
-    const struct ov_state *s = ctx->state;
-    const struct engine_view *ev = ctx->ev;
-    canvas_clear_rect(c, &r);
-    if (!ev->attr_ready) {
-        canvas_text(c, r.x + 1, r.y, "finding the attractors of these parameters ...", r.w - 1,
-                    ctx->theme->dim, CANVAS_COLOR_DEFAULT, 0);
-        return;
-    }
-    if (!s->hs)
-        return;
-    const struct hopsweep_point *pt = s->pt;
-    int npt = s->npt;
-    double rmin, rmax, tmin, tmax;
-    data_ranges(s, &rmin, &rmax, &tmin, &tmax);
-    double onset = s->onset;
-    double x0 = log10(s->sigma[0]), x1 = log10(s->sigma[npt - 1]);
+    double x0 = log10(s->sigma[0]), x1 = log10(s->sigma[s->npt - 1]);
     if (s->safe_done) { /* the whole range: from below sigma_safe (or sigma_hop) */
         double l = s->sigma_safe > 0 ? s->sigma_safe : s->sigma_hop;
         if (isfinite(l) && l > 0 && log10(l / 1.5) < x0)
@@ -610,9 +597,15 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
     double pad = 0.04 * (x1 - x0);
     x0 -= pad;
     x1 += pad;
-    /* text rows: progress, sentence */
+    *x0_out = x0;
+    *x1_out = x1;
+}
+
+/* The note: the sweep's progress and time left while it runs, its size
+ * once done. */
+static void progress_note(struct view_ctx *ctx, const struct ov_state *s)
+{
     int done = s->runs_done, nruns = s->nruns;
-    char t[256];
     if (s->running) {
         double el = jobs_now() - s->started;
         double left = done > 0 ? el * (nruns - done) / done : 0;
@@ -621,37 +614,30 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
         snprintf(ctx->note, sizeof ctx->note, "%d runs: %d seeds x %d impacts", nruns, OV_SEEDS,
                  OV_IMPACTS);
     }
-    sentence(ctx, s, pt, npt, onset, t, sizeof t);
-    int yb = r.y + r.h - 1;
-    if (r.h >= 3)
-        canvas_text(c, r.x + 1, yb, t, r.w - 1, ctx->theme->fg, CANVAS_COLOR_DEFAULT,
-                    CANVAS_ATTR_BOLD);
-    int ph = r.h - 1;
-    if (ph < 4)
-        return;
-    struct canvas_rect top = {r.x, r.y, r.w, ph / 2};
-    struct canvas_rect bot = {r.x, r.y + ph / 2, r.w, ph - ph / 2};
-    if (!isfinite(rmin)) {
-        rmin = -6;
-        rmax = -3;
+}
+
+/* A log range for an axis: [dlo, dhi] when no data gave one, widened to
+ * at least one decade. */
+static void log_range(double *lo, double *hi, double dlo, double dhi)
+{
+    if (!isfinite(*lo)) {
+        *lo = dlo;
+        *hi = dhi;
     }
-    if (rmax - rmin < 1) {
-        rmin -= 0.5;
-        rmax += 0.5;
+    if (*hi - *lo < 1) {
+        *lo -= 0.5;
+        *hi += 0.5;
     }
-    /* log axes labelled with the values of sigma, rate, residence */
-    const char *xt = ui_txt(ctx, "σ (log scale)", "sigma (log scale)");
-    const unsigned loglog = CANVAS_SCALE_LOG_X | CANVAS_SCALE_LOG_Y;
-    struct canvas_axes ax;
-    ui_axes_scaled(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt, "hop rate per impact",
-                   loglog, &ax);
-    if (s->safe_done && isfinite(s->sigma_hop))
-        band(ctx, c, &ax.map, s->sigma_safe, s->sigma_hop);
-    struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
-    if (s->safe_done)
-        rare_curve(ctx, p, s, rmin - 0.1);
+}
+
+/* The sweep's hop rates: points joined by lines with 95% Poisson bars; a
+ * point without a hop as its 95% upper bound, a short dim down stroke. */
+static void sweep_rates(const struct view_ctx *ctx, struct canvas_plot *p,
+                        const struct ov_state *s, double rmin, double rmax)
+{
+    const struct hopsweep_point *pt = s->pt;
     double px = (double)NAN, py = (double)NAN;
-    for (int j = 0; j < npt; j++) {
+    for (int j = 0; j < s->npt; j++) {
         if (pt[j].seeds_done == 0)
             continue;
         double x = log10(s->sigma[j]);
@@ -674,26 +660,19 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             canvas_plot_line(p, x, y, x, y - 0.15 * (rmax - rmin + 0.2), ctx->theme->dim);
         }
     }
-    canvas_plot_render(p, c);
-    canvas_plot_free(p);
-    marks(ctx, c, &ax.map, onset, 1);
-    /* lower: mean residence of A and B */
-    if (!isfinite(tmin)) {
-        tmin = 1;
-        tmax = 4;
-    }
-    if (tmax - tmin < 1) {
-        tmin -= 0.5;
-        tmax += 0.5;
-    }
-    ui_axes_scaled(ctx, c, bot, x0, x1, tmin - 0.1, tmax + 0.1, xt,
-                   "mean residence (impacts)", loglog, &ax);
-    p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
+}
+
+/* The mean residences of the first two attractors, one curve each in the
+ * attractor's colour. */
+static void residence_curves(const struct view_ctx *ctx, struct canvas_plot *p,
+                             const struct ov_state *s)
+{
+    const struct hopsweep_point *pt = s->pt;
     const struct attr_set *set = hopsweep_attrs(s->hs);
     for (int a = 0; a < set->n && a < 2; a++) {
         int col = ui_label_color(ctx->theme, a, set->chaotic_index);
-        px = py = (double)NAN;
-        for (int j = 0; j < npt; j++) {
+        double px = (double)NAN, py = (double)NAN;
+        for (int j = 0; j < s->npt; j++) {
             if (pt[j].seeds_done == 0 || !(pt[j].st.residence_mean[a] > 0))
                 continue;
             double x = log10(s->sigma[j]), y = log10(pt[j].st.residence_mean[a]);
@@ -704,6 +683,61 @@ static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             py = y;
         }
     }
+}
+
+static void ov_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r)
+{
+    const struct ov_state *s = ctx->state;
+    const struct engine_view *ev = ctx->ev;
+    canvas_clear_rect(c, &r);
+    if (!ev->attr_ready) {
+        canvas_text(c, r.x + 1, r.y, "finding the attractors of these parameters ...", r.w - 1,
+                    ctx->theme->dim, CANVAS_COLOR_DEFAULT, 0);
+        return;
+    }
+    if (!s->hs)
+        return;
+    double rmin, rmax, tmin, tmax;
+    data_ranges(s, &rmin, &rmax, &tmin, &tmax);
+    double onset = s->onset;
+    double x0, x1;
+    sigma_axis(s, &x0, &x1);
+    /* text rows: progress, sentence */
+    char t[256];
+    progress_note(ctx, s);
+    sentence(ctx, s, s->pt, s->npt, onset, t, sizeof t);
+    int yb = r.y + r.h - 1;
+    if (r.h >= 3)
+        canvas_text(c, r.x + 1, yb, t, r.w - 1, ctx->theme->fg, CANVAS_COLOR_DEFAULT,
+                    CANVAS_ATTR_BOLD);
+    int ph = r.h - 1;
+    if (ph < 4)
+        return;
+    struct canvas_rect top = {r.x, r.y, r.w, ph / 2};
+    struct canvas_rect bot = {r.x, r.y + ph / 2, r.w, ph - ph / 2};
+    log_range(&rmin, &rmax, -6, -3);
+    /* log axes labelled with the values of sigma, rate, residence */
+    const char *xt = ui_txt(ctx, "σ (log scale)", "sigma (log scale)");
+    const unsigned loglog = CANVAS_SCALE_LOG_X | CANVAS_SCALE_LOG_Y;
+    /* upper: hop rates, the sweep's and the rare-event curve, over the band */
+    struct canvas_axes ax;
+    ui_axes_scaled(ctx, c, top, x0, x1, rmin - 0.1, rmax + 0.1, xt, "hop rate per impact",
+                   loglog, &ax);
+    if (s->safe_done && isfinite(s->sigma_hop))
+        band(ctx, c, &ax.map, s->sigma_safe, s->sigma_hop);
+    struct canvas_plot *p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
+    if (s->safe_done)
+        rare_curve(ctx, p, s, rmin - 0.1);
+    sweep_rates(ctx, p, s, rmin, rmax);
+    canvas_plot_render(p, c);
+    canvas_plot_free(p);
+    marks(ctx, c, &ax.map, onset, 1);
+    /* lower: mean residence of A and B */
+    log_range(&tmin, &tmax, 1, 4);
+    ui_axes_scaled(ctx, c, bot, x0, x1, tmin - 0.1, tmax + 0.1, xt,
+                   "mean residence (impacts)", loglog, &ax);
+    p = canvas_plot_create(&ax.map, CANVAS_PLOT_DOTS);
+    residence_curves(ctx, p, s);
     canvas_plot_render(p, c);
     canvas_plot_free(p);
     marks(ctx, c, &ax.map, onset, 0);
