@@ -170,6 +170,162 @@ static int value(const char *verb, const char *arg, double lo, double hi, int lo
     return 0;
 }
 
+/* The verbs' indices in verbs[]. */
+enum {
+    V_ALPHA, V_BETA, V_GAMMA, V_R, V_SIGMA, V_SEED, V_IC, V_SPEED, V_VIEW,
+    V_PAUSE, V_RESUME, V_RESET, V_CLEAR, V_QUIT, V_TRANSIENT
+};
+_Static_assert(V_TRANSIENT + 1 == N_VERBS, "the verb indices follow verbs[]");
+
+/* The verb's index, or -1 with err naming the word (ambiguous or
+ * unknown). */
+static int lookup_verb(const char *word, char *err, size_t cap)
+{
+    int v = find_verb(word);
+    if (v == -2) {
+        snprintf(err, cap, ":%s: ambiguous (alpha beta gamma r sigma seed ic speed view ...)",
+                 word);
+        return -1;
+    }
+    if (v < 0) {
+        snprintf(err, cap,
+                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed transient view "
+                 "pause resume reset clear quit)",
+                 word);
+        return -1;
+    }
+    return v;
+}
+
+/* 0 if verb v has nvals values after it, else -1 with err saying what it
+ * takes. */
+static int check_arity(int v, int nvals, char *err, size_t cap)
+{
+    const char *verb = verbs[v];
+    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0, 1};
+    if (nvals == nargs[v])
+        return 0;
+    if (nargs[v] == 0)
+        snprintf(err, cap, ":%s takes no value", verb);
+    else if (nargs[v] == 3)
+        snprintf(err, cap, ":ic needs three numbers: s0 v0 tau0 (e.g. :ic -0.5 0.3 1.0)");
+    else
+        snprintf(err, cap, ":%s needs one value (e.g. :%s %s)", verb, verb,
+                 v == V_SEED ? "7" : v == V_SPEED ? "max" : v == V_VIEW ? "timeseries"
+                                 : v == V_TRANSIENT ? "5000" : "1.985");
+    return -1;
+}
+
+/* The parameters set by one number: its range (the command line's) and
+ * the engine command, indexed by verb (V_ALPHA .. V_SIGMA). */
+static const struct {
+    double lo, hi;
+    int lo_open, hi_open;
+    const char *allowed;
+    enum engine_cmd_kind kind;
+} scalars[V_SIGMA + 1] = {
+    [V_ALPHA] = {0, 1e6, 0, 0, "0 <= alpha <= 1e6", ENGINE_SET_ALPHA},
+    [V_BETA] = {0, 1e3, 1, 0, "0 < beta <= 1000", ENGINE_SET_BETA},
+    [V_GAMMA] = {-1e6, 1e6, 0, 0, "-1e6 <= gamma <= 1e6", ENGINE_SET_GAMMA},
+    [V_R] = {0, 1, 1, 1, "0 < r < 1", ENGINE_SET_R},
+    [V_SIGMA] = {0, 1, 0, 1, "0 <= sigma < 1", ENGINE_SET_SIGMA},
+};
+
+static int scalar_cmd(int v, const char *arg, struct engine_cmd *c, char *err, size_t cap)
+{
+    double x = 0;
+    if (value(verbs[v], arg, scalars[v].lo, scalars[v].hi, scalars[v].lo_open,
+              scalars[v].hi_open, scalars[v].allowed, &x, err, cap))
+        return -1;
+    c->kind = scalars[v].kind;
+    c->x[0] = x;
+    return 0;
+}
+
+static int ic_cmd(char *const w[], struct engine_cmd *c, char *err, size_t cap)
+{
+    double s0, v0, t0;
+    if (value("ic s0", w[1], -1, 0, 0, 0, "-1 <= s0 <= 0", &s0, err, cap) ||
+        value("ic v0", w[2], -1e6, 1e6, 0, 0, "-1e6 <= v0 <= 1e6", &v0, err, cap) ||
+        value("ic tau0", w[3], -1e9, 1e9, 0, 0, "-1e9 <= tau0 <= 1e9", &t0, err, cap))
+        return -1;
+    c->kind = ENGINE_SET_IC;
+    c->x[0] = s0;
+    c->x[1] = v0;
+    c->x[2] = t0;
+    return 0;
+}
+
+/* :speed X, with "max" and "0" for the engine's top speed. */
+static int speed_cmd(const char *arg, struct engine_cmd *c, char *err, size_t cap)
+{
+    c->kind = ENGINE_SET_SPEED;
+    if (!strcmp(arg, "max") || !strcmp(arg, "0")) {
+        c->x[0] = ENGINE_SPEED_MAX;
+        return 0;
+    }
+    double x = 0;
+    if (value(verbs[V_SPEED], arg, 1, 1e9, 0, 0, "1 to 1e9 impacts per second, or max", &x, err,
+              cap))
+        return -1;
+    c->x[0] = x;
+    return 0;
+}
+
+static int transient_cmd(const char *arg, struct engine_cmd *c, char *err, size_t cap)
+{
+    if (parse_u64(arg, &c->u) || c->u > ENGINE_TRANSIENT_MAX) {
+        snprintf(err, cap, ":transient '%s': %s (allowed: 0 to 1000000000)", arg,
+                 parse_u64(arg, &c->u) ? "not a whole number" : "out of range");
+        return -1;
+    }
+    c->kind = ENGINE_SET_TRANSIENT;
+    return 0;
+}
+
+/* :view NAME: focuses and maximises that view; 0, or -1 with err listing
+ * the views. */
+static int view_cmd(struct ui_state *st, const char *name, char *err, size_t cap)
+{
+    int idx = ui_view_find(name);
+    if (idx < 0) {
+        char names[160] = "";
+        for (int i = 0; i < ui_view_count; i++) {
+            size_t len = strlen(names);
+            snprintf(names + len, sizeof names - len, "%s%s", i ? " " : "",
+                     ui_view_table[i]->name);
+        }
+        snprintf(err, cap, ":view '%s': no such view (%s)", name, names);
+        return -1;
+    }
+    st->focus = idx;
+    st->maximised = 1;
+    return 0;
+}
+
+/* The engine command of verb v (not :view or :quit) with its values w[1..];
+ * 0, or -1 with err. */
+static int engine_cmd_of(int v, char *const w[], struct engine_cmd *c, char *err, size_t cap)
+{
+    switch (v) {
+    case V_SEED:
+        if (parse_u64(w[1], &c->u)) {
+            snprintf(err, cap, ":seed '%s': not a whole number (allowed: 0 to 2^64-1)", w[1]);
+            return -1;
+        }
+        c->kind = ENGINE_SET_SEED;
+        return 0;
+    case V_IC: return ic_cmd(w, c, err, cap);
+    case V_SPEED: return speed_cmd(w[1], c, err, cap);
+    case V_PAUSE: c->kind = ENGINE_PAUSE; return 0;
+    case V_RESUME: c->kind = ENGINE_RESUME; return 0;
+    case V_RESET: c->kind = ENGINE_RESET; return 0;
+    case V_CLEAR: c->kind = ENGINE_CLEAR; return 0;
+    case V_TRANSIENT: return transient_cmd(w[1], c, err, cap);
+    default: return scalar_cmd(v, w[1], c, err, cap);
+    }
+}
+
 int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap)
 {
     char buf[UI_PROMPT_MAX + 1];
@@ -191,124 +347,16 @@ int ui_prompt_parse(struct ui_state *st, const char *line, char *err, size_t cap
         }
         return witness_file(st, w[1], err, cap);
     }
-    int v = find_verb(w[0]);
-    if (v == -2) {
-        snprintf(err, cap, ":%s: ambiguous (alpha beta gamma r sigma seed ic speed view ...)", w[0]);
+    int v = lookup_verb(w[0], err, cap);
+    if (v < 0 || check_arity(v, n - 1, err, cap))
         return -1;
-    }
-    if (v < 0) {
-        snprintf(err, cap,
-                 ":%s: unknown command (alpha beta gamma r sigma seed ic speed transient view "
-                 "pause resume reset clear quit)",
-                 w[0]);
-        return -1;
-    }
-    const char *verb = verbs[v];
-    static const int nargs[N_VERBS] = {1, 1, 1, 1, 1, 1, 3, 1, 1, 0, 0, 0, 0, 0, 1};
-    if (n - 1 != nargs[v]) {
-        if (nargs[v] == 0)
-            snprintf(err, cap, ":%s takes no value", verb);
-        else if (nargs[v] == 3)
-            snprintf(err, cap, ":ic needs three numbers: s0 v0 tau0 (e.g. :ic -0.5 0.3 1.0)");
-        else
-            snprintf(err, cap, ":%s needs one value (e.g. :%s %s)", verb, verb,
-                     v == 5 ? "7" : v == 7 ? "max" : v == 8 ? "timeseries" : v == 14 ? "5000"
-                                                                             : "1.985");
-        return -1;
-    }
+    if (v == V_VIEW)
+        return view_cmd(st, w[1], err, cap);
+    if (v == V_QUIT)
+        return 1;
     struct engine_cmd c = {0};
-    double x = 0;
-    switch (v) {
-    case 0:
-        if (value(verb, w[1], 0, 1e6, 0, 0, "0 <= alpha <= 1e6", &x, err, cap))
-            return -1;
-        c.kind = ENGINE_SET_ALPHA;
-        c.x[0] = x;
-        break;
-    case 1:
-        if (value(verb, w[1], 0, 1e3, 1, 0, "0 < beta <= 1000", &x, err, cap))
-            return -1;
-        c.kind = ENGINE_SET_BETA;
-        c.x[0] = x;
-        break;
-    case 2:
-        if (value(verb, w[1], -1e6, 1e6, 0, 0, "-1e6 <= gamma <= 1e6", &x, err, cap))
-            return -1;
-        c.kind = ENGINE_SET_GAMMA;
-        c.x[0] = x;
-        break;
-    case 3:
-        if (value(verb, w[1], 0, 1, 1, 1, "0 < r < 1", &x, err, cap))
-            return -1;
-        c.kind = ENGINE_SET_R;
-        c.x[0] = x;
-        break;
-    case 4:
-        if (value(verb, w[1], 0, 1, 0, 1, "0 <= sigma < 1", &x, err, cap))
-            return -1;
-        c.kind = ENGINE_SET_SIGMA;
-        c.x[0] = x;
-        break;
-    case 5:
-        if (parse_u64(w[1], &c.u)) {
-            snprintf(err, cap, ":seed '%s': not a whole number (allowed: 0 to 2^64-1)", w[1]);
-            return -1;
-        }
-        c.kind = ENGINE_SET_SEED;
-        break;
-    case 6: {
-        double s0, v0, t0;
-        if (value("ic s0", w[1], -1, 0, 0, 0, "-1 <= s0 <= 0", &s0, err, cap) ||
-            value("ic v0", w[2], -1e6, 1e6, 0, 0, "-1e6 <= v0 <= 1e6", &v0, err, cap) ||
-            value("ic tau0", w[3], -1e9, 1e9, 0, 0, "-1e9 <= tau0 <= 1e9", &t0, err, cap))
-            return -1;
-        c.kind = ENGINE_SET_IC;
-        c.x[0] = s0;
-        c.x[1] = v0;
-        c.x[2] = t0;
-        break;
-    }
-    case 7:
-        c.kind = ENGINE_SET_SPEED;
-        if (!strcmp(w[1], "max") || !strcmp(w[1], "0")) {
-            c.x[0] = ENGINE_SPEED_MAX;
-        } else {
-            if (value(verb, w[1], 1, 1e9, 0, 0, "1 to 1e9 impacts per second, or max", &x, err,
-                      cap))
-                return -1;
-            c.x[0] = x;
-        }
-        break;
-    case 8: {
-        int idx = ui_view_find(w[1]);
-        if (idx < 0) {
-            char names[160] = "";
-            for (int i = 0; i < ui_view_count; i++) {
-                size_t len = strlen(names);
-                snprintf(names + len, sizeof names - len, "%s%s", i ? " " : "",
-                         ui_view_table[i]->name);
-            }
-            snprintf(err, cap, ":view '%s': no such view (%s)", w[1], names);
-            return -1;
-        }
-        st->focus = idx;
-        st->maximised = 1;
-        return 0;
-    }
-    case 9: c.kind = ENGINE_PAUSE; break;
-    case 10: c.kind = ENGINE_RESUME; break;
-    case 11: c.kind = ENGINE_RESET; break;
-    case 12: c.kind = ENGINE_CLEAR; break;
-    case 13: return 1;
-    case 14:
-        if (parse_u64(w[1], &c.u) || c.u > ENGINE_TRANSIENT_MAX) {
-            snprintf(err, cap, ":transient '%s': %s (allowed: 0 to 1000000000)", w[1],
-                     parse_u64(w[1], &c.u) ? "not a whole number" : "out of range");
-            return -1;
-        }
-        c.kind = ENGINE_SET_TRANSIENT;
-        break;
-    }
+    if (engine_cmd_of(v, w, &c, err, cap))
+        return -1;
     if (ui_state_send(st, &c)) {
         snprintf(err, cap, "too many commands queued; try again");
         return -1;
