@@ -717,7 +717,7 @@ struct run {
     const char *xl, *yl;
     double t0, deadline, wit_deadline;
     int timed_out;
-    int fail_grid; /* the grid of the lowest certificate failure so far */
+    int fail_grid; /* the grid of the last certificate failure */
     /* the last closed certificate's cells: the witness search need not
      * label a node inside it (it is proven outside Y's basin) */
     struct kset cert;
