@@ -5,39 +5,12 @@
 #include <math.h>
 
 #include "flight.h"
+#include "interval.h"
 #include "map.h"
 
-typedef struct enc_iv iv;
-
-#define REL 0x1p-50   /* outward widening, relative (>= 4 ulp) */
-#define ABS 0x1p-1000 /* ... and absolute (results near zero) */
 #define EXTREMUM_SLACK 1e-9
 #define AFFINE_ROUND 0x1p-48 /* the rounding of a generator m r, relative (> 1 ulp) */
 
-/* min and max that propagate a NaN (fmin and fmax would drop it, and a
- * NaN must end as a refusal, never as a narrow interval) */
-static inline double min2(double a, double b) { return (a < b || a != a) ? a : b; }
-static inline double max2(double a, double b) { return (a > b || a != a) ? a : b; }
-static double dn(double x) { return x - (fabs(x) * REL + ABS); }
-static double up(double x) { return x + (fabs(x) * REL + ABS); }
-static iv mk(double lo, double hi) { return (iv){dn(lo), up(hi)}; }
-static iv pt(double x) { return (iv){x, x}; }
-static iv add(iv a, iv b) { return mk(a.lo + b.lo, a.hi + b.hi); }
-static iv sub(iv a, iv b) { return mk(a.lo - b.hi, a.hi - b.lo); }
-static iv neg(iv a) { return (iv){-a.hi, -a.lo}; }
-static iv mul(iv a, iv b)
-{
-    double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
-    double lo = min2(min2(p1, p2), min2(p3, p4)), hi = max2(max2(p1, p2), max2(p3, p4));
-    return mk(lo, hi);
-}
-/* a / b for b not containing 0 (the caller checks) */
-static iv divi(iv a, iv b)
-{
-    double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
-    double lo = min2(min2(p1, p2), min2(p3, p4)), hi = max2(max2(p1, p2), max2(p3, p4));
-    return mk(lo, hi);
-}
 static iv sym(double r) { return (iv){-r, r}; } /* [-r, r], r >= 0 exact */
 
 /* Is some x0 + 2 pi k within the slack of [a, b]? */
@@ -53,7 +26,7 @@ struct enc_iv enc_sin(struct enc_iv x)
     if (!(x.hi - x.lo < MODEL_TWO_PI))
         return (iv){-1, 1};
     double a = sin(x.lo), b = x.hi == x.lo ? a : sin(x.hi);
-    iv r = mk(min2(a, b), max2(a, b));
+    iv r = iv_make(iv_min2(a, b), iv_max2(a, b));
     if (has_point(x.lo, x.hi, 0.5 * M_PI))
         r.hi = 1;
     if (has_point(x.lo, x.hi, -0.5 * M_PI))
@@ -68,7 +41,7 @@ struct enc_iv enc_cos(struct enc_iv x)
     if (!(x.hi - x.lo < MODEL_TWO_PI))
         return (iv){-1, 1};
     double a = cos(x.lo), b = x.hi == x.lo ? a : cos(x.hi);
-    iv r = mk(min2(a, b), max2(a, b));
+    iv r = iv_make(iv_min2(a, b), iv_max2(a, b));
     if (has_point(x.lo, x.hi, 0))
         r.hi = 1;
     if (has_point(x.lo, x.hi, M_PI))
@@ -116,31 +89,31 @@ struct trig {
 static void fbox_eval(const struct ctx *k, iv T, iv V0, iv TH, iv st, iv ct, iv AL, int what,
                       struct fbox *o)
 {
-    iv ang = add(TH, T);
+    iv ang = iv_add(TH, T);
     iv S = enc_sin(ang), C = enc_cos(ang);
     /* E and phi are monotone in t (t >= 0) */
-    double bl = dn(k->beta * T.lo), bh = up(k->beta * T.hi);
+    double bl = iv_down(k->beta * T.lo), bh = iv_up(k->beta * T.hi);
     double eml = expm1(-bh), emh = expm1(-bl); /* e^{-bt} - 1, increasing in -t */
-    iv EM = mk(eml, emh);
-    iv E = add(pt(1.0), EM);
-    iv PHI = divi(neg(EM), pt(k->beta));
-    iv c = sub(sub(V0, mul(AL, ct)), k->gob);
+    iv EM = iv_make(eml, emh);
+    iv E = iv_add(iv_point(1.0), EM);
+    iv PHI = iv_div(iv_neg(EM), iv_point(k->beta));
+    iv c = iv_sub(iv_sub(V0, iv_mul(AL, ct)), k->gob);
     if (what & FB_DS)
-        o->ds = add(add(mul(AL, sub(S, st)), mul(k->gob, T)), mul(c, PHI));
-    iv cE = mul(c, E);
+        o->ds = iv_add(iv_add(iv_mul(AL, iv_sub(S, st)), iv_mul(k->gob, T)), iv_mul(c, PHI));
+    iv cE = iv_mul(c, E);
     if (what & FB_V)
-        o->v = add(add(mul(AL, C), k->gob), cE);
+        o->v = iv_add(iv_add(iv_mul(AL, C), k->gob), cE);
     if (what & FB_ACC)
-        o->acc = sub(neg(mul(AL, S)), mul(pt(k->beta), cE));
+        o->acc = iv_sub(iv_neg(iv_mul(AL, S)), iv_mul(iv_point(k->beta), cE));
     if (what & FB_DSI) {
         o->ds_i[0] = PHI;
-        o->ds_i[1] = add(mul(AL, sub(C, ct)), mul(mul(AL, st), PHI));
-        o->ds_i[2] = sub(sub(S, st), mul(ct, PHI));
+        o->ds_i[1] = iv_add(iv_mul(AL, iv_sub(C, ct)), iv_mul(iv_mul(AL, st), PHI));
+        o->ds_i[2] = iv_sub(iv_sub(S, st), iv_mul(ct, PHI));
     }
     if (what & FB_VI) {
         o->v_i[0] = E;
-        o->v_i[1] = add(neg(mul(AL, S)), mul(mul(AL, st), E));
-        o->v_i[2] = sub(C, mul(ct, E));
+        o->v_i[1] = iv_add(iv_neg(iv_mul(AL, S)), iv_mul(iv_mul(AL, st), E));
+        o->v_i[2] = iv_sub(C, iv_mul(ct, E));
     }
 }
 
@@ -158,18 +131,18 @@ static void fbox_P(const struct ctx *k, const struct box *b, iv T, int what, str
 }
 static void fbox_c(const struct ctx *k, const struct box *b, iv T, int what, struct fbox *o)
 {
-    fbox_eval(k, T, pt(b->c[0]), pt(b->c[1]), b->tc.s, b->tc.c, pt(b->c[2]), what, o);
+    fbox_eval(k, T, iv_point(b->c[0]), iv_point(b->c[1]), b->tc.s, b->tc.c, iv_point(b->c[2]), what, o);
 }
 
 /* s(T, P) - s0 by the mean-value form from the centre at t1 = T.lo */
 static iv s_slab(const struct ctx *k, const struct box *b, iv T)
 {
     struct fbox fc, fb;
-    fbox_c(k, b, pt(T.lo), FB_DS, &fc);
+    fbox_c(k, b, iv_point(T.lo), FB_DS, &fc);
     fbox_P(k, b, T, FB_V | FB_DSI, &fb);
-    iv s = add(fc.ds, mul(fb.v, mk(0, T.hi - T.lo)));
+    iv s = iv_add(fc.ds, iv_mul(fb.v, iv_make(0, T.hi - T.lo)));
     for (int i = 0; i < 3; i++)
-        s = add(s, mul(fb.ds_i[i], b->dP[i]));
+        s = iv_add(s, iv_mul(fb.ds_i[i], b->dP[i]));
     return s;
 }
 
@@ -177,18 +150,18 @@ static iv s_slab(const struct ctx *k, const struct box *b, iv T)
 static iv s_at(const struct ctx *k, const struct box *b, double t)
 {
     struct fbox fc, fb;
-    fbox_c(k, b, pt(t), FB_DS, &fc);
-    fbox_P(k, b, pt(t), FB_DSI, &fb);
+    fbox_c(k, b, iv_point(t), FB_DS, &fc);
+    fbox_P(k, b, iv_point(t), FB_DSI, &fb);
     iv s = fc.ds;
     for (int i = 0; i < 3; i++)
-        s = add(s, mul(fb.ds_i[i], b->dP[i]));
+        s = iv_add(s, iv_mul(fb.ds_i[i], b->dP[i]));
     return s;
 }
 
 /* strictly inside (-1, 0) with the margin, as absolute s = s0 + ds */
 static int clear_of_walls(double s0, iv ds)
 {
-    iv s = add(pt(s0), ds);
+    iv s = iv_add(iv_point(s0), ds);
     return s.lo > -1 + ENC_MARGIN && s.hi < -ENC_MARGIN;
 }
 
@@ -214,18 +187,18 @@ static enum enc_status check_input(const struct model_params *p, iv V, iv PH, iv
  * cosines of its phases. */
 static void box_init(struct box *b, double r, iv V, iv PH, iv AL)
 {
-    b->P[0] = mul(pt(-r), V);
+    b->P[0] = iv_mul(iv_point(-r), V);
     b->P[1] = PH;
     b->P[2] = AL;
     for (int i = 0; i < 3; i++) {
         b->c[i] = 0.5 * (b->P[i].lo + b->P[i].hi);
-        double rad = fmax(up(b->c[i] - b->P[i].lo), up(b->P[i].hi - b->c[i]));
+        double rad = fmax(iv_up(b->c[i] - b->P[i].lo), iv_up(b->P[i].hi - b->c[i]));
         b->dP[i] = sym(rad);
         /* the box actually used: centre +- rad (contains P) */
-        b->P[i] = mk(b->c[i] - rad, b->c[i] + rad);
+        b->P[i] = iv_make(b->c[i] - rad, b->c[i] + rad);
     }
     b->tP = (struct trig){enc_sin(b->P[1]), enc_cos(b->P[1])};
-    b->tc = (struct trig){enc_sin(pt(b->c[1])), enc_cos(pt(b->c[1]))};
+    b->tc = (struct trig){enc_sin(iv_point(b->c[1])), enc_cos(iv_point(b->c[1]))};
 }
 
 /* (1) the Taylor start: a time h0 before which no flight from the box
@@ -275,7 +248,7 @@ static enum enc_status centre_crossing(const struct model_params *p, const struc
 static double crossing_spread(const struct ctx *k, const struct box *b, double tc, double vc)
 {
     struct fbox fc;
-    fbox_c(k, b, pt(tc), FB_DSI, &fc);
+    fbox_c(k, b, iv_point(tc), FB_DSI, &fc);
     double spread = 0;
     for (int i = 0; i < 3; i++)
         spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b->dP[i].hi;
@@ -318,18 +291,18 @@ static int zone_crosses(const struct ctx *k, const struct box *b, iv Tz, int sg,
     double ta = Tz.lo, tb = Tz.hi;
     struct fbox fca;
     fbox_P(k, b, Tz, FB_ALL, fz);
-    fbox_c(k, b, pt(ta), FB_V, &fca);
-    iv vz = add(fca.v, mul(fz->acc, mk(0, tb - ta)));
+    fbox_c(k, b, iv_point(ta), FB_V, &fca);
+    iv vz = iv_add(fca.v, iv_mul(fz->acc, iv_make(0, tb - ta)));
     for (int i = 0; i < 3; i++)
-        vz = add(vz, mul(fz->v_i[i], b->dP[i]));
-    iv svz = sg > 0 ? vz : neg(vz);
+        vz = iv_add(vz, iv_mul(fz->v_i[i], b->dP[i]));
+    iv svz = sg > 0 ? vz : iv_neg(vz);
     if (!(svz.lo > ENC_VMIN))
         return 0;
-    iv send = add(pt(k->s0), s_at(k, b, tb));
-    iv past = sg > 0 ? sub(send, pt(0.0)) : sub(pt(-1.0), send);
+    iv send = iv_add(iv_point(k->s0), s_at(k, b, tb));
+    iv past = sg > 0 ? iv_sub(send, iv_point(0.0)) : iv_sub(iv_point(-1.0), send);
     if (!(past.lo > ENC_MARGIN))
         return 0;
-    iv szone = add(pt(k->s0), s_slab(k, b, Tz));
+    iv szone = iv_add(iv_point(k->s0), s_slab(k, b, Tz));
     if (sg > 0 ? !(szone.lo > -1 + ENC_MARGIN) : !(szone.hi < -ENC_MARGIN))
         return 0;
     return 1;
@@ -343,13 +316,13 @@ static int centre_crossing_enclosed(const struct ctx *k, const struct box *b, do
 {
     double eps = 1e-11 / fmax(fabs(vc), ENC_VMIN) + 1e-13;
     struct fbox f1, f2;
-    fbox_c(k, b, pt(tc - eps), FB_DS, &f1);
-    fbox_c(k, b, pt(tc + eps), FB_DS, &f2);
-    iv s1 = sub(add(pt(k->s0), f1.ds), pt((double)wc));
-    iv s2 = sub(add(pt(k->s0), f2.ds), pt((double)wc));
+    fbox_c(k, b, iv_point(tc - eps), FB_DS, &f1);
+    fbox_c(k, b, iv_point(tc + eps), FB_DS, &f2);
+    iv s1 = iv_sub(iv_add(iv_point(k->s0), f1.ds), iv_point((double)wc));
+    iv s2 = iv_sub(iv_add(iv_point(k->s0), f2.ds), iv_point((double)wc));
     if (sg < 0) {
-        s1 = neg(s1);
-        s2 = neg(s2);
+        s1 = iv_neg(s1);
+        s2 = iv_neg(s2);
     }
     if (!(s1.hi < -ENC_MARGIN && s2.lo > ENC_MARGIN) || !(tc - eps > Tz.lo && tc + eps < Tz.hi))
         return 0;
@@ -366,17 +339,17 @@ static void affine_form(const struct box *b, const iv cen[2], const iv J[2][3],
 {
     for (int row = 0; row < 2; row++) {
         double c = 0.5 * (cen[row].lo + cen[row].hi);
-        double rem = fmax(up(c - cen[row].lo), up(cen[row].hi - c));
+        double rem = fmax(iv_up(c - cen[row].lo), iv_up(cen[row].hi - c));
         for (int i = 0; i < 3; i++) {
             double ri = b->dP[i].hi;
             double m = 0.5 * (J[row][i].lo + J[row][i].hi);
-            double rad = fmax(up(m - J[row][i].lo), up(J[row][i].hi - m));
+            double rad = fmax(iv_up(m - J[row][i].lo), iv_up(J[row][i].hi - m));
             double g = m * ri;
             out->gen[row][i] = g;
-            rem = up(rem + up(rad * ri) + up(fabs(g) * AFFINE_ROUND));
+            rem = iv_up(rem + iv_up(rad * ri) + iv_up(fabs(g) * AFFINE_ROUND));
         }
         out->centre[row] = c;
-        out->rem[row] = up(rem + ENC_MARGIN);
+        out->rem[row] = iv_up(rem + ENC_MARGIN);
     }
 }
 
@@ -401,7 +374,7 @@ static enum enc_status zone_image(const struct ctx *k, const struct box *b,
                                   const struct fbox *fz, iv Tc, int sg, int wc, int slabs,
                                   struct enc_image *out)
 {
-    iv vc0, pc0 = add(pt(b->c[1]), Tc), J[2][3];
+    iv vc0, pc0 = iv_add(iv_point(b->c[1]), Tc), J[2][3];
     {
         struct fbox fcc;
         fbox_c(k, b, Tc, FB_V, &fcc);
@@ -409,13 +382,13 @@ static enum enc_status zone_image(const struct ctx *k, const struct box *b,
     }
     iv vimg = vc0, ph = pc0;
     for (int i = 0; i < 3; i++) {
-        iv ti = neg(divi(fz->ds_i[i], fz->v));
-        J[0][i] = add(fz->v_i[i], mul(fz->acc, ti));
-        J[1][i] = i == 1 ? add(pt(1.0), ti) : ti;
-        vimg = add(vimg, mul(J[0][i], b->dP[i]));
-        ph = add(ph, mul(J[1][i], b->dP[i]));
+        iv ti = iv_neg(iv_div(fz->ds_i[i], fz->v));
+        J[0][i] = iv_add(fz->v_i[i], iv_mul(fz->acc, ti));
+        J[1][i] = i == 1 ? iv_add(iv_point(1.0), ti) : ti;
+        vimg = iv_add(vimg, iv_mul(J[0][i], b->dP[i]));
+        ph = iv_add(ph, iv_mul(J[1][i], b->dP[i]));
     }
-    iv svi = sg > 0 ? vimg : neg(vimg);
+    iv svi = sg > 0 ? vimg : iv_neg(vimg);
     if (!(svi.lo > ENC_VMIN))
         return ENC_SLOW;
     out->wall = wc;
@@ -436,7 +409,7 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
         return st;
     int w = V.hi > 0 ? 0 : -1;
     const double beta = p->beta;
-    struct ctx k = {.beta = beta, .gob = divi(pt(p->gamma), pt(beta)), .s0 = (double)w};
+    struct ctx k = {.beta = beta, .gob = iv_div(iv_point(p->gamma), iv_point(beta)), .s0 = (double)w};
     struct box b;
     box_init(&b, p->r, V, PH, AL);
     double h0 = taylor_start(p, &b, AL, vmin_abs);

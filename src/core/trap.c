@@ -6,38 +6,15 @@
 #include <string.h>
 
 #include "enclose.h"
+#include "interval.h"
 #include "map.h"
 
-typedef struct enc_iv iv;
-
-/* Interval arithmetic as in enclose.c: round to nearest, every result
- * widened outward by 2^-50 relative plus 2^-1000 absolute (>= 4 ulp). */
-#define REL 0x1p-50
-#define ABS 0x1p-1000
-static double dn(double x) { return x - (fabs(x) * REL + ABS); }
-static double up(double x) { return x + (fabs(x) * REL + ABS); }
-static iv mk(double lo, double hi) { return (iv){dn(lo), up(hi)}; }
-static iv pt(double x) { return (iv){x, x}; }
-static iv add(iv a, iv b) { return mk(a.lo + b.lo, a.hi + b.hi); }
-static iv sub(iv a, iv b) { return mk(a.lo - b.hi, a.hi - b.lo); }
-static iv neg(iv a) { return (iv){-a.hi, -a.lo}; }
-static iv mul(iv a, iv b)
-{
-    double p1 = a.lo * b.lo, p2 = a.lo * b.hi, p3 = a.hi * b.lo, p4 = a.hi * b.hi;
-    return mk(fmin(fmin(p1, p2), fmin(p3, p4)), fmax(fmax(p1, p2), fmax(p3, p4)));
-}
-/* a / b, b not containing 0 (checked by the callers) */
-static iv divi(iv a, iv b)
-{
-    double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
-    return mk(fmin(fmin(p1, p2), fmin(p3, p4)), fmax(fmax(p1, p2), fmax(p3, p4)));
-}
 /* e^x, increasing (libm's exp within 4 ulp, covered by the widening) */
-static iv ivexp(iv x) { return mk(exp(x.lo), exp(x.hi)); }
+static iv ivexp(iv x) { return iv_make(exp(x.lo), exp(x.hi)); }
 static double mag(iv a) { return fmax(fabs(a.lo), fabs(a.hi)); }
 /* A failed condition of the certificate (why: for a reader of the code). */
 #define FAIL(why) return -1
-static iv widen(iv a, double e) { return mk(a.lo - e, a.hi + e); }
+static iv widen(iv a, double e) { return iv_make(a.lo - e, a.hi + e); }
 
 typedef struct {
     iv m[2][2];
@@ -48,7 +25,7 @@ static imat imat_point(const double a[2][2])
     imat r;
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 2; j++)
-            r.m[i][j] = pt(a[i][j]);
+            r.m[i][j] = iv_point(a[i][j]);
     return r;
 }
 
@@ -63,7 +40,7 @@ static imat imat_mul(const imat *a, const imat *b)
     imat r;
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 2; j++)
-            r.m[i][j] = add(mul(a->m[i][0], b->m[0][j]), mul(a->m[i][1], b->m[1][j]));
+            r.m[i][j] = iv_add(iv_mul(a->m[i][0], b->m[0][j]), iv_mul(a->m[i][1], b->m[1][j]));
     return r;
 }
 
@@ -77,18 +54,18 @@ static double imat_norm2(const imat *a)
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < 2; j++) {
             c[i][j] = 0.5 * (a->m[i][j].lo + a->m[i][j].hi);
-            d[i][j] = up(fmax(c[i][j] - a->m[i][j].lo, a->m[i][j].hi - c[i][j]));
+            d[i][j] = iv_up(fmax(c[i][j] - a->m[i][j].lo, a->m[i][j].hi - c[i][j]));
         }
-    double F = up(up(up(c[0][0] * c[0][0]) + up(c[0][1] * c[0][1])) +
-                  up(up(c[1][0] * c[1][0]) + up(c[1][1] * c[1][1])));
+    double F = iv_up(iv_up(iv_up(c[0][0] * c[0][0]) + iv_up(c[0][1] * c[0][1])) +
+                  iv_up(iv_up(c[1][0] * c[1][0]) + iv_up(c[1][1] * c[1][1])));
     double det = fabs(c[0][0] * c[1][1] - c[0][1] * c[1][0]);
-    det = dn(det - (up(fabs(c[0][0] * c[1][1])) + up(fabs(c[0][1] * c[1][0]))) * REL);
-    double det2 = det > 0 ? dn(4.0 * dn(det * det)) : 0.0;
-    double inner = up(up(F * F) - det2);
-    double smax = up(sqrt(up(0.5 * up(F + up(sqrt(inner > 0 ? inner : 0.0))))));
-    double n1 = up(fmax(d[0][0] + d[1][0], d[0][1] + d[1][1]));
-    double ninf = up(fmax(d[0][0] + d[0][1], d[1][0] + d[1][1]));
-    return up(smax + up(sqrt(up(n1 * ninf))));
+    det = iv_down(det - (iv_up(fabs(c[0][0] * c[1][1])) + iv_up(fabs(c[0][1] * c[1][0]))) * IV_REL);
+    double det2 = det > 0 ? iv_down(4.0 * iv_down(det * det)) : 0.0;
+    double inner = iv_up(iv_up(F * F) - det2);
+    double smax = iv_up(sqrt(iv_up(0.5 * iv_up(F + iv_up(sqrt(inner > 0 ? inner : 0.0))))));
+    double n1 = iv_up(fmax(d[0][0] + d[1][0], d[0][1] + d[1][1]));
+    double ninf = iv_up(fmax(d[0][0] + d[0][1], d[1][0] + d[1][1]));
+    return iv_up(smax + iv_up(sqrt(iv_up(n1 * ninf))));
 }
 
 /* The step Jacobian (map_jacobian's formula) over every pre-impact state
@@ -96,29 +73,29 @@ static double imat_norm2(const imat *a)
  * (unreduced, so Delta lies in PH1 - PH).  V1 must not contain 0. */
 static imat step_jacobian(const struct model_params *p, iv V, iv PH, iv V1, iv PH1)
 {
-    const iv al = pt(p->alpha), be = pt(p->beta), r = pt(p->r), ga = pt(p->gamma);
-    iv gob = divi(ga, be);
-    iv D = sub(PH1, PH);
-    iv E = ivexp(neg(mul(be, D)));
-    iv phi1 = divi(sub(pt(1.0), E), be);
+    const iv al = iv_point(p->alpha), be = iv_point(p->beta), r = iv_point(p->r), ga = iv_point(p->gamma);
+    iv gob = iv_div(ga, be);
+    iv D = iv_sub(PH1, PH);
+    iv E = ivexp(iv_neg(iv_mul(be, D)));
+    iv phi1 = iv_div(iv_sub(iv_point(1.0), E), be);
     iv s0 = enc_sin(PH), c0 = enc_cos(PH), s1 = enc_sin(PH1);
-    iv w = add(add(mul(r, V), mul(al, c0)), gob);
+    iv w = iv_add(iv_add(iv_mul(r, V), iv_mul(al, c0)), gob);
     /* a0 = -alpha sin tau + alpha beta cos tau + gamma: the free
      * acceleration at launch.  map_jacobian's G_tau = -alpha c0 - gamma/beta
      * + E w + alpha phi1 s0 and H_t = -beta E w + alpha E s0 are, with
      * E - 1 = -beta phi1, E r v - phi1 a0 and -E (a0 + beta r v): the same
      * numbers without the cancelling alpha c0 terms (tighter intervals). */
-    iv a0 = add(sub(mul(al, mul(be, c0)), mul(al, s0)), ga);
-    iv rv = mul(r, V);
-    iv G_tau = sub(mul(E, rv), mul(phi1, a0));
-    iv dT_dv = divi(mul(r, phi1), V1);
-    iv dT_dt = divi(neg(G_tau), V1);
-    iv H_T = add(neg(mul(al, s1)), mul(be, mul(E, w)));
-    iv H_v = neg(mul(E, r));
-    iv H_t = neg(mul(E, add(a0, mul(be, rv))));
+    iv a0 = iv_add(iv_sub(iv_mul(al, iv_mul(be, c0)), iv_mul(al, s0)), ga);
+    iv rv = iv_mul(r, V);
+    iv G_tau = iv_sub(iv_mul(E, rv), iv_mul(phi1, a0));
+    iv dT_dv = iv_div(iv_mul(r, phi1), V1);
+    iv dT_dt = iv_div(iv_neg(G_tau), V1);
+    iv H_T = iv_add(iv_neg(iv_mul(al, s1)), iv_mul(be, iv_mul(E, w)));
+    iv H_v = iv_neg(iv_mul(E, r));
+    iv H_t = iv_neg(iv_mul(E, iv_add(a0, iv_mul(be, rv))));
     imat J;
-    J.m[0][0] = add(mul(H_T, dT_dv), H_v);
-    J.m[0][1] = add(mul(H_T, dT_dt), H_t);
+    J.m[0][0] = iv_add(iv_mul(H_T, dT_dv), H_v);
+    J.m[0][1] = iv_add(iv_mul(H_T, dT_dt), H_t);
     J.m[1][0] = dT_dv;
     J.m[1][1] = dT_dt;
     return J;
@@ -184,13 +161,13 @@ static int normal_form(const double m[2][2], double T[2][2])
 static int inverse_enclosed(const double tinv[2][2], imat *Ti, imat *S)
 {
     *Ti = imat_point(tinv);
-    iv det = sub(mul(Ti->m[0][0], Ti->m[1][1]), mul(Ti->m[0][1], Ti->m[1][0]));
+    iv det = iv_sub(iv_mul(Ti->m[0][0], Ti->m[1][1]), iv_mul(Ti->m[0][1], Ti->m[1][0]));
     if (!(det.lo > 0 || det.hi < 0))
         FAIL("det");
-    S->m[0][0] = divi(Ti->m[1][1], det);
-    S->m[0][1] = divi(neg(Ti->m[0][1]), det);
-    S->m[1][0] = divi(neg(Ti->m[1][0]), det);
-    S->m[1][1] = divi(Ti->m[0][0], det);
+    S->m[0][0] = iv_div(Ti->m[1][1], det);
+    S->m[0][1] = iv_div(iv_neg(Ti->m[0][1]), det);
+    S->m[1][0] = iv_div(iv_neg(Ti->m[1][0]), det);
+    S->m[1][1] = iv_div(Ti->m[0][0], det);
     return 0;
 }
 
@@ -225,10 +202,10 @@ static int mean_value_cut(const struct cycle *c, int i, const imat *Ln, double e
     const struct map_state *xn = &c->pts[(i + 1) % c->q];
     double mid = 0.5 * (PH1->lo + PH1->hi);
     double kk = nearbyint((mid - xn->phase) / MODEL_TWO_PI);
-    iv xph = widen(add(pt(xn->phase), mul(pt(kk), pt(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
+    iv xph = widen(iv_add(iv_point(xn->phase), iv_mul(iv_point(kk), iv_point(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
     double ew = 2.0 * e_acc + TRAP_STEP_ERR;
-    iv cv = widen(add(pt(xn->v), add(mul(Ln->m[0][0], D0v), mul(Ln->m[0][1], D0p))), ew);
-    iv cp = widen(add(xph, add(mul(Ln->m[1][0], D0v), mul(Ln->m[1][1], D0p))), ew);
+    iv cv = widen(iv_add(iv_point(xn->v), iv_add(iv_mul(Ln->m[0][0], D0v), iv_mul(Ln->m[0][1], D0p))), ew);
+    iv cp = widen(iv_add(xph, iv_add(iv_mul(Ln->m[1][0], D0v), iv_mul(Ln->m[1][1], D0p))), ew);
     V1->lo = fmax(V1->lo, cv.lo);
     V1->hi = fmin(V1->hi, cv.hi);
     PH1->lo = fmax(PH1->lo, cp.lo);
@@ -246,14 +223,14 @@ static int chain_boxes(const struct model_params *p, const struct cycle *c,
                        const struct map_state *avoid, int navoid, struct chain *ch)
 {
     const int q = c->q;
-    iv V = mk(x->v - hv, x->v + hv), PH = mk(x->phase - hp, x->phase + hp);
-    iv AL = pt(p->alpha);
+    iv V = iv_make(x->v - hv, x->v + hv), PH = iv_make(x->phase - hp, x->phase + hp);
+    iv AL = iv_point(p->alpha);
     imat L = imat_id(); /* J_{i-1} .. J_0 over the boxes so far */
     ch->Lall[0] = L;
     ch->Bv[0] = V;
     ch->Bph[0] = PH;
     ch->eacc[0] = 0;
-    iv D0v = mk(-hv, hv), D0p = mk(-hp, hp);
+    iv D0v = iv_make(-hv, hv), D0p = iv_make(-hp, hp);
     double e_acc = 0; /* |exact image of x_0 - cycle point|_2 so far */
     for (int i = 0; i < q; i++) {
         /* no other attractor's point near the pre-impact states on the way */
@@ -269,7 +246,7 @@ static int chain_boxes(const struct model_params *p, const struct cycle *c,
         /* the mean-value enclosure cuts the box down (one box wrapping
          * instead of one per impact) */
         imat Ln = imat_mul(&ch->Jb[i], &L);
-        e_acc = up(up(imat_norm2(&ch->Jb[i]) * e_acc) + M_SQRT2 * TRAP_STEP_ERR);
+        e_acc = iv_up(iv_up(imat_norm2(&ch->Jb[i]) * e_acc) + M_SQRT2 * TRAP_STEP_ERR);
         if (mean_value_cut(c, i, &Ln, e_acc, D0v, D0p, &V1, &PH1) != 0)
             return -1;
         ch->Jb[i] = step_jacobian(p, V, PH, V1, PH1);
@@ -305,7 +282,7 @@ static double tails_bound(const imat *Jb, int q)
     double tails = 0;
     imat Q = imat_id();
     for (int i = q - 1; i >= 0; i--) {
-        tails = up(tails + imat_norm2(&Q));
+        tails = iv_up(tails + imat_norm2(&Q));
         Q = imat_mul(&Q, &Jb[i]);
     }
     return tails;
@@ -320,12 +297,12 @@ struct subbox {
  * disc of radius r? */
 static int subbox_misses_disc(const imat *Ti, const struct subbox *sb, iv dbv, iv dbp, double r)
 {
-    iv dxv = add(pt(sb->cv), dbv), dxp = add(pt(sb->cp), dbp);
-    iv y0 = add(mul(Ti->m[0][0], dxv), mul(Ti->m[0][1], dxp));
-    iv y1 = add(mul(Ti->m[1][0], dxv), mul(Ti->m[1][1], dxp));
+    iv dxv = iv_add(iv_point(sb->cv), dbv), dxp = iv_add(iv_point(sb->cp), dbp);
+    iv y0 = iv_add(iv_mul(Ti->m[0][0], dxv), iv_mul(Ti->m[0][1], dxp));
+    iv y1 = iv_add(iv_mul(Ti->m[1][0], dxv), iv_mul(Ti->m[1][1], dxp));
     double m0 = y0.lo > 0 ? y0.lo : y0.hi < 0 ? -y0.hi : 0;
     double m1 = y1.lo > 0 ? y1.lo : y1.hi < 0 ? -y1.hi : 0;
-    return dn(dn(m0 * m0) + dn(m1 * m1)) > up(r * r);
+    return iv_down(iv_down(m0 * m0) + iv_down(m1 * m1)) > iv_up(r * r);
 }
 
 /* The derivative of the return map enclosed over the sub-box: the sub-box's
@@ -339,8 +316,8 @@ static int subbox_derivative(const struct model_params *p, const struct map_stat
     struct map_state z = *x;
     z.v = x->v + sb->cv;
     z.phase = model_reduce_phase(x->phase + sb->cp, 0);
-    iv bv = widen(add(pt(x->v), pt(sb->cv)), sb->hb);
-    iv bp = widen(add(pt(x->phase), pt(sb->cp)), sb->hpb);
+    iv bv = widen(iv_add(iv_point(x->v), iv_point(sb->cv)), sb->hb);
+    iv bp = widen(iv_add(iv_point(x->phase), iv_point(sb->cp)), sb->hpb);
     *Pb = imat_id();
     for (int i = 0; i < q; i++) {
         struct map_state zn;
@@ -349,11 +326,11 @@ static int subbox_derivative(const struct model_params *p, const struct map_stat
             FAIL("centre");
         double kk =
             nearbyint((0.5 * (ch->Bph[i + 1].lo + ch->Bph[i + 1].hi) - zn.phase) / MODEL_TWO_PI);
-        iv zph = widen(add(pt(zn.phase), mul(pt(kk), pt(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
+        iv zph = widen(iv_add(iv_point(zn.phase), iv_mul(iv_point(kk), iv_point(MODEL_TWO_PI))), 1e-15 * (1 + fabs(kk)));
         double ew = 2.0 * ch->eacc[i + 1] + TRAP_STEP_ERR;
         const imat *Li = &ch->Lall[i + 1];
-        iv nv = widen(add(pt(zn.v), add(mul(Li->m[0][0], dbv), mul(Li->m[0][1], dbp))), ew);
-        iv np = widen(add(zph, add(mul(Li->m[1][0], dbv), mul(Li->m[1][1], dbp))), ew);
+        iv nv = widen(iv_add(iv_point(zn.v), iv_add(iv_mul(Li->m[0][0], dbv), iv_mul(Li->m[0][1], dbp))), ew);
+        iv np = widen(iv_add(zph, iv_add(iv_mul(Li->m[1][0], dbv), iv_mul(Li->m[1][1], dbp))), ew);
         nv.lo = fmax(nv.lo, ch->Bv[i + 1].lo);
         nv.hi = fmin(nv.hi, ch->Bv[i + 1].hi);
         np.lo = fmax(np.lo, ch->Bph[i + 1].lo);
@@ -392,7 +369,7 @@ static int kappa_over_subboxes(const struct model_params *p, const struct map_st
         struct subbox sb = stack[--ns];
         if (++boxes > TRAP_SUB_BOXES)
             FAIL("boxes");
-        iv dbv = mk(-sb.hb, sb.hb), dbp = mk(-sb.hpb, sb.hpb);
+        iv dbv = iv_make(-sb.hb, sb.hb), dbp = iv_make(-sb.hpb, sb.hpb);
         if (subbox_misses_disc(Ti, &sb, dbv, dbp, r))
             continue;
         imat Pb;
@@ -433,8 +410,8 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
         return -1;
     /* the box B_0 around the ellipse: |dx_i| <= r |row i of S|_2 */
     double a0 = mag(S.m[0][0]), a1 = mag(S.m[0][1]), b0 = mag(S.m[1][0]), b1 = mag(S.m[1][1]);
-    *hv = up(r * up(sqrt(up(a0 * a0 + a1 * a1))));
-    *hp = up(r * up(sqrt(up(b0 * b0 + b1 * b1))));
+    *hv = iv_up(r * iv_up(sqrt(iv_up(a0 * a0 + a1 * a1))));
+    *hp = iv_up(r * iv_up(sqrt(iv_up(b0 * b0 + b1 * b1))));
     const struct map_state *x = &c->pts[j];
     struct chain ch;
     if (chain_boxes(p, c, x, *hv, *hp, match_tol, avoid, navoid, &ch) != 0)
@@ -445,10 +422,10 @@ static int certify(const struct model_params *p, const struct cycle *c, int j,
     double kappa;
     if (kappa_over_subboxes(p, x, q, &ch, &Ti, &S, *hv, *hp, r, &kappa) != 0)
         return -1;
-    double e = up(2.0 * M_SQRT2 * TRAP_STEP_ERR + M_SQRT2 * up(G * c->residual));
+    double e = iv_up(2.0 * M_SQRT2 * TRAP_STEP_ERR + M_SQRT2 * iv_up(G * c->residual));
     double nT = imat_norm2(&Ti), nS = imat_norm2(&S);
-    double eta = up(nT * up(tails * e));
-    if (!(kappa <= TRAP_KAPPA_MAX) || !(up(kappa * r) + eta <= r))
+    double eta = iv_up(nT * iv_up(tails * e));
+    if (!(kappa <= TRAP_KAPPA_MAX) || !(iv_up(kappa * r) + eta <= r))
         FAIL("kappa");
     /* confirmation: after k periods y <= kappa^k r + eta / (1 - kappa);
      * every impact is then within G |S| y + q G e of its cycle point */
