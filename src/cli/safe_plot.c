@@ -49,7 +49,7 @@ static int find_pairs(const struct safe_plot_row *rows, int n, int *pair, int *f
 /* log10 range of all usable values, padded; a default when there are none. */
 static void y_range(const struct safe_plot_row *rows, int n, double *ylo, double *yhi)
 {
-    double lo = INFINITY, hi = -INFINITY;
+    double lo = HUGE_VAL, hi = -HUGE_VAL;
     for (int i = 0; i < n; i++)
         for (int m = 0; m < SAFE_PLOT_SERIES; m++)
             if (usable(rows[i].s[m])) {
