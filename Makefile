@@ -129,8 +129,11 @@ $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(TSAN_FLAGS) -MMD -MP -c $< -o $@
 # The thread tests need every layer but the command line (of which only the
 # tile files the basin job tests read, with the option and JSON helpers those
-# use), so the TSan tree leaves the commands out.
-TSAN_SRC  := $(filter-out src/cli/%,$(LIB_SRC)) src/cli/basin_files.c src/cli/opt.c src/cli/common.c
+# use, and the safe chart's drawing, which a unit test draws), so the TSan
+# tree leaves the commands out.  A unit test of another CLI file links only
+# if that file is listed here.
+TSAN_SRC  := $(filter-out src/cli/%,$(LIB_SRC)) src/cli/basin_files.c src/cli/opt.c src/cli/common.c \
+             src/cli/safe_plot.c
 TSAN_TESTS:= $(filter-out tests/unit/test_cli_%,$(TEST_SRC))
 $(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(TSAN_SRC) $(TSAN_TESTS))
 	@$(if $(Q),echo "  LD      $@")
