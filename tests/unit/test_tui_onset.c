@@ -112,6 +112,23 @@ TEST(tui_onset_witness_key_scripts_the_way_out)
     v->hide(&x);
     v->update(&x, r);
     CHECK_INT(v->jobs_started(x.state), 2);
+    /* a sigma far enough away for a new range: new jobs, but the bracket
+     * (which depends on alpha, beta, gamma, r only) is there in the very
+     * first frame, long before a safe run could have ended (seconds) */
+    struct canvas *cs = canvas_create(100, 30, CANVAS_BRAILLE);
+    REQUIRE(cs != NULL);
+    ev.status.sigma *= 2;
+    v->update(&x, r);
+    CHECK_INT(v->jobs_started(x.state), 4);
+    v->draw(&x, cs, r);
+    int shown = 0;
+    char row[4096];
+    for (int yy = 0; yy < 30; yy++) {
+        canvas_row_utf8(cs, yy, row, sizeof row);
+        shown |= strstr(row, "hopping impossible below") != NULL;
+    }
+    CHECK_MSG(shown, "the bracket is not shown at once after a new sigma range");
+    canvas_free(cs);
     v->destroy(x.state);
     engine_view_free(&ev);
 }

@@ -30,7 +30,10 @@
  * over the brute-force points, and under it the sentence "hopping
  * impossible below sigma = sigma_safe (certified); one hop per 10^k
  * impacts at sigma = <current>" (10^k = 1 / AMS rate at the current sigma).
- * The job waits between its steps while the explorer is paused.
+ * The job waits between its steps while the explorer is paused.  The
+ * bracket depends on alpha, beta, gamma, r and the pair only: when sigma
+ * moves to a new range the new job takes the finished bracket over and
+ * computes only its AMS points.
  *
  * THE WITNESS.  `w` sends the job's witness (the real noise sequence that
  * takes the orbit from X's cycle into Y's basin, |u| <= sigma_hop) to the
@@ -144,6 +147,22 @@ static void wit_wait_hold(struct ov_wit *w)
         nanosleep(&ts, 0);
 }
 
+/* The AMS sigma values: the current sigma, then OV_NRARE from the top of
+ * the range down to sigma_hop. */
+static void plan_rare(struct ov_wit *w)
+{
+    int n = 0;
+    if (w->safe_ok) {
+        if (w->sigma_now > 0)
+            w->rs[n++] = w->sigma_now;
+        double lo = isfinite(w->safe.sigma_hop) ? w->safe.sigma_hop : OV_LO;
+        double hi = w->hi > 1.5 * lo ? w->hi : 4 * lo;
+        for (int k = 0; k < OV_NRARE; k++)
+            w->rs[n++] = hi * pow(lo / hi, (double)k / (OV_NRARE - 1)); /* cheap ones first */
+    }
+    w->nr = n;
+}
+
 /* The safe phase: the attractors, the pair, the bracket, the AMS sigma
  * values.  0 when done (safe_done set), -1 when cancelled (nothing kept:
  * a later run does it again). */
@@ -175,16 +194,7 @@ static int wit_safe(struct ov_wit *w, int threads)
         memset(&w->safe, 0, sizeof w->safe);
         return -1;
     }
-    int n = 0;
-    if (w->safe_ok) {
-        if (w->sigma_now > 0)
-            w->rs[n++] = w->sigma_now;
-        double lo = isfinite(w->safe.sigma_hop) ? w->safe.sigma_hop : OV_LO;
-        double hi = w->hi > 1.5 * lo ? w->hi : 4 * lo;
-        for (int k = 0; k < OV_NRARE; k++)
-            w->rs[n++] = hi * pow(lo / hi, (double)k / (OV_NRARE - 1)); /* cheap ones first */
-    }
-    w->nr = n;
+    plan_rare(w);
     atomic_store(&w->safe_done, 1);
     return 0;
 }
@@ -251,10 +261,36 @@ static void wit_drop(struct ov_state *s)
     s->w = 0;
 }
 
+static int params_differ(const struct model_params *a, const struct model_params *b)
+{
+    return a->alpha != b->alpha || a->beta != b->beta || a->gamma != b->gamma || a->r != b->r;
+}
+
+/* The bracket depends on alpha, beta, gamma, r and the pair, not on sigma:
+ * a new job for another sigma range takes the finished bracket of the job
+ * it replaces (its attractors, pair and safe result move over; that job's
+ * AMS phase, which may still be running, reads none of them), and only its
+ * AMS points are new. */
+static int take_bracket(struct ov_wit *w, struct ov_wit *prev)
+{
+    if (!prev || !atomic_load(&prev->safe_done) || !prev->safe_ok ||
+        params_differ(&prev->p, &w->p) || strcmp(prev->from, w->from) != 0)
+        return 0;
+    w->set = prev->set;
+    w->set_ok = prev->set_ok;
+    w->x = prev->x;
+    w->y = prev->y;
+    w->safe = prev->safe;
+    w->safe_ok = 1;
+    memset(&prev->safe, 0, sizeof prev->safe);
+    prev->safe_ok = 0;
+    plan_rare(w);
+    return 1;
+}
+
 static void wit_start(struct view_ctx *ctx, struct ov_state *s)
 {
     const struct engine_view *ev = ctx->ev;
-    wit_drop(s);
     struct ov_wit *w = xcalloc(1, sizeof *w);
     w->p = ev->status.p;
     int cur = ev->status.current_label;
@@ -263,9 +299,11 @@ static void wit_start(struct view_ctx *ctx, struct ov_state *s)
                  ? ev->attrs.a[cur].label : "A");
     w->sigma_now = ev->status.sigma;
     w->hi = s->sigma[OV_NSIGMA - 1];
+    int reused = take_bracket(w, s->w ? s->w : s->old);
+    wit_drop(s);
     atomic_init(&w->cancel, 0);
     atomic_init(&w->hold, ev->status.paused);
-    atomic_init(&w->safe_done, 0);
+    atomic_init(&w->safe_done, reused);
     atomic_init(&w->rare_done, 0);
     atomic_init(&w->complete, 0);
     w->job = job_new(wit_work, w, 1);
@@ -348,11 +386,6 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
     s->started = jobs_now();
     if (job_start(hopsweep_lifecycle(s->hs), ctx->threads, NULL) != 0)
         hopsweep_run(s->hs, NULL, NULL); /* no thread: here (blocks) */
-}
-
-static int params_differ(const struct model_params *a, const struct model_params *b)
-{
-    return a->alpha != b->alpha || a->beta != b->beta || a->gamma != b->gamma || a->r != b->r;
 }
 
 static int recentre(const struct ov_state *s, double sigma)
