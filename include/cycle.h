@@ -79,6 +79,14 @@ int cycle_refine(const struct model_params *p, const struct map_state *x0, int q
 
 /* Distance of a state to the nearest point of the cycle on the same wall:
  * max(|dv|, |dphase| mod 2pi); INFINITY if no point is on that wall. */
+/* The eigenvalues of a 2x2 matrix M, the roots of mu^2 - tr mu + det:
+ * real ones into re[] in decreasing order (the larger in magnitude from the
+ * quadratic formula, the other by the stable form det / m1, so neither
+ * loses digits to cancellation) with im[] zero, returning 0; a complex pair
+ * as re[0] = re[1] = tr / 2, im[] = +-sqrt(-disc), returning 1.  *det gets
+ * det M.  Shared by the cycle and continuation code, which must agree. */
+int cycle_eigen2(const double M[2][2], double re[2], double im[2], double *det);
+
 double cycle_distance(const struct cycle *c, const struct map_state *x);
 
 /* Distance of two states: max(|dv|, |dphase| mod 2pi), INFINITY on

@@ -191,35 +191,13 @@ enum map_status cont_return_map(const struct model_params *p, enum cont_param k,
     return MAP_OK;
 }
 
-/* Eigenvalues of a 2x2 matrix into the orbit's fields (the same rules as
- * cycle.c: the smaller real root in the stable form). */
+/* The monodromy's eigenvalues into the orbit's fields (cycle_eigen2, the
+ * cycle code's rule) and its stability. */
 static void multipliers(struct cont_orbit *o)
 {
-    double tr = o->M[0][0] + o->M[1][1];
-    double det = o->M[0][0] * o->M[1][1] - o->M[0][1] * o->M[1][0];
-    double disc = 0.25 * tr * tr - det;
-    if (disc >= 0) {
-        double sq = sqrt(disc);
-        double m1 = 0.5 * tr + (tr >= 0 ? sq : -sq);
-        double m2 = m1 != 0 ? det / m1 : 0.5 * tr - sq;
-        if (m1 < m2) {
-            double t = m1;
-            m1 = m2;
-            m2 = t;
-        }
-        o->complex_pair = 0;
-        o->mu_re[0] = m1;
-        o->mu_re[1] = m2;
-        o->mu_im[0] = o->mu_im[1] = 0;
-        o->stable = fabs(m1) < 1 && fabs(m2) < 1;
-    } else {
-        double im = sqrt(-disc);
-        o->complex_pair = 1;
-        o->mu_re[0] = o->mu_re[1] = 0.5 * tr;
-        o->mu_im[0] = im;
-        o->mu_im[1] = -im;
-        o->stable = det < 1;
-    }
+    double det;
+    o->complex_pair = cycle_eigen2(o->M, o->mu_re, o->mu_im, &det);
+    o->stable = o->complex_pair ? det < 1 : fabs(o->mu_re[0]) < 1 && fabs(o->mu_re[1]) < 1;
 }
 
 /* Smallest wall distance of an interior turning point (v = 0) of the free

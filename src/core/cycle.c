@@ -215,10 +215,11 @@ static int least_period(const struct map_state *pts, int q)
  * the stable form det / m1), its Lyapunov exponents ln|mu| / q in
  * decreasing order and its stability, into c.  A cycle with a sticking
  * phase (c->sticking) has P exactly 0: both multipliers 0, superstable. */
-static void floquet(const double P[2][2], int q, struct cycle *c)
+int cycle_eigen2(const double M[2][2], double re[2], double im[2], double *det_out)
 {
-    double tr = P[0][0] + P[1][1], det = P[0][0] * P[1][1] - P[0][1] * P[1][0];
+    double tr = M[0][0] + M[1][1], det = M[0][0] * M[1][1] - M[0][1] * M[1][0];
     double disc = 0.25 * tr * tr - det;
+    *det_out = det;
     if (disc >= 0) {
         double sq = sqrt(disc);
         double m1 = 0.5 * tr + (tr >= 0 ? sq : -sq);
@@ -228,6 +229,23 @@ static void floquet(const double P[2][2], int q, struct cycle *c)
             m1 = m2;
             m2 = t;
         }
+        re[0] = m1;
+        re[1] = m2;
+        im[0] = im[1] = 0;
+        return 0;
+    }
+    double s = sqrt(-disc);
+    re[0] = re[1] = 0.5 * tr;
+    im[0] = s;
+    im[1] = -s;
+    return 1;
+}
+
+static void floquet(const double P[2][2], int q, struct cycle *c)
+{
+    double re[2], im[2], det;
+    if (!cycle_eigen2(P, re, im, &det)) {
+        double m1 = re[0], m2 = re[1];
         c->mu_re[0] = m1;
         c->mu_re[1] = m2;
         c->lyap[0] = log(fabs(m1)) / q;
@@ -239,11 +257,11 @@ static void floquet(const double P[2][2], int q, struct cycle *c)
         }
         c->stable = fabs(m1) < 1 && fabs(m2) < 1;
     } else {
-        double im = sqrt(-disc);
         c->complex_pair = 1;
-        c->mu_re[0] = c->mu_re[1] = 0.5 * tr;
-        c->mu_im[0] = im;
-        c->mu_im[1] = -im;
+        c->mu_re[0] = re[0];
+        c->mu_re[1] = re[1];
+        c->mu_im[0] = im[0];
+        c->mu_im[1] = im[1];
         c->lyap[0] = c->lyap[1] = 0.5 * log(fabs(det)) / q;
         c->stable = det < 1;
     }
