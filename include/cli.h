@@ -266,6 +266,13 @@ void cli_sig_catch(void (*cancel)(void *ctx), void *ctx);
 int cli_sig_uncatch(void);
 void cli_sig_release(void);
 
+/* The picture c to path in format fmt (an enum canvas_format), whole or
+ * not at all, the stop signals held meanwhile (so no temporary is left);
+ * 0, or 1 after the message "rattle CMD: OPT 'PATH': cannot write: ...". */
+struct canvas;
+int cli_write_picture(const char *cmd, const char *opt, const struct canvas *c, const char *path,
+                      int fmt);
+
 /* ------------------------------------------------------- subcommands */
 
 int cli_orbit_main(int argc, char **argv);

@@ -385,26 +385,6 @@ static int parse_chart(const char *arg, double *lo, double *hi, int *n)
     return 0;
 }
 
-/* The chart to path, whole or not at all, the stop signals held meanwhile
- * (so no temporary is left).  0, or 1 after the message. */
-static int write_plot(const struct canvas *cv, const char *path, int fmt)
-{
-    struct outfile of;
-    int rc = 0;
-    cli_sig_hold();
-    if (outfile_open(&of, path) != 0) {
-        fprintf(stderr, "rattle %s: --plot '%s': cannot write: %s\n", CMD, path, strerror(errno));
-        rc = 1;
-    } else if (canvas_export(cv, of.f, (enum canvas_format)fmt) != 0 || outfile_commit(&of) != 0) {
-        int e = errno ? errno : EIO;
-        outfile_abort(&of);
-        fprintf(stderr, "rattle %s: --plot '%s': cannot write: %s\n", CMD, path, strerror(e));
-        rc = 1;
-    }
-    cli_sig_release();
-    return rc;
-}
-
 /* The chart's values at one alpha appended to *rows (grown as needed). */
 static void add_plot_rows(struct safe_plot_row **rows, int *n, int *cap, double alpha,
                           const struct pair_out *o, int npairs)
@@ -502,7 +482,7 @@ static int run_chart(const struct cli_common *cc, const struct safe_config *cfg0
         struct canvas *cv = safe_plot_render(prow, nprow, chart_lo, chart_hi, a->size[0],
                                              a->size[1], plot_fmt == CANVAS_FMT_TXT
                                                             ? CANVAS_ASCII : CANVAS_BRAILLE);
-        rc = write_plot(cv, plot, plot_fmt);
+        rc = cli_write_picture(CMD, "--plot", cv, plot, plot_fmt);
         canvas_free(cv);
     }
     free(prow);

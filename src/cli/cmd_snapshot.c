@@ -9,7 +9,6 @@
  * (the bifurcation diagram) are run to completion first.  The format
  * follows the extension: .txt, .ans/.ansi, .svg.  The file is written
  * whole or not at all. */
-#include <errno.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -18,7 +17,6 @@
 #include "canvas.h"
 #include "cli.h"
 #include "engine.h"
-#include "outfile.h"
 #include "tui.h"
 #include "tui_feed.h"
 #include "tui_view.h"
@@ -133,27 +131,6 @@ static int parse_size(const char *cmd, const char *arg, void *dst)
     return 0;
 }
 
-/* The picture to out, whole or not at all, the stop signals held meanwhile
- * (so no temporary is left).  0, or 1 after the message. */
-static int write_picture(const char *cmd, const struct canvas *c, const char *out,
-                         enum canvas_format fmt)
-{
-    struct outfile o;
-    int rc = 0;
-    cli_sig_hold();
-    if (outfile_open(&o, out) != 0) {
-        fprintf(stderr, "rattle %s: --out '%s': cannot write: %s\n", cmd, out, strerror(errno));
-        rc = 1;
-    } else if (canvas_export(c, o.f, fmt) != 0 || outfile_commit(&o) != 0) {
-        int e = errno ? errno : EIO;
-        outfile_abort(&o);
-        fprintf(stderr, "rattle %s: --out '%s': cannot write: %s\n", cmd, out, strerror(e));
-        rc = 1;
-    }
-    cli_sig_release();
-    return rc;
-}
-
 int cli_snapshot_main(int argc, char **argv)
 {
     const char *cmd = "snapshot";
@@ -218,7 +195,7 @@ int cli_snapshot_main(int argc, char **argv)
     }
     ui_finish_jobs(u);
     ui_render(u, c, w, h);
-    int rc = write_picture(cmd, c, out, (enum canvas_format)fmt);
+    int rc = cli_write_picture(cmd, "--out", c, out, fmt);
     canvas_free(c);
     ui_free(u);
     engine_view_free(&ev);

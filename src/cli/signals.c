@@ -4,8 +4,13 @@
  * exits 128 + the signal number. */
 #include "cli.h"
 
+#include <errno.h>
 #include <signal.h>
+#include <stdio.h>
 #include <string.h>
+
+#include "canvas.h"
+#include "outfile.h"
 
 static const int stop_signals[] = {SIGHUP, SIGINT, SIGTERM, SIGQUIT};
 enum { N_STOP = sizeof stop_signals / sizeof stop_signals[0] };
@@ -80,4 +85,23 @@ void cli_sig_release(void)
         return;
     holding = 0;
     sigprocmask(SIG_SETMASK, &held_before, 0);
+}
+
+int cli_write_picture(const char *cmd, const char *opt, const struct canvas *c, const char *path,
+                      int fmt)
+{
+    struct outfile o;
+    int rc = 0;
+    cli_sig_hold();
+    if (outfile_open(&o, path) != 0) {
+        fprintf(stderr, "rattle %s: %s '%s': cannot write: %s\n", cmd, opt, path, strerror(errno));
+        rc = 1;
+    } else if (canvas_export(c, o.f, (enum canvas_format)fmt) != 0 || outfile_commit(&o) != 0) {
+        int e = errno ? errno : EIO;
+        outfile_abort(&o);
+        fprintf(stderr, "rattle %s: %s '%s': cannot write: %s\n", cmd, opt, path, strerror(e));
+        rc = 1;
+    }
+    cli_sig_release();
+    return rc;
 }
