@@ -1,9 +1,25 @@
 /* lyap: the Lyapunov spectrum of the impact map, per impact.
  *
  * Method: the tangent dynamics of the analytic step Jacobians
- * (map_jacobian) with QR re-orthonormalisation at every impact
- * (Benettin et al. 1980; Eckmann & Ruelle 1985): Q_{n+1} R_n = J_n Q_n by
- * Gram-Schmidt on the 2x2 product, lambda_i = (1/N) sum ln |R_n[i][i]|.
+ * (map_jacobian) with QR re-orthonormalisation (Benettin et al. 1980;
+ * Eckmann & Ruelle 1985): Q_{n+1} R_n = J_n Q_n by Gram-Schmidt on the 2x2
+ * product, lambda_i = (1/N) sum ln |R_n[i][i]|.  In two dimensions the
+ * recursion closes on its first column: e_{n+1} = J_n e_n / |J_n e_n| and
+ * R00 = |J_n e_n|, so sum ln R00 = ln |J_N ... J_1 e_0| (the norms
+ * telescope), and R11 = |det J_n| / R00 (|det Q| = 1, exact where
+ * Gram-Schmidt on a nearly parallel pair would cancel), so sum ln R11 =
+ * sum ln |det J_n| - sum ln R00.  The estimate therefore carries the
+ * unnormalised vector u = J_N ... J_1 e_0 and the product of |det J_n|,
+ * each rescaled by an exact power of two whenever it leaves
+ * [2^-LYAP_RANGE, 2^LYAP_RANGE] (the scale counted as an integer
+ * exponent): a step costs one 2x2 product, a determinant and two range
+ * checks, and the logs are taken only when the exponents are read.
+ * Accuracy: each step rounds J u as Gram-Schmidt rounds J e (a relative
+ * 2^-53 per component; the direction error contracts onto the unstable
+ * direction, it does not accumulate), and each sum is one log instead of N
+ * rounded additions, so over N steps the estimate agrees with per-step
+ * Gram-Schmidt to about sqrt(N) 1e-16 of the sums, far below the
+ * estimate's own statistical error (~1/sqrt(N)).
  * In two dimensions this is exact bookkeeping: ln|R00| + ln|R11| =
  * ln|det J_n| at every step, so the sum of exponents tests the Jacobian
  * against the identity lambda1 + lambda2 = 2 ln r - beta <Delta>, which holds
@@ -32,9 +48,15 @@
 
 #include <stdint.h>
 
+/* The vector and the determinant product are rescaled by a power of two
+ * once their magnitude leaves [2^-LYAP_RANGE, 2^LYAP_RANGE] (squares and
+ * one step's growth stay far from overflow and underflow). */
+#define LYAP_RANGE 200
+
 struct lyap {
-    double q[2][2];     /* orthonormal tangent frame, columns */
-    double sum[2];      /* accumulated ln |R_ii| */
+    double u[2];        /* J_N ... J_1 (1, 0) over the counted steps, / 2^u_exp */
+    double det;         /* prod |det J_n| over the counted steps, / 2^det_exp */
+    int64_t u_exp, det_exp;
     double sum_delta;   /* accumulated flight time of the counted steps */
     uint64_t steps;     /* counted steps */
     uint64_t singular;  /* steps left out (sticking, non-finite) */
@@ -55,7 +77,11 @@ void lyap_add_step(struct lyap *l, const double J[2][2], int ok, double delta, d
 double lyap_sticking_term(const struct lyap *l);
 /* 2 ln r - beta <Delta>_C + S / N_C (NaN before the first counted step). */
 double lyap_identity(const struct lyap *l, double r, double beta);
-/* Current estimates; NaN before the first counted step. */
+/* The sums sum ln |R00| and sum ln |R11| over the counted steps (two logs;
+ * 0 and 0 before the first). */
+void lyap_sums(const struct lyap *l, double out[2]);
+/* Current estimates, the sums / steps (two logs); NaN before the first
+ * counted step. */
 void lyap_exponents(const struct lyap *l, double out[2]);
 /* Mean flight time of the counted steps (NaN if none). */
 double lyap_mean_delta(const struct lyap *l);

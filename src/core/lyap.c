@@ -3,51 +3,98 @@
 
 #include <math.h>
 
+/* 2^LYAP_RANGE and its square's bounds: |u| in [2^-R, 2^R] is checked as
+ * |u|^2 in [2^-2R, 2^2R]. */
+static const double RANGE_LO2 = 0x1p-400, RANGE_HI2 = 0x1p400;
+static const double RANGE_LO = 0x1p-200, RANGE_HI = 0x1p200;
+static const double LN2 = 0.693147180559945309417232121458176568;
+
 void lyap_init(struct lyap *l)
 {
-    *l = (struct lyap){{{1, 0}, {0, 1}}, {0, 0}, 0, 0, 0, 0, 0, 0};
+    *l = (struct lyap){{1, 0}, 1, 0, 0, 0, 0, 0, 0, 0, 0};
 }
 
-/* Adds the step; 1 if it was counted, 0 if left out. */
+/* The larger magnitude of a pair (0 for a zero pair, NaN if one is). */
+static double max_abs(double a, double b)
+{
+    double x = fabs(a), y = fabs(b);
+    return x > y ? x : y;
+}
+
+/* u / 2^k, k the exponent of its larger component (ilogb): |u| in [1, 2 sqrt 2)
+ * afterwards; exact (a power of two), up to components 2^-1000 below the
+ * other, which carry no direction anyway. */
+static void rescale(double u[2], int64_t *exp2)
+{
+    int k = ilogb(max_abs(u[0], u[1]));
+    u[0] = ldexp(u[0], -k);
+    u[1] = ldexp(u[1], -k);
+    *exp2 += k;
+}
+
+/* The slow path of a step whose J u or determinant product left the range
+ * (or was zero or non-finite): rescales, and retries J u from a rescaled u
+ * (|u| ~ 1, so only a J with non-finite or zero action fails).  Returns 0
+ * with the new state in a[], *d, or -1: the step is left out. */
+static int slow_step(struct lyap *l, const double J[2][2], double det, double a[2],
+                     double *d)
+{
+    double n2 = a[0] * a[0] + a[1] * a[1];
+    if (!(n2 >= RANGE_LO2 && n2 <= RANGE_HI2)) {
+        if (!(n2 > 0) || !isfinite(n2)) {
+            /* from the vector rescaled to |u| ~ 1 */
+            double u[2] = {l->u[0], l->u[1]};
+            int64_t e = l->u_exp;
+            rescale(u, &e);
+            a[0] = J[0][0] * u[0] + J[0][1] * u[1];
+            a[1] = J[1][0] * u[0] + J[1][1] * u[1];
+            double m = max_abs(a[0], a[1]);
+            if (!(m > 0) || !isfinite(m))
+                return -1;
+            l->u[0] = u[0];
+            l->u[1] = u[1];
+            l->u_exp = e;
+        }
+        double m = max_abs(a[0], a[1]);
+        if (!(m >= RANGE_LO && m <= RANGE_HI))
+            rescale(a, &l->u_exp);
+    }
+    double ad = fabs(det);
+    if (!(ad > 0) || !isfinite(ad))
+        return -1;
+    double p = l->det * ad;
+    if (!(p >= RANGE_LO && p <= RANGE_HI)) {
+        /* the product of the two mantissas, its exponent counted apart */
+        int e1, e2;
+        double m1 = frexp(l->det, &e1), m2 = frexp(ad, &e2);
+        p = m1 * m2;
+        l->det_exp += (int64_t)e1 + e2;
+    }
+    *d = p;
+    return 0;
+}
+
+/* Adds the step; 1 if it was counted, 0 if left out.  The state changes
+ * only for a counted step. */
 static int add(struct lyap *l, const double J[2][2], int ok, double delta)
 {
     if (ok != 0) {
         l->singular++;
         return 0;
     }
-    /* columns a = J q0, b = J q1 */
-    double a0 = J[0][0] * l->q[0][0] + J[0][1] * l->q[1][0];
-    double a1 = J[1][0] * l->q[0][0] + J[1][1] * l->q[1][0];
-    double b0 = J[0][0] * l->q[0][1] + J[0][1] * l->q[1][1];
-    double b1 = J[1][0] * l->q[0][1] + J[1][1] * l->q[1][1];
-    double r00 = hypot(a0, a1);
-    if (!(r00 > 0) || !isfinite(r00)) {
-        l->singular++;
-        return 0;
-    }
-    double e0 = a0 / r00, e1 = a1 / r00;
-    double r01 = e0 * b0 + e1 * b1;
-    double c0 = b0 - r01 * e0, c1 = b1 - r01 * e1;
-    /* |R11| from the determinant, which is exact where Gram-Schmidt on a
-     * nearly parallel pair would cancel: det J = R00 R11 (|det Q| = 1) */
+    double a[2] = {J[0][0] * l->u[0] + J[0][1] * l->u[1], J[1][0] * l->u[0] + J[1][1] * l->u[1]};
     double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    double r11 = fabs(det) / r00;
-    if (!(r11 > 0) || !isfinite(r11)) {
+    double n2 = a[0] * a[0] + a[1] * a[1];
+    double d = l->det * fabs(det);
+    /* one test for the common case: both in range (NaN fails it) */
+    if (!(n2 >= RANGE_LO2 && n2 <= RANGE_HI2 && d >= RANGE_LO && d <= RANGE_HI) &&
+        slow_step(l, J, det, a, &d) != 0) {
         l->singular++;
         return 0;
     }
-    /* second frame vector: orthogonal to e, oriented like c */
-    double f0 = -e1, f1 = e0;
-    if (f0 * c0 + f1 * c1 < 0) {
-        f0 = -f0;
-        f1 = -f1;
-    }
-    l->q[0][0] = e0;
-    l->q[1][0] = e1;
-    l->q[0][1] = f0;
-    l->q[1][1] = f1;
-    l->sum[0] += log(r00);
-    l->sum[1] += log(r11);
+    l->u[0] = a[0];
+    l->u[1] = a[1];
+    l->det = d;
     l->sum_delta += delta;
     l->steps++;
     return 1;
@@ -88,14 +135,26 @@ double lyap_identity(const struct lyap *l, double r, double beta)
     return 2.0 * log(r) - beta * lyap_mean_delta(l) + lyap_sticking_term(l);
 }
 
+void lyap_sums(const struct lyap *l, double out[2])
+{
+    /* ln |J_N ... J_1 e_0| and ln prod |det J_n|, from the scaled values
+     * and their power-of-two exponents */
+    double s0 = 0.5 * log(l->u[0] * l->u[0] + l->u[1] * l->u[1]) + (double)l->u_exp * LN2;
+    double sd = log(l->det) + (double)l->det_exp * LN2;
+    out[0] = s0;
+    out[1] = sd - s0;
+}
+
 void lyap_exponents(const struct lyap *l, double out[2])
 {
     if (l->steps == 0) {
         out[0] = out[1] = ((double)NAN);
         return;
     }
-    out[0] = l->sum[0] / (double)l->steps;
-    out[1] = l->sum[1] / (double)l->steps;
+    double s[2];
+    lyap_sums(l, s);
+    out[0] = s[0] / (double)l->steps;
+    out[1] = s[1] / (double)l->steps;
 }
 
 double lyap_mean_delta(const struct lyap *l)

@@ -120,8 +120,7 @@ int saddle_lifetime(const struct model_params *p, const struct saddle_target *tg
         int ok = map_jacobian(p, p->alpha, &cur, &nx, &info, J);
         lyap_add(&l, J, ok, info.delta);
         n++;
-        scratch->cum[3 * n] = l.sum[0];
-        scratch->cum[3 * n + 1] = l.sum[1];
+        lyap_sums(&l, &scratch->cum[3 * n]);
         scratch->cum[3 * n + 2] = ok == 0 ? l.sum_delta : -1; /* -1 marks a singular step */
         nx.periods = 0;
         cur = nx;

@@ -205,9 +205,7 @@ int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin)
     x->launch_v = o->info.launch_v;
     x->delta = im.delta;
     if (o->lyap.steps && !transient) {
-        double inv = 1.0 / (double)o->lyap.steps;
-        x->lyap[0] = o->lyap.sum[0] * inv;
-        x->lyap[1] = o->lyap.sum[1] * inv;
+        lyap_exponents(&o->lyap, x->lyap);
     } else {
         x->lyap[0] = x->lyap[1] = (double)NAN;
     }
