@@ -8,6 +8,8 @@
 #ifndef RATTLE_MODEL_H
 #define RATTLE_MODEL_H
 
+#include <math.h>
+
 #define MODEL_TWO_PI 6.283185307179586476925286766559
 
 struct model_params {
@@ -28,8 +30,20 @@ struct model_params model_paper_params(void);
 #define MODEL_DEFAULT_TAU0 1.0
 
 /* 0 if p is usable by the core (all finite, alpha >= 0, beta > 0, 0 < r < 1),
- * else -1 and *why (if non-NULL) points at a static description. */
-int model_params_check(const struct model_params *p, const char **why);
+ * else -1 and *why (if non-NULL) points at a static description (NULL for
+ * usable parameters).  Inline, its common case: the map checks its
+ * parameters at every step; model_params_why is the full form. */
+int model_params_why(const struct model_params *p, const char **why);
+static inline int model_params_check(const struct model_params *p, const char **why)
+{
+    if (isfinite(p->alpha) && isfinite(p->beta) && isfinite(p->gamma) && p->alpha >= 0 &&
+        p->beta > 0 && p->r > 0 && p->r < 1) {
+        if (why)
+            *why = 0;
+        return 0;
+    }
+    return model_params_why(p, why);
+}
 
 /* Free acceleration a(tau) = -alpha sin tau + alpha beta cos tau + gamma:
  * the acceleration of a tooth at rest.  At s = 0 a sticking tooth stays while
@@ -37,7 +51,40 @@ int model_params_check(const struct model_params *p, const char **why);
 double model_free_accel(double alpha, double beta, double gamma, double tau);
 
 /* Reduce tau to [0, 2 pi); *periods (if non-NULL) gets the whole periods
- * removed (tau = 2 pi * periods + result).  Exact for |tau| < 2^52. */
-double model_reduce_phase(double tau, long long *periods);
+ * removed (tau = 2 pi * periods + result).  Exact for |tau| < 2^52.
+ * Method: k = floor(tau / 2pi), the remainder tau - k 2pi rounded once
+ * (2pi meaning MODEL_TWO_PI), then one correction step, since the division
+ * may round so that the remainder lands just outside [0, 2pi).  For
+ * 0 <= tau < 2^30, the common case of every flight, the remainder is
+ * (tau - k HI) - k LO with 2pi = HI + LO split into 25 and 24 significant
+ * bits: k < 2^28, so both products are exact, and so is the first
+ * difference (both terms are multiples of ulp(tau) <= 2^-22, and it is
+ * below 16); the one rounding is then that of fma(-k, 2pi, tau), to the
+ * bit, without its library call (the baseline x86-64 has no fma
+ * instruction).  Elsewhere fma itself.  Inline: every impact reduces its
+ * phase. */
+#define MODEL_TWO_PI_HI 0x1.921fb5p+2  /* 2pi's leading 25 bits */
+#define MODEL_TWO_PI_LO 0x1.110b46p-24 /* MODEL_TWO_PI - MODEL_TWO_PI_HI, exact */
+static inline double model_reduce_phase(double tau, long long *periods)
+{
+    double k = floor(tau / MODEL_TWO_PI);
+    double ph;
+    if (tau >= 0 && tau < 0x1p30)
+        ph = (tau - k * MODEL_TWO_PI_HI) - k * MODEL_TWO_PI_LO;
+    else
+        ph = fma(-k, MODEL_TWO_PI, tau);
+    if (ph < 0) {
+        ph += MODEL_TWO_PI;
+        k -= 1;
+    } else if (ph >= MODEL_TWO_PI) {
+        ph -= MODEL_TWO_PI;
+        k += 1;
+    }
+    if (ph < 0 || ph >= MODEL_TWO_PI)
+        ph = 0;
+    if (periods)
+        *periods = (long long)k;
+    return ph;
+}
 
 #endif

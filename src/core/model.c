@@ -9,7 +9,7 @@ struct model_params model_paper_params(void)
     return p;
 }
 
-int model_params_check(const struct model_params *p, const char **why)
+int model_params_why(const struct model_params *p, const char **why)
 {
     const char *w = 0;
     if (!isfinite(p->alpha) || !isfinite(p->beta) || !isfinite(p->gamma) || !isfinite(p->r))
@@ -28,24 +28,4 @@ int model_params_check(const struct model_params *p, const char **why)
 double model_free_accel(double alpha, double beta, double gamma, double tau)
 {
     return -alpha * sin(tau) + alpha * beta * cos(tau) + gamma;
-}
-
-double model_reduce_phase(double tau, long long *periods)
-{
-    /* floor(tau / 2pi) then a correction step: the division may round so
-     * that the remainder lands just outside [0, 2pi). */
-    double k = floor(tau / MODEL_TWO_PI);
-    double ph = fma(-k, MODEL_TWO_PI, tau);
-    if (ph < 0) {
-        ph += MODEL_TWO_PI;
-        k -= 1;
-    } else if (ph >= MODEL_TWO_PI) {
-        ph -= MODEL_TWO_PI;
-        k += 1;
-    }
-    if (ph < 0 || ph >= MODEL_TWO_PI)
-        ph = 0;
-    if (periods)
-        *periods = (long long)k;
-    return ph;
 }
