@@ -337,23 +337,32 @@ int hop_grid_lookup(const struct hop_grid *g, const struct map_state *x)
     int iv = (int)(av / g->vmax * g->nv);
     if (iv >= g->nv)
         iv = g->nv - 1;
-    double ph = x->phase - MODEL_TWO_PI * floor(x->phase / MODEL_TWO_PI);
-    int ip = (int)(ph / MODEL_TWO_PI * g->nphase);
+    /* the phase of a map state is in [0, 2 pi) already: then the
+     * reduction below is the identity and its quotient gives the cell */
+    double q = x->phase / MODEL_TWO_PI;
+    int ip;
+    if (q >= 0 && q < 1) {
+        ip = (int)(q * g->nphase);
+    } else {
+        double ph = x->phase - MODEL_TWO_PI * floor(q);
+        ip = (int)(ph / MODEL_TWO_PI * g->nphase);
+    }
     if (ip >= g->nphase)
         ip = g->nphase - 1;
-    const int8_t *c = g->cell + (size_t)w * (size_t)g->nv * (size_t)g->nphase;
-    int lab = c[(size_t)iv * (size_t)g->nphase + (size_t)ip];
+    const int np = g->nphase;
+    const int8_t *c = g->cell + (size_t)w * (size_t)g->nv * (size_t)np;
+    int lab = c[(size_t)iv * (size_t)np + (size_t)ip];
     if (lab < 0)
         return HOP_BASIN_UNCERTAIN;
+    /* the neighbours' phase columns, wrapped (ip is in [0, np)) */
+    int jp[3] = {ip == 0 ? np - 1 : ip - 1, ip, ip == np - 1 ? 0 : ip + 1};
     for (int dv = -1; dv <= 1; dv++) {
         int jv = iv + dv;
         if (jv < 0 || jv >= g->nv)
             continue;
-        for (int dp = -1; dp <= 1; dp++) {
-            int jp = (ip + dp + g->nphase) % g->nphase;
-            if (c[(size_t)jv * (size_t)g->nphase + (size_t)jp] != lab)
-                return HOP_BASIN_UNCERTAIN;
-        }
+        const int8_t *row = c + (size_t)jv * (size_t)np;
+        if (row[jp[0]] != lab || row[jp[1]] != lab || row[jp[2]] != lab)
+            return HOP_BASIN_UNCERTAIN;
     }
     return lab;
 }
