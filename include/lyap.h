@@ -46,6 +46,7 @@
 #ifndef RATTLE_LYAP_H
 #define RATTLE_LYAP_H
 
+#include <math.h>
 #include <stdint.h>
 
 /* The vector and the determinant product are rescaled by a power of two
@@ -77,12 +78,30 @@ void lyap_add_step(struct lyap *l, const double J[2][2], int ok, double delta, d
 double lyap_sticking_term(const struct lyap *l);
 /* 2 ln r - beta <Delta>_C + S / N_C (NaN before the first counted step). */
 double lyap_identity(const struct lyap *l, double r, double beta);
-/* The sums sum ln |R00| and sum ln |R11| over the counted steps (two logs;
- * 0 and 0 before the first). */
-void lyap_sums(const struct lyap *l, double out[2]);
-/* Current estimates, the sums / steps (two logs); NaN before the first
- * counted step. */
-void lyap_exponents(const struct lyap *l, double out[2]);
+/* The sums sum ln |R00| and sum ln |R11| over the counted steps (0 and 0
+ * before the first): ln |J_N ... J_1 e_0| and ln prod |det J_n| less it,
+ * from the scaled values and their power-of-two exponents.  Two logs;
+ * inline, as the engine reads the estimates after every impact. */
+#define LYAP_LN2 0.693147180559945309417232121458176568
+static inline void lyap_sums(const struct lyap *l, double out[2])
+{
+    double s0 = 0.5 * log(l->u[0] * l->u[0] + l->u[1] * l->u[1]) + (double)l->u_exp * LYAP_LN2;
+    double sd = log(l->det) + (double)l->det_exp * LYAP_LN2;
+    out[0] = s0;
+    out[1] = sd - s0;
+}
+/* Current estimates, the sums / steps; NaN before the first counted step. */
+static inline void lyap_exponents(const struct lyap *l, double out[2])
+{
+    if (l->steps == 0) {
+        out[0] = out[1] = ((double)NAN);
+        return;
+    }
+    double s[2];
+    lyap_sums(l, s);
+    out[0] = s[0] / (double)l->steps;
+    out[1] = s[1] / (double)l->steps;
+}
 /* Mean flight time of the counted steps (NaN if none). */
 double lyap_mean_delta(const struct lyap *l);
 

@@ -7,7 +7,6 @@
  * |u|^2 in [2^-2R, 2^2R]. */
 static const double RANGE_LO2 = 0x1p-400, RANGE_HI2 = 0x1p400;
 static const double RANGE_LO = 0x1p-200, RANGE_HI = 0x1p200;
-static const double LN2 = 0.693147180559945309417232121458176568;
 
 void lyap_init(struct lyap *l)
 {
@@ -76,7 +75,7 @@ static int slow_step(struct lyap *l, const double J[2][2], double det, double a[
 
 /* Adds the step; 1 if it was counted, 0 if left out.  The state changes
  * only for a counted step. */
-static int add(struct lyap *l, const double J[2][2], int ok, double delta)
+static inline int add(struct lyap *l, const double J[2][2], int ok, double delta)
 {
     if (ok != 0) {
         l->singular++;
@@ -133,28 +132,6 @@ double lyap_identity(const struct lyap *l, double r, double beta)
     if (!l->steps)
         return (double)NAN;
     return 2.0 * log(r) - beta * lyap_mean_delta(l) + lyap_sticking_term(l);
-}
-
-void lyap_sums(const struct lyap *l, double out[2])
-{
-    /* ln |J_N ... J_1 e_0| and ln prod |det J_n|, from the scaled values
-     * and their power-of-two exponents */
-    double s0 = 0.5 * log(l->u[0] * l->u[0] + l->u[1] * l->u[1]) + (double)l->u_exp * LN2;
-    double sd = log(l->det) + (double)l->det_exp * LN2;
-    out[0] = s0;
-    out[1] = sd - s0;
-}
-
-void lyap_exponents(const struct lyap *l, double out[2])
-{
-    if (l->steps == 0) {
-        out[0] = out[1] = ((double)NAN);
-        return;
-    }
-    double s[2];
-    lyap_sums(l, s);
-    out[0] = s[0] / (double)l->steps;
-    out[1] = s[1] / (double)l->steps;
 }
 
 double lyap_mean_delta(const struct lyap *l)
