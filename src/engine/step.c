@@ -205,7 +205,10 @@ int engine_step(struct engine_traj *t, struct engine_impact *x, uint32_t *bin)
     x->launch_v = o->info.launch_v;
     x->delta = im.delta;
     if (o->lyap.steps && !transient) {
-        lyap_exponents(&o->lyap, x->lyap);
+        double sums[2], inv = 1.0 / (double)o->lyap.steps;
+        lyap_sums(&o->lyap, sums);
+        x->lyap[0] = sums[0] * inv;
+        x->lyap[1] = sums[1] * inv;
     } else {
         x->lyap[0] = x->lyap[1] = (double)NAN;
     }
