@@ -54,25 +54,34 @@ double model_free_accel(double alpha, double beta, double gamma, double tau);
  * removed (tau = 2 pi * periods + result).  Exact for |tau| < 2^52.
  * Method: k = floor(tau / 2pi), the remainder tau - k 2pi rounded once
  * (2pi meaning MODEL_TWO_PI), then one correction step, since the division
- * may round so that the remainder lands just outside [0, 2pi).  For
- * 0 <= tau < 2^30, the common case of every flight, the remainder is
- * (tau - k HI) - k LO with 2pi = HI + LO split into 25 and 24 significant
- * bits: k < 2^28, so both products are exact, and so is the first
- * difference (both terms are multiples of ulp(tau) <= 2^-22, and it is
- * below 16); the one rounding is then that of fma(-k, 2pi, tau), to the
- * bit, without its library call (the baseline x86-64 has no fma
- * instruction).  Elsewhere fma itself.  Inline: every impact reduces its
- * phase. */
+ * may round so that the remainder lands just outside [0, 2pi).
+ *   The common case of every flight, 0 <= tau < 2^30, without the library
+ * call of fma (the baseline x86-64 has no fma instruction): the remainder
+ * is (tau - k HI) - k LO with 2pi = HI + LO split into 25 and 24
+ * significant bits; k < 2^28, so both products are exact, and so is the
+ * first difference (both terms are multiples of ulp(tau) <= 2^-22, and it
+ * is below 16), so the one rounding is that of fma(-k, 2pi, tau), to the
+ * bit.  For tau < 2^22 also without the division's latency: q = tau *
+ * (1/2pi) and tau / 2pi are both within 2^-32 of the exact quotient
+ * (q < 2^20), so their floors agree unless q lies within 2^-30 of a whole
+ * number, and there the quotient itself is taken.  Elsewhere the division
+ * and fma themselves.  Inline: every impact reduces its phase. */
 #define MODEL_TWO_PI_HI 0x1.921fb5p+2  /* 2pi's leading 25 bits */
 #define MODEL_TWO_PI_LO 0x1.110b46p-24 /* MODEL_TWO_PI - MODEL_TWO_PI_HI, exact */
+#define MODEL_INV_TWO_PI 0.15915494309189533576888376337251 /* 1 / 2pi, rounded */
 static inline double model_reduce_phase(double tau, long long *periods)
 {
-    double k = floor(tau / MODEL_TWO_PI);
-    double ph;
-    if (tau >= 0 && tau < 0x1p30)
+    double k, ph;
+    if (tau >= 0 && tau < 0x1p30) {
+        double q = tau * MODEL_INV_TWO_PI;
+        k = floor(q);
+        if (!(tau < 0x1p22 && q - k > 0x1p-30 && q - k < 1 - 0x1p-30))
+            k = floor(tau / MODEL_TWO_PI);
         ph = (tau - k * MODEL_TWO_PI_HI) - k * MODEL_TWO_PI_LO;
-    else
+    } else {
+        k = floor(tau / MODEL_TWO_PI);
         ph = fma(-k, MODEL_TWO_PI, tau);
+    }
     if (ph < 0) {
         ph += MODEL_TWO_PI;
         k -= 1;
