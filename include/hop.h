@@ -194,6 +194,8 @@ struct hop_grid {
     int8_t *cell;                   /* [wall 0 / wall -1][iv][iphase]: attractor index,
                                        HOP_BASIN_UNCERTAIN (centre reached none),
                                        or -6 (not filled yet) */
+    int8_t *sure;                   /* after hop_grid_settle, each cell's lookup
+                                       result (same layout); else NULL */
 };
 
 /* Allocates a grid (all cells unfilled).  nv, nphase in [2, 4096], vmax > 0.
@@ -205,9 +207,16 @@ void hop_grid_free(struct hop_grid *g);
  * distinct threads at once. */
 uint64_t hop_grid_cells(const struct hop_grid *g);
 void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i);
-/* Basin label of a pre-impact state: an attractor index, or
- * HOP_BASIN_UNCERTAIN (boundary cell, outside the v range, or a centre
- * that did not reach a known attractor). */
+/* Basin label of a pre-impact state: the attractor index of its cell if
+ * the cell and its (up to eight) neighbours share it (the phase wrapping
+ * round, v clipped at the grid's ends), else HOP_BASIN_UNCERTAIN (boundary
+ * cell, outside the v range, or a centre that did not reach a known
+ * attractor). */
 int hop_grid_lookup(const struct hop_grid *g, const struct map_state *x);
+/* Once every cell is filled: precomputes each cell's lookup result
+ * (g->sure), so that hop_grid_lookup reads one byte instead of nine (the
+ * engine looks up every impact).  The cells must not change afterwards;
+ * hop_grid_free frees it.  Same results as without. */
+void hop_grid_settle(struct hop_grid *g);
 
 #endif

@@ -291,7 +291,9 @@ int hop_grid_init(struct hop_grid *g, int nv, int nphase, double vmax, int max_i
 void hop_grid_free(struct hop_grid *g)
 {
     free(g->cell);
+    free(g->sure);
     g->cell = 0;
+    g->sure = 0;
 }
 
 uint64_t hop_grid_cells(const struct hop_grid *g)
@@ -326,6 +328,41 @@ void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t
     g->cell[i] = (int8_t)(r >= 0 && r < HOP_MAX_ATTR ? r : HOP_BASIN_UNCERTAIN);
 }
 
+/* The label of cell (w, iv, ip) if it and its neighbours share it, else
+ * HOP_BASIN_UNCERTAIN (hop.h). */
+static int neighbourhood_label(const struct hop_grid *g, int w, int iv, int ip)
+{
+    const int np = g->nphase;
+    const int8_t *c = g->cell + (size_t)w * (size_t)g->nv * (size_t)np;
+    int lab = c[(size_t)iv * (size_t)np + (size_t)ip];
+    if (lab < 0)
+        return HOP_BASIN_UNCERTAIN;
+    /* the neighbours' phase columns, wrapped (ip is in [0, np)) */
+    int jp[3] = {ip == 0 ? np - 1 : ip - 1, ip, ip == np - 1 ? 0 : ip + 1};
+    for (int dv = -1; dv <= 1; dv++) {
+        int jv = iv + dv;
+        if (jv < 0 || jv >= g->nv)
+            continue;
+        const int8_t *row = c + (size_t)jv * (size_t)np;
+        if (row[jp[0]] != lab || row[jp[1]] != lab || row[jp[2]] != lab)
+            return HOP_BASIN_UNCERTAIN;
+    }
+    return lab;
+}
+
+void hop_grid_settle(struct hop_grid *g)
+{
+    if (!g->cell)
+        return;
+    free(g->sure);
+    g->sure = xmalloc((size_t)hop_grid_cells(g));
+    size_t i = 0;
+    for (int w = 0; w < 2; w++)
+        for (int iv = 0; iv < g->nv; iv++)
+            for (int ip = 0; ip < g->nphase; ip++)
+                g->sure[i++] = (int8_t)neighbourhood_label(g, w, iv, ip);
+}
+
 int hop_grid_lookup(const struct hop_grid *g, const struct map_state *x)
 {
     if (!g->cell || !isfinite(x->v) || !isfinite(x->phase))
@@ -349,20 +386,8 @@ int hop_grid_lookup(const struct hop_grid *g, const struct map_state *x)
     }
     if (ip >= g->nphase)
         ip = g->nphase - 1;
-    const int np = g->nphase;
-    const int8_t *c = g->cell + (size_t)w * (size_t)g->nv * (size_t)np;
-    int lab = c[(size_t)iv * (size_t)np + (size_t)ip];
-    if (lab < 0)
-        return HOP_BASIN_UNCERTAIN;
-    /* the neighbours' phase columns, wrapped (ip is in [0, np)) */
-    int jp[3] = {ip == 0 ? np - 1 : ip - 1, ip, ip == np - 1 ? 0 : ip + 1};
-    for (int dv = -1; dv <= 1; dv++) {
-        int jv = iv + dv;
-        if (jv < 0 || jv >= g->nv)
-            continue;
-        const int8_t *row = c + (size_t)jv * (size_t)np;
-        if (row[jp[0]] != lab || row[jp[1]] != lab || row[jp[2]] != lab)
-            return HOP_BASIN_UNCERTAIN;
-    }
-    return lab;
+    if (g->sure)
+        return g->sure[((size_t)w * (size_t)g->nv + (size_t)iv) * (size_t)g->nphase +
+                       (size_t)ip];
+    return neighbourhood_label(g, w, iv, ip);
 }

@@ -53,7 +53,10 @@ static int grid_run(void *ctx, const void *req, void *res, atomic_int *cancel)
     if (hop_grid_init(g, n, n, ENGINE_BASIN_VMAX, ENGINE_BASIN_MAX_IMPACTS) != 0)
         return -1;
     struct job_sink sink = {grid_report, e};
-    return hopsweep_grid_fill(g, req, e->cfg.basin_threads, &sink, cancel);
+    int rc = hopsweep_grid_fill(g, req, e->cfg.basin_threads, &sink, cancel);
+    if (rc == 0)
+        hop_grid_settle(g); /* the engine looks up every impact */
+    return rc;
 }
 
 static void grid_clear(void *res) { hop_grid_free(res); }

@@ -3,13 +3,15 @@
  * neighbours (the phase wrapping round, v clipped at the grid's ends)
  * share it, else HOP_BASIN_UNCERTAIN; on random grids of a few labels and
  * random states, phases exactly on cell edges and at the ends of [0, 2 pi)
- * included. */
+ * included; with and without the precomputed results of hop_grid_settle. */
 #include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "hop.h"
 #include "rng.h"
 #include "testlib.h"
+#include "xalloc.h"
 
 static int ref_lookup(const struct hop_grid *g, const struct map_state *x)
 {
@@ -48,7 +50,7 @@ TEST(hop_grid_lookup_matches_definition)
     const int sizes[4][2] = {{16, 24}, {7, 5}, {64, 64}, {9, 11}};
     int differ = 0, labelled = 0, n = 0;
     for (int s = 0; s < 4; s++) {
-        struct hop_grid g;
+        struct hop_grid g, settled = {0};
         REQUIRE(hop_grid_init(&g, sizes[s][0], sizes[s][1], 3.0, 10) == 0);
         /* blocks of 4 x 4 cells of labels 0 and 1, a few uncertain cells */
         for (uint64_t i = 0; i < hop_grid_cells(&g); i++) {
@@ -76,7 +78,19 @@ TEST(hop_grid_lookup_matches_definition)
             if (l != e && differ++ < 5)
                 CHECK_MSG(0, "grid %d: v %.17g phase %.17g: %d, definition %d", s, x.v, x.phase,
                           l, e);
+            /* the settled grid (one precomputed byte per cell) answers the same */
+            if (!settled.sure) {
+                settled = g;
+                settled.cell = xmalloc((size_t)hop_grid_cells(&g));
+                memcpy(settled.cell, g.cell, (size_t)hop_grid_cells(&g));
+                hop_grid_settle(&settled);
+            }
+            int ls = hop_grid_lookup(&settled, &x);
+            if (ls != e && differ++ < 5)
+                CHECK_MSG(0, "settled grid %d: v %.17g phase %.17g: %d, definition %d", s, x.v,
+                          x.phase, ls, e);
         }
+        hop_grid_free(&settled);
         hop_grid_free(&g);
     }
     CHECK_INT(differ, 0);
