@@ -196,6 +196,7 @@ struct hop_grid {
                                        or -6 (not filled yet) */
     int8_t *sure;                   /* after hop_grid_settle, each cell's lookup
                                        result (same layout); else NULL */
+    double v_scale, p_scale;        /* with sure: nv / vmax and nphase / 2 pi */
 };
 
 /* Allocates a grid (all cells unfilled).  nv, nphase in [2, 4096], vmax > 0.

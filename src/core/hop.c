@@ -356,11 +356,22 @@ void hop_grid_settle(struct hop_grid *g)
         return;
     free(g->sure);
     g->sure = xmalloc((size_t)hop_grid_cells(g));
+    g->v_scale = g->nv / g->vmax;
+    g->p_scale = g->nphase / MODEL_TWO_PI;
     size_t i = 0;
     for (int w = 0; w < 2; w++)
         for (int iv = 0; iv < g->nv; iv++)
             for (int ip = 0; ip < g->nphase; ip++)
                 g->sure[i++] = (int8_t)neighbourhood_label(g, w, iv, ip);
+}
+
+/* (int) y for y >= 0 if y lies more than 2^-30 from a whole number (so
+ * that a result a few ulps off, y < 2^22, truncates the same), else -1. */
+static inline int trunc_clear(double y)
+{
+    int i = (int)y;
+    double f = y - i;
+    return y < 0x1p22 && f > 0x1p-30 && f < 1 - 0x1p-30 ? i : -1;
 }
 
 int hop_grid_lookup(const struct hop_grid *g, const struct map_state *x)
@@ -371,18 +382,30 @@ int hop_grid_lookup(const struct hop_grid *g, const struct map_state *x)
     double av = w == 0 ? x->v : -x->v;
     if (!(av > 0) || av > g->vmax)
         return HOP_BASIN_UNCERTAIN;
-    int iv = (int)(av / g->vmax * g->nv);
+    int iv = -1, ip = -1;
+    if (g->sure) {
+        /* the cell by products with the settled scales: the same as by the
+         * divisions below unless a coordinate lies within 2^-30 of a cell
+         * edge (both are within a few ulps of the exact quotient), where
+         * the divisions decide */
+        iv = trunc_clear(av * g->v_scale);
+        if (x->phase >= 0 && x->phase < MODEL_TWO_PI)
+            ip = trunc_clear(x->phase * g->p_scale);
+    }
+    if (iv < 0)
+        iv = (int)(av / g->vmax * g->nv);
     if (iv >= g->nv)
         iv = g->nv - 1;
-    /* the phase of a map state is in [0, 2 pi) already: then the
-     * reduction below is the identity and its quotient gives the cell */
-    double q = x->phase / MODEL_TWO_PI;
-    int ip;
-    if (q >= 0 && q < 1) {
-        ip = (int)(q * g->nphase);
-    } else {
-        double ph = x->phase - MODEL_TWO_PI * floor(q);
-        ip = (int)(ph / MODEL_TWO_PI * g->nphase);
+    if (ip < 0) {
+        /* the phase of a map state is in [0, 2 pi) already: then the
+         * reduction below is the identity and its quotient gives the cell */
+        double q = x->phase / MODEL_TWO_PI;
+        if (q >= 0 && q < 1) {
+            ip = (int)(q * g->nphase);
+        } else {
+            double ph = x->phase - MODEL_TWO_PI * floor(q);
+            ip = (int)(ph / MODEL_TWO_PI * g->nphase);
+        }
     }
     if (ip >= g->nphase)
         ip = g->nphase - 1;

@@ -66,10 +66,20 @@ TEST(hop_grid_lookup_matches_definition)
             double v = (b + 1) * 1.6; /* past vmax too */
             x.v = (k & 1) ? v : -v;
             switch (k % 7) {
-            case 0: x.phase = (double)(k % g.nphase) / g.nphase * MODEL_TWO_PI; break; /* edges */
+            case 0: /* on a phase edge, or an ulp off it */
+                x.phase = (double)(k % g.nphase) / g.nphase * MODEL_TWO_PI;
+                if (k & 2)
+                    x.phase = nextafter(x.phase, (k & 4) ? 0 : HUGE_VAL);
+                break;
             case 1: x.phase = nextafter(MODEL_TWO_PI, 0); break;
             case 2: x.phase = 0; break;
             case 3: x.phase += (k & 2) ? MODEL_TWO_PI : -MODEL_TWO_PI; break; /* unreduced */
+            case 4: /* v on a cell edge, or an ulp off it */
+                v = (double)(k % g.nv) / g.nv * g.vmax;
+                if (k & 2)
+                    v = nextafter(v, (k & 4) ? 0 : HUGE_VAL);
+                x.v = (k & 1) ? v : -v;
+                break;
             default: break;
             }
             int l = hop_grid_lookup(&g, &x), e = ref_lookup(&g, &x);

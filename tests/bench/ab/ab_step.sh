@@ -29,8 +29,10 @@ objs() { find "$1/build/obj/src" -name '*.o' ! -path '*/src/main.o' ! -path '*/s
 mkdir -p "$D/old" "$D/new"
 i=0
 for o in $(objs "$OLD"); do i=$((i + 1)); cp "$o" "$D/old/$i.o"; done
-$CC $FL -I"$OLD/include" -I"$OLD/src/engine" -c tests/bench/ab/ab_step_side.c -o "$D/old/side.o"
-$CC $FL -Iinclude -Isrc/engine -c tests/bench/ab/ab_step_side.c -o "$D/new/side.o"
+settle() { grep -q hop_grid_settle "$1/include/hop.h" && echo -DHAVE_SETTLE; }
+$CC $FL $(settle "$OLD") -I"$OLD/include" -I"$OLD/src/engine" -c tests/bench/ab/ab_step_side.c \
+    -o "$D/old/side.o"
+$CC $FL $(settle .) -Iinclude -Isrc/engine -c tests/bench/ab/ab_step_side.c -o "$D/new/side.o"
 nm --defined-only -g "$D"/old/*.o | awk 'NF == 3 { print $3 " old_" $3 }' | sort -u >"$D/syms"
 for o in "$D"/old/*.o; do objcopy --redefine-syms="$D/syms" "$o"; done
 $CC $FL tests/bench/ab/ab_step.c "$D"/old/*.o "$D/new/side.o" $(objs .) -o "$D/ab" -lpthread -lm

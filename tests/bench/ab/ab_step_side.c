@@ -6,7 +6,8 @@
  * Lyapunov estimate (mode 0), engine_step with hop tracking (1), without
  * (2), and with hop tracking and basin labels from a 2 x 256 x 256 grid
  * (3; its cells filled with blocks of two labels, not classified: the
- * lookup costs the same). */
+ * lookup costs the same; settled as the engine settles its grid where the
+ * revision has hop_grid_settle). */
 #include <stdlib.h>
 #include <time.h>
 
@@ -44,6 +45,9 @@ double side_step_batch(int mode, int n)
             abort();
         for (uint64_t i = 0; i < hop_grid_cells(&grid); i++)
             grid.cell[i] = (int8_t)((i / 4096) % 2);
+#ifdef HAVE_SETTLE
+        hop_grid_settle(&grid); /* as the engine does with a filled grid */
+#endif
         have_set = 1;
     }
     if (!ready[mode]) {
