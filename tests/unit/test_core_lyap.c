@@ -27,10 +27,12 @@ static void gs_init(struct gs_ref *g)
 
 static void gs_add(struct gs_ref *g, const double J[2][2])
 {
-    long double a0 = J[0][0] * g->q[0][0] + (long double)J[0][1] * g->q[1][0];
-    long double a1 = J[1][0] * g->q[0][0] + (long double)J[1][1] * g->q[1][0];
-    long double b0 = J[0][0] * g->q[0][1] + (long double)J[0][1] * g->q[1][1];
-    long double b1 = J[1][0] * g->q[0][1] + (long double)J[1][1] * g->q[1][1];
+    long double j00 = (long double)J[0][0], j01 = (long double)J[0][1];
+    long double j10 = (long double)J[1][0], j11 = (long double)J[1][1];
+    long double a0 = j00 * g->q[0][0] + j01 * g->q[1][0];
+    long double a1 = j10 * g->q[0][0] + j11 * g->q[1][0];
+    long double b0 = j00 * g->q[0][1] + j01 * g->q[1][1];
+    long double b1 = j10 * g->q[0][1] + j11 * g->q[1][1];
     long double r00 = sqrtl(a0 * a0 + a1 * a1);
     long double e0 = a0 / r00, e1 = a1 / r00;
     long double r01 = e0 * b0 + e1 * b1;
@@ -149,7 +151,7 @@ TEST(lyap_left_out_steps_change_nothing)
     const double J[2][2] = {{2, 1}, {1, 1}};
     const double zero[2][2] = {{0, 0}, {0, 0}};
     const double kernel[2][2] = {{0, 1}, {0, 1}}; /* J (1, 0) = 0 */
-    const double inf[2][2] = {{INFINITY, 0}, {0, 1}};
+    const double inf[2][2] = {{(double)INFINITY, 0}, {0, 1}};
     const double flat[2][2] = {{1, 1}, {1, 1}};   /* det 0 */
     struct lyap a, b;
     lyap_init(&a);

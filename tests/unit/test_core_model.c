@@ -83,10 +83,11 @@ TEST(model_params_check_fast_path_and_reasons)
     const char *why = "unset";
     CHECK_INT(model_params_check(&ok, &why), 0);
     CHECK(why == NULL);
+    const double nan = (double)NAN, inf = (double)INFINITY;
     const struct model_params bad[] = {
-        {NAN, 0.1, 0.1, 0.95}, {1, INFINITY, 0.1, 0.95}, {1, 0.1, NAN, 0.95},
-        {1, 0.1, 0.1, NAN},   {-1, 0.1, 0.1, 0.95},     {1, 0, 0.1, 0.95},
-        {1, 0.1, 0.1, 1.0},   {1, 0.1, 0.1, 0.0},       {1, 0.1, 0.1, INFINITY}};
+        {nan, 0.1, 0.1, 0.95}, {1, inf, 0.1, 0.95}, {1, 0.1, nan, 0.95},
+        {1, 0.1, 0.1, nan},   {-1, 0.1, 0.1, 0.95},     {1, 0, 0.1, 0.95},
+        {1, 0.1, 0.1, 1.0},   {1, 0.1, 0.1, 0.0},       {1, 0.1, 0.1, inf}};
     const char *reason[] = {"finite", "finite", "finite", "finite", "alpha", "beta",
                             "r must", "r must", "finite"};
     for (size_t i = 0; i < sizeof bad / sizeof bad[0]; i++) {
