@@ -2,9 +2,13 @@
  * ab_core.sh): alternating batches of map_step (+ map_jacobian) on the
  * chaotic attractor (alpha 1.95) and on A (alpha 1.985); medians of
  * ns/impact per revision and of the paired ratios new/old.  Alternating
- * short batches makes the ratio robust to a shared, noisy machine. */
+ * short batches makes the ratio robust to a shared, noisy machine.  Then
+ * both step from the same states (the old revision's orbit) and the
+ * arrivals are compared bit for bit: how many differ, and by how much. */
 #include <stdio.h>
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
 #include <time.h>
 #include "map.h"
 enum map_status old_map_step(const struct model_params *p, double alpha_eff,
@@ -33,6 +37,39 @@ static double batch(int old, double alpha, int jac, struct map_state *st, int n)
     sink = acc + st->v;
     return (now() - t0) / n * 1e9;
 }
+/* n steps of the old orbit from st; the new map from the same states */
+static void same(double alpha, struct map_state st, int n)
+{
+    struct model_params p = {alpha, 0.1, 0.1, 0.95};
+    long ndiff = 0, njdiff = 0;
+    double dph = 0, dv = 0, dj = 0;
+    for (int i = 0; i < n; i++) {
+        struct map_state a, b;
+        struct map_step_info ia, ib;
+        double Ja[2][2], Jb[2][2];
+        old_map_step(&p, alpha, &st, &a, &ia);
+        map_step(&p, alpha, &st, &b, &ib);
+        int ja = old_map_jacobian(&p, alpha, &st, &a, &ia, Ja);
+        int jb = map_jacobian(&p, alpha, &st, &b, &ib, Jb);
+        if (a.phase != b.phase || a.v != b.v || a.periods != b.periods || a.s != b.s) {
+            ndiff++;
+            double d = fabs(map_tau(&a) - map_tau(&b));
+            if (d > dph) dph = d;
+            if (fabs(a.v - b.v) > dv) dv = fabs(a.v - b.v);
+        }
+        if (ja != jb || memcmp(Ja, Jb, sizeof Ja)) {
+            njdiff++;
+            for (int k = 0; k < 4; k++) {
+                double d = fabs(Ja[k / 2][k % 2] - Jb[k / 2][k % 2]) / (1 + fabs(Ja[k / 2][k % 2]));
+                if (d > dj) dj = d;
+            }
+        }
+        st = a;
+    }
+    printf("alpha %.3f same states: %ld of %d arrivals differ (max |dtau| %.3g, |dv| %.3g), "
+           "%ld Jacobians (max rel %.3g)\n", alpha, ndiff, n, dph, dv, njdiff, dj);
+}
+
 int main(int argc, char **argv)
 {
     int B = argc > 1 ? atoi(argv[1]) : 101, N = argc > 2 ? atoi(argv[2]) : 20000;
@@ -55,6 +92,8 @@ int main(int argc, char **argv)
             printf("alpha %.3f %-13s old %7.1f ns/impact  new %7.1f ns/impact  median ratio new/old %.4f  (%d paired batches of %d impacts)\n",
                    alphas[a], jac ? "with Jacobian" : "map only", mo, mn, mr, B, N);
             free(o); free(n); free(r);
+            if (jac)
+                same(alphas[a], s0, 200000);
         }
     return 0;
 }
