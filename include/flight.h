@@ -58,9 +58,59 @@ double flight_g2(double x);
 /* The short form alone (0 < t < FLIGHT_SHORT_T): all fields of *out. */
 void flight_eval_short(const struct flight *f, double t, struct flight_point *out);
 
+/* sin x and cos x together, inline (the march is latency-bound and a
+ * libm call is a barrier to overlapping work).  Method: Cody-Waite
+ * reduction x = k pi/2 + y, |y| <= pi/4 (pi/2 in three parts: the first
+ * two of 33 bits, so k P1 and k P2 are exact for |k| < 2^20, and y is
+ * carried as y + yl), then the minimax kernels of fdlibm's __kernel_sin
+ * and __kernel_cos on [-pi/4, pi/4] (their coefficients; Sun
+ * Microsystems' fdlibm, "permission to use, copy, modify, and distribute
+ * this software is freely granted, provided that this notice is
+ * preserved"), and the quadrant k mod 4 chosen without branches.
+ * Accuracy: below 1 ulp for |x| <= FLIGHT_SINCOS_MAX (the test compares
+ * with long-double sinl/cosl); beyond it, and for NaN, libm's sin and cos. */
+#define FLIGHT_SINCOS_MAX 1.0e5
+static inline void flight_sincos(double x, double *s_out, double *c_out)
+{
+    if (!(x <= FLIGHT_SINCOS_MAX && x >= -FLIGHT_SINCOS_MAX)) {
+        *s_out = sin(x);
+        *c_out = cos(x);
+        return;
+    }
+    const double two_over_pi = 6.36619772367581382433e-01;
+    const double pio2_1 = 1.57079632673412561417e+00;  /* first 33 bits of pi/2 */
+    const double pio2_2 = 6.07710050630396597660e-11;  /* next 33 bits */
+    const double pio2_2t = 2.02226624879595063154e-21; /* pi/2 - pio2_1 - pio2_2 */
+    const double shift = 0x1.8p52; /* adding it rounds to an integer */
+    double kd = (x * two_over_pi + shift) - shift;
+    double r = x - kd * pio2_1; /* exact */
+    double w = kd * pio2_2;     /* exact */
+    double y = r - w;
+    double yl = ((r - y) - w) - kd * pio2_2t;
+    double z = y * y, z2 = z * z;
+    /* __kernel_sin(y, yl) */
+    double rs = (8.33333333332248946124e-03 + z * (-1.98412698298579493134e-04 +
+                 z * 2.75573137070700676789e-06)) +
+                z * z2 * (-2.50507602534068634195e-08 + z * 1.58969099521155010221e-10);
+    double v = z * y;
+    double sn = y - ((z * (0.5 * yl - v * rs) - yl) - v * -1.66666666666666324348e-01);
+    /* __kernel_cos(y, yl) */
+    double rc = z * (4.16666666666666019037e-02 + z * (-1.38888888888741095749e-03 +
+                     z * 2.48015872894767294178e-05)) +
+                z2 * z2 * (-2.75573143513906633035e-07 + z * (2.08757232129817482790e-09 +
+                           z * -1.13596475577881948265e-11));
+    double hz = 0.5 * z, wc = 1.0 - hz;
+    double cs = wc + (((1.0 - wc) - hz) + (z * rc - y * yl));
+    /* quadrant: (sin, cos) x = (sn, cs), (cs, -sn), (-sn, -cs), (-cs, sn) */
+    long long q = (long long)kd;
+    double sc[2] = {sn, cs};
+    double so = sc[q & 1], co = sc[(q & 1) ^ 1];
+    *s_out = (q & 2) ? -so : so;
+    *c_out = ((q + 1) & 2) ? -co : co;
+}
+
 /* flight_eval itself, inline for the impact finder's march (flight_eval
- * calls it: one definition of the formulas).  sin and cos of one argument:
- * compilers fuse them into one sincos call. */
+ * calls it: one definition of the formulas). */
 static inline void flight_eval_inline(const struct flight *f, double t,
                                       struct flight_point *out)
 {
@@ -77,9 +127,7 @@ static inline void flight_eval_inline(const struct flight *f, double t,
         return;
     } else {
         /* no cancellation here: the plain formulas, one sincos, one expm1 */
-        double th = f->theta0 + t;
-        sn = sin(th);
-        cs = cos(th);
+        flight_sincos(f->theta0 + t, &sn, &cs);
         double em = expm1(-f->beta * t); /* e^{-beta t} - 1 */
         E = 1.0 + em;
         out->ds = f->alpha * (sn - f->sin0) + f->gob * t - f->cob * em;

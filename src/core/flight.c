@@ -1,5 +1,4 @@
 /* flight.c: exact flight formulas; method and accuracy in include/flight.h. */
-#define _GNU_SOURCE /* sincos */
 #include "flight.h"
 
 #include <math.h>
@@ -11,7 +10,7 @@ void flight_init(struct flight *f, double alpha, double beta, double gamma,
     f->beta = beta;
     f->gamma = gamma;
     f->theta0 = theta0;
-    sincos(theta0, &f->sin0, &f->cos0);
+    flight_sincos(theta0, &f->sin0, &f->cos0);
     f->s0 = s0;
     f->v0 = v0;
     f->gob = gamma / beta;

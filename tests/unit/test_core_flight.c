@@ -152,3 +152,46 @@ TEST(model_reduce_phase_range)
         CHECK_NEAR(MODEL_TWO_PI * (double)k + p, x[i], 1e-7);
     }
 }
+
+/* flight_sincos against long-double sinl/cosl (an independent
+ * implementation, 11 more bits): within 1 ulp of the double result on
+ * random arguments up to FLIGHT_SINCOS_MAX, on arguments within 1e-6 of
+ * multiples of pi/2 (where the reduction cancels), and through the libm
+ * fallback beyond the range. */
+static double ulps_off(double got, long double ref)
+{
+    double r = (double)ref;
+    double u = nextafter(fabs(r), INFINITY) - fabs(r);
+    return (double)(fabsl((long double)got - ref) / u);
+}
+
+TEST(flight_sincos_within_one_ulp_of_long_double)
+{
+    struct rng g;
+    rng_seed(&g, 77, 0);
+    double worst = 0;
+    int n = TEST_SAMPLE(400000);
+    for (int i = 0; i < n; i++) {
+        double u = rng_uniform(&g), x;
+        switch (i % 4) {
+        case 0: x = 7.0 * u; break;
+        case 1: x = 2e4 * u; break;
+        case 2: x = (2 * u - 1) * FLIGHT_SINCOS_MAX; break;
+        default: x = floor(6000 * u) * (MODEL_TWO_PI / 4) + 1e-6 * (rng_uniform(&g) - 0.5); break;
+        }
+        double s, c;
+        flight_sincos(x, &s, &c);
+        double e = fmax(ulps_off(s, sinl(x)), ulps_off(c, cosl(x)));
+        if (e > worst)
+            worst = e;
+    }
+    printf("    worst error %.3f ulp\n", worst);
+    CHECK(worst < 1.0);
+    double s, c;
+    flight_sincos(3e5, &s, &c); /* beyond the range: libm */
+    CHECK(s == sin(3e5) && c == cos(3e5));
+    flight_sincos(NAN, &s, &c);
+    CHECK(isnan(s) && isnan(c));
+    flight_sincos(0.0, &s, &c);
+    CHECK(s == 0 && c == 1);
+}

@@ -37,12 +37,36 @@ static double batch(int old, double alpha, int jac, struct map_state *st, int n)
     sink = acc + st->v;
     return (now() - t0) / n * 1e9;
 }
+/* An independent reference for an arrival: the flight of MODEL.md in long
+ * double (sinl, cosl, expm1l) from the launch after the reset of pre, and
+ * its crossing of `wall` refined by Newton's method in long double from
+ * the time t (absolute, from the phase of pre).  Returns the reference
+ * time, or NAN if Newton does not settle. */
+static long double ref_root(const struct model_params *p, double alpha, const struct map_state *pre,
+                            double wall, long double t)
+{
+    long double th0 = pre->phase, s0 = pre->s > -0.5 ? 0 : -1, v0 = -(long double)p->r * pre->v;
+    long double be = p->beta, gob = (long double)p->gamma / be;
+    long double c = v0 - alpha * cosl(th0) - gob;
+    t -= th0;
+    for (int it = 0; it < 50; it++) {
+        long double em = expm1l(-be * t);
+        long double s = s0 + alpha * (sinl(th0 + t) - sinl(th0)) + gob * t - c * em / be;
+        long double v = alpha * cosl(th0 + t) + gob + c * (1 + em);
+        long double dt = (s - wall) / v;
+        t -= dt;
+        if (fabsl(dt) < 4e-18L * (1 + t))
+            return th0 + t;
+    }
+    return NAN;
+}
+
 /* n steps of the old orbit from st; the new map from the same states */
 static void same(double alpha, struct map_state st, int n)
 {
     struct model_params p = {alpha, 0.1, 0.1, 0.95};
-    long ndiff = 0, njdiff = 0;
-    double dph = 0, dv = 0, dj = 0;
+    long ndiff = 0, njdiff = 0, nwall = 0, nref = 0;
+    double dph = 0, dv = 0, dj = 0, eo = 0, en = 0, so = 0, sn = 0;
     for (int i = 0; i < n; i++) {
         struct map_state a, b;
         struct map_step_info ia, ib;
@@ -53,9 +77,27 @@ static void same(double alpha, struct map_state st, int n)
         int jb = map_jacobian(&p, alpha, &st, &b, &ib, Jb);
         if (a.phase != b.phase || a.v != b.v || a.periods != b.periods || a.s != b.s) {
             ndiff++;
-            double d = fabs(map_tau(&a) - map_tau(&b));
+            double d = a.periods == b.periods ? fabs(a.phase - b.phase) : fabs(map_tau(&a) - map_tau(&b));
             if (d > dph) dph = d;
             if (fabs(a.v - b.v) > dv) dv = fabs(a.v - b.v);
+            if (a.s != b.s || a.periods != b.periods) {
+                nwall++;
+            } else {
+                /* the time of each arrival from the launch phase, and the
+                 * long-double root of the same crossing */
+                double to = (double)(a.periods - st.periods) * 6.283185307179586 + a.phase;
+                double tn = (double)(b.periods - st.periods) * 6.283185307179586 + b.phase;
+                long double tr = ref_root(&p, alpha, &st, a.s, tn);
+                if (isnan((double)tr) && nref++ < 3)
+                    printf("    no long-double root near the arrival from phase %.17g v %.17g\n", st.phase, st.v);
+                double e1 = (double)fabsl(to - tr) * fabs(a.v), e2 = (double)fabsl(tn - tr) * fabs(a.v);
+                if (!isnan((double)tr)) {
+                    if (e1 > eo) eo = e1;
+                    if (e2 > en) en = e2;
+                    so += e1;
+                    sn += e2;
+                }
+            }
         }
         if (ja != jb || memcmp(Ja, Jb, sizeof Ja)) {
             njdiff++;
@@ -66,8 +108,11 @@ static void same(double alpha, struct map_state st, int n)
         }
         st = a;
     }
-    printf("alpha %.3f same states: %ld of %d arrivals differ (max |dtau| %.3g, |dv| %.3g), "
-           "%ld Jacobians (max rel %.3g)\n", alpha, ndiff, n, dph, dv, njdiff, dj);
+    printf("alpha %.3f same states: %ld of %d arrivals differ (max |dtau| %.3g, |dv| %.3g; %ld on "
+           "another wall), %ld Jacobians (max rel %.3g)\n", alpha, ndiff, n, dph, dv, nwall, njdiff, dj);
+    printf("    where they differ, |t - t_ref| |v| (t_ref: the long-double root): old max %.3g mean %.3g, "
+           "new max %.3g mean %.3g\n", eo, so / (double)(ndiff - nwall - nref + !(ndiff - nwall - nref)), en,
+           sn / (double)(ndiff - nwall - nref + !(ndiff - nwall - nref)));
 }
 
 int main(int argc, char **argv)
