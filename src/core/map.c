@@ -70,17 +70,18 @@ static inline double sup_q(double b, double c, double h)
 }
 
 /* Series for small arguments (Estrin's scheme: the march is latency-bound):
- * for |u| <= LOCAL_U, sin u with u - sin u, and 1 - cos u (to u^13 and u^14:
- * truncation below 1e-20 relative); for 0 <= x <= LOCAL_X, g2(x) = (e^{-x}
- * - 1 + x)/x^2 (to x^8: below 1e-20 relative). */
-#define LOCAL_U 0.25
-#define LOCAL_X 0.03125
+ * for |u| <= LOCAL_U, sin u with u - sin u (to u^19), and 1 - cos u (to
+ * u^20): truncation below 1e-22 relative; for 0 <= x <= LOCAL_X, g2(x) =
+ * (e^{-x} - 1 + x)/x^2 (to x^10: below 1e-22 relative). */
+#define LOCAL_U 0.5
+#define LOCAL_X 0.0625
 static inline double sin_small(double u, double *u_minus_sin)
 {
-    double z = u * u, z2 = z * z;
-    double p = (-1.0 / 6 + z * (1.0 / 120)) +
-               z2 * ((-1.0 / 5040 + z * (1.0 / 362880)) +
-                     z2 * (-1.0 / 39916800 + z * (1.0 / 6227020800.0)));
+    double z = u * u, z2 = z * z, z4 = z2 * z2;
+    double p = ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040 + z * (1.0 / 362880))) +
+               z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800.0)) +
+                     z2 * (-1.0 / 1307674368000.0 + z * (1.0 / 355687428096000.0)) +
+                     z4 * (-1.0 / 121645100408832000.0));
     double r = (u * z) * p;
     *u_minus_sin = -r;
     return u + r;
@@ -88,16 +89,18 @@ static inline double sin_small(double u, double *u_minus_sin)
 static inline double one_minus_cos_small(double u)
 {
     double z = u * u, z2 = z * z, z4 = z2 * z2;
-    double p = (0.5 + z * (-1.0 / 24)) + z2 * (1.0 / 720 + z * (-1.0 / 40320)) +
-               z4 * ((1.0 / 3628800 + z * (-1.0 / 479001600)) + z2 * (1.0 / 87178291200.0));
+    double p = ((0.5 + z * (-1.0 / 24)) + z2 * (1.0 / 720 + z * (-1.0 / 40320))) +
+               z4 * ((1.0 / 3628800 + z * (-1.0 / 479001600)) +
+                     z2 * (1.0 / 87178291200.0 + z * (-1.0 / 20922789888000.0)) +
+                     z4 * (1.0 / 6402373705728000.0 + z * (-1.0 / 2432902008176640000.0)));
     return z * p;
 }
 static inline double g2_small(double x)
 {
     double x2 = x * x, x4 = x2 * x2;
-    return (0.5 - x * (1.0 / 6)) + x2 * (1.0 / 24 - x * (1.0 / 120)) +
+    return ((0.5 - x * (1.0 / 6)) + x2 * (1.0 / 24 - x * (1.0 / 120))) +
            x4 * ((1.0 / 720 - x * (1.0 / 5040)) + x2 * (1.0 / 40320 - x * (1.0 / 362880)) +
-                 x4 * (1.0 / 3628800));
+                 x4 * ((1.0 / 3628800 - x * (1.0 / 39916800)) + x2 * (1.0 / 479001600)));
 }
 
 /* The flight u after an evaluated point pt (0 <= u <= LOCAL_U): the
@@ -221,7 +224,10 @@ static int endgame(const struct flight *f, const struct flight_point *pt, const 
     double he = step * (4.0 / 3) + 1e-300;
     double vmin = V + dmin(0.0, he * (a - 0.5 * J * he));
     double d_far = w == 0 ? L->dd_lo : L->dd_up;
-    if (!(vmin > 0) || !(d_far - he * (fabs(L->v) + 0.5 * L->M * he) > 0))
+    /* the far wall recedes at speed V: its distance is at least d_far +
+     * V u - M u^2 / 2, concave in u, so above min(d_far, d_far + V he -
+     * M he^2 / 2) on [0, he] */
+    if (!(vmin > 0) || !(d_far + dmin(0.0, he * (V - 0.5 * L->M * he)) > 0))
         return 0;
     double rv = L->M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
     /* start from the root of the Taylor estimate Q ~ A + qb u + qc u^2 at
