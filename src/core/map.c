@@ -177,36 +177,70 @@ static inline int cert_step(const struct local *L, double h, double Kup, double 
  * below C du^2, C = M / (2 vmin)); it is accepted if it lies in [0, he].
  * Returns 1 with *u_out and *np (the flight at the impact), 0 if a
  * condition fails (the march then steps on). */
+/* A Newton correction this small (in time) is finished on the local
+ * Taylor polynomial instead of another evaluation (see polish). */
+#define POLY_DL 1e-4
+/* Convergence: the error bound of the root, relative to the flight time. */
+#define POLISH_TOL 1e-17
+
 /* Newton's method with its second-order correction on the exact flight
  * (near_eval) for the zero of the distance d - sg incr(u) to a wall
  * (sg = +1 for s = 0, -1 for s = -1), from u: the update is dl (1 - a dl /
- * (2 V)), dl = D/V, with V, a the approach speed and acceleration at u; its
- * error is about C |dl|^3 (C = J/(6 vmin) + (M/vmin)^2/2 with vmin a lower
- * bound of the approach speed), and the iteration stops once that is below
- * 1e-17 of the flight time t + u.  Returns 1 with *u_io, *np (the flight
- * there, corrected to second order in the last update) if it converged to
- * a zero in [lo, hi] (within LOCAL_U of pt), else 0. */
+ * (2 V)), dl = D/V, with D the distance left at u and V, a the approach
+ * speed and acceleration there; its error is about C |dl|^3 (C = J/(6
+ * vmin) + (M/vmin)^2/2 with vmin a lower bound of the approach speed).  It
+ * stops once that is below POLISH_TOL of the flight time t + u, or, once
+ * |dl| <= POLY_DL, finishes without another evaluation: the distance left
+ * at u + x is D - x (V + x (a/2 + x (j/6 + x c4/24))) (j, c4: the third
+ * and fourth derivatives towards the wall, exact at u) up to C5 |x|^5 in
+ * time (C5 = S / (120 vmin), S the bound on |s^(5)|; required below
+ * POLISH_TOL for |x| <= 2 |dl|), and Newton's method on that quartic
+ * converges from the second-order update (error after a correction dx
+ * about K2 dx^2, K2 = M / (2 vmin)).  The speed, sin, cos and e^{-beta t}
+ * at the zero follow from their Taylor polynomials at u to third order in
+ * the last offset x (error below (|alpha| + |c|) x^4 / 24 < 1e-17).
+ * Returns 1 with *u_io, *np (the flight at the zero) if it converged to a
+ * zero in [lo, hi] (within LOCAL_U of pt), else 0. */
 static int polish(const struct flight *f, const struct flight_point *pt, double sg, double d,
-                  double t, double C, double lo, double hi, int g2_series, double *u_io,
-                  struct near_point *np)
+                  double t, double C, double K2, double C5, double lo, double hi, int g2_series,
+                  double *u_io, struct near_point *np)
 {
     double u = *u_io;
     for (int i = 0; i < 4; i++) {
         near_eval(f, pt, u, g2_series, np);
-        double Vu = sg * np->v, au = sg * (-f->alpha * np->sn - f->beta * f->c * np->E);
-        double dl = (d - sg * np->incr) / Vu;
-        double du = dl * (1.0 - 0.5 * au * dl / Vu);
-        u += du;
-        if (C * fabs(dl * dl * dl) <= 1e-17 * (t + fabs(u))) {
+        double bcE = f->beta * f->c * np->E;
+        double acc = -f->alpha * np->sn - bcE;
+        double V = sg * np->v, a = sg * acc, iV = 1.0 / V;
+        double D = d - sg * np->incr;
+        double dl = D * iV;
+        double x = dl * (1.0 - 0.5 * a * dl * iV);
+        double tol = POLISH_TOL * (t + fabs(u));
+        int done = C * fabs(dl * dl * dl) <= tol;
+        double jerk = -f->alpha * np->cs + f->beta * bcE;
+        double snap = f->alpha * np->sn - f->beta * f->beta * bcE;
+        if (!done && fabs(dl) <= POLY_DL && C5 * fabs(32.0 * dl * dl * dl * dl * dl) <= tol) {
+            double j = sg * jerk, c4 = sg * snap;
+            for (int k = 0; k < 3 && !done; k++) {
+                double r = D - x * (V + x * (0.5 * a + x * (j * (1.0 / 6) + x * c4 * (1.0 / 24))));
+                double gp = V + x * (a + x * (0.5 * j + x * c4 * (1.0 / 6)));
+                double dx = r / gp;
+                x += dx;
+                done = K2 * dx * dx <= tol;
+            }
+        }
+        if (done) {
+            u += x;
             if (!(u >= lo && u <= hi && fabs(u) <= LOCAL_U))
                 return 0;
-            double jerk = -f->alpha * np->cs + f->beta * f->beta * f->c * np->E;
-            np->v += du * (sg * au + 0.5 * du * jerk);
-            np->sn += du * (np->cs - 0.5 * du * np->sn);
-            np->E *= 1.0 - f->beta * du * (1.0 - 0.5 * f->beta * du);
+            double bx = f->beta * x, sn = np->sn, cs = np->cs;
+            np->v += x * (acc + x * (0.5 * jerk + x * snap * (1.0 / 6)));
+            np->sn = sn + x * (cs - x * (0.5 * sn + x * cs * (1.0 / 6)));
+            np->cs = cs - x * (sn + x * (0.5 * cs - x * sn * (1.0 / 6)));
+            np->E *= 1.0 - bx * (1.0 - 0.5 * bx * (1.0 - bx * (1.0 / 3)));
             *u_io = u;
             return 1;
         }
+        u += x;
     }
     return 0;
 }
@@ -229,13 +263,13 @@ static int endgame(const struct flight *f, const struct flight_point *pt, const 
      * M he^2 / 2) on [0, he] */
     if (!(vmin > 0) || !(d_far + dmin(0.0, he * (V - 0.5 * L->M * he)) > 0))
         return 0;
-    double rv = L->M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
+    double ivm = 1.0 / vmin, rv = L->M * ivm, C = J * ivm * (1.0 / 6) + 0.5 * rv * rv;
     /* start from the root of the Taylor estimate Q ~ A + qb u + qc u^2 at
      * the step (not a bound: only a better first guess than the step) */
     double u = first_root(d, V, sg * (L->A + step * (L->qb + step * L->qc)));
     if (!(u <= he))
         u = step;
-    if (!polish(f, pt, sg, d, t, C, 0.0, he, g2_series, &u, np))
+    if (!polish(f, pt, sg, d, t, C, 0.5 * rv, L->S60 * 0.5 * ivm, 0.0, he, g2_series, &u, np))
         return 0;
     *u_out = u;
     return 1;
@@ -283,10 +317,13 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
             if (speed > 1e-8) {
                 double M = al + b1a * pt.E, J = al + b2a * pt.E;
                 double vmin = speed - 2.0 * M * MAP_WALL_TOL / speed; /* on |u| <= 2 tol/speed */
+                double S = al + b4a * pt.E;
                 double rv = M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
                 double lim = 2.0 * MAP_WALL_TOL / speed;
                 dt = d / speed;
-                done = vmin > 0 && polish(f, &pt, sg, d, t, C, -lim, lim, exp_series, &dt, &np) &&
+                done = vmin > 0 &&
+                       polish(f, &pt, sg, d, t, C, 0.5 * rv, S / (120.0 * vmin), -lim, lim,
+                              exp_series, &dt, &np) &&
                        sg * np.v >= 0;
             }
             if (!done && d > 0) {

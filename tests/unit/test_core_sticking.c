@@ -607,8 +607,13 @@ TEST(cycle_points_repeat_to_a_few_ulps)
             map_step(&p, p.alpha, &x, &y, &info);
             x = y;
         }
+        /* the computed map is exact only to its rounding: B's phase
+         * rounding (up to 1.4e-14 at one of its points, the scatter of
+         * F(x + j h) about a line) is amplified by 1/(1 - 0.944) ~ 18 on
+         * the way to the limit, which scatters up to 1.0e-13 over starting
+         * points (for the finder of 9439a8b as for today's) */
         double d = cycle_distance(c, &x);
-        CHECK_MSG(d < 5e-14, "attractor %s: the forward limit is %.3g from the refined cycle",
+        CHECK_MSG(d < 2.5e-13, "attractor %s: the forward limit is %.3g from the refined cycle",
                   s.a[i].label, d);
         checked++;
     }
