@@ -23,6 +23,8 @@
 #define RATTLE_FLIGHT_H
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 /* Below this flight time the cancellation-free form is used. */
 #define FLIGHT_SHORT_T 0.0625
@@ -101,12 +103,16 @@ static inline void flight_sincos(double x, double *s_out, double *c_out)
                            z * -1.13596475577881948265e-11));
     double hz = 0.5 * z, wc = 1.0 - hz;
     double cs = wc + (((1.0 - wc) - hz) + (z * rc - y * yl));
-    /* quadrant: (sin, cos) x = (sn, cs), (cs, -sn), (-sn, -cs), (-cs, sn) */
-    long long q = (long long)kd;
-    double sc[2] = {sn, cs};
-    double so = sc[q & 1], co = sc[(q & 1) ^ 1];
-    *s_out = (q & 2) ? -so : so;
-    *c_out = ((q + 1) & 2) ? -co : co;
+    /* quadrant: (sin, cos) x = (sn, cs), (cs, -sn), (-sn, -cs), (-cs, sn),
+     * by masks on the bits (the quadrant is unpredictable: no branches) */
+    uint64_t q = (uint64_t)(int64_t)kd, bs, bc;
+    memcpy(&bs, &sn, sizeof bs);
+    memcpy(&bc, &cs, sizeof bc);
+    uint64_t swap = -(q & 1), so = (bs & ~swap) | (bc & swap), co = (bc & ~swap) | (bs & swap);
+    so ^= (q & 2) << 62;
+    co ^= ((q + 1) & 2) << 62;
+    memcpy(s_out, &so, sizeof so);
+    memcpy(c_out, &co, sizeof co);
 }
 
 /* flight_eval itself, inline for the impact finder's march (flight_eval

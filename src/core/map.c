@@ -601,6 +601,17 @@ static enum map_status finish(const struct map_state *from, double launch_abs,
     return info->status;
 }
 
+/* *info = {0} field by field: compilers write the compound literal with a
+ * string instruction (rep stos), whose start-up costs more than the stores. */
+static inline void info_clear(struct map_step_info *info)
+{
+    info->delta = info->stick_time = info->launch_phase = info->launch_v = info->launch_s = 0;
+    info->steps = 0;
+    info->status = MAP_OK;
+    info->trig_valid = 0;
+    info->sin_launch = info->cos_launch = info->sin_arrival = info->E_arrival = 0;
+}
+
 enum map_status map_step(const struct model_params *p, double alpha_eff,
                          const struct map_state *pre, struct map_state *next,
                          struct map_step_info *info)
@@ -608,7 +619,7 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     struct map_step_info dummy;
     if (!info)
         info = &dummy;
-    *info = (struct map_step_info){0};
+    info_clear(info);
     info->status = MAP_BAD_INPUT;
     if (!isfinite(alpha_eff) || !isfinite(pre->phase) || !isfinite(pre->v) ||
         model_params_check(p, 0) != 0)
