@@ -91,6 +91,66 @@ TEST(finder_agrees_with_dense_sampler_on_10000_flights)
     CHECK_INT(stalled, 0);
 }
 
+/* The crossing time of the flight (alpha, beta, gamma, th0, s0, v0) with the
+ * wall, refined in long double (the formulas of MODEL.md with sinl, cosl,
+ * expm1l: 11 more bits than the finder's) by Newton's method from t.
+ * Returns the time and the speed there, or NAN if Newton has not settled
+ * (its last correction above 1e-16) after 8 steps. */
+static long double ld_root(double alpha, double beta, double gamma, double th0, double s0,
+                           double v0, int wall, double t, long double *v_out)
+{
+    long double a = alpha, b = beta, gob = (long double)gamma / b;
+    long double c = v0 - a * cosl(th0) - gob, T = t, dt = 0;
+    for (int it = 0; it < 8; it++) { /* quadratic convergence from ~1e-14 */
+        long double em = expm1l(-b * T);
+        long double s = s0 + a * (sinl(th0 + T) - sinl(th0)) + gob * T - c * em / b;
+        long double v = a * cosl(th0 + T) + gob + c * (1 + em);
+        dt = (s - wall) / v;
+        T -= dt;
+        *v_out = v;
+    }
+    return fabsl(dt) <= 1e-16L ? T : NAN;
+}
+
+TEST(finder_roots_agree_with_long_double_newton)
+{
+    /* The finder's crossing times against Newton's method in long double
+     * on the exact flight (a second implementation of the formulas, at
+     * higher precision): on 20000 flights of the chaotic attractor's
+     * range, every root within 1e-14 / |v| of the reference (a distance of
+     * 1e-14 at the wall: a few roundings of terms of size ~1; transversal
+     * arrivals, |v| > 1e-3, where that bound is meaningful). */
+    struct rng g;
+    rng_seed(&g, 4711, 0);
+    struct model_params p = model_paper_params();
+    int bad = 0, checked = 0, flights = TEST_SAMPLE(20000);
+    double worst = 0;
+    for (int k = 0; k < flights; k++) {
+        double alpha = 1.5 + rng_uniform(&g);
+        double th = MODEL_TWO_PI * rng_uniform(&g);
+        double speed = 0.05 + 2.0 * rng_uniform(&g);
+        double s0 = k % 2 ? 0.0 : -1.0, v0 = k % 2 ? -speed : speed;
+        double t, v;
+        int wall, steps;
+        if (map_find_impact(&p, alpha, th, s0, v0, &t, &v, &wall, &steps) != MAP_OK || fabs(v) < 1e-3)
+            continue;
+        long double vr;
+        long double tr = ld_root(alpha, p.beta, p.gamma, th, s0, v0, wall, t, &vr);
+        double e = (double)(fabsl(t - tr) * fabsl(vr));
+        checked++;
+        if (!(e <= 1e-14)) {
+            if (bad++ < 5)
+                printf("    alpha %.17g th %.17g s0 %g v0 %.17g: t %.17g, reference %.17Lg\n", alpha, th,
+                       s0, v0, t, tr);
+        } else if (e > worst) {
+            worst = e;
+        }
+    }
+    printf("    %d roots, worst |t - t_ref| |v| = %.3g\n", checked, worst);
+    CHECK(checked > flights * 9 / 10);
+    CHECK_INT(bad, 0);
+}
+
 /* An exact graze: the flight through (tau_g, s = -delta, v = 0) with
  * a(tau_g) < 0, so s has a maximum -delta at tau_g (delta > 0: it misses
  * the wall s = 0 by delta; delta < 0: it crosses by |delta|).  The launch
