@@ -33,22 +33,29 @@
  * stretches of flight are crossed in one step (the trial h doubles after
  * each); as the remainder term is of fifth order, approaching steps
  * converge fast.
- *   End game (transversal approach).  When a shortened step u* <= 3/16
+ *   End game (transversal approach).  When a shortened step u* <= 3/8
  * ends short of a wall w approached at speed V > 0 with exact acceleration
  * a towards it, the approach speed on [0, he], he = (4/3) u*, is at least
  * vmin = V + min(0, he (a - J he/2)) (J = |alpha| + beta^2 |c| e^{-beta t}
  * bounds |s'''| for all later times); if vmin > 0 the distance to w
  * decreases strictly on [0, he], so it has at most one zero there, and the
- * far wall is certified clear on [0, he] if its distance exceeds
- * |v| he + M he^2/2.  Then that zero, if it lies in [0, he], is the first
- * crossing; it is located by Newton's method (with its second-order
- * correction) on the exact flight, evaluated from the point t by the
- * addition formulas with sin, cos, exp of the offset from their series
- * (truncation below 1e-20 relative), and accepted only once the error
- * bound of the last update (below C dl^3, C = J/(6 vmin) + (M/vmin)^2/2,
- * dl = D/V the Newton correction) is below 1e-18 and the zero lies in
- * [0, he].  Otherwise the march steps on.  Grazing approaches (vmin <= 0)
- * are thus always left to the certified steps.
+ * far wall, which recedes at speed V, is certified clear on [0, he] if its
+ * distance d_far satisfies d_far + min(0, V he - M he^2/2) > 0 (its
+ * distance is at least d_far + V u - M u^2/2, concave in u).  Then that
+ * zero, if it lies in [0, he], is the first crossing; it is located by
+ * Newton's method (with its second-order correction) on the exact flight,
+ * evaluated from the point t by the addition formulas with sin, cos, exp
+ * of the offset from their series (truncation below 1e-22 relative), and
+ * accepted once the error bound of the last update (below C dl^3, C =
+ * J/(6 vmin) + (M/vmin)^2/2, dl = D/V the Newton correction) is below
+ * 1e-17 of the flight time and the zero lies in [0, he].  A correction
+ * |dl| <= 1e-4 is finished without another evaluation: by Newton's method
+ * on the Taylor quartic of the distance at the last point (its derivatives
+ * there are exact; the remainder, below S |2 dl|^5 / 120 with S the bound
+ * on |s'''''|, must be below the same 1e-17 in time), with the speed at
+ * the zero from its Taylor polynomial to third order.  Otherwise the march
+ * steps on.  Grazing approaches (vmin <= 0) are thus always left to the
+ * certified steps.
  *
  * CHATTER AND STICKING (the sticking rule, the release, the chatter
  * decision, and their accuracy).

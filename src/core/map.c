@@ -165,18 +165,6 @@ static inline int cert_step(const struct local *L, double h, double Kup, double 
     return 0;
 }
 
-/* The end of a transversal approach to wall w, located without another
- * evaluation of the flight (see map.h).  From the point pt the wall is
- * approached at speed V > 0 with exact acceleration a towards it; on
- * [0, he] (he <= LOCAL_U) the approach speed stays above
- * vmin = V + min(0, he (a - J he / 2)) (J: the bound on |s'''|), so if
- * vmin > 0 the distance decreases strictly there and has at most one zero;
- * the far wall stays clear on [0, he] if its distance less |v| he + M he^2/2
- * is positive.  Newton's method on the exact flight (near_eval) from the
- * certified step then converges to that zero (error after an update du
- * below C du^2, C = M / (2 vmin)); it is accepted if it lies in [0, he].
- * Returns 1 with *u_out and *np (the flight at the impact), 0 if a
- * condition fails (the march then steps on). */
 /* A Newton correction this small (in time) is finished on the local
  * Taylor polynomial instead of another evaluation (see polish). */
 #define POLY_DL 1e-4
