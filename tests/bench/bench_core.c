@@ -79,9 +79,10 @@ BENCH(bench_core_impacts)
     double ma0 = bench_median(a0, RUNS), ma1 = bench_median(a1, RUNS);
     char note[96];
     bench_report("flight formula evaluation (baseline)", b, "ns", "median of 7");
-    snprintf(note, sizeof note, "= %.1f evaluations; %.2f finder steps/impact", mc0 / b, steps_c);
+    snprintf(note, sizeof note, "= %.1f evaluations; %.2f finder steps/impact (target <= 120 ns)",
+             mc0 / b, steps_c);
     bench_report("chaotic attractor alpha=1.95, map only", mc0, "ns/impact", note);
-    snprintf(note, sizeof note, "= %.1f evaluations (target <= 300 ns)", mc1 / b);
+    snprintf(note, sizeof note, "= %.1f evaluations (target <= 150 ns)", mc1 / b);
     bench_report("chaotic attractor alpha=1.95, with Jacobian", mc1, "ns/impact", note);
     snprintf(note, sizeof note, "= %.1f evaluations; %.2f finder steps/impact", ma0 / b, steps_a);
     bench_report("attractor A alpha=1.985, map only", ma0, "ns/impact", note);

@@ -40,25 +40,23 @@ static double batch(int old, double alpha, int jac, struct map_state *st, int n)
 /* An independent reference for an arrival: the flight of MODEL.md in long
  * double (sinl, cosl, expm1l) from the launch after the reset of pre, and
  * its crossing of `wall` refined by Newton's method in long double from
- * the time t (absolute, from the phase of pre).  Returns the reference
- * time, or NAN if Newton does not settle. */
+ * the time t (absolute, from the phase of pre): 8 steps.  Returns the
+ * reference time, or NAN if the last correction exceeds 1e-16. */
 static long double ref_root(const struct model_params *p, double alpha, const struct map_state *pre,
                             double wall, long double t)
 {
     long double th0 = pre->phase, s0 = pre->s > -0.5 ? 0 : -1, v0 = -(long double)p->r * pre->v;
     long double be = p->beta, gob = (long double)p->gamma / be;
-    long double c = v0 - alpha * cosl(th0) - gob;
+    long double c = v0 - alpha * cosl(th0) - gob, dt = 0;
     t -= th0;
-    for (int it = 0; it < 50; it++) {
+    for (int it = 0; it < 8; it++) { /* quadratic convergence from ~1e-14 */
         long double em = expm1l(-be * t);
         long double s = s0 + alpha * (sinl(th0 + t) - sinl(th0)) + gob * t - c * em / be;
         long double v = alpha * cosl(th0 + t) + gob + c * (1 + em);
-        long double dt = (s - wall) / v;
+        dt = (s - wall) / v;
         t -= dt;
-        if (fabsl(dt) < 4e-18L * (1 + t))
-            return th0 + t;
     }
-    return NAN;
+    return fabsl(dt) <= 1e-16L ? th0 + t : NAN;
 }
 
 /* n steps of the old orbit from st; the new map from the same states */
