@@ -99,17 +99,18 @@ TEST(finder_agrees_with_dense_sampler_on_10000_flights)
 static long double ld_root(double alpha, double beta, double gamma, double th0, double s0,
                            double v0, int wall, double t, long double *v_out)
 {
-    long double a = alpha, b = beta, gob = (long double)gamma / b;
-    long double c = v0 - a * cosl(th0) - gob, T = t, dt = 0;
+    long double a = (long double)alpha, b = (long double)beta, th = (long double)th0;
+    long double gob = (long double)gamma / b, S0 = (long double)s0, W = (long double)wall;
+    long double c = (long double)v0 - a * cosl(th) - gob, T = (long double)t, dt = 0;
     for (int it = 0; it < 8; it++) { /* quadratic convergence from ~1e-14 */
         long double em = expm1l(-b * T);
-        long double s = s0 + a * (sinl(th0 + T) - sinl(th0)) + gob * T - c * em / b;
-        long double v = a * cosl(th0 + T) + gob + c * (1 + em);
-        dt = (s - wall) / v;
+        long double s = S0 + a * (sinl(th + T) - sinl(th)) + gob * T - c * em / b;
+        long double v = a * cosl(th + T) + gob + c * (1 + em);
+        dt = (s - W) / v;
         T -= dt;
         *v_out = v;
     }
-    return fabsl(dt) <= 1e-16L ? T : NAN;
+    return fabsl(dt) <= 1e-16L ? T : (long double)NAN;
 }
 
 TEST(finder_roots_agree_with_long_double_newton)
@@ -136,7 +137,7 @@ TEST(finder_roots_agree_with_long_double_newton)
             continue;
         long double vr;
         long double tr = ld_root(alpha, p.beta, p.gamma, th, s0, v0, wall, t, &vr);
-        double e = (double)(fabsl(t - tr) * fabsl(vr));
+        double e = (double)(fabsl((long double)t - tr) * fabsl(vr));
         checked++;
         if (!(e <= 1e-14)) {
             if (bad++ < 5)

@@ -161,8 +161,8 @@ TEST(model_reduce_phase_range)
 static double ulps_off(double got, long double ref)
 {
     double r = (double)ref;
-    double u = nextafter(fabs(r), INFINITY) - fabs(r);
-    return (double)(fabsl((long double)got - ref) / u);
+    double u = nextafter(fabs(r), (double)INFINITY) - fabs(r);
+    return (double)(fabsl((long double)got - ref) / (long double)u);
 }
 
 TEST(flight_sincos_within_one_ulp_of_long_double)
@@ -181,7 +181,7 @@ TEST(flight_sincos_within_one_ulp_of_long_double)
         }
         double s, c;
         flight_sincos(x, &s, &c);
-        double e = fmax(ulps_off(s, sinl(x)), ulps_off(c, cosl(x)));
+        double e = fmax(ulps_off(s, sinl((long double)x)), ulps_off(c, cosl((long double)x)));
         if (e > worst)
             worst = e;
     }
@@ -190,7 +190,7 @@ TEST(flight_sincos_within_one_ulp_of_long_double)
     double s, c;
     flight_sincos(3e5, &s, &c); /* beyond the range: libm */
     CHECK(s == sin(3e5) && c == cos(3e5));
-    flight_sincos(NAN, &s, &c);
+    flight_sincos((double)NAN, &s, &c);
     CHECK(isnan(s) && isnan(c));
     flight_sincos(0.0, &s, &c);
     CHECK(s == 0 && c == 1);
