@@ -210,8 +210,10 @@ static int polish(const struct flight *f, const struct flight_point *pt, double 
             double j = sg * jerk, c4 = sg * snap;
             for (int k = 0; k < 3 && !done; k++) {
                 double r = D - x * (V + x * (0.5 * a + x * (j * (1.0 / 6) + x * c4 * (1.0 / 24))));
-                double gp = V + x * (a + x * (0.5 * j + x * c4 * (1.0 / 6)));
-                double dx = r / gp;
+                /* r / g'(x), g'(x) = V + e, by 1/V (1 - e/V): relative
+                 * error (e/V)^2 <= (M |x| / vmin)^2, below 1e-7 here */
+                double e = x * (a + x * (0.5 * j + x * c4 * (1.0 / 6)));
+                double dx = r * iV * (1.0 - e * iV);
                 x += dx;
                 done = K2 * dx * dx <= tol;
             }
@@ -252,10 +254,16 @@ static int endgame(const struct flight *f, const struct flight_point *pt, const 
     if (!(vmin > 0) || !(d_far + dmin(0.0, he * (V - 0.5 * L->M * he)) > 0))
         return 0;
     double ivm = 1.0 / vmin, rv = L->M * ivm, C = J * ivm * (1.0 / 6) + 0.5 * rv * rv;
-    /* start from the root of the Taylor estimate Q ~ A + qb u + qc u^2 at
-     * the step (not a bound: only a better first guess than the step) */
-    double u = first_root(d, V, sg * (L->A + step * (L->qb + step * L->qc)));
-    if (!(u <= he))
+    /* start from a second-order Newton step, from the certified step, on
+     * the Taylor estimate of the distance d - V u - Q(u) u^2/2, Q = A + qb
+     * u + qc u^2 (not a bound: only a better first guess than the step;
+     * one division, where the quadratic's root needs a square root too) */
+    double b = sg * L->qb, c = sg * L->qc;
+    double g0 = d - step * (V + step * (0.5 * a + step * (b * 0.5 + step * c * 0.5)));
+    double g1 = V + step * (a + step * (1.5 * b + step * 2.0 * c));
+    double g2 = a + step * (3.0 * b + step * 6.0 * c);
+    double x = g0 / g1, u = step + x * (1.0 - 0.5 * g2 * x / g1);
+    if (!(u >= 0 && u <= he))
         u = step;
     if (!polish(f, pt, sg, d, t, C, 0.5 * rv, L->S60 * 0.5 * ivm, 0.0, he, g2_series, &u, np))
         return 0;
