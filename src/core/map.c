@@ -262,7 +262,7 @@ static int endgame(const struct flight *f, const struct flight_point *pt, const 
     double g0 = d - step * (V + step * (0.5 * a + step * (b * 0.5 + step * c * 0.5)));
     double g1 = V + step * (a + step * (1.5 * b + step * 2.0 * c));
     double g2 = a + step * (3.0 * b + step * 6.0 * c);
-    double x = g0 / g1, u = step + x * (1.0 - 0.5 * g2 * x / g1);
+    double ig1 = 1.0 / g1, x = g0 * ig1, u = step + x * (1.0 - 0.5 * g2 * x * ig1);
     if (!(u >= 0 && u <= he))
         u = step;
     if (!polish(f, pt, sg, d, t, C, 0.5 * rv, L->S60 * 0.5 * ivm, 0.0, he, g2_series, &u, np))
