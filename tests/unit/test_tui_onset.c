@@ -34,7 +34,15 @@ TEST(tui_onset_witness_key_scripts_the_way_out)
     struct engine_view ev;
     engine_view_init(&ev, 1 << 14);
     const char *err = 0;
-    REQUIRE(ui_feed_run(&cfg, 3000, &ev, &err) == 0);
+    uint64_t n = 3000;
+    REQUIRE(ui_feed_run(&cfg, n, &ev, &err) == 0);
+    /* the witness starts from the engine's current attractor: at sigma =
+     * 0.02 the orbit spends part of its time in transients between hops,
+     * so the run is extended until it is on one */
+    while (ev.status.current_label < 0 && n < 20000) {
+        n += 500;
+        REQUIRE(ui_feed_run(&cfg, n, &ev, &err) == 0);
+    }
     struct ui_state st;
     ui_state_init(&st, &cfg, 0);
     struct ui_theme th;
