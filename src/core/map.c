@@ -70,17 +70,18 @@ static inline double sup_q(double b, double c, double h)
 }
 
 /* Series for small arguments (Estrin's scheme: the march is latency-bound):
- * for |u| <= LOCAL_U, sin u with u - sin u, and 1 - cos u (to u^13 and u^14:
- * truncation below 1e-20 relative); for 0 <= x <= LOCAL_X, g2(x) = (e^{-x}
- * - 1 + x)/x^2 (to x^8: below 1e-20 relative). */
-#define LOCAL_U 0.25
-#define LOCAL_X 0.03125
+ * for |u| <= LOCAL_U, sin u with u - sin u (to u^19), and 1 - cos u (to
+ * u^20): truncation below 1e-22 relative; for 0 <= x <= LOCAL_X, g2(x) =
+ * (e^{-x} - 1 + x)/x^2 (to x^10: below 1e-22 relative). */
+#define LOCAL_U 0.5
+#define LOCAL_X 0.0625
 static inline double sin_small(double u, double *u_minus_sin)
 {
-    double z = u * u, z2 = z * z;
-    double p = (-1.0 / 6 + z * (1.0 / 120)) +
-               z2 * ((-1.0 / 5040 + z * (1.0 / 362880)) +
-                     z2 * (-1.0 / 39916800 + z * (1.0 / 6227020800.0)));
+    double z = u * u, z2 = z * z, z4 = z2 * z2;
+    double p = ((-1.0 / 6 + z * (1.0 / 120)) + z2 * (-1.0 / 5040 + z * (1.0 / 362880))) +
+               z4 * ((-1.0 / 39916800 + z * (1.0 / 6227020800.0)) +
+                     z2 * (-1.0 / 1307674368000.0 + z * (1.0 / 355687428096000.0)) +
+                     z4 * (-1.0 / 121645100408832000.0));
     double r = (u * z) * p;
     *u_minus_sin = -r;
     return u + r;
@@ -88,16 +89,18 @@ static inline double sin_small(double u, double *u_minus_sin)
 static inline double one_minus_cos_small(double u)
 {
     double z = u * u, z2 = z * z, z4 = z2 * z2;
-    double p = (0.5 + z * (-1.0 / 24)) + z2 * (1.0 / 720 + z * (-1.0 / 40320)) +
-               z4 * ((1.0 / 3628800 + z * (-1.0 / 479001600)) + z2 * (1.0 / 87178291200.0));
+    double p = ((0.5 + z * (-1.0 / 24)) + z2 * (1.0 / 720 + z * (-1.0 / 40320))) +
+               z4 * ((1.0 / 3628800 + z * (-1.0 / 479001600)) +
+                     z2 * (1.0 / 87178291200.0 + z * (-1.0 / 20922789888000.0)) +
+                     z4 * (1.0 / 6402373705728000.0 + z * (-1.0 / 2432902008176640000.0)));
     return z * p;
 }
 static inline double g2_small(double x)
 {
     double x2 = x * x, x4 = x2 * x2;
-    return (0.5 - x * (1.0 / 6)) + x2 * (1.0 / 24 - x * (1.0 / 120)) +
+    return ((0.5 - x * (1.0 / 6)) + x2 * (1.0 / 24 - x * (1.0 / 120))) +
            x4 * ((1.0 / 720 - x * (1.0 / 5040)) + x2 * (1.0 / 40320 - x * (1.0 / 362880)) +
-                 x4 * (1.0 / 3628800));
+                 x4 * ((1.0 / 3628800 - x * (1.0 / 39916800)) + x2 * (1.0 / 479001600)));
 }
 
 /* The flight u after an evaluated point pt (0 <= u <= LOCAL_U): the
@@ -162,48 +165,72 @@ static inline int cert_step(const struct local *L, double h, double Kup, double 
     return 0;
 }
 
-/* The end of a transversal approach to wall w, located without another
- * evaluation of the flight (see map.h).  From the point pt the wall is
- * approached at speed V > 0 with exact acceleration a towards it; on
- * [0, he] (he <= LOCAL_U) the approach speed stays above
- * vmin = V + min(0, he (a - J he / 2)) (J: the bound on |s'''|), so if
- * vmin > 0 the distance decreases strictly there and has at most one zero;
- * the far wall stays clear on [0, he] if its distance less |v| he + M he^2/2
- * is positive.  Newton's method on the exact flight (near_eval) from the
- * certified step then converges to that zero (error after an update du
- * below C du^2, C = M / (2 vmin)); it is accepted if it lies in [0, he].
- * Returns 1 with *u_out and *np (the flight at the impact), 0 if a
- * condition fails (the march then steps on). */
+/* A Newton correction this small (in time) is finished on the local
+ * Taylor polynomial instead of another evaluation (see polish). */
+#define POLY_DL 1e-4
+/* Convergence: the error bound of the root, relative to the flight time. */
+#define POLISH_TOL 1e-17
+
 /* Newton's method with its second-order correction on the exact flight
  * (near_eval) for the zero of the distance d - sg incr(u) to a wall
  * (sg = +1 for s = 0, -1 for s = -1), from u: the update is dl (1 - a dl /
- * (2 V)), dl = D/V, with V, a the approach speed and acceleration at u; its
- * error is about C |dl|^3 (C = J/(6 vmin) + (M/vmin)^2/2 with vmin a lower
- * bound of the approach speed), and the iteration stops once that is below
- * 1e-17 of the flight time t + u.  Returns 1 with *u_io, *np (the flight
- * there, corrected to second order in the last update) if it converged to
- * a zero in [lo, hi] (within LOCAL_U of pt), else 0. */
+ * (2 V)), dl = D/V, with D the distance left at u and V, a the approach
+ * speed and acceleration there; its error is about C |dl|^3 (C = J/(6
+ * vmin) + (M/vmin)^2/2 with vmin a lower bound of the approach speed).  It
+ * stops once that is below POLISH_TOL of the flight time t + u, or, once
+ * |dl| <= POLY_DL, finishes without another evaluation: the distance left
+ * at u + x is D - x (V + x (a/2 + x (j/6 + x c4/24))) (j, c4: the third
+ * and fourth derivatives towards the wall, exact at u) up to C5 |x|^5 in
+ * time (C5 = S / (120 vmin), S the bound on |s^(5)|; required below
+ * POLISH_TOL for |x| <= 2 |dl|), and Newton's method on that quartic
+ * converges from the second-order update (error after a correction dx
+ * about K2 dx^2, K2 = M / (2 vmin)).  The speed, sin, cos and e^{-beta t}
+ * at the zero follow from their Taylor polynomials at u to third order in
+ * the last offset x (error below (|alpha| + |c|) x^4 / 24 < 1e-17).
+ * Returns 1 with *u_io, *np (the flight at the zero) if it converged to a
+ * zero in [lo, hi] (within LOCAL_U of pt), else 0. */
 static int polish(const struct flight *f, const struct flight_point *pt, double sg, double d,
-                  double t, double C, double lo, double hi, int g2_series, double *u_io,
-                  struct near_point *np)
+                  double t, double C, double K2, double C5, double lo, double hi, int g2_series,
+                  double *u_io, struct near_point *np)
 {
     double u = *u_io;
     for (int i = 0; i < 4; i++) {
         near_eval(f, pt, u, g2_series, np);
-        double Vu = sg * np->v, au = sg * (-f->alpha * np->sn - f->beta * f->c * np->E);
-        double dl = (d - sg * np->incr) / Vu;
-        double du = dl * (1.0 - 0.5 * au * dl / Vu);
-        u += du;
-        if (C * fabs(dl * dl * dl) <= 1e-17 * (t + fabs(u))) {
+        double bcE = f->beta * f->c * np->E;
+        double acc = -f->alpha * np->sn - bcE;
+        double V = sg * np->v, a = sg * acc, iV = 1.0 / V;
+        double D = d - sg * np->incr;
+        double dl = D * iV;
+        double x = dl * (1.0 - 0.5 * a * dl * iV);
+        double tol = POLISH_TOL * (t + fabs(u));
+        int done = C * fabs(dl * dl * dl) <= tol;
+        double jerk = -f->alpha * np->cs + f->beta * bcE;
+        double snap = f->alpha * np->sn - f->beta * f->beta * bcE;
+        if (!done && fabs(dl) <= POLY_DL && C5 * fabs(32.0 * dl * dl * dl * dl * dl) <= tol) {
+            double j = sg * jerk, c4 = sg * snap;
+            for (int k = 0; k < 3 && !done; k++) {
+                double r = D - x * (V + x * (0.5 * a + x * (j * (1.0 / 6) + x * c4 * (1.0 / 24))));
+                /* r / g'(x), g'(x) = V + e, by 1/V (1 - e/V): relative
+                 * error (e/V)^2 <= (M |x| / vmin)^2, below 1e-7 here */
+                double e = x * (a + x * (0.5 * j + x * c4 * (1.0 / 6)));
+                double dx = r * iV * (1.0 - e * iV);
+                x += dx;
+                done = K2 * dx * dx <= tol;
+            }
+        }
+        if (done) {
+            u += x;
             if (!(u >= lo && u <= hi && fabs(u) <= LOCAL_U))
                 return 0;
-            double jerk = -f->alpha * np->cs + f->beta * f->beta * f->c * np->E;
-            np->v += du * (sg * au + 0.5 * du * jerk);
-            np->sn += du * (np->cs - 0.5 * du * np->sn);
-            np->E *= 1.0 - f->beta * du * (1.0 - 0.5 * f->beta * du);
+            double bx = f->beta * x, sn = np->sn, cs = np->cs;
+            np->v += x * (acc + x * (0.5 * jerk + x * snap * (1.0 / 6)));
+            np->sn = sn + x * (cs - x * (0.5 * sn + x * cs * (1.0 / 6)));
+            np->cs = cs - x * (sn + x * (0.5 * cs - x * sn * (1.0 / 6)));
+            np->E *= 1.0 - bx * (1.0 - 0.5 * bx * (1.0 - bx * (1.0 / 3)));
             *u_io = u;
             return 1;
         }
+        u += x;
     }
     return 0;
 }
@@ -221,15 +248,24 @@ static int endgame(const struct flight *f, const struct flight_point *pt, const 
     double he = step * (4.0 / 3) + 1e-300;
     double vmin = V + dmin(0.0, he * (a - 0.5 * J * he));
     double d_far = w == 0 ? L->dd_lo : L->dd_up;
-    if (!(vmin > 0) || !(d_far - he * (fabs(L->v) + 0.5 * L->M * he) > 0))
+    /* the far wall recedes at speed V: its distance is at least d_far +
+     * V u - M u^2 / 2, concave in u, so above min(d_far, d_far + V he -
+     * M he^2 / 2) on [0, he] */
+    if (!(vmin > 0) || !(d_far + dmin(0.0, he * (V - 0.5 * L->M * he)) > 0))
         return 0;
-    double rv = L->M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
-    /* start from the root of the Taylor estimate Q ~ A + qb u + qc u^2 at
-     * the step (not a bound: only a better first guess than the step) */
-    double u = first_root(d, V, sg * (L->A + step * (L->qb + step * L->qc)));
-    if (!(u <= he))
+    double ivm = 1.0 / vmin, rv = L->M * ivm, C = J * ivm * (1.0 / 6) + 0.5 * rv * rv;
+    /* start from a second-order Newton step, from the certified step, on
+     * the Taylor estimate of the distance d - V u - Q(u) u^2/2, Q = A + qb
+     * u + qc u^2 (not a bound: only a better first guess than the step;
+     * one division, where the quadratic's root needs a square root too) */
+    double b = sg * L->qb, c = sg * L->qc;
+    double g0 = d - step * (V + step * (0.5 * a + step * (b * 0.5 + step * c * 0.5)));
+    double g1 = V + step * (a + step * (1.5 * b + step * 2.0 * c));
+    double g2 = a + step * (3.0 * b + step * 6.0 * c);
+    double ig1 = 1.0 / g1, x = g0 * ig1, u = step + x * (1.0 - 0.5 * g2 * x * ig1);
+    if (!(u >= 0 && u <= he))
         u = step;
-    if (!polish(f, pt, sg, d, t, C, 0.0, he, g2_series, &u, np))
+    if (!polish(f, pt, sg, d, t, C, 0.5 * rv, L->S60 * 0.5 * ivm, 0.0, he, g2_series, &u, np))
         return 0;
     *u_out = u;
     return 1;
@@ -277,10 +313,13 @@ static enum map_status march(const struct flight *f, double t0, double t_max,
             if (speed > 1e-8) {
                 double M = al + b1a * pt.E, J = al + b2a * pt.E;
                 double vmin = speed - 2.0 * M * MAP_WALL_TOL / speed; /* on |u| <= 2 tol/speed */
+                double S = al + b4a * pt.E;
                 double rv = M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
                 double lim = 2.0 * MAP_WALL_TOL / speed;
                 dt = d / speed;
-                done = vmin > 0 && polish(f, &pt, sg, d, t, C, -lim, lim, exp_series, &dt, &np) &&
+                done = vmin > 0 &&
+                       polish(f, &pt, sg, d, t, C, 0.5 * rv, S / (120.0 * vmin), -lim, lim,
+                              exp_series, &dt, &np) &&
                        sg * np.v >= 0;
             }
             if (!done && d > 0) {
@@ -505,19 +544,68 @@ static enum map_status fly_from_rest(const struct flight *f, int w, double t_max
     return march(f, u, t_max, t_imp, v_imp, wall, steps, 0);
 }
 
+/* model_reduce_phase (floor(tau / 2 pi), then fma(-k, 2 pi, tau) and a
+ * correction step), bit for bit, without its library calls (floor and fma
+ * are calls at the baseline x86-64 target), for 0 <= tau < REDUCE_MAX.
+ * The quotient: k = trunc(tau * (1 / 2 pi)) is floor(tau / 2 pi) unless
+ * the product lies within REDUCE_EDGE of an integer (the two quotients
+ * differ by a few ulps, far below that), where the division is done.
+ * The remainder: 2 pi = P1 + P2 with P1 its leading 42 bits, so for k <
+ * 2^11 the product k P1 is exact and a multiple of 2^-39, hence of the ulp
+ * of tau (< 2^14), and tau - k P1 is exact; k P2 (<= 22 bits) is exact too,
+ * and (tau - k P1) - k P2 is the exact tau - k 2pi rounded once: fma's
+ * result.  Outside the range, model_reduce_phase itself. */
+#define REDUCE_MAX 12000.0  /* k < 1910 < 2^11 */
+#define REDUCE_EDGE 1e-9
+#define TWO_PI_HI 0x1.921fb54442800p+2 /* MODEL_TWO_PI to its leading 42 bits */
+static inline double reduce_phase(double tau, long long *periods)
+{
+    if (!(tau >= 0 && tau < REDUCE_MAX))
+        return model_reduce_phase(tau, periods);
+    const double two_pi_lo = MODEL_TWO_PI - TWO_PI_HI; /* exact: the low 11 bits */
+    double qm = tau * (1.0 / MODEL_TWO_PI);
+    double k = (double)(long long)qm;
+    double fr = qm - k;
+    if (!(fr > REDUCE_EDGE && fr < 1.0 - REDUCE_EDGE))
+        k = (double)(long long)(tau / MODEL_TWO_PI);
+    double ph = (tau - k * TWO_PI_HI) - k * two_pi_lo;
+    if (ph < 0) {
+        ph += MODEL_TWO_PI;
+        k -= 1;
+    } else if (ph >= MODEL_TWO_PI) {
+        ph -= MODEL_TWO_PI;
+        k += 1;
+    }
+    if (ph < 0 || ph >= MODEL_TWO_PI)
+        ph = 0;
+    *periods = (long long)k;
+    return ph;
+}
+
 static enum map_status finish(const struct map_state *from, double launch_abs,
                               double t_imp, double v_imp, int w, struct map_state *next,
                               struct map_step_info *info)
 {
     long long k;
     double raw = launch_abs + t_imp;
-    double ph = model_reduce_phase(raw, &k);
+    double ph = reduce_phase(raw, &k);
     next->phase = ph;
     next->periods = from->periods + k;
     next->s = w;
     next->v = v_imp;
     info->delta = raw - from->phase;
     return info->status;
+}
+
+/* *info = {0} field by field: compilers write the compound literal with a
+ * string instruction (rep stos), whose start-up costs more than the stores. */
+static inline void info_clear(struct map_step_info *info)
+{
+    info->delta = info->stick_time = info->launch_phase = info->launch_v = info->launch_s = 0;
+    info->steps = 0;
+    info->status = MAP_OK;
+    info->trig_valid = 0;
+    info->sin_launch = info->cos_launch = info->sin_arrival = info->E_arrival = 0;
 }
 
 enum map_status map_step(const struct model_params *p, double alpha_eff,
@@ -527,7 +615,7 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     struct map_step_info dummy;
     if (!info)
         info = &dummy;
-    *info = (struct map_step_info){0};
+    info_clear(info);
     info->status = MAP_BAD_INPUT;
     if (!isfinite(alpha_eff) || !isfinite(pre->phase) || !isfinite(pre->v) ||
         model_params_check(p, 0) != 0)
@@ -537,11 +625,18 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     double vin = fabs(pre->v);
     /* chatter candidates: a slow arrival, or one whose next bounce would
      * stay within a few wall tolerances of the wall.  |a| is at most
-     * alpha sqrt(1 + beta^2) + |gamma|, so a fast arrival needs no a. */
-    double aR = fabs(alpha_eff) * sqrt(1.0 + beta * beta);
-    double a_max = aR + fabs(gamma);
+     * a_max = alpha sqrt(1 + beta^2) + |gamma|, so a fast arrival needs no
+     * a; the test is first made with the larger alpha (1 + beta) in place
+     * of alpha sqrt(1 + beta^2), which needs no square root, and repeated
+     * exactly for the few arrivals it lets through. */
+    double r2v2 = r * r * vin * vin, aR = 0;
     int slow = pre->v == 0 || vin < MAP_CHATTER_V ||
-               r * r * vin * vin < 2.0 * MAP_CHATTER_HEIGHT * a_max;
+               r2v2 < 2.0 * MAP_CHATTER_HEIGHT * (fabs(alpha_eff) * (1.0 + beta) + fabs(gamma));
+    if (slow) {
+        aR = fabs(alpha_eff) * sqrt(1.0 + beta * beta);
+        slow = pre->v == 0 || vin < MAP_CHATTER_V ||
+               r2v2 < 2.0 * MAP_CHATTER_HEIGHT * (aR + fabs(gamma));
+    }
     int chatter = 0, forever = 0;
     double th_rel = 0, t_acc = 0;
     if (slow) {
