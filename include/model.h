@@ -65,7 +65,8 @@ double model_free_accel(double alpha, double beta, double gamma, double tau);
  * (1/2pi) and tau / 2pi are both within 2^-32 of the exact quotient
  * (q < 2^20), so their floors agree unless q lies within 2^-30 of a whole
  * number, and there the quotient itself is taken.  Elsewhere the division
- * and fma themselves.  Inline: every impact reduces its phase. */
+ * and fma themselves.  Inline: every impact reduces its phase, with no
+ * library call in the common case. */
 #define MODEL_TWO_PI_HI 0x1.921fb5p+2  /* 2pi's leading 25 bits */
 #define MODEL_TWO_PI_LO 0x1.110b46p-24 /* MODEL_TWO_PI - MODEL_TWO_PI_HI, exact */
 #define MODEL_INV_TWO_PI 0.15915494309189533576888376337251 /* 1 / 2pi, rounded */
@@ -73,10 +74,12 @@ static inline double model_reduce_phase(double tau, long long *periods)
 {
     double k, ph;
     if (tau >= 0 && tau < 0x1p30) {
+        /* floor of a non-negative quotient below 2^28 by truncation: a
+         * conversion instruction, where floor is a library call */
         double q = tau * MODEL_INV_TWO_PI;
-        k = floor(q);
+        k = (double)(long long)q;
         if (!(tau < 0x1p22 && q - k > 0x1p-30 && q - k < 1 - 0x1p-30))
-            k = floor(tau / MODEL_TWO_PI);
+            k = (double)(long long)(tau / MODEL_TWO_PI);
         ph = (tau - k * MODEL_TWO_PI_HI) - k * MODEL_TWO_PI_LO;
     } else {
         k = floor(tau / MODEL_TWO_PI);

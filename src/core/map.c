@@ -544,51 +544,13 @@ static enum map_status fly_from_rest(const struct flight *f, int w, double t_max
     return march(f, u, t_max, t_imp, v_imp, wall, steps, 0);
 }
 
-/* model_reduce_phase (floor(tau / 2 pi), then fma(-k, 2 pi, tau) and a
- * correction step), bit for bit, without its library calls (floor and fma
- * are calls at the baseline x86-64 target), for 0 <= tau < REDUCE_MAX.
- * The quotient: k = trunc(tau * (1 / 2 pi)) is floor(tau / 2 pi) unless
- * the product lies within REDUCE_EDGE of an integer (the two quotients
- * differ by a few ulps, far below that), where the division is done.
- * The remainder: 2 pi = P1 + P2 with P1 its leading 42 bits, so for k <
- * 2^11 the product k P1 is exact and a multiple of 2^-39, hence of the ulp
- * of tau (< 2^14), and tau - k P1 is exact; k P2 (<= 22 bits) is exact too,
- * and (tau - k P1) - k P2 is the exact tau - k 2pi rounded once: fma's
- * result.  Outside the range, model_reduce_phase itself. */
-#define REDUCE_MAX 12000.0  /* k < 1910 < 2^11 */
-#define REDUCE_EDGE 1e-9
-#define TWO_PI_HI 0x1.921fb54442800p+2 /* MODEL_TWO_PI to its leading 42 bits */
-static inline double reduce_phase(double tau, long long *periods)
-{
-    if (!(tau >= 0 && tau < REDUCE_MAX))
-        return model_reduce_phase(tau, periods);
-    const double two_pi_lo = MODEL_TWO_PI - TWO_PI_HI; /* exact: the low 11 bits */
-    double qm = tau * (1.0 / MODEL_TWO_PI);
-    double k = (double)(long long)qm;
-    double fr = qm - k;
-    if (!(fr > REDUCE_EDGE && fr < 1.0 - REDUCE_EDGE))
-        k = (double)(long long)(tau / MODEL_TWO_PI);
-    double ph = (tau - k * TWO_PI_HI) - k * two_pi_lo;
-    if (ph < 0) {
-        ph += MODEL_TWO_PI;
-        k -= 1;
-    } else if (ph >= MODEL_TWO_PI) {
-        ph -= MODEL_TWO_PI;
-        k += 1;
-    }
-    if (ph < 0 || ph >= MODEL_TWO_PI)
-        ph = 0;
-    *periods = (long long)k;
-    return ph;
-}
-
 static enum map_status finish(const struct map_state *from, double launch_abs,
                               double t_imp, double v_imp, int w, struct map_state *next,
                               struct map_step_info *info)
 {
     long long k;
     double raw = launch_abs + t_imp;
-    double ph = reduce_phase(raw, &k);
+    double ph = model_reduce_phase(raw, &k);
     next->phase = ph;
     next->periods = from->periods + k;
     next->s = w;
