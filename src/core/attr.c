@@ -81,6 +81,138 @@ static int known_or_new(const struct attr_set *set, const struct cycle *c, struc
     return ATTR_NEW_CYCLE;
 }
 
+/* The cycle points a classification tests at every impact, split by wall
+ * and kept in attractor order: the confirmation's proximity test
+ * (attr_proximity with match_tol) and the trapping neighbourhoods'
+ * membership (trap_find) in one pass, each point rejected by one
+ * comparison of v when the state is farther in v than both tests reach. */
+struct near_pt {
+    double v, phase;
+    double reach;                 /* max(match_tol, the trap box's half_v) */
+    int attr, j;                  /* attractor index, point index */
+    int trap;                     /* 1: the point has a certified neighbourhood */
+};
+/* Points per wall the table holds; a set with more (long cycles) is
+ * tested point by point with attr_proximity and trap_find instead. */
+#define NEAR_MAX 64
+struct near_table {
+    int ok;                       /* 0: too many points, use the plain tests */
+    int n[2];                     /* [0]: points on s = 0, [1]: on s = -1 */
+    struct near_pt pt[2][NEAR_MAX];
+};
+
+static void near_build(const struct attr_set *set, double tol, struct near_table *t)
+{
+    t->n[0] = t->n[1] = 0;
+    t->ok = 1;
+    for (int i = 0; i < set->n && t->ok; i++) {
+        const struct attractor *a = &set->a[i];
+        if (a->kind != ATTR_PERIODIC)
+            continue;
+        for (int k = 0; k < a->cyc.q; k++) {
+            const struct map_state *c = &a->cyc.pts[k];
+            int w = c->s > -0.5 ? 0 : 1;
+            if (t->n[w] == NEAR_MAX) {
+                t->ok = 0;
+                break;
+            }
+            struct near_pt *e = &t->pt[w][t->n[w]++];
+            e->v = c->v;
+            e->phase = c->phase;
+            e->attr = i;
+            e->j = k;
+            e->trap = a->trap.q > 0 && k < a->trap.q && a->trap.r[k] > 0;
+            e->reach = e->trap && a->trap.half_v[k] > tol ? a->trap.half_v[k] : tol;
+        }
+    }
+}
+
+/* 1 if x lies in the certified neighbourhood of point j of attractor a:
+ * trap_find's test for that point, the same floating-point operations. */
+static int in_trap(const struct attractor *a, int j, double dv, double phase)
+{
+    const struct trap *t = &a->trap;
+    if (!(fabs(dv) <= t->half_v[j]))
+        return 0;
+    double dp = phase - a->cyc.pts[j].phase;
+    if (dp > 0.5 * MODEL_TWO_PI)
+        dp -= MODEL_TWO_PI;
+    else if (dp < -0.5 * MODEL_TWO_PI)
+        dp += MODEL_TWO_PI;
+    if (!(fabs(dp) <= t->half_ph[j]))
+        return 0;
+    double y0 = t->tinv[j][0][0] * dv + t->tinv[j][0][1] * dp;
+    double y1 = t->tinv[j][1][0] * dv + t->tinv[j][1][1] * dp;
+    double rr = TRAP_TEST_FRAC * t->r[j];
+    return y0 * y0 + y1 * y1 <= rr * rr;
+}
+
+/* The two tests at impact n of a classification with budget max_impacts,
+ * as the rule orders them: the first attractor (in index order) whose
+ * neighbourhood holds x, at its first point that does (trap_find), with
+ * the confirmation certain within the budget: *trapped = that index.
+ * Else *trapped = -1 and the return value is attr_proximity(set, x, tol). */
+static int near_test(const struct attr_set *set, const struct near_table *t,
+                     const struct map_state *x, double tol, int n, int max_impacts,
+                     int *trapped)
+{
+    *trapped = -1;
+    if (!t->ok) {
+        for (int i = 0; i < set->n; i++) {
+            const struct attractor *a = &set->a[i];
+            if (a->kind != ATTR_PERIODIC || a->trap.q == 0)
+                continue;
+            int j = trap_find(&a->trap, &a->cyc, x);
+            if (j >= 0 && n + a->trap.confirm[j] < max_impacts) {
+                *trapped = i;
+                return -1;
+            }
+        }
+        return attr_proximity(set, x, tol);
+    }
+    int w = x->s > -0.5 ? 0 : 1;
+    int prox = -1, spent = -1;    /* spent: attractor whose trap_find was answered */
+    for (int k = 0; k < t->n[w]; k++) {
+        const struct near_pt *e = &t->pt[w][k];
+        double dv = x->v - e->v;
+        if (!(fabs(dv) <= e->reach))
+            continue;
+        const struct attractor *a = &set->a[e->attr];
+        if (e->trap && e->attr != spent && in_trap(a, e->j, dv, x->phase)) {
+            if (n + a->trap.confirm[e->j] < max_impacts) {
+                *trapped = e->attr;
+                return prox;
+            }
+            spent = e->attr;
+        }
+        if (prox < 0 && fabs(dv) <= tol) {
+            double d = fabs(e->phase - x->phase);
+            if (d > 0.5 * MODEL_TWO_PI)
+                d = MODEL_TWO_PI - d;
+            if (d <= tol)
+                prox = e->attr;
+        }
+    }
+    return prox;
+}
+
+/* 0 if no period q <= qmax can repeat in the last states of the ring
+ * (the newest, at ring[newest], against the one q before it: a necessary
+ * condition of cycle_detect's test, max(|dv|, |dphase|) <= tol on the
+ * same wall, checked on v alone), else 1. */
+static int may_repeat(const struct map_state *ring, int H, int newest, int qmax, double tol)
+{
+    const struct map_state *x = &ring[newest];
+    int upper = x->s > -0.5;
+    for (int q = 1; q <= qmax; q++) {
+        int at = newest - q;
+        const struct map_state *y = &ring[at < 0 ? at + H : at];
+        if ((y->s > -0.5) == upper && fabs(x->v - y->v) <= tol)
+            return 1;
+    }
+    return 0;
+}
+
 int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
                         int max_impacts, int *impacts, struct cycle *found,
                         double *lyap1)
@@ -90,7 +222,9 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
     int qmax = cfg->qmax < CYCLE_MAX_Q ? cfg->qmax : CYCLE_MAX_Q;
     int H = 2 * qmax;              /* history window for detection */
     struct map_state hist[2 * CYCLE_MAX_Q], ring[2 * CYCLE_MAX_Q];
-    int nring = 0;
+    int nring = 0, pos = 0;      /* states written; next slot of the ring */
+    struct near_table near;
+    near_build(set, cfg->match_tol, &near);
     struct map_state cur = *x0, nx;
     struct map_step_info info;
     int candidate = -1, run = 0;   /* known attractor being confirmed */
@@ -105,19 +239,14 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
     for (n = 0; n < max_impacts; n++) {
         /* inside a certified neighbourhood: the confirmation below is
          * certain within trap.confirm impacts (attr.h, trap.h) */
-        for (int i = 0; i < set->n; i++) {
-            const struct attractor *a = &set->a[i];
-            if (a->kind != ATTR_PERIODIC || a->trap.q == 0)
-                continue;
-            int j = trap_find(&a->trap, &a->cyc, &cur);
-            if (j >= 0 && n + a->trap.confirm[j] < max_impacts) {
-                if (impacts)
-                    *impacts = n;
-                return i;
-            }
+        int trapped;
+        int k = near_test(set, &near, &cur, cfg->match_tol, n, max_impacts, &trapped);
+        if (trapped >= 0) {
+            if (impacts)
+                *impacts = n;
+            return trapped;
         }
         /* confirmation against known cycles */
-        int k = attr_proximity(set, &cur, cfg->match_tol);
         if (k >= 0 && k == candidate) {
             if (++run > set->a[k].cyc.q) {
                 if (impacts)
@@ -130,11 +259,14 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
         }
         /* history ring of the last H states; put in time order only when
          * a detection is due */
-        ring[nring % H] = cur;
+        int newest = pos;
+        ring[pos] = cur;
+        pos = pos + 1 == H ? 0 : pos + 1;
         nring++;
-        if (nring >= H && n % DETECT_EVERY == 0 && candidate < 0) {
+        if (nring >= H && n % DETECT_EVERY == 0 && candidate < 0 &&
+            may_repeat(ring, H, newest, qmax, cfg->detect_tol)) {
             for (int i = 0; i < H; i++)
-                hist[i] = ring[(nring + i) % H];
+                hist[i] = ring[(pos + i) % H];
             int q = cycle_detect(hist, H, qmax, cfg->detect_tol);
             if (q > 0) {
                 struct cycle c;
