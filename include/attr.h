@@ -119,6 +119,24 @@ int attr_classify_ic(const struct attr_set *set, double s0, double v0, double ta
                      int max_impacts, int *impacts, struct cycle *found,
                      double *lyap1);
 
+/* The same with a hook (found and lyap1 not reported): after each step
+ * n < hook->window that did not fail (st MAP_OK or MAP_STUCK), before the
+ * rule looks at the new state, fn(ctx, next, info, st) may end the
+ * classification by returning a label >= 0 (then *impacts counts that
+ * step); -1 lets the rule go on.  The basin memo uses it (basin.h): its
+ * verdicts come on top of the rule's, which stops as early as ever.  fn
+ * must be as thread-safe as its caller needs. */
+struct attr_hook {
+    int (*fn)(void *ctx, const struct map_state *next, const struct map_step_info *info,
+              enum map_status st);
+    void *ctx;
+    int window;
+};
+int attr_classify_state_hook(const struct attr_set *set, const struct map_state *x0,
+                             int max_impacts, int *impacts, const struct attr_hook *hook);
+int attr_classify_ic_hook(const struct attr_set *set, double s0, double v0, double tau0,
+                          int max_impacts, int *impacts, const struct attr_hook *hook);
+
 /* Index of the periodic attractor with a cycle point within tol of x, or -1. */
 int attr_proximity(const struct attr_set *set, const struct map_state *x, double tol);
 

@@ -55,6 +55,7 @@
 #include <stdio.h>
 
 #include "attr.h"
+#include "hop.h"
 #include "jobs.h"
 #include "model.h"
 
@@ -119,6 +120,25 @@ struct basin_job; /* opaque */
 struct basin_job *basin_job_new(const struct attr_set *set, const struct basin_spec *spec,
                                 int row0, int rows, basin_classify_fn classify,
                                 const void *ctx);
+
+/* THE MEMO (off unless asked for: `rattle basin --memo`).  The levels run
+ * one after another; a cell of level L >= 1 follows its orbit (without
+ * noise) for up to 100 impacts, and as soon as a flight from wall to wall
+ * crosses the section s = s0 inside a cell of the lattice of the levels
+ * before L (stride 32 >> L, complete) that carries an attractor's label,
+ * as do its 8 neighbours on that lattice, the cell gets that label (its
+ * impacts: those followed).  Otherwise the exact classification continues
+ * from where the orbit is.  The lattice consulted is complete before the
+ * level starts, so the result does not depend on the threads or their
+ * order; the cells of level 0 are exact.  Not exact elsewhere: structure
+ * finer than the lattice fools it (README, Performance).  Only for a job
+ * classifying against an attractor set (classify NULL); a no-op
+ * otherwise.  Call before running the job. */
+void basin_job_set_memo(struct basin_job *job, int on);
+
+/* The memo's counts so far: crossings looked up, and cells that ended on a
+ * hit.  Safe from any thread. */
+void basin_job_memo_stats(const struct basin_job *job, uint64_t *lookups, uint64_t *hits);
 
 /* Runs the job on `threads` workers (0 = one per core) in the calling
  * thread, reporting to sink (may be NULL).  Returns 0 when every cell is
@@ -210,5 +230,28 @@ const char *basin_code_name(const struct basin_meta *meta, int code);
 
 /* The files of a map (images, CSV, JSON, tile files) are written by the
  * command line: src/cli/basin_files.h. */
+
+/* ---- the explorer's basin grid of the walls (hop.h) -------------------- */
+
+struct basin_memo_stats {
+    uint64_t lookups, hits;           /* states looked up; cells ended by a hit */
+};
+
+/* Fills the hop grid g (hop_grid_init'ed) against set on `threads` workers
+ * (0: one per core), in levels as the basin grid (per wall, strides 16, 8,
+ * 4, 2, 1 over (iv, iphase), each level after the coarser ones are
+ * complete), so that it fills coarse first.  memo = 0: every cell is
+ * hop_grid_fill_cell's (the same grid as hopsweep_grid_fill).  memo = 1:
+ * as the basin memo, a cell of level L >= 1 whose orbit (one of its first
+ * 100 pre-impact states) lands inside a cell of the lattice of the levels
+ * before L whose 8 lattice neighbours share its attractor label (the phase
+ * wraps around) takes that label; the rule decides otherwise, stopping as
+ * early as ever.  Independent of threads and order.  sink (may be NULL)
+ * gets the whole fill's progress; *cancel (may be NULL) stops it (returns
+ * -1, unfilled cells read as uncertain); *stats (may be NULL) gets the
+ * memo's counts.  Returns 0 when complete. */
+int basin_hop_grid_fill(struct hop_grid *g, const struct attr_set *set, int memo, int threads,
+                        const struct job_sink *sink, atomic_int *cancel,
+                        struct basin_memo_stats *stats);
 
 #endif

@@ -22,6 +22,7 @@ struct basin_args {
     double v0[2], tau0[2];
     const char *out, *csv;
     int json, quiet, tile[2];
+    int exact, memo;
 };
 
 /* "K/N" with 1 <= K <= N. */
@@ -73,6 +74,10 @@ static const struct cli_opt opts[] = {
     {"tile", CLI_CUSTOM, A(tile), "K/N", 0,
      "compute only rows band K of N and write it to --out as a tile file (rattle merge joins "
      "them)", .allowed = "1 <= K <= N <= height", .parse = parse_tile},
+    {"exact", CLI_FLAG, A(exact), 0, 0, "every cell run to its attractor (the default)", .flags = 0},
+    {"memo", CLI_FLAG, A(memo), 0, 0,
+     "a cell stops where its orbit crosses the section inside a coarser cell whose lattice "
+     "neighbours share its label (not exact, see README; a tile is always exact)", .flags = 0},
     CLI_OPT_THREADS(A(threads)),
     CLI_OPT_QUIET(A(quiet)),
     {0},
@@ -105,6 +110,8 @@ static int check_args(const struct basin_args *a, int box_given, struct basin_sp
 {
     if (a->c.sigma != 0)
         return cli_bad(CMD, "--sigma: basins are computed without noise (allowed: 0)");
+    if (a->exact && a->memo)
+        return cli_bad(CMD, "--exact and --memo: give one of them (allowed: --exact or --memo)");
     *spec = basin_default_spec();
     spec->width = (int)a->width;
     spec->height = (int)a->height;
@@ -174,6 +181,8 @@ static int compute(const struct basin_args *a, const struct basin_spec *spec, in
     struct basin_meta meta;
     if (attr_find(&a->c.p, &acfg, set) == 0) {
         job = basin_job_new(set, spec, row0, rows, 0, 0);
+        if (job)
+            basin_job_set_memo(job, a->memo && !a->tile[1]); /* a tile's lattice is its band's */
         basin_meta_from_set(&meta, set);
     }
     free(set);

@@ -213,9 +213,9 @@ static int may_repeat(const struct map_state *ring, int H, int newest, int qmax,
     return 0;
 }
 
-int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
-                        int max_impacts, int *impacts, struct cycle *found,
-                        double *lyap1)
+static int classify(const struct attr_set *set, const struct map_state *x0, int max_impacts,
+                    int *impacts, struct cycle *found, double *lyap1,
+                    const struct attr_hook *hook)
 {
     const struct model_params *p = &set->p;
     const struct attr_config *cfg = &set->cfg;
@@ -283,6 +283,14 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
                 *impacts = n;
             return ATTR_FAILED;
         }
+        if (hook && n < hook->window) {
+            int h = hook->fn(hook->ctx, &nx, &info, st);
+            if (h >= 0) {
+                if (impacts)
+                    *impacts = n + 1;
+                return h;
+            }
+        }
         if (st == MAP_STUCK && candidate < 0) {
             /* the state after a release depends only on the release: the
              * same state after an earlier release closes a sticking cycle
@@ -327,6 +335,37 @@ int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
     if (lyap1)
         *lyap1 = l[0];
     return l[0] > ATTR_CHAOS_LYAP ? ATTR_CHAOS : ATTR_UNRESOLVED;
+}
+
+int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
+                        int max_impacts, int *impacts, struct cycle *found,
+                        double *lyap1)
+{
+    return classify(set, x0, max_impacts, impacts, found, lyap1, 0);
+}
+
+int attr_classify_state_hook(const struct attr_set *set, const struct map_state *x0,
+                             int max_impacts, int *impacts, const struct attr_hook *hook)
+{
+    return classify(set, x0, max_impacts, impacts, 0, 0, hook);
+}
+
+int attr_classify_ic_hook(const struct attr_set *set, double s0, double v0, double tau0,
+                          int max_impacts, int *impacts, const struct attr_hook *hook)
+{
+    struct map_state ic = {.phase = model_reduce_phase(tau0, 0), .periods = 0, .s = s0, .v = v0};
+    struct map_state first;
+    struct map_step_info info;
+    if (map_first_impact(&set->p, set->p.alpha, &ic, &first, &info) != MAP_OK) {
+        if (impacts)
+            *impacts = 0;
+        return ATTR_FAILED;
+    }
+    first.periods = 0;
+    int r = classify(set, &first, max_impacts, impacts, 0, 0, hook);
+    if (impacts)
+        (*impacts)++;
+    return r;
 }
 
 int attr_classify_ic(const struct attr_set *set, double s0, double v0, double tau0,

@@ -6,6 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "flight.h"
 #include "xalloc.h"
 
 struct basin_spec basin_default_spec(void)
@@ -94,9 +95,19 @@ struct basin_job {
     int32_t *impacts;                 /* written before the code's release store */
     atomic_uint_fast64_t level_done[BASIN_LEVELS];
     struct job *job;                  /* the lifecycle: run, cancel, progress, timing */
+    int memo;                         /* basin_job_set_memo */
+    int8_t *uniform;                  /* memo: label of each lattice cell whose block is
+                                         uniform, else -1 (rows * width, at lattice points) */
+    int uniform_stride;               /* the lattice uniform[] describes */
+    atomic_uint_fast64_t memo_lookups, memo_hits; /* basin_job_memo_stats */
 };
 
 static int basin_work(struct job *job, void *arg, int threads);
+
+static int load_code(const struct basin_job *J, size_t c)
+{
+    return atomic_load_explicit(&J->code[c], memory_order_acquire);
+}
 
 /* Level of band-relative cell (i, jr): 0 for the stride-16 lattice, ...,
  * BASIN_LEVELS-1 for cells on no coarser lattice. */
@@ -156,35 +167,244 @@ struct basin_job *basin_job_new(const struct attr_set *set, const struct basin_s
             J->order[fill[cell_level(i, jr)]++] = (uint32_t)((size_t)jr * (size_t)W + (size_t)i);
     for (int L = 0; L < BASIN_LEVELS; L++)
         atomic_init(&J->level_done[L], 0);
+    atomic_init(&J->memo_lookups, 0);
+    atomic_init(&J->memo_hits, 0);
     J->job = job_new(basin_work, J, J->total);
     return J;
+}
+
+void basin_job_set_memo(struct basin_job *J, int on)
+{
+    J->memo = on && J->classify == basin_attr_classify;
+}
+
+void basin_job_memo_stats(const struct basin_job *J, uint64_t *lookups, uint64_t *hits)
+{
+    struct basin_job *m = (struct basin_job *)(uintptr_t)J; /* atomics need non-const */
+    if (lookups)
+        *lookups = (uint64_t)atomic_load(&m->memo_lookups);
+    if (hits)
+        *hits = (uint64_t)atomic_load(&m->memo_hits);
+}
+
+/* ---- the memo (see basin.h) ---------------------------------------------- */
+
+/* A crossing of the section is located to this accuracy in s: far below a
+ * cell (the lookup needs only the cell), so a few Newton steps suffice. */
+#define MEMO_S_TOL 1e-9
+/* Iterations of the safeguarded Newton method at most: bisection alone
+ * halves the bracket (a flight of at most ~10) 40 times, to ~1e-11;
+ * Newton needs 2-4. */
+#define MEMO_NEWTON 40
+/* Impacts watched for a memo hit before the exact classification takes
+ * over from where the orbit is (a cell whose crossings lie in no uniform
+ * block would otherwise pay the watch for its whole budget). */
+#define MEMO_WINDOW 100
+/* The first Newton step's estimate of the crossing is taken as the crossing
+ * when it is farther than this (in cells, beyond the half cell) from every
+ * lattice cell with a uniform block: no further step could bring it into
+ * one (the step after it moves the estimate by ~1e-3 cells at most). */
+#define MEMO_SCREEN 0.25
+
+/* The lattice of the levels before L, in cells: stride 16 for L = 1, ...,
+ * 2 for the last level. */
+static int memo_stride(int L) { return (2 * BASIN_COARSE_STRIDE) >> L; }
+
+/* Fills J->uniform for the lattice of the levels before L (all complete):
+ * at each lattice point (i, jr), the cell's label if it is an attractor
+ * and its 8 neighbours on the lattice carry it too, else -1 (also where a
+ * neighbour would lie outside the band). */
+static void memo_prepare(struct basin_job *J, int L)
+{
+    int s = memo_stride(L), W = J->spec.width;
+    J->uniform_stride = s;
+    for (int jr = 0; jr < J->rows; jr += s)
+        for (int i = 0; i < W; i += s) {
+            int code = -1;
+            if (i - s >= 0 && i + s < W && jr - s >= 0 && jr + s < J->rows) {
+                code = load_code(J, (size_t)jr * (size_t)W + (size_t)i);
+                for (int dj = -s; dj <= s && code >= 0; dj += s)
+                    for (int di = -s; di <= s; di += s)
+                        if (load_code(J, (size_t)(jr + dj) * (size_t)W + (size_t)(i + di)) != code) {
+                            code = -1;
+                            break;
+                        }
+            }
+            J->uniform[(size_t)jr * (size_t)W + (size_t)i] = (int8_t)(code >= 0 ? code : -1);
+        }
+}
+
+/* The lattice cell nearest to the crossing (v, ph), in fractional cell
+ * coordinates x (column) and y (band row): its uniform label, or -1 if it
+ * has none or the crossing lies farther than 0.5 + slack cells from it (in
+ * either direction). */
+static int memo_at(const struct basin_job *J, double x, double y, double slack)
+{
+    int s = J->uniform_stride;
+    double fi = s * floor(x / s + 0.5), fj = s * floor(y / s + 0.5);
+    if (!(fabs(x - fi) <= 0.5 + slack && fabs(y - fj) <= 0.5 + slack))
+        return -1;
+    if (fi < 0 || fi >= J->spec.width || fj < 0 || fj >= J->rows)
+        return -1;
+    return J->uniform[(size_t)fj * (size_t)J->spec.width + (size_t)fi];
+}
+
+/* Fractional cell coordinates of the point (v, absolute phase ph) of the
+ * section: 0 and *x, *y (cell (i, jr) has its centre at (i, jr)), or -1
+ * outside the grid's ranges. */
+static int memo_coords(const struct basin_job *J, double v, double ph, double *x, double *y)
+{
+    const struct basin_spec *sp = &J->spec;
+    double span = sp->tau0_hi - sp->tau0_lo;
+    double rel = model_reduce_phase(ph - sp->tau0_lo, 0);
+    if (!(rel <= span) || !(v >= sp->v0_lo && v <= sp->v0_hi))
+        return -1;
+    *x = (v - sp->v0_lo) / (sp->v0_hi - sp->v0_lo) * sp->width - 0.5;
+    *y = rel / span * sp->height - 0.5 - J->row0;
+    return 0;
+}
+
+/* The memo label of the flight launched at (phase, s_l, v_l), arriving at
+ * the other wall after t_end: where it crosses s = s0 (the safeguarded
+ * Newton method on the exact flight, flight.h, in the bracket [0, t_end]
+ * where s - s0 changes sign; a step leaving the bracket falls back to
+ * bisection), the uniform label of the lattice cell holding the crossing,
+ * or -1.  After the first step the estimate is screened (MEMO_SCREEN):
+ * far from every uniform cell it ends the search with -1. */
+static int memo_flight(const struct basin_job *J, const struct model_params *p, double phase,
+                       double s_l, double v_l, double t_end, double s0)
+{
+    struct flight f;
+    struct flight_point pt;
+    flight_init(&f, p->alpha, p->beta, p->gamma, phase, s_l, v_l);
+    double target = s0 - s_l;                /* ds at the crossing */
+    double sg = target < 0 ? -1.0 : 1.0;     /* g = sg (target - ds): > 0 at 0, < 0 at t_end */
+    double a = 0, b = t_end, t = 0.5 * t_end;
+    if (v_l != 0 && target / v_l > 0 && target / v_l < t_end)
+        t = target / v_l;                    /* the straight line of the launch velocity */
+    for (int it = 0; it < MEMO_NEWTON; it++) {
+        flight_eval(&f, t, &pt);
+        double g = sg * (target - pt.ds);
+        double x, y;
+        if (fabs(g) < MEMO_S_TOL) {
+            if (memo_coords(J, pt.v, phase + t, &x, &y) != 0)
+                return -1;
+            return memo_at(J, x, y, 0.0);
+        }
+        if (g > 0)
+            a = t;
+        else
+            b = t;
+        double tn = t + g / (sg * pt.v);
+        if (it == 0 && tn > a && tn < b) {
+            /* the estimate after one step: (v, phase) to first order */
+            double vn = pt.v + pt.acc * (tn - t);
+            if (memo_coords(J, vn, phase + tn, &x, &y) != 0 || memo_at(J, x, y, MEMO_SCREEN) < 0)
+                return -1;
+        }
+        t = (tn > a && tn < b) ? tn : 0.5 * (a + b);
+    }
+    return -1;
+}
+
+/* The memo's hook on the classification (attr_hook): a flight from wall
+ * to wall that crosses the section inside a uniform lattice cell ends it
+ * with that label. */
+struct memo_ctx {
+    const struct basin_job *J;
+    uint64_t looks;
+    int hit;
+};
+
+static int memo_hook(void *ctx, const struct map_state *next, const struct map_step_info *info,
+                     enum map_status st)
+{
+    struct memo_ctx *m = ctx;
+    const struct basin_job *J = m->J;
+    if (st != MAP_OK || next->s == info->launch_s)
+        return -1;
+    m->looks++;
+    int code = memo_flight(J, &J->set.p, info->launch_phase, info->launch_s, info->launch_v,
+                           info->delta, J->spec.s0);
+    m->hit = code >= 0;
+    return code;
+}
+
+/* Classification of a cell of level L >= 1 by the memo: the exact rule
+ * (attr_classify_ic), with the memo's hook for the first MEMO_WINDOW
+ * impacts (a flight between the two walls crosses s0 when -1 < s0 < 0). */
+static int memo_classify(struct basin_job *J, double v0, double tau0, int *used)
+{
+    double s0 = J->spec.s0;
+    struct memo_ctx m = {J, 0, 0};
+    struct attr_hook hook = {memo_hook, &m, s0 < 0 && s0 > -1 ? MEMO_WINDOW : 0};
+    int code = attr_classify_ic_hook(&J->set, s0, v0, tau0, J->spec.max_impacts, used, &hook);
+    atomic_fetch_add_explicit(&J->memo_lookups, m.looks, memory_order_relaxed);
+    if (m.hit)
+        atomic_fetch_add_explicit(&J->memo_hits, 1, memory_order_relaxed);
+    return code;
+}
+
+/* Cell k of the order, of level L: classified, stored, counted. */
+static void basin_cell(struct basin_job *J, uint64_t k, int L)
+{
+    uint32_t c = J->order[k];
+    int W = J->spec.width;
+    int i = (int)(c % (uint32_t)W), jr = (int)(c / (uint32_t)W);
+    double v0 = basin_cell_v0(&J->spec, i);
+    double tau0 = basin_cell_tau0(&J->spec, J->row0 + jr);
+    int used = 0, code;
+    if (J->memo && L > 0)
+        code = memo_classify(J, v0, tau0, &used);
+    else
+        code = J->classify(J->ctx, v0, tau0, &used);
+    if (code < -127 || code > 127)
+        code = ATTR_FAILED;
+    J->impacts[c] = used;
+    atomic_store_explicit(&J->code[c], (signed char)code, memory_order_release);
+    atomic_fetch_add_explicit(&J->level_done[L], 1, memory_order_release);
 }
 
 static void basin_item(void *ctx, uint64_t k, int worker)
 {
     (void)worker;
     struct basin_job *J = ctx;
-    uint32_t c = J->order[k];
-    int W = J->spec.width;
-    int i = (int)(c % (uint32_t)W), jr = (int)(c / (uint32_t)W);
-    double v0 = basin_cell_v0(&J->spec, i);
-    double tau0 = basin_cell_tau0(&J->spec, J->row0 + jr);
-    int used = 0;
-    int code = J->classify(J->ctx, v0, tau0, &used);
-    if (code < -127 || code > 127)
-        code = ATTR_FAILED;
-    J->impacts[c] = used;
-    atomic_store_explicit(&J->code[c], (signed char)code, memory_order_release);
     int L = 0;
     while (L < BASIN_LEVELS - 1 && k >= J->level_start[L + 1])
         L++;
-    atomic_fetch_add_explicit(&J->level_done[L], 1, memory_order_release);
+    basin_cell(J, k, L);
+}
+
+/* The memo's run: one level at a time, so a level sees only complete
+ * coarser ones (index k of level L is item level_start[L] + k). */
+struct level_run {
+    struct basin_job *J;
+    int L;
+};
+
+static void level_item(void *ctx, uint64_t k, int worker)
+{
+    (void)worker;
+    const struct level_run *lr = ctx;
+    basin_cell(lr->J, lr->J->level_start[lr->L] + k, lr->L);
 }
 
 static int basin_work(struct job *job, void *arg, int threads)
 {
     struct basin_job *J = arg;
-    return job_for(job, J->total, threads, basin_item, J);
+    if (!J->memo)
+        return job_for(job, J->total, threads, basin_item, J);
+    if (!J->uniform)
+        J->uniform = xmalloc((size_t)J->total);
+    for (int L = 0; L < BASIN_LEVELS; L++) {
+        uint64_t n = J->level_start[L + 1] - J->level_start[L];
+        if (L > 0)
+            memo_prepare(J, L);
+        struct level_run lr = {J, L};
+        if (n && job_for(job, n, threads, level_item, &lr) != 0)
+            return -1;
+    }
+    return 0;
 }
 
 int basin_job_run(struct basin_job *J, int threads, const struct job_sink *sink)
@@ -214,11 +434,6 @@ void basin_job_band(const struct basin_job *J, int *row0, int *rows)
         *row0 = J->row0;
     if (rows)
         *rows = J->rows;
-}
-
-static int load_code(const struct basin_job *J, size_t c)
-{
-    return atomic_load_explicit(&J->code[c], memory_order_acquire);
 }
 
 int basin_job_cell(const struct basin_job *J, int i, int j, int *impacts)
@@ -257,6 +472,7 @@ void basin_job_free(struct basin_job *J)
     free(J->order);
     free(J->code);
     free(J->impacts);
+    free(J->uniform);
     free(J);
 }
 
@@ -391,4 +607,185 @@ const char *basin_code_name(const struct basin_meta *meta, int code)
     case BASIN_PENDING: return "pending";
     default: return "?";
     }
+}
+
+/* ---- the explorer's basin grid of the walls (hop.h) by levels ------------- */
+
+/* Cells of the hop grid in levels (as the basin grid's): per wall, the
+ * lattice of stride BASIN_COARSE_STRIDE >> L in (iv, iphase). */
+struct hop_fill {
+    struct hop_grid *g;
+    const struct attr_set *set;
+    uint32_t *order;                  /* cell indices, level by level */
+    uint64_t level_start[BASIN_LEVELS + 1];
+    int8_t *uniform;                  /* at lattice points: a uniform block's label, else -1 */
+    int stride;                       /* lattice of uniform[] (0: no memo for this level) */
+    const struct job_sink *sink;      /* the caller's, fed the whole fill's progress */
+    uint64_t base, total;             /* items before this level, all items */
+    atomic_uint_fast64_t lookups, hits;
+};
+
+static int hop_cell_level(int iv, int ip)
+{
+    int s = BASIN_COARSE_STRIDE;
+    for (int L = 0; L < BASIN_LEVELS - 1; L++, s >>= 1)
+        if (iv % s == 0 && ip % s == 0)
+            return L;
+    return BASIN_LEVELS - 1;
+}
+
+/* The uniform label at the lattice point (w, iv, ip) of stride s: the
+ * cell's label if it is an attractor and its 8 lattice neighbours carry it
+ * too (the phase wraps around; a neighbour beyond the v range: -1). */
+static int hop_uniform_at(const struct hop_grid *g, int w, int iv, int ip, int s)
+{
+    if (iv - s < 0 || iv + s >= g->nv)
+        return -1;
+    const int8_t *c = g->cell + (size_t)w * (size_t)g->nv * (size_t)g->nphase;
+    int code = c[(size_t)iv * (size_t)g->nphase + (size_t)ip];
+    if (code < 0)
+        return -1;
+    for (int dv = -s; dv <= s; dv += s)
+        for (int dp = -s; dp <= s; dp += s) {
+            int jp = ((ip + dp) % g->nphase + g->nphase) % g->nphase;
+            if (c[(size_t)(iv + dv) * (size_t)g->nphase + (size_t)jp] != code)
+                return -1;
+        }
+    return code;
+}
+
+static void hop_prepare(struct hop_fill *F, int s)
+{
+    const struct hop_grid *g = F->g;
+    F->stride = g->nphase % s == 0 ? s : 0; /* the wrap must keep the lattice */
+    if (!F->stride)
+        return;
+    for (int w = 0; w < 2; w++)
+        for (int iv = 0; iv < g->nv; iv += s)
+            for (int ip = 0; ip < g->nphase; ip += s)
+                F->uniform[((size_t)w * (size_t)g->nv + (size_t)iv) * (size_t)g->nphase +
+                           (size_t)ip] = (int8_t)hop_uniform_at(g, w, iv, ip, s);
+}
+
+/* The memo's hook: a pre-impact state inside a lattice cell with a
+ * uniform block ends the classification with its label. */
+struct hop_memo {
+    const struct hop_fill *F;
+    uint64_t looks;
+    int hit;
+};
+
+static int hop_memo_hook(void *ctx, const struct map_state *x, const struct map_step_info *info,
+                         enum map_status st)
+{
+    (void)info;
+    (void)st;
+    struct hop_memo *m = ctx;
+    const struct hop_fill *F = m->F;
+    const struct hop_grid *g = F->g;
+    int w = x->s > -0.5 ? 0 : 1;
+    double av = w == 0 ? x->v : -x->v;
+    if (!(av > 0) || av > g->vmax)
+        return -1;
+    m->looks++;
+    int s = F->stride;
+    double fx = av / g->vmax * g->nv - 0.5;
+    double fy = x->phase / MODEL_TWO_PI * g->nphase - 0.5;
+    double ci = s * floor(fx / s + 0.5), cj = s * floor(fy / s + 0.5);
+    if (!(fabs(fx - ci) <= 0.5 && fabs(fy - cj) <= 0.5) || ci < 0 || ci >= g->nv)
+        return -1;
+    int ip = (int)cj;
+    if (ip >= g->nphase)
+        ip -= g->nphase;
+    if (ip < 0)
+        ip += g->nphase;
+    int code = F->uniform[((size_t)w * (size_t)g->nv + (size_t)ci) * (size_t)g->nphase +
+                          (size_t)ip];
+    m->hit = code >= 0;
+    return code;
+}
+
+static void hop_item(void *ctx, uint64_t k, int worker)
+{
+    (void)worker;
+    struct hop_fill *F = ctx;
+    struct hop_grid *g = F->g;
+    uint64_t i = F->order[F->base + k];
+    if (!F->stride) {
+        hop_grid_fill_cell(g, F->set, i);
+        return;
+    }
+    uint64_t per = (uint64_t)g->nv * (uint64_t)g->nphase;
+    int w = (int)(i / per), iv = (int)(i % per / (uint64_t)g->nphase),
+        ip = (int)(i % (uint64_t)g->nphase);
+    double v = ((double)iv + 0.5) / g->nv * g->vmax;
+    struct map_state x = {
+        .phase = ((double)ip + 0.5) / g->nphase * MODEL_TWO_PI,
+        .periods = 0,
+        .s = w == 0 ? 0.0 : -1.0,
+        .v = w == 0 ? v : -v,
+    };
+    struct hop_memo m = {F, 0, 0};
+    struct attr_hook hook = {hop_memo_hook, &m, MEMO_WINDOW};
+    int r = attr_classify_state_hook(F->set, &x, g->max_impacts, 0, &hook);
+    g->cell[i] = (int8_t)(r >= 0 && r < HOP_MAX_ATTR ? r : HOP_BASIN_UNCERTAIN);
+    atomic_fetch_add_explicit(&F->lookups, m.looks, memory_order_relaxed);
+    if (m.hit)
+        atomic_fetch_add_explicit(&F->hits, 1, memory_order_relaxed);
+}
+
+/* The caller's sink, told the whole fill's progress. */
+static void hop_report(void *ctx, uint64_t done, uint64_t total)
+{
+    (void)total;
+    const struct hop_fill *F = ctx;
+    if (F->sink && F->sink->report)
+        F->sink->report(F->sink->ctx, F->base + done, F->total);
+}
+
+int basin_hop_grid_fill(struct hop_grid *g, const struct attr_set *set, int memo, int threads,
+                        const struct job_sink *sink, atomic_int *cancel,
+                        struct basin_memo_stats *stats)
+{
+    uint64_t n = hop_grid_cells(g);
+    struct hop_fill F = {.g = g, .set = set, .sink = sink, .total = n};
+    atomic_init(&F.lookups, 0);
+    atomic_init(&F.hits, 0);
+    F.order = xmalloc((size_t)n * sizeof *F.order);
+    F.uniform = xmalloc((size_t)n);
+    uint64_t count[BASIN_LEVELS] = {0};
+    for (uint64_t i = 0; i < n; i++)
+        count[hop_cell_level((int)(i % ((uint64_t)g->nv * (uint64_t)g->nphase) /
+                                   (uint64_t)g->nphase),
+                             (int)(i % (uint64_t)g->nphase))]++;
+    F.level_start[0] = 0;
+    for (int L = 0; L < BASIN_LEVELS; L++)
+        F.level_start[L + 1] = F.level_start[L] + count[L];
+    uint64_t fill[BASIN_LEVELS];
+    memcpy(fill, F.level_start, sizeof fill);
+    for (uint64_t i = 0; i < n; i++) {
+        int L = hop_cell_level((int)(i % ((uint64_t)g->nv * (uint64_t)g->nphase) /
+                                     (uint64_t)g->nphase),
+                               (int)(i % (uint64_t)g->nphase));
+        F.order[fill[L]++] = (uint32_t)i;
+    }
+    struct job_sink level_sink = {hop_report, &F};
+    int rc = 0;
+    for (int L = 0; L < BASIN_LEVELS && rc == 0; L++) {
+        F.base = F.level_start[L];
+        if (memo && L > 0)
+            hop_prepare(&F, memo_stride(L));
+        else
+            F.stride = 0;
+        uint64_t c = F.level_start[L + 1] - F.level_start[L];
+        if (c)
+            rc = jobs_parallel_for(c, threads, hop_item, &F, &level_sink, cancel);
+    }
+    if (stats) {
+        stats->lookups = (uint64_t)atomic_load(&F.lookups);
+        stats->hits = (uint64_t)atomic_load(&F.hits);
+    }
+    free(F.order);
+    free(F.uniform);
+    return rc;
 }
