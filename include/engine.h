@@ -71,9 +71,10 @@
  *
  * BASIN LABEL.  Once the attractors are known a second worker, at the
  * lowest scheduling priority, fills a hop_grid (hop.h) of the impact
- * section with hopsweep_grid_fill: engine_config.basin_grid cells per side
- * and wall (default ENGINE_BASIN_GRID = 256: 2 x 256 x 256 cells over |v|
- * <= ENGINE_BASIN_VMAX, about 30 CPU-seconds at the paper's parameters) on
+ * section with basin_hop_grid_fill (basin.h: coarse first, with the basin
+ * memo from 256 cells per side on): engine_config.basin_grid cells per side and wall (default
+ * ENGINE_BASIN_GRID = 256: 2 x 256 x 256 cells over |v| <= ENGINE_BASIN_VMAX,
+ * about 5 CPU-seconds at the paper's parameters) on
  * basin_threads threads (default 1).  A change of alpha, beta, gamma or r
  * cancels it; a paused engine holds it.  Until it is complete every impact
  * has basin ENGINE_BASIN_UNKNOWN, then hop_grid_lookup of its pre-impact

@@ -5,8 +5,18 @@
 #include <string.h>
 #include <time.h>
 
-#include "hopsweep.h"
+#include "basin.h"
 #include "internal.h"
+
+/* The grid is filled coarse first with the basin memo from this level on
+ * (basin_hop_grid_fill): at 2 x 256 x 256 about 0.7 of the exact fill's
+ * CPU, the labels of noisy orbits' states as the exact grid's for 96-99.6 %
+ * of them (README, Performance).  Grids coarser than GRID_MEMO_MIN cells
+ * per side are filled exactly: there the memo's lattice (16 cells) is far
+ * coarser than the basins' structure (0.01-0.03 in v, hop.h), it errs
+ * more, and the exact fill is cheap. */
+#define GRID_MEMO_LEVEL 1
+#define GRID_MEMO_MIN 256
 
 /* A result waits: wake the engine thread (no worker lock is held here). */
 static void results_ready(void *ctx)
@@ -53,7 +63,8 @@ static int grid_run(void *ctx, const void *req, void *res, atomic_int *cancel)
     if (hop_grid_init(g, n, n, ENGINE_BASIN_VMAX, ENGINE_BASIN_MAX_IMPACTS) != 0)
         return -1;
     struct job_sink sink = {grid_report, e};
-    return hopsweep_grid_fill(g, req, e->cfg.basin_threads, &sink, cancel);
+    int memo = n >= GRID_MEMO_MIN ? GRID_MEMO_LEVEL : 0;
+    return basin_hop_grid_fill(g, req, memo, e->cfg.basin_threads, &sink, cancel, 0);
 }
 
 static void grid_clear(void *res) { hop_grid_free(res); }

@@ -773,7 +773,7 @@ int basin_hop_grid_fill(struct hop_grid *g, const struct attr_set *set, int memo
     int rc = 0;
     for (int L = 0; L < BASIN_LEVELS && rc == 0; L++) {
         F.base = F.level_start[L];
-        if (memo && L > 0)
+        if (memo && L >= memo)
             hop_prepare(&F, memo_stride(L));
         else
             F.stride = 0;

@@ -227,7 +227,7 @@ BENCH(basin_hop_grid_memo)
                 basin_hop_grid_fill(&ge, &set, 0, jobs_default_threads(), 0, 0, 0);
                 ce[k] = cpu_now() - c0;
             } else {
-                basin_hop_grid_fill(&gm, &set, 1, jobs_default_threads(), 0, 0, &st);
+                basin_hop_grid_fill(&gm, &set, getenv("MEMO_L") ? atoi(getenv("MEMO_L")) : 1, jobs_default_threads(), 0, 0, &st);
                 cm[k] = cpu_now() - c0;
             }
         }
