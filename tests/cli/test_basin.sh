@@ -130,12 +130,31 @@ for B in "$RATTLE" "$ASAN_RATTLE"; do
     bad "$B" "unknown option" basin --bogus
     bad "$B" "stdout" basin --csv - --json
     bad "$B" "unexpected argument" basin stray
+    bad "$B" "--exact --memo" basin --width 4 --height 4 --exact --memo --json
 done
 # the unwritable path fails before any work: fast even for a big grid
 t0=$(date +%s)
 $RATTLE basin --out /nonexistent/big.pgm 2>/dev/null
 t1=$(date +%s)
 check "unwritable path fails at once" [ $((t1 - t0)) -le 2 ]
+
+# --- --exact (the default) and --memo ---------------------------------------------------------
+G2="--width 40 --height 40 --quiet"
+$RATTLE basin $G2 --csv "$O/d.csv"
+$RATTLE basin $G2 --exact --csv "$O/e.csv"
+check "--exact is the default: identical CSV" cmp -s "$O/d.csv" "$O/e.csv"
+$RATTLE basin $G2 --memo --csv "$O/me1.csv" --threads 1
+$RATTLE basin $G2 --memo --csv "$O/me2.csv" --threads 2
+check "--memo: 1 thread and 2 threads identical" cmp -s "$O/me1.csv" "$O/me2.csv"
+# the coarsest lattice (every 16th row and column) is exact under --memo too;
+# the rest differs from the exact map in a few percent of the cells at most
+n=$(paste -d, "$O/d.csv" "$O/me1.csv" | awk -F, 'NR > 1 && $3 != $7 { n++ } END { print n + 0 }')
+l=$(paste -d, "$O/d.csv" "$O/me1.csv" | awk -F, 'NR > 1 { k = NR - 2; i = k % 40; j = int(k / 40) }
+    NR > 1 && i % 16 == 0 && j % 16 == 0 && ($3 != $7 || $4 != $8) { n++ } END { print n + 0 }')
+check "--memo: lattice cells exact ($l differ), others close ($n of 1600 differ)" [ "$l" -eq 0 ] && [ "$n" -le 80 ]
+$RATTLE basin --width 40 --height 40 --quiet --memo --tile 2/3 --out "$O/tm.tile"
+$RATTLE basin --width 40 --height 40 --quiet --tile 2/3 --out "$O/te.tile"
+check "--memo: a tile is exact" sh -c "grep -v seconds '$O/tm.tile' >'$O/tm.x'; grep -v seconds '$O/te.tile' >'$O/te.x'; cmp -s '$O/tm.x' '$O/te.x'"
 
 # --- ASan run of a small grid -------------------------------------------------------------------
 if [ -x "$ASAN_RATTLE" ]; then
