@@ -55,10 +55,11 @@
  * BASIN GRID.  A lookup table of the basin label (where the noiseless map
  * takes a pre-impact state: attr_classify_state) on a grid over
  * (v, phase) per wall, filled cell by cell from cell centres (each cell
- * costs one classification, ~250 us of CPU at the paper's parameters; fill
- * it on a worker: hopsweep_grid_fill in hopsweep.h).  The basins are mixed
+ * costs one classification, ~60 us of CPU at the paper's parameters; fill
+ * it on a worker: hopsweep_grid_fill in hopsweep.h, or coarse first and
+ * with the basin memo, basin_hop_grid_fill in basin.h).  The basins are mixed
  * at scales of 0.01-0.03 even next to the cycle points, so the grid needs
- * 2 x 256 x 256 cells over |v| <= 2.5 (about 30 CPU-seconds) to be useful:
+ * 2 x 256 x 256 cells over |v| <= 2.5 (about 8 CPU-seconds exact) to be useful:
  * then 99% of the states of a noisy orbit at sigma 0.005 get a confident
  * label (81% at 0.01, 25% at 0.02) and 0% / 0% / 0.8% of those are wrong;
  * at 2 x 128 x 128 only 18-29% are confident.  A lookup returns the centre's label
