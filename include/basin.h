@@ -138,7 +138,10 @@ void basin_job_set_memo(struct basin_job *job, int on);
 
 /* The memo's counts so far: crossings looked up, and cells that ended on a
  * hit.  Safe from any thread. */
-void basin_job_memo_stats(const struct basin_job *job, uint64_t *lookups, uint64_t *hits);
+struct basin_memo_stats {
+    uint64_t lookups, hits;
+};
+void basin_job_memo_stats(const struct basin_job *job, struct basin_memo_stats *st);
 
 /* Runs the job on `threads` workers (0 = one per core) in the calling
  * thread, reporting to sink (may be NULL).  Returns 0 when every cell is
@@ -233,10 +236,6 @@ const char *basin_code_name(const struct basin_meta *meta, int code);
 
 /* ---- the explorer's basin grid of the walls (hop.h) -------------------- */
 
-struct basin_memo_stats {
-    uint64_t lookups, hits;           /* states looked up; cells ended by a hit */
-};
-
 /* Fills the hop grid g (hop_grid_init'ed) against set on `threads` workers
  * (0: one per core), in levels as the basin grid (per wall, strides 16, 8,
  * 4, 2, 1 over (iv, iphase), each level after the coarser ones are
@@ -249,7 +248,7 @@ struct basin_memo_stats {
  * early as ever.  Independent of threads and order.  sink (may be NULL)
  * gets the whole fill's progress; *cancel (may be NULL) stops it (returns
  * -1, unfilled cells read as uncertain); *stats (may be NULL) gets the
- * memo's counts.  Returns 0 when complete. */
+ * memo's counts (states looked up, cells ended by a hit).  Returns 0 when complete. */
 int basin_hop_grid_fill(struct hop_grid *g, const struct attr_set *set, int memo, int threads,
                         const struct job_sink *sink, atomic_int *cancel,
                         struct basin_memo_stats *stats);

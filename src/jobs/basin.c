@@ -178,13 +178,11 @@ void basin_job_set_memo(struct basin_job *J, int on)
     J->memo = on && J->classify == basin_attr_classify;
 }
 
-void basin_job_memo_stats(const struct basin_job *J, uint64_t *lookups, uint64_t *hits)
+void basin_job_memo_stats(const struct basin_job *J, struct basin_memo_stats *st)
 {
     struct basin_job *m = (struct basin_job *)(uintptr_t)J; /* atomics need non-const */
-    if (lookups)
-        *lookups = (uint64_t)atomic_load(&m->memo_lookups);
-    if (hits)
-        *hits = (uint64_t)atomic_load(&m->memo_hits);
+    st->lookups = (uint64_t)atomic_load(&m->memo_lookups);
+    st->hits = (uint64_t)atomic_load(&m->memo_hits);
 }
 
 /* ---- the memo (see basin.h) ---------------------------------------------- */
@@ -200,10 +198,13 @@ void basin_job_memo_stats(const struct basin_job *J, uint64_t *lookups, uint64_t
  * over from where the orbit is (a cell whose crossings lie in no uniform
  * block would otherwise pay the watch for its whole budget). */
 #define MEMO_WINDOW 100
-/* The first Newton step's estimate of the crossing is taken as the crossing
- * when it is farther than this (in cells, beyond the half cell) from every
- * lattice cell with a uniform block: no further step could bring it into
- * one (the step after it moves the estimate by ~1e-3 cells at most). */
+/* The first Newton step's estimate of the crossing is screened: farther
+ * than this (in cells, beyond the half cell) from every lattice cell with
+ * a uniform block, the search ends there without a label.  Newton's error
+ * after one step is of the order of the square of the straight-line
+ * guess's, far below a quarter cell for a flight that crosses the section
+ * transversally; a crossing the screen drops is a lookup missed, never a
+ * wrong label. */
 #define MEMO_SCREEN 0.25
 
 /* The lattice of the levels before L, in cells: stride 16 for L = 1, ...,

@@ -133,7 +133,7 @@ static int bench_rounds(void)
  * labels differ, the memo's lookups and hits.  Grid side from
  * BENCH_BASIN_SIDE (default 300). */
 static double memo_run(const struct attr_set *set, const struct basin_spec *s, int memo,
-                       struct basin_map *m, uint64_t *looks, uint64_t *hits)
+                       struct basin_map *m, struct basin_memo_stats *st)
 {
     struct basin_job *j = basin_job_new(set, s, 0, 0, 0, 0);
     basin_job_set_memo(j, memo);
@@ -141,7 +141,7 @@ static double memo_run(const struct attr_set *set, const struct basin_spec *s, i
     basin_job_run(j, jobs_default_threads(), 0);
     double c = cpu_now() - c0;
     basin_job_map(j, m);
-    basin_job_memo_stats(j, looks, hits);
+    basin_job_memo_stats(j, st);
     basin_job_free(j);
     return c;
 }
@@ -158,16 +158,16 @@ BENCH(basin_memo_vs_exact)
     int R = bench_rounds();
     double ce[50], cm[50], ratio[50];
     struct basin_map ex, me;
-    uint64_t looks = 0, hits = 0, l0, h0;
+    struct basin_memo_stats st = {0, 0}, st0;
     for (int k = 0; k < R; k++) {
         if (k)
             basin_map_free(&ex), basin_map_free(&me);
         if (k % 2 == 0) {
-            ce[k] = memo_run(&set, &s, 0, &ex, &l0, &h0);
-            cm[k] = memo_run(&set, &s, 1, &me, &looks, &hits);
+            ce[k] = memo_run(&set, &s, 0, &ex, &st0);
+            cm[k] = memo_run(&set, &s, 1, &me, &st);
         } else {
-            cm[k] = memo_run(&set, &s, 1, &me, &looks, &hits);
-            ce[k] = memo_run(&set, &s, 0, &ex, &l0, &h0);
+            cm[k] = memo_run(&set, &s, 1, &me, &st);
+            ce[k] = memo_run(&set, &s, 0, &ex, &st0);
         }
         ratio[k] = cm[k] / ce[k];
     }
@@ -190,9 +190,16 @@ BENCH(basin_memo_vs_exact)
     bench_report("  memo, cells differing from exact", 100.0 * (double)differ / (double)cells, "%",
                  note);
     snprintf(note, sizeof note, "%llu lookups, %llu cells ended by a hit",
-             (unsigned long long)looks, (unsigned long long)hits);
-    bench_report("  memo, lookups that hit", looks ? 100.0 * (double)hits / (double)looks : 0,
-                 "%", note);
+                 (unsigned long long)st.lookups, (unsigned long long)st.hits);
+    bench_report("  memo, lookups that hit",
+                 st.lookups ? 100.0 * (double)st.hits / (double)st.lookups : 0, "%", note);
+    /* what a lookup costs: the memo's CPU beyond the exact map's per impact */
+    double extra = bench_median(cm, R) -
+                   bench_median(ce, R) * (double)nm.impacts / (double)ne.impacts;
+    snprintf(note, sizeof note, "(memo CPU - exact CPU x impacts ratio) / lookups; a hit saves %.0f impacts",
+             st.hits ? ((double)ne.impacts - (double)nm.impacts) / (double)st.hits : 0.0);
+    bench_report("  memo, CPU per lookup", st.lookups ? 1e9 * extra / (double)st.lookups : 0, "ns",
+                 note);
     basin_map_free(&ex);
     basin_map_free(&me);
 }
@@ -227,7 +234,7 @@ BENCH(basin_hop_grid_memo)
                 basin_hop_grid_fill(&ge, &set, 0, jobs_default_threads(), 0, 0, 0);
                 ce[k] = cpu_now() - c0;
             } else {
-                basin_hop_grid_fill(&gm, &set, getenv("MEMO_L") ? atoi(getenv("MEMO_L")) : 1, jobs_default_threads(), 0, 0, &st);
+                basin_hop_grid_fill(&gm, &set, 1, jobs_default_threads(), 0, 0, &st);
                 cm[k] = cpu_now() - c0;
             }
         }
