@@ -76,8 +76,8 @@ static const struct cli_opt opts[] = {
      "them)", .allowed = "1 <= K <= N <= height", .parse = parse_tile},
     {"exact", CLI_FLAG, A(exact), 0, 0, "every cell run to its attractor (the default)", .flags = 0},
     {"memo", CLI_FLAG, A(memo), 0, 0,
-     "a cell stops where its orbit crosses the section inside a coarser cell whose lattice "
-     "neighbours share its label (not exact, see README; a tile is always exact)", .flags = 0},
+     "stop a cell where its orbit crosses a known uniform coarser block (not exact: README; "
+     "tiles stay exact)", .flags = 0},
     CLI_OPT_THREADS(A(threads)),
     CLI_OPT_QUIET(A(quiet)),
     {0},
