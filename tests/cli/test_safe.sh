@@ -125,11 +125,6 @@ check "hop --rare CSV has the escape-rate columns" grep -q \
     ',escape_rate_A,escape_rate_A_lo,escape_rate_A_hi,escape_rate_B,escape_rate_B_lo,escape_rate_B_hi$' \
     "$TMPD/rare.csv"
 
-# a chart over alpha (CSV)
-"$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet >"$TMPD/chart.csv"
-check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
-    "alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,witness_impacts,grid,seconds"
-check "chart has rows for both alphas" test "$(grep -c '^1\.9[89]' "$TMPD/chart.csv")" -ge 2
 
 # the chart drawn (--plot), checked against the CSV of the same run by awk,
 # not by the program's plot code: every marker glyph (v sigma_safe, ^
@@ -195,22 +190,27 @@ END {
     exit bad
 }
 AWK
+# One chart run (the AMS rate levels make it the suite's most expensive
+# command): its CSV on stdout and its picture (--plot) are both checked.
 "$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet --plot "$TMPD/chart.txt" \
-    >"$TMPD/chart2.csv"
+    >"$TMPD/chart.csv"
 check "safe --plot exits 0 and writes a non-empty text file" \
     test $? -eq 0 -a -s "$TMPD/chart.txt"
+check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
+    "alpha,from,to,sigma_safe,sigma_hop,sigma_rate_1e-6,sigma_rate_1e-9,witness_impacts,grid,seconds"
+check "chart has rows for both alphas" test "$(grep -c '^1\.9[89]' "$TMPD/chart.csv")" -ge 2
 check "the plot is text (printable ASCII lines)" sh -c "! LC_ALL=C grep -q '[^ -~]' '$TMPD/chart.txt'"
 check "the plot has the title" grep -q '^ *safe-operation chart: ' "$TMPD/chart.txt"
 check "the plot has the legend" grep -q \
     '^ *v sigma_safe  ^ sigma_hop  [*] sigma(rate 1e-6)  # sigma(rate 1e-9)  : bracket' \
     "$TMPD/chart.txt"
 check "the plot has a panel per pair" grep -q 'A -> B.*B -> A' "$TMPD/chart.txt"
-check "the markers sit where the CSV puts them" awk -f "$TMPD/plot.awk" "$TMPD/chart2.csv" \
+check "the markers sit where the CSV puts them" awk -f "$TMPD/plot.awk" "$TMPD/chart.csv" \
     "$TMPD/chart.txt"
 # the checker itself: a sigma_hop marker removed must fail it
 awk 'NR > 2 && !done && /\^/ { sub(/\^/, " "); done = 1 } { print }' "$TMPD/chart.txt" \
     >"$TMPD/chart-b.txt"
-if awk -f "$TMPD/plot.awk" "$TMPD/chart2.csv" "$TMPD/chart-b.txt" >/dev/null; then
+if awk -f "$TMPD/plot.awk" "$TMPD/chart.csv" "$TMPD/chart-b.txt" >/dev/null; then
     fail "broken: a removed sigma_hop marker passes the plot checker"
 else pass "broken: a removed sigma_hop marker fails the plot checker"; fi
 bad safe --plot "$TMPD/p.txt"
