@@ -25,7 +25,9 @@
 #   sh tests/screenshots.sh --check   a test suite: regenerate every .txt into a
 #                                     temporary directory and compare it with
 #                                     the committed screenshots/*.txt (a
-#                                     snapshot is deterministic for its seed)
+#                                     snapshot is deterministic for its seed),
+#                                     and check what the onset picture claims
+#                                     (below: onset_claims)
 # After a change that alters a picture on purpose: make screenshots, look at
 # `git diff screenshots`, commit.
 cd "$(dirname "$0")/.." || exit 2
@@ -99,7 +101,48 @@ shot uncertainty uncertainty 120x36 2000
 shot hop hop 120x36 50000 --sigma 0.01
 shot onset onset 120x36 2000 --sigma 0.01
 shot dashboard-light dashboard 160x48 20000 --theme light --sigma 0.01
+# onset_claims FILE SIGMA: the onset view's safe limit and rare-event curve
+# (src/tui/views/onset.c) in the regenerated onset picture, which is the
+# suite's most expensive snapshot (the view's safe bracket and AMS points),
+# so its claims are checked here on the same run: the sigma_safe..sigma_hop
+# band is drawn, the AMS rate curve reaches rates far below what the
+# brute-force sweep can show, and the sentence's numbers are those of the
+# CLI for the same settings, computed independently here: sigma_safe of
+# `rattle safe --grid 8192 --threads 1` for A -> B, and the A escape rate
+# of `rattle hop --rare` at the snapshot's sigma (10^k = 1 / rate).
+onset_claims() {
+    f=$1 sig=$2
+    # the band: a run of shaded cells in the plot rows
+    nband=$(grep -c '░░░░░' "$f")
+    check "onset: the sigma_safe..sigma_hop band is shaded ($nband rows)" [ "$nband" -ge 5 ]
+    # the rare curve: dots on the rows at rates <= 1e-10, which no brute-force
+    # point or bound of 4 x 50000 impacts reaches (3/N = 1.5e-5, strokes a few
+    # decades below at most)
+    ncurve=$(awk '/^hop rate per impact/ { top = 1 } /mean residence/ { top = 0 }
+        top && /^ *1e-(1[0-9]|[2-9][0-9])┤/ { low = 1 }
+        top && low && /[⠁-⣿]/ { n++ } END { print n + 0 }' "$f")
+    check "onset: the rate curve reaches rates <= 1e-10 ($ncurve rows)" [ "$ncurve" -ge 2 ]
+    line=$(grep 'hopping impossible below' "$f")
+    check "onset: the sentence is shown" [ -n "$line" ]
+    v_safe=$(printf '%s\n' "$line" | sed -n 's/.*below σ = \([0-9.e+-]*\) (certified).*/\1/p')
+    v_k=$(printf '%s\n' "$line" | sed -n 's/.*one hop per 10^\([0-9.]*\) impacts at σ = \([0-9.e+-]*\).*/\1/p')
+    v_s=$(printf '%s\n' "$line" | sed -n 's/.*impacts at σ = \([0-9.e+-]*\).*/\1/p')
+    $R safe --grid 8192 --threads 1 --time-limit 200 --json >"$TMPD/safe.json" 2>/dev/null
+    c_safe=$(jq -r '.pairs[] | select(.from == "A") | .sigma_safe' "$TMPD/safe.json" |
+        awk '{ printf "%.3g", $1 }')
+    check "onset: sigma_safe in the sentence ($v_safe) is rattle safe's ($c_safe)" \
+        [ -n "$v_safe" ] && [ "$v_safe" = "$c_safe" ]
+    $R hop --rare --sigma "$sig" --seeds 1 --impacts 1000 --json >"$TMPD/hop.json" 2>/dev/null
+    c_k=$(jq -r '.runs[0].escape_rate.A' "$TMPD/hop.json" | awk '{ printf "%.1f", -log($1) / log(10) }')
+    check "onset: 10^k in the sentence ($v_k at sigma $v_s) is rattle hop --rare's ($c_k)" \
+        [ -n "$v_k" ] && [ "$v_k" = "$c_k" ] && [ "$v_s" = "$sig" ]
+}
 if [ "$CHECK" -eq 1 ]; then
+    if [ -s "$SEEN/onset.txt" ]; then
+        onset_claims "$SEEN/onset.txt" 0.01
+    else
+        fail "onset: no regenerated onset.txt to check the claims on"
+    fi
     if $R snapshot dashboard --size 120x40 --impacts 20000 --ascii --out "$SEEN/dashboard-ascii.txt"; then
         compare dashboard-ascii
     else

@@ -136,6 +136,6 @@ check "snapshot of the hop view has its counters" sh -c "
     $RATTLE snapshot hop --size 100x30 --impacts 20000 --sigma 0.01 --out $TMPD/hop.txt &&
     grep -q 'mean residence' $TMPD/hop.txt && grep -q 'hops [1-9]' $TMPD/hop.txt"
 # (the onset view's snapshot, with its sentence's numbers checked against
-# rattle safe and rattle hop --rare, is tests/cli/test_hop_onset.sh)
+# rattle safe and rattle hop --rare, is checked in tests/screenshots.sh)
 
 finish
