@@ -8,11 +8,11 @@ SUITE=tui-explorer
 . tests/tui/lib.sh
 
 # ---- starts and draws braille -------------------------------------------
-start main 160 48 "./rattle"
+start main 160 48 "./rattle --speed 2000"
 check "starts and draws braille plots" wait_for main "$BRAILLE"
 check "status line shows the paper's alpha" wait_for main 'α=1.985 '
 check "status line shows n=<count>" wait_for main 'n=[0-9]'
-check "dashboard shows several views" sh -c "tmux -L $SOCK capture-pane -p -t main | grep -q 'time series' && tmux -L $SOCK capture-pane -p -t main | grep -q 'impact section'"
+check "dashboard shows several views" shows main 'time series' 'impact section'
 
 # ---- ] nudges alpha ------------------------------------------------------
 keys main ']'
@@ -33,13 +33,10 @@ else
 fi
 a=$(count_of main)
 keys main '.'
-check "'.' steps one impact while paused" sh -c "
-    a='$a'; end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        b=\$(tmux -L $SOCK capture-pane -p -t main | grep -o 'n=[0-9]*' | head -n 1)
-        [ -n \"\$b\" ] && [ \"\$b\" != \"\$a\" ] && exit 0; sleep 0.1; done; exit 1"
+check "'.' steps one impact while paused ($a)" wait_gone main " $a " 10
 keys main ' '
-check "space resumes" sh -c "! tmux -L $SOCK capture-pane -p -t main | grep -q PAUSED || sleep 1; ! tmux -L $SOCK capture-pane -p -t main | grep -q PAUSED"
+resumed() { lacks main PAUSED || { sleep 1; lacks main PAUSED; }; }
+check "space resumes" resumed
 
 # ---- typed values -------------------------------------------------------
 keys main ':alpha 1.95' Enter
@@ -58,11 +55,11 @@ check "typed :ic is accepted" wait_for main ':ic -0.5 0.3 1.0'
 keys main '?'
 check "? shows the help overlay" wait_for main 'rattle keys'
 keys main Escape
-check "any key closes it" sh -c "end=\$((\$(date +%s) + 10)); while [ \$(date +%s) -lt \$end ]; do tmux -L $SOCK capture-pane -p -t main | grep -q 'rattle keys' || exit 0; sleep 0.1; done; exit 1"
+check "any key closes it" wait_gone main 'rattle keys' 10
 
 # ---- views: Tab, z, digits ------------------------------------------------
 keys main 'z'
-check "z maximises the focused view" sh -c "end=\$((\$(date +%s) + 10)); while [ \$(date +%s) -lt \$end ]; do tmux -L $SOCK capture-pane -p -t main | grep -q 'impact section' || exit 0; sleep 0.1; done; exit 1"
+check "z maximises the focused view" wait_gone main 'impact section' 10
 keys main Tab
 check "Tab shows the next view" wait_for main 'impact section'
 keys main '5'
@@ -84,7 +81,7 @@ check "paused start resumes with space" wait_for snap 'speed=max'
 tm resize-window -t snap -x 40 -y 12
 check "resize to 40x12 keeps drawing" wait_for snap "$BRAILLE"
 check "... with the status line" wait_for snap 'n=[0-9]'
-check "... not 'too small'" sh -c "! tmux -L $SOCK capture-pane -p -t snap | grep -q 'too small'"
+check "... not 'too small'" lacks snap 'too small'
 tm resize-window -t snap -x 30 -y 8
 check "below 40x12: a plain message" wait_for snap 'terminal too small'
 tm resize-window -t snap -x 200 -y 60
@@ -97,10 +94,10 @@ keys snap 'q'
 check "q exits with status 0" wait_for snap 'EXIT=0'
 keys snap 'echo READY$((40+2))' Enter
 check "the shell is usable afterwards (echo on, line mode)" wait_for snap 'READY42'
-check "... and typed text is echoed" wait_for snap 'echo READY\$((40+2))'
+check "... and typed text is echoed" wait_for snap 'echo READY\$\(\(40\+2\)\)'
 
 # ---- signals restore the terminal ----------------------------------------------
-start sig 100 30 "./rattle"
+start sig 100 30 "./rattle --speed 2000"
 wait_for sig 'n=[0-9]' >/dev/null
 keys sig C-c
 check "Ctrl-C ends it (status 130)" wait_for sig 'EXIT=130'
@@ -108,7 +105,7 @@ keys sig 'echo CTRLC$((1+1))' Enter
 check "... and the shell is usable" wait_for sig 'CTRLC2'
 tm kill-session -t sig
 
-start term 100 30 "./rattle"
+start term 100 30 "./rattle --speed 2000"
 wait_for term 'n=[0-9]' >/dev/null
 ppid=$(tm list-panes -t term -F '#{pane_pid}')
 rpid=$(ps -o pid= --ppid "$ppid" 2>/dev/null | head -n 1 | tr -d ' ')
@@ -123,7 +120,7 @@ else
 fi
 tm kill-session -t term
 
-start segv 100 30 "ulimit -c 0; ./rattle"
+start segv 100 30 "ulimit -c 0; ./rattle --speed 2000"
 wait_for segv 'n=[0-9]' >/dev/null
 ppid=$(tm list-panes -t segv -F '#{pane_pid}')
 rpid=$(ps -o pid= --ppid "$ppid" 2>/dev/null | head -n 1 | tr -d ' ')
@@ -138,7 +135,7 @@ fi
 tm kill-session -t segv
 
 # ---- ASCII mode -------------------------------------------------------------------
-start ascii 120 40 "./rattle --ascii"
+start ascii 120 40 "./rattle --ascii --speed 2000"
 wait_for ascii 'n=[0-9]' >/dev/null
 check "--ascii draws" wait_for ascii 'alpha=1.985'
 check "--ascii: no byte above 127 on the screen" sh -c "
@@ -148,7 +145,7 @@ keys ascii q
 check "--ascii quits with 0" wait_for ascii 'EXIT=0'
 tm kill-session -t ascii
 
-start cloc 100 30 "LANG=C LC_ALL=C ./rattle"
+start cloc 100 30 "LANG=C LC_ALL=C ./rattle --speed 2000"
 check "a non-UTF-8 locale falls back to ASCII" wait_for cloc 'alpha=1.985'
 check "... with no byte above 127" sh -c "
     tmux -L $SOCK capture-pane -p -t cloc > $TMPD/cloc.txt

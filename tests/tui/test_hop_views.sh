@@ -8,19 +8,13 @@ SUITE=tui-hop-views
 . tests/tui/lib.sh
 
 # threads 1: the onset sweep shares the machine politely
-start main 160 48 "$RATTLE --threads 1"
+start main 160 48 "$RATTLE --threads 1 --speed 5000"
 check "explorer starts" wait_for main 'n=[0-9]'
 
 # ---- hop view ----------------------------------------------------------------
 keys main 8 z
 check "8 shows the hop view" wait_for main 'basin hopping: residences and hops'
-check "hop view shows the counters" sh -c "
-    end=\$((\$(date +%s) + 30))
-    while [ \$(date +%s) -lt \$end ]; do
-        s=\$(tmux -L $SOCK capture-pane -p -t main)
-        echo \"\$s\" | grep -q 'hop rate' && echo \"\$s\" | grep -q 'mean residence' &&
-            echo \"\$s\" | grep -q 'transient' && exit 0
-        sleep 0.2; done; exit 1"
+check "hop view shows the counters" wait_all main 30 'hop rate' 'mean residence' 'transient'
 check "no hops without noise: rate shown as a 95% bound" wait_for main 'hops 0 .*95%' 30
 keys main ':sigma 0.02' Enter
 check ":sigma 0.02 gives hops > 0" wait_for main 'hops [1-9]' 40
@@ -29,13 +23,8 @@ check "hop view shows the attractor strip" wait_for main 'on: '
 # ---- onset view ----------------------------------------------------------------
 keys main 9
 check "9 shows the onset view" wait_for main 'hop onset'
-check "onset view: the onset marker or the safe-noise sentence" sh -c "
-    end=\$((\$(date +%s) + 90))
-    while [ \$(date +%s) -lt \$end ]; do
-        s=\$(tmux -L $SOCK capture-pane -p -t main)
-        echo \"\$s\" | grep -q 'onset *│' && exit 0
-        echo \"\$s\" | grep -q 'no hop below σ = .* in .* impacts; rate < .* per impact, 95%' && exit 0
-        sleep 0.3; done; exit 1"
+check "onset view: the onset marker or the safe-noise sentence" \
+    wait_for main 'onset *│|no hop below σ = .* in .* impacts; rate < .* per impact, 95%' 90
 check "onset view states the safe-noise sentence" wait_for main 'no hop below σ = .* impacts; rate < .* per impact, 95%' 90
 
 # ---- sigma ramp -------------------------------------------------------------
@@ -44,29 +33,17 @@ check "sigma set to 0.001" wait_for main 'σ=0.001 '
 keys main S
 check "S shows the ramp in the status line" wait_for main 'RAMP→0.02'
 a=$(sigma_of main)
-check "sigma rises during the ramp" sh -c "
-    a='$a'; end=\$((\$(date +%s) + 20))
-    while [ \$(date +%s) -lt \$end ]; do
-        b=\$(tmux -L $SOCK capture-pane -p -t main | grep -o 'σ=[0-9.e-]*' | tail -n 1 | cut -d= -f2)
-        [ -n \"\$b\" ] && awk -v a=\"\$a\" -v b=\"\$b\" 'BEGIN{exit !(b > a)}' && exit 0
-        sleep 0.2; done; exit 1"
+sigma_above() { _b=$(sigma_of main); [ -n "$_b" ] && awk -v a="$1" -v b="$_b" 'BEGIN { exit !(b > a) }'; }
+check "sigma rises during the ramp (from $a)" poll 20 sigma_above "$a"
 keys main S
-check "a second S stops the ramp" sh -c "
-    end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        tmux -L $SOCK capture-pane -p -t main | grep -q 'RAMP→' || exit 0
-        sleep 0.2; done; exit 1"
+check "a second S stops the ramp" wait_gone main 'RAMP→' 10
 check "... and says so" wait_for main 'sigma ramp stopped'
 keys main S
 check "S again starts a new ramp" wait_for main 'RAMP→0.02'
 keys main '+'
-check "a manual sigma change stops the ramp" sh -c "
-    end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        tmux -L $SOCK capture-pane -p -t main | grep -q 'RAMP→' || exit 0
-        sleep 0.2; done; exit 1"
+check "a manual sigma change stops the ramp" wait_gone main 'RAMP→' 10
 keys main ':ramp 1e-10 0.03' Enter   # slow enough never to end during the check
-check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0.03(+1e-10'
+check ":ramp RATE CEIL starts a ramp with that ceiling" wait_for main 'RAMP→0\.03\(\+1e-10'
 keys main ':ramp off' Enter
 
 # ---- presets -------------------------------------------------------------------
@@ -75,11 +52,7 @@ check "F8: alpha 1.95 in the status line" wait_for main 'α=1.95 '
 check "F8: its caption" wait_for main 'Fig. 8: the chaotic attractor'
 check "F8: sigma 0" wait_for main 'σ=0 '
 keys main c
-check "the caption goes at the next key" sh -c "
-    end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        tmux -L $SOCK capture-pane -p -t main | grep -q 'Fig. 8:' || exit 0
-        sleep 0.2; done; exit 1"
+check "the caption goes at the next key" wait_gone main 'Fig\. 8:' 10
 keys main F2
 check "F2: the bifurcation diagram and its caption" wait_for main 'Fig. 2: τ mod 2π vs α'
 check "F2: alpha 1.985" wait_for main 'α=1.985 '
@@ -88,12 +61,7 @@ check "F3: phase portrait of A" wait_for main 'Fig. 3a'
 keys main F3
 check "F3 again: B" wait_for main 'Fig. 3b'
 keys main g 6
-check "g 6: Fig. 6a at sigma 0.005" sh -c "tmux -L $SOCK capture-pane -p -t main >/dev/null;
-    end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        s=\$(tmux -L $SOCK capture-pane -p -t main)
-        echo \"\$s\" | grep -q 'σ=0.005 ' && echo \"\$s\" | grep -q 'Fig. 6a' && exit 0
-        sleep 0.2; done; exit 1"
+check "g 6: Fig. 6a at sigma 0.005" wait_all main 10 'σ=0.005 ' 'Fig. 6a'
 keys main g 6
 check "g 6 again: sigma 0.008" wait_for main 'σ=0.008 '
 keys main F6
@@ -101,13 +69,7 @@ check "F6 again: sigma 0.01" wait_for main 'σ=0.01 '
 keys main F6
 check "F6 again: sigma 0.035" wait_for main 'σ=0.035 '
 keys main F7
-check "F7: Fig. 7a, sigma 0.005, impact section" sh -c "
-    end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        s=\$(tmux -L $SOCK capture-pane -p -t main)
-        echo \"\$s\" | grep -q 'σ=0.005 ' && echo \"\$s\" | grep -q 'Fig. 7a' &&
-            echo \"\$s\" | grep -q 'impact section' && exit 0
-        sleep 0.2; done; exit 1"
+check "F7: Fig. 7a, sigma 0.005, impact section" wait_all main 10 'σ=0.005 ' 'Fig. 7a' 'impact section'
 keys main F4
 check "F4: Fig. 4 caption" wait_for main 'Fig. 4'
 keys main F5
@@ -119,12 +81,7 @@ check "t: tour step 1 is Fig. 2" wait_for main 'tour 1/14  Fig. 2'
 keys main t
 check "t: tour step 2 is Fig. 3a" wait_for main 'tour 2/14  Fig. 3a'
 keys main t t t t t t t t t t
-check "t x12: tour step 12 is Fig. 8 with alpha 1.95" sh -c "
-    end=\$((\$(date +%s) + 10))
-    while [ \$(date +%s) -lt \$end ]; do
-        s=\$(tmux -L $SOCK capture-pane -p -t main)
-        echo \"\$s\" | grep -q 'tour 12/14  Fig. 8' && echo \"\$s\" | grep -q 'α=1.95 ' && exit 0
-        sleep 0.2; done; exit 1"
+check "t x12: tour step 12 is Fig. 8 with alpha 1.95" wait_all main 10 'tour 12/14  Fig. 8' 'α=1.95 '
 keys main '?'
 check "help lists the preset keys" wait_for main 'F2-F8'
 keys main Escape q

@@ -28,7 +28,7 @@ keys help '?'
 check "? shows the help at 80x24" wait_for help 'rattle keys'
 check "... with a page count (it scrolls)" wait_for help 'lines 1-[0-9]* of [0-9]'
 keys help NPage
-check "PgDn shows the next page" sh -c "tmux -L $SOCK capture-pane -p -t help | grep -q 'lines [2-9][0-9]*-'"
+check "PgDn shows the next page" shows help 'lines [2-9][0-9]*-'
 keys help End
 check "End shows the last line: where the keys are documented" \
     wait_for help 'Also listed by: rattle explore --help'
@@ -85,7 +85,7 @@ start nc 120 36 "$UTF NO_COLOR=1" ""
 wait_for nc 'n=[0-9]' >/dev/null
 keys nc F6 F6 F6
 check "NO_COLOR: the time series carries a letter strip of the residence" wait_for nc '^on *[AB~?]'
-check "... with both A and B once the orbit hops" wait_for nc '^on.*A.*B\|^on.*B.*A' 120
+check "... with both A and B once the orbit hops" wait_for nc '^on.*A.*B|^on.*B.*A' 120
 check "... and the header says what the letters mean" wait_for nc 'letters: attractor, ~ transient'
 keys nc 8
 check "NO_COLOR: the hop view's strip is letters too" wait_for nc '^ on: [AB~]'
@@ -111,7 +111,7 @@ wait_for ramp 'n=[0-9]' >/dev/null
 keys ramp ':ramp 10s' Enter
 t0=$(now_ds)
 check ":ramp 10s: the time series turns to sigma (tau_n and the cumulative hops)" \
-    wait_for ramp 'hops (cumulative)'
+    wait_for ramp 'hops \(cumulative\)'
 check "... its x axis is sigma, 0 .. 0.02" wait_for ramp '0.010 .*0.015'
 if wait_for ramp 'σ=0.02 ' 60; then
     t1=$(now_ds)

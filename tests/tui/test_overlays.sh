@@ -26,12 +26,12 @@ keys main Enter
 check "Enter continues the orbit under the cursor: A, its period and stability" \
     wait_for main 'continued α=1.985 τ=2.925: q=5 m=1 stable' 60
 check "... with A's complex pair of multipliers and exponent" \
-    wait_for main 'μ=-0.5465±0.1441i (|μ|=0.5652), λ=-0.114125 per impact'
+    wait_for main 'μ=-0\.5465±0\.1441i \(\|μ\|=0\.5652\), λ=-0\.114125 per impact'
 check "the arrows moved the cursor, not the initial condition" wait_for main 'v0=0.5 τ0=1 '
 keys main 'b'
-check "b turns the branches off" wait_for main 'branches off (b)'
+check "b turns the branches off" wait_for main 'branches off \(b\)'
 keys main 'b'
-check "... and on again" wait_gone main 'branches off (b)'
+check "... and on again" wait_gone main 'branches off \(b\)'
 
 # ---- 2: the saddle's measure ----------------------------------------------------------
 keys main '2'
@@ -44,27 +44,27 @@ check "m computes the saddle's measure: its escape rate and exponent" \
 keys main '6'
 check "6 shows the basin map" wait_for main 'basins of attraction'
 keys main 's'
-check "s draws the saddle's periodic orbits" wait_for main 'saddle orbits (s) on' 30
+check "s draws the saddle's periodic orbits" wait_for main 'saddle orbits \(s\) on' 30
 check "... found and counted" wait_for main '× [0-9]* orbits, [0-9]* pts' 180
 check "... as crosses on the map" sh -c "tmux -L $SOCK capture-pane -p -t main | grep -c '×' | awk '\$1 > 5 {ok=1} END {exit !ok}'"
 
 # ---- help -----------------------------------------------------------------------------
 keys main '?'
-check "the help opens" wait_for main 'Keys (everywhere)'
+check "the help opens" wait_for main 'Keys \(everywhere\)'
 # page down until the bifurcation view's keys show (at most 6 pages)
 help_has() {
     for _i in 1 2 3 4 5 6; do
-        cap main | grep -q "$1" && return 0
+        shows main "$1" && return 0
         keys main NPage
         sleep 0.3
     done
-    cap main | grep -q "$1"
+    shows main "$1"
 }
 check "the help lists Enter: continue the orbit under the cursor" \
     help_has 'continue the periodic orbit under the cursor'
 check "... and b, the branches" help_has 'continued branches on / off'
 keys main 'q'
-check "q closes the help" wait_gone main 'Keys (everywhere)'
+check "q closes the help" wait_gone main 'Keys \(everywhere\)'
 keys main 'q'
 check "q exits with status 0" wait_for main 'EXIT=0' 30
 finish

@@ -16,15 +16,12 @@ SUITE=tui-signals
 # the terminal state tmux holds for the pane, as "alt cursor ckm kpam mouse"
 FLAGS='#{alternate_on} #{cursor_flag} #{keypad_cursor_flag} #{keypad_flag} #{mouse_any_flag}#{mouse_button_flag}#{mouse_standard_flag}#{mouse_sgr_flag}'
 flags() { tm display-message -p -t "$1" "$FLAGS"; }
-wait_flags() { # NAME PATTERN [SECONDS]  (PATTERN: a case pattern)
-    _end=$(($(date +%s) + ${3:-10}))
-    while :; do
-        # shellcheck disable=SC2254
-        case "$(flags "$1")" in $2) return 0 ;; esac
-        [ "$(date +%s)" -ge "$_end" ] && return 1
-        sleep 0.1
-    done
+flags_are() { # NAME PATTERN  (PATTERN: a case pattern)
+    # shellcheck disable=SC2254
+    case "$(flags "$1")" in $2) return 0 ;; esac
+    return 1
 }
+wait_flags() { poll "${3:-10}" flags_are "$1" "$2"; } # NAME PATTERN [SECONDS]
 RUNNING="1 0 1 1 *1*" # alternate screen, cursor hidden, keypad on, some mouse reporting on
 RESTORED="0 1 0 0 0000"
 explorer_pid() { # the pane runs sh -c; its child is rattle (env execs it)
@@ -32,7 +29,7 @@ explorer_pid() { # the pane runs sh -c; its child is rattle (env execs it)
 }
 start() { # NAME: the explorer in a pane that reports its status afterwards
     tm new-session -d -s "$1" -x 100 -y 30 \
-        "env $ENVS sh -c 'ulimit -c 0; trap \"\" INT QUIT; $RATTLE; echo EXIT=\$?; exec sleep 600'"
+        "env $ENVS sh -c 'ulimit -c 0; trap \"\" INT QUIT; $RATTLE --speed 2000; echo EXIT=\$?; exec sleep 600'"
     tm set-option -s exit-empty off 2>/dev/null # the server outlives each case's session
     wait_for "$1" 'n=[0-9]' >/dev/null
 }
@@ -103,7 +100,7 @@ if command -v bash >/dev/null 2>&1; then
     check "... terminal restored" wait_flags tstp "$RESTORED" 5
     tm kill-session -t tstp
 else
-    echo "skip: Ctrl-Z test needs bash (job control)"
+    skip "Ctrl-Z test needs bash (job control)"
 fi
 
 finish
