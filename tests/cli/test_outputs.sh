@@ -21,6 +21,20 @@ D="$TMPD/d"
 mkdir -p "$D"
 G="basin --width 6 --height 5 --quiet --max-impacts 2000 --attr-samples 40"
 no_temp() { ! ls -A "$1" | grep -q '\.tmp\.'; }
+# missing_opts DOC PREFIX SUFFIX ROFF HELP: the options of a --help text
+# (its lines "  --NAME ...") whose PREFIX NAME SUFFIX is not in the file DOC,
+# every '-' of PREFIX NAME written '\-' when ROFF is 1, space-separated
+# (one awk pass: no process per option)
+missing_opts() {
+    awk -v pre="$2" -v suf="$3" -v roff="$4" '
+        FNR == NR { doc = doc $0 "\n"; next }
+        match($0, /^  --[a-z0-9-]*/) {
+            w = pre substr($0, 5, RLENGTH - 4)
+            if (roff) { n = split(w, q, "-"); w = q[1]; for (i = 2; i <= n; i++) w = w "\\-" q[i] }
+            if (!index(doc, w suf)) m = m " " substr($0, 5, RLENGTH - 4)
+        }
+        END { printf "%s", m }' "$1" "$5"
+}
 one_line() { [ "$(wc -l <"$1")" -eq 1 ]; }
 
 # --- /dev/full: "no space", status 1, one line ---------------------------------------
@@ -133,7 +147,7 @@ sig_case() { # sig_case SIGNAL NUMBER NAME ARGS...   (ARGS write into $S)
     # shellcheck disable=SC2086
     env --default-signal=INT,QUIT "$R" "$@" >/dev/null 2>"$TMPD/esig" &
     pid=$!
-    sleep 0.5
+    sleep 0.25 # well into the work: the handlers are set at start-up
     kill -s "$sig" $pid 2>/dev/null
     wait $pid
     st=$?
@@ -186,11 +200,8 @@ for c in orbit flow attractors lyap snapshot basin uncertainty merge hop bifurca
     check "manpage: a section for $c" grep -q "^\.SS \"rattle $c" "$TMPD/rattle.1"
     # every option of --help is in the man page and in both completions
     # (in roff every '-' of an option is written \-)
-    "$R" $c --help | sed -n 's/^  --\([a-z0-9-]*\).*/\1/p' | sed 's/-/\\\\-/g' >"$TMPD/opts"
-    missing=""
-    for o in $(cat "$TMPD/opts"); do
-        grep -q -- "\\\\-\\\\-$o" "$TMPD/rattle.1" || missing="$missing $o"
-    done
+    "$R" $c --help >"$TMPD/help-$c"
+    missing=$(missing_opts "$TMPD/rattle.1" -- "" 1 "$TMPD/help-$c")
     check "manpage: every --help option of $c$missing" [ -z "$missing" ]
 done
 check "manpage: the explorer's keys (from the ? table)" grep -q 'sigma ramp' "$TMPD/rattle.1"
@@ -213,9 +224,8 @@ check "completion bash: --theme values" \
     sh -c '[ "$(bash -c ". \"\$1\"; COMP_WORDS=(rattle --theme \"\"); COMP_CWORD=2; _rattle; printf \"%s\\n\" \"\${COMPREPLY[@]}\"" sh "$1" | tr "\n" " ")" = "dark light " ]' sh "$TMPD/rattle.bash"
 missing=""
 for c in orbit flow attractors lyap snapshot basin uncertainty merge hop bifurcation continue saddle crisis safe explore; do
-    for o in $("$R" $c --help | sed -n 's/^  --\([a-z0-9-]*\).*/\1/p'); do
-        grep -q -- "--$o" "$TMPD/rattle.bash" || missing="$missing $c:$o"
-    done
+    [ -f "$TMPD/help-$c" ] || "$R" $c --help >"$TMPD/help-$c"
+    for o in $(missing_opts "$TMPD/rattle.bash" -- "" 0 "$TMPD/help-$c"); do missing="$missing $c:$o"; done
 done
 check "completion bash: every --help option$missing" [ -z "$missing" ]
 "$R" completion zsh >"$TMPD/_rattle"
@@ -225,10 +235,7 @@ if command -v zsh >/dev/null 2>&1; then
 else
     echo "skip zsh -n: zsh not installed"
 fi
-missing=""
-for o in $("$R" basin --help | sed -n 's/^  --\([a-z0-9-]*\).*/\1/p'); do
-    grep -q -- "'--$o\[" "$TMPD/_rattle" || missing="$missing $o"
-done
+missing=$(missing_opts "$TMPD/_rattle" "'--" "[" 0 "$TMPD/help-basin")
 check "completion zsh: every basin option$missing" [ -z "$missing" ]
 
 # --- the environment of the explorer is documented where its options are ------------------------
