@@ -28,6 +28,10 @@ check "onset view: the onset marker or the safe-noise sentence" \
 check "onset view states the safe-noise sentence" wait_for main 'no hop below σ = .* impacts; rate < .* per impact, 95%' 90
 
 # ---- sigma ramp -------------------------------------------------------------
+# (in the time series: the onset view off the screen cancels its safe-limit
+# and rare-event job, which the checks of the status line do not need)
+keys main 1
+check "1 shows the time series" wait_for main 'time series'
 keys main ':sigma 0.001' Enter
 check "sigma set to 0.001" wait_for main 'σ=0.001 '
 keys main S
