@@ -412,9 +412,13 @@ orbits|orbits|--impacts|3|
 ROWS
 
 # --- the same under ASan + UBSan (a selection) -------------------------------------------
+# The common options are parsed by the one table-driven parser (cli_parse)
+# for every command, so their rows run under ASan for one command; the rows
+# below add each command's own options and checks.  (An ASan start costs
+# about 0.1 CPU-s, eight times a plain one.)
 if [ -x "$ASAN_RATTLE" ]; then
     BIN=$ASAN_RATTLE
-    common_rows orbit basin >"$TMPD/rows"
+    common_rows orbit >"$TMPD/rows"
     table <"$TMPD/rows"
     table <<'ROWS'
 impacts 99999999999999999999 allowed|orbit|--impacts|99999999999999999999|
