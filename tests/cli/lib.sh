@@ -17,6 +17,19 @@ trap 'rm -rf "$TMPD"' EXIT
 # the status a check's command returns when it could not run (automake's 77)
 SKIP_STATUS=77
 
+# py3_fast: the directory of the python3 interpreter itself first on PATH,
+# so that every python3 of the suite (in sh -c strings too) runs it
+# directly rather than through a version manager's shim (a pyenv shim
+# costs about 0.5 CPU-s per call); the suites that run python3 call it
+# once.  Without python3, or when python3 is the interpreter: nothing.
+py3_fast() {
+    _py=$(command -v python3 2>/dev/null) || return 0
+    _pd=$(python3 -c 'import os, sys; print(os.path.dirname(os.path.realpath(sys.executable)))' 2>/dev/null)
+    [ -n "$_pd" ] && [ -x "$_pd/python3" ] && [ "$_pd" != "$(dirname "$_py")" ] || return 0
+    PATH=$_pd:$PATH
+    export PATH
+}
+
 pass() { T_PASS=$((T_PASS + 1)); echo "ok   $1"; }
 fail() { T_FAIL=$((T_FAIL + 1)); echo "FAIL $1"; }
 skip() { T_SKIP=$((T_SKIP + 1)); echo "skip $1"; }

@@ -6,6 +6,7 @@
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=cli-basin
 . tests/cli/lib.sh
+py3_fast
 set -f
 
 if [ ! -x "$RATTLE" ]; then

@@ -6,6 +6,7 @@
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=cli-continue
 . tests/cli/lib.sh
+py3_fast
 
 if [ ! -x "$RATTLE" ]; then
     fail "$RATTLE not built (run make)"

@@ -3,6 +3,7 @@
 # output formats, thread-count independence, the rule-of-three sentence.
 cd "$(dirname "$0")/../.." || exit 2
 . tests/cli/lib.sh
+py3_fast
 SUITE=cli-hop
 
 # bad ARGS...: exit status 2, exactly one stderr line, empty stdout

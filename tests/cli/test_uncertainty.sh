@@ -5,6 +5,7 @@
 cd "$(dirname "$0")/../.." || exit 2
 SUITE=cli-uncertainty
 . tests/cli/lib.sh
+py3_fast
 set -f
 
 if [ ! -x "$RATTLE" ]; then
