@@ -110,6 +110,7 @@ shot dashboard-light dashboard 160x48 20000 --theme light --sigma 0.01
 # CLI for the same settings, computed independently here: sigma_safe of
 # `rattle safe --grid 8192 --threads 1` for A -> B, and the A escape rate
 # of `rattle hop --rare` at the snapshot's sigma (10^k = 1 / rate).
+same() { [ -n "$1" ] && [ "$1" = "$2" ]; } # same A B: A is not empty and equals B
 onset_claims() {
     f=$1 sig=$2
     # the band: a run of shaded cells in the plot rows
@@ -128,14 +129,15 @@ onset_claims() {
     v_k=$(printf '%s\n' "$line" | sed -n 's/.*one hop per 10^\([0-9.]*\) impacts at σ = \([0-9.e+-]*\).*/\1/p')
     v_s=$(printf '%s\n' "$line" | sed -n 's/.*impacts at σ = \([0-9.e+-]*\).*/\1/p')
     $R safe --grid 8192 --threads 1 --time-limit 200 --json >"$TMPD/safe.json" 2>/dev/null
-    c_safe=$(jq -r '.pairs[] | select(.from == "A") | .sigma_safe' "$TMPD/safe.json" |
-        awk '{ printf "%.3g", $1 }')
+    c_safe=$(tr '{' '\n' <"$TMPD/safe.json" | grep '"from":"A"' |
+        sed -n 's/.*"sigma_safe":\([^,]*\),.*/\1/p' | awk '{ printf "%.3g", $1 }')
     check "onset: sigma_safe in the sentence ($v_safe) is rattle safe's ($c_safe)" \
-        [ -n "$v_safe" ] && [ "$v_safe" = "$c_safe" ]
+        same "$v_safe" "$c_safe"
     $R hop --rare --sigma "$sig" --seeds 1 --impacts 1000 --json >"$TMPD/hop.json" 2>/dev/null
-    c_k=$(jq -r '.runs[0].escape_rate.A' "$TMPD/hop.json" | awk '{ printf "%.1f", -log($1) / log(10) }')
+    c_k=$(sed -n 's/.*"escape_rate":{"A":\([^,}]*\).*/\1/p' "$TMPD/hop.json" | head -n 1 |
+        awk '{ printf "%.1f", -log($1) / log(10) }')
     check "onset: 10^k in the sentence ($v_k at sigma $v_s) is rattle hop --rare's ($c_k)" \
-        [ -n "$v_k" ] && [ "$v_k" = "$c_k" ] && [ "$v_s" = "$sig" ]
+        same "$v_k $v_s" "$c_k $sig"
 }
 if [ "$CHECK" -eq 1 ]; then
     if [ -s "$SEEN/onset.txt" ]; then
