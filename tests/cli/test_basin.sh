@@ -141,7 +141,8 @@ check "unwritable path fails at once" [ $((t1 - t0)) -le 2 ]
 # --- ASan run of a small grid -------------------------------------------------------------------
 if [ -x "$ASAN_RATTLE" ]; then
     $ASAN_RATTLE basin --width 12 --height 10 --quiet --out "$O/a.ppm" --csv "$O/a.csv" --json >"$TMPD/ja" 2>"$TMPD/ea"
-    check "asan basin runs clean" [ $? -eq 0 ] && [ ! -s "$TMPD/ea" ]
+    st=$?
+    check "asan basin runs clean (status 0, stderr empty)" sh -c '[ "$1" -eq 0 ] && [ ! -s "$2" ]' sh "$st" "$TMPD/ea"
     $RATTLE basin --width 12 --height 10 --quiet --csv "$O/p.csv"
     check "asan and plain builds agree" cmp -s "$O/a.csv" "$O/p.csv"
 fi

@@ -80,7 +80,8 @@ if mknod "$D/null" c 1 3 2>/dev/null && mknod "$D/full" c 1 7 2>/dev/null; then
         sh -c '[ '$st' -eq 1 ] && [ "$(wc -l <"$1")" -eq 1 ] && grep -q "No space" "$1"' sh "$TMPD/e"
     check "device copy of /dev/full: still a character device" [ -c "$D/full" ]
     "$R" snapshot time --impacts 100 --out "$D/null" --format txt 2>"$TMPD/e"
-    check "snapshot to a device: status 0, still a device" sh -c '[ $? -eq 0 ] && [ -c "$1" ]' sh "$D/null"
+    st=$?
+    check "snapshot to a device: status 0, still a device" sh -c '[ "$1" -eq 0 ] && [ -c "$2" ]' sh "$st" "$D/null"
     check "devices: no temporary left" no_temp "$D"
     rm -f "$D/null" "$D/full"
 else
