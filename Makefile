@@ -8,7 +8,7 @@
 #                   unit (plain, ASan+UBSan, TSan, clang), CLI, TUI, golden screens
 #   make unit       build and run the plain unit tests (make unit T=name filters)
 #   make asan       build the ASan+UBSan tree and run its unit tests
-#   make tsan       build the TSan tree and run its thread tests
+#   make tsan       build the TSan tree and run the tests that start threads
 #   make clang      build the clang tree (-Werror) and run all its unit tests
 #   make golden     regenerate the golden screens tests/golden/*.txt
 #   make bench      benchmarks (figures, not tests)
@@ -56,6 +56,8 @@ TSAN_DIR := build/tsan
 CLANG_DIR:= build/clang
 
 objs = $(patsubst %.c,$(1)/%.o,$(2))
+# the unit-test runner counts the threads each case starts (tests/unit/main.c)
+TEST_LINK := -Wl,--wrap=pthread_create
 
 .PHONY: all run test test-build bench screenshots readme clean deps unit asan tsan clang \
         golden install uninstall fuzz-libfuzzer
@@ -86,7 +88,7 @@ $(OBJ_DIR)/%.o: %.c | build/.deps-ok
 
 build/test_unit: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 
 build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
 	@$(if $(Q),echo "  LD      $@")
@@ -103,7 +105,7 @@ $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
@@ -127,17 +129,24 @@ $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC tsan $<")
 	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(TSAN_FLAGS) -MMD -MP -c $< -o $@
-# The thread tests need every layer but the command line (of which only the
-# tile files the basin job tests read, with the option and JSON helpers those
-# use, and the safe chart's drawing, which a unit test draws), so the TSan
-# tree leaves the commands out.  A unit test of another CLI file links only
-# if that file is listed here.
+# TSan checks data races, so the TSan tree runs only the unit tests that
+# start threads: those declared TEST_THREADS (tests/unit/testlib.h).  The
+# rule cannot miss one: every tree's runner counts the threads each case
+# starts (pthread_create is wrapped at link time) and fails a TEST case that
+# starts any.  So the tree compiles only the test files with a TEST_THREADS
+# case (and the helpers of tests/unit that are not test files), and every
+# layer but the command line: of it only the tile files the basin job tests
+# read, with the option and JSON helpers those use, and the safe chart's
+# drawing.  A threaded test of another CLI file links only if that file is
+# listed here.
 TSAN_SRC  := $(filter-out src/cli/%,$(LIB_SRC)) src/cli/basin_files.c src/cli/opt.c src/cli/common.c \
              src/cli/safe_plot.c
-TSAN_TESTS:= $(filter-out tests/unit/test_cli_%,$(TEST_SRC))
+THREADS_MARK := ^TEST_THREADS(
+TSAN_TESTS:= $(filter-out tests/unit/test_%,$(TEST_SRC)) \
+             $(shell grep -l '$(THREADS_MARK)' $(filter tests/unit/test_%,$(TEST_SRC)) /dev/null)
 $(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(TSAN_SRC) $(TSAN_TESTS))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 
 # --- clang (a second compiler's warnings; always -Werror) -------------------
 # Built and tested by make test when clang is installed.  Its objects do not
@@ -149,7 +158,7 @@ $(CLANG_DIR)/%.o: %.c | build/.deps-ok
 	$(Q)$(CLANG) $(CLANG_CFLAGS) -MMD -MP -c $< -o $@
 $(CLANG_DIR)/test_unit: $(call objs,$(CLANG_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 $(CLANG_DIR)/rattle: $(call objs,$(CLANG_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
@@ -170,7 +179,7 @@ $(CLANG_DIR)/syntax/%.ok: %.c | build/.deps-ok
 $(CLANG_DIR)/test_numerics: $(call objs,$(CLANG_DIR),$(CLANG_NUM_SRC) $(CLANG_NUM_TESTS)) \
                             $(patsubst %.c,$(CLANG_DIR)/syntax/%.ok,$(CLANG_SYNTAX))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $(filter %.o,$^) -o $@ $(LDLIBS_ALL)
+	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $(TEST_LINK) $(filter %.o,$^) -o $@ $(LDLIBS_ALL)
 
 # --- entry points -------------------------------------------------------------
 run: ./rattle
@@ -198,7 +207,7 @@ unit: build/test_unit
 asan: $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle
 	$(ASAN_DIR)/test_unit $(T)
 tsan: $(TSAN_DIR)/test_unit
-	$(TSAN_DIR)/test_unit $(or $(T),thread engine job)
+	$(TSAN_DIR)/test_unit --threads $(T)
 ifneq ($(CLANG),)
 clang: $(CLANG_DIR)/test_unit $(CLANG_DIR)/rattle
 	$(CLANG_DIR)/test_unit $(T)

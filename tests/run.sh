@@ -21,7 +21,7 @@
 # Suites (logs in build/test-logs/NAME.txt):
 #   unit        build/test_unit             (all unit tests, -O2)
 #   unit-asan   build/asan/test_unit        (ASan + UBSan)
-#   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: tests named *thread*, *engine*, *job*)
+#   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: the TEST_THREADS cases)
 #   unit-clang  build/clang/test_numerics   (built by clang -Werror, when clang is installed:
 #                                           the core, canvas and hop tests)
 #   cli-*       tests/cli/test_*.sh against ./rattle and build/asan/rattle
@@ -89,7 +89,7 @@ for t in tests/tui/test_*.sh; do
     case "$t" in */test_explorer.sh) continue ;; esac
     n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "tui-$n" "$PLAIN" sh "$t"
 done
-add unit-tsan build/tsan/test_unit build/tsan/test_unit thread engine job
+add unit-tsan build/tsan/test_unit build/tsan/test_unit --threads
 add screenshots "$PLAIN" sh tests/screenshots.sh --check
 add golden "$PLAIN" sh tests/golden/test_golden.sh
 for t in tests/cli/test_*.sh; do

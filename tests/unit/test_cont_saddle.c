@@ -138,7 +138,7 @@ TEST(saddle_box_counting_dimension)
  * exponents over the saddle windows satisfy the area identity
  * lambda1 + lambda2 = 2 ln r - beta <Delta> (MODEL.md) up to the boundary
  * term of each window, and lambda1 > 0 > lambda2. */
-TEST(saddle_windows_satisfy_the_area_identity)
+TEST_THREADS(saddle_windows_satisfy_the_area_identity)
 {
     struct model_params p = model_paper_params();
     static struct attr_set set;

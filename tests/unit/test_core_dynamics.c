@@ -238,7 +238,7 @@ static void par_item(void *ctx, uint64_t i, int worker)
     c->out[i] = im.tau + im.v;
 }
 
-TEST(thread_count_does_not_change_results)
+TEST_THREADS(thread_count_does_not_change_results)
 {
     enum { M = 24 };
     double one[M], two[M];

@@ -31,7 +31,7 @@ static int matches(struct orbit *ref, const struct engine_impact *x)
            x->alpha_eff == im.alpha_eff && x->wall == im.wall && x->delta == im.delta;
 }
 
-TEST(engine_trajectory_matches_orbit_under_commands)
+TEST_THREADS(engine_trajectory_matches_orbit_under_commands)
 {
     /* checked against orbit_advance on a second orbit of the same
      * (parameters, seed, ic): every impact the view holds, by number */
@@ -104,7 +104,7 @@ TEST(engine_trajectory_matches_orbit_under_commands)
  * done anything, already carries the configured parameters: views never see
  * unset (zero) ones (a view would start a job with beta = 0).  The config's
  * values are the reference. */
-TEST(engine_first_sync_has_the_parameters)
+TEST_THREADS(engine_first_sync_has_the_parameters)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -124,7 +124,7 @@ TEST(engine_first_sync_has_the_parameters)
     engine_destroy(e);
 }
 
-TEST(engine_pause_stops_the_counter)
+TEST_THREADS(engine_pause_stops_the_counter)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -159,7 +159,7 @@ TEST(engine_pause_stops_the_counter)
     engine_destroy(e);
 }
 
-TEST(engine_step_advances_exactly_one)
+TEST_THREADS(engine_step_advances_exactly_one)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -196,7 +196,7 @@ TEST(engine_step_advances_exactly_one)
     engine_destroy(e);
 }
 
-TEST(engine_set_alpha_starts_an_epoch)
+TEST_THREADS(engine_set_alpha_starts_an_epoch)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -256,7 +256,7 @@ TEST(engine_set_alpha_starts_an_epoch)
     engine_destroy(e);
 }
 
-TEST(engine_reset_seed_and_ic_restart)
+TEST_THREADS(engine_reset_seed_and_ic_restart)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -359,7 +359,7 @@ static void *command_stream(void *arg)
     return 0;
 }
 
-TEST(engine_random_commands_while_syncing)
+TEST_THREADS(engine_random_commands_while_syncing)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -404,7 +404,7 @@ TEST(engine_random_commands_while_syncing)
     engine_destroy(e);
 }
 
-TEST(engine_destroy_while_running_joins)
+TEST_THREADS(engine_destroy_while_running_joins)
 {
     for (int round = 0; round < 3; round++) {
         struct engine_config c;
@@ -426,7 +426,7 @@ TEST(engine_destroy_while_running_joins)
     }
 }
 
-TEST(engine_full_queue_returns_minus_one)
+TEST_THREADS(engine_full_queue_returns_minus_one)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -450,7 +450,7 @@ TEST(engine_full_queue_returns_minus_one)
     engine_destroy(e);
 }
 
-TEST(engine_refuses_bad_values_and_config)
+TEST_THREADS(engine_refuses_bad_values_and_config)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -486,7 +486,7 @@ TEST(engine_refuses_bad_values_and_config)
     engine_destroy(e);
 }
 
-TEST(engine_wake_fd_and_generation)
+TEST_THREADS(engine_wake_fd_and_generation)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -511,7 +511,7 @@ TEST(engine_wake_fd_and_generation)
     engine_destroy(e);
 }
 
-TEST(engine_small_view_keeps_the_newest)
+TEST_THREADS(engine_small_view_keeps_the_newest)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -543,7 +543,7 @@ TEST(engine_small_view_keeps_the_newest)
     engine_destroy(e);
 }
 
-TEST(engine_histogram_lyapunov_and_identity)
+TEST_THREADS(engine_histogram_lyapunov_and_identity)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -615,7 +615,7 @@ static int attrs_for(const struct engine_view *v, void *arg)
     return v->attr_ready && v->attrs.p.alpha == *(const double *)arg;
 }
 
-TEST(engine_labels_from_the_attractor_worker)
+TEST_THREADS(engine_labels_from_the_attractor_worker)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -662,7 +662,7 @@ TEST(engine_labels_from_the_attractor_worker)
     engine_destroy(e);
 }
 
-TEST(engine_paced_speed_runs)
+TEST_THREADS(engine_paced_speed_runs)
 {
     struct engine_config c;
     et_base_config(&c);
@@ -700,7 +700,7 @@ static void reference_hops(struct orbit *o, const struct engine_view *v, uint64_
     hop_summary(&t, 0, out);
 }
 
-TEST(engine_hop_statistics_with_noise)
+TEST_THREADS(engine_hop_statistics_with_noise)
 {
     /* at sigma 0.02 the orbit hops between A and B within some 1e4 impacts;
      * paused until the attractors are known, then exact step counts */
@@ -769,7 +769,7 @@ static int same_hops(const struct hop_stats *a, const struct hop_stats *b)
 #undef SAME
 }
 
-TEST(engine_and_replay_fill_views_alike)
+TEST_THREADS(engine_and_replay_fill_views_alike)
 {
     /* the engine thread (paused until its attractors are known, then N
      * steps) and the TUI's replay (tui_feed.h) on the caller's thread must
@@ -829,7 +829,7 @@ static void steps_from_start(struct engine_config *c, struct engine_view *v, uin
     engine_destroy(e);
 }
 
-TEST(engine_transient_left_out_of_lyapunov_and_histogram)
+TEST_THREADS(engine_transient_left_out_of_lyapunov_and_histogram)
 {
     /* At alpha 1.985, sigma 0, the default initial condition wanders over
      * the section for a few hundred impacts and settles on A, a period-1
@@ -924,7 +924,7 @@ TEST(engine_transient_config_checked)
     CHECK_INT(engine_config_check(&c, &why), 0);
 }
 
-TEST(engine_batch_is_one_change)
+TEST_THREADS(engine_batch_is_one_change)
 {
     struct engine_config c;
     et_base_config(&c);

@@ -20,7 +20,7 @@ static int grid_ready(const struct engine_view *v, void *arg)
     return v->status.basin_state == 2;
 }
 
-TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
+TEST_THREADS(engine_ramp_raises_sigma_per_impact_in_one_epoch)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -96,7 +96,7 @@ TEST(engine_ramp_raises_sigma_per_impact_in_one_epoch)
     engine_destroy(e);
 }
 
-TEST(engine_basin_labels_agree_with_classification)
+TEST_THREADS(engine_basin_labels_agree_with_classification)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -156,7 +156,7 @@ TEST(engine_basin_labels_agree_with_classification)
     engine_destroy(e);
 }
 
-TEST(engine_hop_off_and_no_grid_leave_labels_unknown)
+TEST_THREADS(engine_hop_off_and_no_grid_leave_labels_unknown)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -190,7 +190,7 @@ static int grid_reported(const struct engine_view *v, void *arg)
     return v->status.basin_done > 0;
 }
 
-TEST(engine_pause_also_holds_the_basin_grid_fill)
+TEST_THREADS(engine_pause_also_holds_the_basin_grid_fill)
 {
     /* a paused explorer must cost no CPU: the background grid waits too.
      * Paused from the start with one fill thread, the fill stops at its

@@ -107,7 +107,7 @@ static void free_witness(struct witness *w)
  * impacts 1..n of that epoch are the witness replay, then the engine goes on
  * at its sigma (here 0 after the script: set before it, so the continuation
  * is the noiseless map). */
-TEST(engine_script_replays_the_witness)
+TEST_THREADS(engine_script_replays_the_witness)
 {
     struct model_params p = model_paper_params();
     struct witness w;
@@ -159,7 +159,7 @@ TEST(engine_script_replays_the_witness)
  * past the script have alpha_eff != alpha and within alpha (1 +- sigma);
  * a second script replaces what is left of a first one; bad input is
  * refused with -2 and queues nothing. */
-TEST(engine_script_then_noise_and_refusals)
+TEST_THREADS(engine_script_then_noise_and_refusals)
 {
     struct model_params p = model_paper_params();
     struct witness w;

@@ -9,7 +9,7 @@
 #include "enginetest.h"
 #include "testlib.h"
 
-TEST(engine_set_transient_starts_an_epoch_with_the_new_length)
+TEST_THREADS(engine_set_transient_starts_an_epoch_with_the_new_length)
 {
     struct engine_config c;
     et_base_config(&c);

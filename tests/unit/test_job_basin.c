@@ -208,7 +208,7 @@ TEST(job_basin_progressive_peek)
 
 /* reading cells from another thread while the job runs (TSan checks the
  * publication protocol) */
-TEST(job_basin_background_read_while_running)
+TEST_THREADS(job_basin_background_read_while_running)
 {
     struct basin_spec s = small_spec(64, 40);
     struct basin_job *j = basin_job_new(0, &s, 0, 0, slow_classify, 0);
@@ -253,7 +253,7 @@ static int maps_equal(const struct basin_map *a, const struct basin_map *b)
            memcmp(a->impacts, b->impacts, n * sizeof *a->impacts) == 0;
 }
 
-TEST(job_basin_tiles_equal_single_run)
+TEST_THREADS(job_basin_tiles_equal_single_run)
 {
     struct basin_spec s = small_spec(37, 29);
     struct basin_map full;
@@ -280,7 +280,7 @@ TEST(job_basin_tiles_equal_single_run)
     basin_map_free(&joined);
 }
 
-TEST(job_basin_tile_file_round_trip)
+TEST_THREADS(job_basin_tile_file_round_trip)
 {
     struct basin_spec s = small_spec(23, 17);
     int r0, nr;
@@ -418,7 +418,7 @@ static void run_real(const struct attr_set *set, const struct basin_spec *s, int
     basin_job_free(j);
 }
 
-TEST(job_basin_real_threads_identical)
+TEST_THREADS(job_basin_real_threads_identical)
 {
     static struct attr_set set;
     CHECK_INT(find_paper_set(&set, 1, 200), 0);
@@ -441,7 +441,7 @@ TEST(job_basin_real_threads_identical)
  * fractions from a random sample of the same section with another seed.
  * They must agree within 3 combined standard errors (the grid counted as a
  * sample of its cells). */
-TEST(job_basin_fractions_vs_random_sample)
+TEST_THREADS(job_basin_fractions_vs_random_sample)
 {
     static struct attr_set set, indep;
     CHECK_INT(find_paper_set(&set, 1, 200), 0);

@@ -35,7 +35,7 @@ static int same_results(const struct bif *a, const struct bif *b)
     return 1;
 }
 
-TEST(job_bifurcation_thread_count_independent)
+TEST_THREADS(job_bifurcation_thread_count_independent)
 {
     for (int noisy = 0; noisy < 2; noisy++) {
         struct bif_config c;
@@ -112,7 +112,7 @@ TEST(job_bifurcation_chaotic_at_195)
     bif_free(b);
 }
 
-TEST(job_bifurcation_cancel_before_start)
+TEST_THREADS(job_bifurcation_cancel_before_start)
 {
     struct bif_config c;
     bif_default_config(&c);
@@ -213,7 +213,7 @@ static void log_progress(void *ctx, uint64_t done, uint64_t total)
     p->calls++;
 }
 
-TEST(job_bifurcation_progress_and_background_run)
+TEST_THREADS(job_bifurcation_progress_and_background_run)
 {
     struct bif_config c;
     bif_default_config(&c);

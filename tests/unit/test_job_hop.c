@@ -61,7 +61,7 @@ static int same_stats(const struct hop_stats *a, const struct hop_stats *b)
     return 1;
 }
 
-TEST(job_hop_same_on_1_and_2_threads)
+TEST_THREADS(job_hop_same_on_1_and_2_threads)
 {
     const double sig[] = {0.008, 0.02, 0.05};
     struct hopsweep *h1 = make(sig, 3, 3, 8000, 0.1, 10, 1);
@@ -92,7 +92,7 @@ TEST(job_hop_same_on_1_and_2_threads)
 }
 
 /* Without noise a start on A stays on A; distinct seeds change nothing. */
-TEST(job_hop_no_noise_no_hop)
+TEST_THREADS(job_hop_no_noise_no_hop)
 {
     const double sig[] = {0.0};
     struct hopsweep *hs = make(sig, 1, 2, 20000, 0.1, 10, 2);
@@ -131,7 +131,7 @@ TEST(job_hop_strong_noise_leaves_A)
 /* Robustness of the statistics to the rule (MODEL.md): in the alternation
  * regime (sigma = 0.01) the hop count moves by less than 25% when tol
  * halves or K doubles, and the time on A by less than 0.05. */
-TEST(job_hop_robust_to_tol_and_confirm)
+TEST_THREADS(job_hop_robust_to_tol_and_confirm)
 {
     const double sig[] = {0.01};
     struct { double tol; int K; } rule[3] = {{0.1, 10}, {0.05, 10}, {0.1, 20}};
@@ -169,7 +169,7 @@ static void *bg_main(void *arg)
 }
 
 /* A view reads points and runs while the sweep runs on another thread. */
-TEST(job_hop_read_while_running)
+TEST_THREADS(job_hop_read_while_running)
 {
     const double sig[] = {0.005, 0.01, 0.02, 0.04};
     struct hopsweep *hs = make(sig, 4, 3, 6000, 0.1, 10, 2);
@@ -205,7 +205,7 @@ TEST(job_hop_read_while_running)
 }
 
 /* Cancel stops the sweep with nothing half recorded; a second call resumes. */
-TEST(job_hop_cancel_and_resume)
+TEST_THREADS(job_hop_cancel_and_resume)
 {
     const double sig[] = {0.01, 0.02};
     struct hopsweep *hs = make(sig, 2, 2, 5000, 0.1, 10, 2);
@@ -247,7 +247,7 @@ TEST(job_hop_bad_config)
 }
 
 /* The grid job gives the same cells on 1 and 2 threads. */
-TEST(job_hop_grid_fill_threads)
+TEST_THREADS(job_hop_grid_fill_threads)
 {
     struct hop_grid g1, g2;
     hop_grid_init(&g1, 6, 10, 3.0, 2000);

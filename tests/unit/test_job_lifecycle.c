@@ -75,7 +75,7 @@ static void work_free(struct work *w)
     free(w);
 }
 
-TEST(job_lifecycle_run_results_and_progress)
+TEST_THREADS(job_lifecycle_run_results_and_progress)
 {
     static const int threads[] = {1, 2, 3, 7};
     for (size_t t = 0; t < sizeof threads / sizeof threads[0]; t++) {
@@ -108,7 +108,7 @@ TEST(job_lifecycle_run_results_and_progress)
     }
 }
 
-TEST(job_lifecycle_cancel_sticky_and_extra_flag)
+TEST_THREADS(job_lifecycle_cancel_sticky_and_extra_flag)
 {
     struct work *w = work_new(0);
     atomic_int extra;
@@ -130,7 +130,7 @@ TEST(job_lifecycle_cancel_sticky_and_extra_flag)
     work_free(w);
 }
 
-TEST(job_lifecycle_background)
+TEST_THREADS(job_lifecycle_background)
 {
     struct work *w = work_new(1);
     CHECK_INT(job_start(w->job, 2, 0), 0);

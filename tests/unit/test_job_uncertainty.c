@@ -100,7 +100,7 @@ static int line_classify(const void *ctx, double v0, double tau0, int *impacts)
 
 /* Smooth boundary: f(eps) = P(|v0 - x0| < eps) = 2 eps / (v0 range) exactly
  * in expectation, so the exponent is 1. */
-TEST(job_unc_smooth_boundary_exponent_one)
+TEST_THREADS(job_unc_smooth_boundary_exponent_one)
 {
     static struct line_ctx lc;
     lc.x0 = 0.3137;
@@ -167,7 +167,7 @@ static void results_equal(const struct unc_result *a, const struct unc_result *b
           (isnan(a->bootstrap_err) && isnan(b->bootstrap_err)));
 }
 
-TEST(job_unc_real_map_threads_identical)
+TEST_THREADS(job_unc_real_map_threads_identical)
 {
     static struct attr_set set;
     struct model_params p = model_paper_params();
@@ -205,7 +205,7 @@ static int slow_line(const void *ctx, double v0, double tau0, int *impacts)
     return line_classify(ctx, v0, tau0, impacts);
 }
 
-TEST(job_unc_snapshot_while_running)
+TEST_THREADS(job_unc_snapshot_while_running)
 {
     static struct line_ctx lc;
     lc.x0 = 0.5;

@@ -55,7 +55,7 @@ static double walk_exact_rate(const struct walk *w)
  * the 30 95% intervals hold it (nominal coverage 95%; measured over 60
  * seeds: 90-93%, the Student interval from 10 replicas being slightly
  * optimistic), and the flux agrees with the stationary walk. */
-TEST(rare_toy_walk_matches_the_closed_form_down_to_1e12)
+TEST_THREADS(rare_toy_walk_matches_the_closed_form_down_to_1e12)
 {
     int Ls[2] = {10, 31}; /* rates 4.8e-5 and 8.9e-13 per step */
     for (int i = 0; i < 2; i++) {
@@ -134,7 +134,7 @@ static void brute_rate(const struct model_params *p, double sigma, const struct 
 /* AMS against brute force at the paper's parameters, A -> B, at sigma =
  * 0.008, 0.010, 0.035: they agree within 2.58 combined standard errors
  * (99%; the AMS error from its 95% interval on log k). */
-TEST(rare_gear_agrees_with_brute_force)
+TEST_THREADS(rare_gear_agrees_with_brute_force)
 {
     struct model_params p = model_paper_params();
     struct attr_set set;
@@ -164,7 +164,7 @@ TEST(rare_gear_agrees_with_brute_force)
 
 /* The replicas run on the job pool: 1 and 2 threads give the same estimate
  * bit for bit (and, under TSan, without a data race). */
-TEST(rare_job_threads_give_the_same_estimate)
+TEST_THREADS(rare_job_threads_give_the_same_estimate)
 {
     struct walk w = {12, 0.3};
     int start = 0;

@@ -202,7 +202,7 @@ static int cmp_u64(const void *a, const void *b)
  * 0.0009 on 16384, B -> A at 0.001 on 8192), where the cover of each image
  * is its thin affine sliver, not its box: a cover that missed a cell the
  * map really reaches would show here. */
-TEST(safe_certificate_invariant_under_dense_sampling)
+TEST_THREADS(safe_certificate_invariant_under_dense_sampling)
 {
     const struct attr_set *set = paper_set();
     struct model_params p = model_paper_params();
@@ -265,7 +265,7 @@ TEST(safe_certificate_invariant_under_dense_sampling)
 
 /* A finer grid never widens the bracket, and the bracket is ordered: the
  * run on grids 1024..2048 against the run on 1024 alone. */
-TEST(safe_finer_grid_never_widens_the_bracket)
+TEST_THREADS(safe_finer_grid_never_widens_the_bracket)
 {
     const struct attr_set *set = paper_set();
     struct model_params p = model_paper_params();
@@ -294,7 +294,7 @@ TEST(safe_finer_grid_never_widens_the_bracket)
 /* Thread-count independence (and, under TSan, data-race freedom) of the
  * certificate growth and the witness search: 1 and 2 threads give the same
  * region, cell for cell, and the same witness. */
-TEST(safe_job_threads_give_the_same_result)
+TEST_THREADS(safe_job_threads_give_the_same_result)
 {
     const struct attr_set *set = paper_set();
     struct model_params p = model_paper_params();

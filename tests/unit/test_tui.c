@@ -318,7 +318,7 @@ TEST(tui_status_format)
     engine_view_free(&ev);
 }
 
-TEST(tui_render_screens)
+TEST_THREADS(tui_render_screens)
 {
     /* a real trajectory through the headless feed, every view and the
      * dashboard at several sizes, both modes: nothing outside, no crash.

@@ -156,7 +156,7 @@ static int count_glyph(const struct canvas *c, uint32_t g)
     return n;
 }
 
-TEST(tui_basins_view_draws)
+TEST_THREADS(tui_basins_view_draws)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);
@@ -261,7 +261,7 @@ TEST(tui_basins_view_draws)
  * contains "job").  A hand-made view copy with a small attractor search, a
  * small pane, frames drawn while the job runs, then a zoom (the running job
  * cancelled and joined) and the end. */
-TEST(tui_basins_view_job_draws_while_running)
+TEST_THREADS(tui_basins_view_job_draws_while_running)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);

@@ -158,7 +158,7 @@ static int count_glyph(const struct canvas *c, uint32_t g)
     return n;
 }
 
-TEST(tui_bifurcation_branches_at_the_orbit_cells)
+TEST_THREADS(tui_bifurcation_branches_at_the_orbit_cells)
 {
     struct bench b;
     bench_open(&b, CANVAS_BRAILLE, CANVAS_DEPTH_NONE);
@@ -216,7 +216,7 @@ TEST(tui_bifurcation_branches_at_the_orbit_cells)
     bench_close(&b);
 }
 
-TEST(tui_bifurcation_branches_ascii)
+TEST_THREADS(tui_bifurcation_branches_ascii)
 {
     struct bench b;
     bench_open(&b, CANVAS_ASCII, CANVAS_DEPTH_256);
@@ -231,7 +231,7 @@ TEST(tui_bifurcation_branches_ascii)
     bench_close(&b);
 }
 
-TEST(tui_bifurcation_cursor_continues_a)
+TEST_THREADS(tui_bifurcation_cursor_continues_a)
 {
     struct bench b;
     bench_open(&b, CANVAS_BRAILLE, CANVAS_DEPTH_256);
@@ -267,7 +267,7 @@ TEST(tui_bifurcation_cursor_continues_a)
 
 /* The job on its own: cancelled at once it stops, and the seeds' runs
  * cover the window. */
-TEST(contjob_window_and_cancel)
+TEST_THREADS(contjob_window_and_cancel)
 {
     struct contjob_seed sd;
     memset(&sd, 0, sizeof sd);
@@ -317,7 +317,7 @@ TEST(contjob_window_and_cancel)
 /* The continuation runs only while the view is on screen: a render without
  * it hides it (the hide hook cancels the job), the hidden view stops
  * keeping the loop awake, and shown again it continues anew and draws. */
-TEST(tui_bifurcation_job_cancelled_off_screen)
+TEST_THREADS(tui_bifurcation_job_cancelled_off_screen)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);

@@ -26,7 +26,7 @@
  * is under the sanitizers in test_safe.c and test_rare.c, the view's own in
  * tui_onset_jobs_only_while_shown and tui_render_screens. */
 #if !TEST_SANITIZED
-TEST(tui_onset_witness_key_scripts_the_way_out)
+TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);
@@ -193,7 +193,7 @@ TEST(tui_onset_witness_prompt_reads_the_csv)
  * after, and finishing the jobs then starts none again); coming back
  * starts what the leave cancelled (the safe + rare job, and the sweep if
  * it had not ended yet). */
-TEST(tui_onset_jobs_only_while_shown)
+TEST_THREADS(tui_onset_jobs_only_while_shown)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);

@@ -338,7 +338,7 @@ TEST(tui_presets_ramp_in_wall_clock_time)
 /* The epoch changes only when something changed: the engine takes a
  * parameter set to its own value as no change (a preset pressed twice, a
  * typed :alpha 1.985 at 1.985), and n goes on counting. */
-TEST(tui_engine_same_value_starts_no_epoch)
+TEST_THREADS(tui_engine_same_value_starts_no_epoch)
 {
     struct engine_config c;
     engine_default_config(&c);
@@ -381,7 +381,7 @@ TEST(tui_engine_same_value_starts_no_epoch)
  * the engine's epoch by exactly one, whatever it changes; a key that
  * changes nothing moves it by none.  Checked against the epoch count the
  * engine publishes. */
-TEST(tui_engine_preset_is_one_epoch)
+TEST_THREADS(tui_engine_preset_is_one_epoch)
 {
     struct engine_config c;
     engine_default_config(&c);

@@ -88,7 +88,7 @@ static int screen_has(const struct canvas *c, const char *needle)
     return 0;
 }
 
-TEST(tui_section_saddle_measure_under_the_orbit)
+TEST_THREADS(tui_section_saddle_measure_under_the_orbit)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);
@@ -148,7 +148,7 @@ TEST(tui_section_saddle_measure_under_the_orbit)
     engine_view_free(&ev);
 }
 
-TEST(tui_basins_saddle_orbits_drawn)
+TEST_THREADS(tui_basins_saddle_orbits_drawn)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);

@@ -38,7 +38,7 @@ static void draw_into(const struct ui_view_def *v, struct view_ctx *x, struct ca
     v->draw(x, c, (struct canvas_rect){0, 0, W, H});
 }
 
-TEST(tui_views_update_apart_from_draw)
+TEST_THREADS(tui_views_update_apart_from_draw)
 {
     struct engine_config cfg;
     engine_default_config(&cfg);

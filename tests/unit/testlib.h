@@ -9,6 +9,17 @@
  * with file, line and the values involved, so one run shows all breakage.
  * A REQUIRE is a precondition of what follows (a pointer, a count to index
  * with): when it fails, the case ends there.
+ *
+ * A case that starts threads (itself, or through a job, the engine or a
+ * view) is declared TEST_THREADS(name) instead of TEST(name).  The
+ * ThreadSanitizer tree runs only those (`test_unit --threads`): TSan checks
+ * data races, which a single-threaded case cannot have.  The runner counts
+ * the threads each case starts (the test binaries are linked with
+ * -Wl,--wrap=pthread_create, see main.c), and a TEST case that starts one
+ * fails, naming TEST_THREADS, so a threaded case cannot silently stay out of
+ * the TSan run.  A TEST_THREADS case that starts none fails too where this
+ * machine has more than one core (there the jobs' default is more than one
+ * thread), so the flag does not spend TSan time on single-threaded work.
  */
 #ifndef RATTLE_TESTLIB_H
 #define RATTLE_TESTLIB_H
@@ -18,7 +29,8 @@
 
 typedef void (*test_fn)(void);
 
-void test_register(const char *name, test_fn fn, const char *file);
+/* threads: 1 for a TEST_THREADS case */
+void test_register(const char *name, test_fn fn, const char *file, int threads);
 /* Records a failed check in the running case; returns 0 so it can be used in
  * expressions.  fmt describes the failure. */
 int test_fail(const char *file, int line, const char *fmt, ...)
@@ -43,13 +55,15 @@ int test_case_failures(void);
 #endif
 #define TEST_SAMPLE(n) (TEST_SANITIZED ? ((n) / 10 > 0 ? (n) / 10 : 1) : (n))
 
-#define TEST(name)                                                          \
+#define TEST_CASE_(name, threads)                                           \
     static void name(void);                                                 \
     __attribute__((constructor)) static void test_reg_##name(void)          \
     {                                                                       \
-        test_register(#name, name, __FILE__);                               \
+        test_register(#name, name, __FILE__, threads);                      \
     }                                                                       \
     static void name(void)
+#define TEST(name) TEST_CASE_(name, 0)
+#define TEST_THREADS(name) TEST_CASE_(name, 1)
 
 #define CHECK(cond)                                                         \
     ((cond) ? 1 : test_fail(__FILE__, __LINE__, "CHECK(%s)", #cond))

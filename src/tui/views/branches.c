@@ -223,7 +223,7 @@ static void br_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
             canvas_legend(c, &ax.map.area, le, nl, ctx->theme->dim);
     }
     int nev = 0;
-    for (int k = 0; k < s->nruns && ready; k++)
+    for (int k = 0; ready && k < s->nruns; k++)
         nev += s->res[k].nev;
     if (!ev->attr_ready)
         snprintf(ctx->note, sizeof ctx->note, "waiting for the attractors");
