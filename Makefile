@@ -5,9 +5,11 @@
 #   make            build ./rattle
 #   make run        build and start the explorer on the paper's parameters
 #   make test       build every tree and run every suite, as one make graph:
-#                   unit (plain, ASan+UBSan, TSan, clang), CLI, TUI, golden screens
+#                   unit (plain, ASan+UBSan built by clang, TSan), CLI, TUI,
+#                   golden screens
 #   make unit       build and run the plain unit tests (make unit T=name filters)
-#   make asan       build the ASan+UBSan tree and run its unit tests
+#   make asan       build the ASan+UBSan tree (by clang if installed) and run
+#                   its unit tests
 #   make tsan       build the TSan tree and run the tests that start threads
 #   make clang      build the clang tree (-Werror) and run all its unit tests
 #   make golden     regenerate the golden screens tests/golden/*.txt
@@ -20,7 +22,7 @@
 #
 # Variables: CC, CFLAGS, LDFLAGS, LDLIBS (appended to the project's own),
 # OPT (default -O2), WERROR=1 (warnings are errors), V=1 (show commands),
-# CLANG (the compiler of the clang tree; empty: no clang tree),
+# CLANG (the compiler of the ASan and clang trees; empty: ASan by CC),
 # PREFIX (default /usr/local), DESTDIR (staging root for packagers).
 
 CC      ?= cc
@@ -97,25 +99,33 @@ build/bench: $(call objs,$(OBJ_DIR),$(LIB_SRC) $(BENCH_SRC))
 # --- ASan + UBSan ----------------------------------------------------------
 # The sanitizer trees carry line tables only (-g1): enough for file:line in
 # every report, and a quarter less compile time than full debug info.
+# The ASan tree is also the second compiler's build: with clang installed it
+# is built by clang, always with -Werror (clang's warnings are its front
+# end's, the same at any -O and with the sanitizers), so every source, every
+# unit test and the fuzz drivers pass clang's warnings, and all the unit
+# tests run built by clang.  Without clang it is built by $(CC).
 SAN_DEBUG  := -g1
 ASAN_FLAGS := -fsanitize=address,undefined,float-cast-overflow -fno-sanitize-recover=all -fno-omit-frame-pointer
+ASAN_CC     = $(or $(CLANG),$(CC))
+ASAN_CFLAGS = $(if $(CLANG),$(CLANG_CFLAGS),$(CFLAGS_ALL))
 $(ASAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC asan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(ASAN_CC) $(ASAN_CFLAGS) -O1 $(SAN_DEBUG) $(ASAN_FLAGS) -MMD -MP -c $< -o $@
 $(ASAN_DIR)/test_unit: $(call objs,$(ASAN_DIR),$(LIB_SRC) $(TEST_SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(ASAN_CC) $(ASAN_CFLAGS) $(ASAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 $(ASAN_DIR)/rattle: $(call objs,$(ASAN_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(ASAN_CC) $(ASAN_CFLAGS) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
 # --- fuzz targets (tests/fuzz): the tile parser and the ':' prompt ----------
 # $(ASAN_DIR)/fuzz_NAME: a bounded random-mutation driver, run by the CLI
 # tests; make fuzz-libfuzzer: the same targets under clang's libFuzzer.
 FUZZ_NAMES := tile prompt
 $(ASAN_DIR)/fuzz_%: $(ASAN_DIR)/tests/fuzz/fuzz_%.o $(ASAN_DIR)/tests/fuzz/driver.o $(call objs,$(ASAN_DIR),$(LIB_SRC))
-	$(Q)$(CC) $(CFLAGS_ALL) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
+	@$(if $(Q),echo "  LD      $@")
+	$(Q)$(ASAN_CC) $(ASAN_CFLAGS) $(ASAN_FLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 # (their objects are kept: make would delete them as intermediates and relink)
 .SECONDARY: $(ASAN_DIR)/tests/fuzz/driver.o $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/tests/fuzz/fuzz_$(n).o)
 fuzz-libfuzzer: $(foreach n,$(FUZZ_NAMES),build/libfuzzer/fuzz_$(n))
@@ -149,8 +159,8 @@ $(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(TSAN_SRC) $(TSAN_TESTS))
 	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 
 # --- clang (a second compiler's warnings; always -Werror) -------------------
-# Built and tested by make test when clang is installed.  Its objects do not
-# depend on the plain tree's, so the trees build in parallel.
+# make test builds the ASan tree with clang (above); make clang builds a
+# full plain clang tree and runs all its unit tests.
 CLANG_CFLAGS = $(filter-out -Werror,$(CFLAGS_ALL)) -Werror
 $(CLANG_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
@@ -163,24 +173,6 @@ $(CLANG_DIR)/rattle: $(call objs,$(CLANG_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $^ -o $@ $(LDLIBS_ALL)
 
-# What make test asks of clang, at a fifth of the cost of the full tree:
-# every source through clang's front end with -Werror (-fsyntax-only: the
-# warnings are the front end's), and a real -O2 build of the numerical core,
-# the canvas and their tests (the compiler-sensitive arithmetic and
-# formatting), run as build/clang/test_numerics.
-CLANG_NUM_SRC   := $(sort $(wildcard src/core/*.c src/canvas/*.c src/util/*.c)) src/jobs/pool.c
-CLANG_NUM_TESTS := tests/unit/main.c $(sort $(wildcard tests/unit/test_core_*.c tests/unit/test_canvas*.c)) \
-                   tests/unit/test_hop.c
-CLANG_SYNTAX    := $(filter-out $(CLANG_NUM_SRC) $(CLANG_NUM_TESTS),$(SRC) $(TEST_SRC) $(wildcard tests/fuzz/*.c))
-$(CLANG_DIR)/syntax/%.ok: %.c | build/.deps-ok
-	@mkdir -p $(dir $@)
-	@$(if $(Q),echo "  CHK clang $<")
-	$(Q)$(CLANG) $(CLANG_CFLAGS) -fsyntax-only -MMD -MP -MF $(@:.ok=.d) -MT $@ $< && touch $@
-$(CLANG_DIR)/test_numerics: $(call objs,$(CLANG_DIR),$(CLANG_NUM_SRC) $(CLANG_NUM_TESTS)) \
-                            $(patsubst %.c,$(CLANG_DIR)/syntax/%.ok,$(CLANG_SYNTAX))
-	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CLANG) $(CLANG_CFLAGS) $(LDFLAGS) $(TEST_LINK) $(filter %.o,$^) -o $@ $(LDLIBS_ALL)
-
 # --- entry points -------------------------------------------------------------
 run: ./rattle
 	./rattle
@@ -192,7 +184,7 @@ run: ./rattle
 # cores + 2, as the tmux suites mostly wait on the screen) unless make was
 # already given -j (then the sub-make shares the parent's job slots).
 TEST_BINS := ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle \
-             $(TSAN_DIR)/test_unit $(if $(CLANG),$(CLANG_DIR)/test_numerics) \
+             $(TSAN_DIR)/test_unit \
              $(foreach n,$(FUZZ_NAMES),$(ASAN_DIR)/fuzz_$(n))
 TEST_MAKE_JOBS ?= $(shell echo $$(( $(NPROC) + 2 )))
 test: build/.deps-ok

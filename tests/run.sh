@@ -20,10 +20,9 @@
 #
 # Suites (logs in build/test-logs/NAME.txt):
 #   unit        build/test_unit             (all unit tests, -O2)
-#   unit-asan   build/asan/test_unit        (ASan + UBSan)
+#   unit-asan   build/asan/test_unit        (ASan + UBSan, built by clang -Werror when
+#                                           clang is installed, else by cc)
 #   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: the TEST_THREADS cases)
-#   unit-clang  build/clang/test_numerics   (built by clang -Werror, when clang is installed:
-#                                           the core, canvas and hop tests)
 #   cli-*       tests/cli/test_*.sh against ./rattle and build/asan/rattle
 #   tui-*       tests/tui/test_*.sh: the explorer in a detached tmux
 #   golden      tests/golden/test_golden.sh: screens against tests/golden/*.txt
@@ -100,11 +99,6 @@ for t in tests/cli/test_*.sh; do
     *) add "cli-$n" "$BOTH" sh "$t" ;;
     esac
 done
-# clang's point is its warnings: make test passes every source through its
-# front end with -Werror, and builds and runs the numerical core's, the
-# canvas's and the hop tracker's tests (the compiler-sensitive arithmetic and
-# formatting) as build/clang/test_numerics
-if [ -n "${CLANG:-}" ]; then add unit-clang build/clang/test_numerics build/clang/test_numerics; fi
 
 if [ $# -gt 0 ]; then
     for want in "$@"; do grep -F -- "$want" "$list" | cut -d' ' -f1; done | sort -u >"$list.want"
@@ -143,8 +137,8 @@ summary() {
         total_skip=$((total_skip + s))
     done
     if [ -z "${CLANG:-}" ] && [ "$filtered" -eq 0 ]; then
-        echo "== unit-clang"
-        echo "skip clang is not installed (sudo apt-get install clang): no clang build"
+        echo "== clang"
+        echo "skip clang is not installed (sudo apt-get install clang): the ASan tree was built by cc, no clang build"
         total_skip=$((total_skip + 1))
     fi
     echo
