@@ -135,10 +135,11 @@ build/libfuzzer/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC)
 
 # --- TSan (threads: engine, jobs) --------------------------------------------
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
+TSAN_OPT   := -O1
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC tsan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) -O1 $(SAN_DEBUG) $(TSAN_FLAGS) -MMD -MP -c $< -o $@
+	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_OPT) $(SAN_DEBUG) $(TSAN_FLAGS) -MMD -MP -c $< -o $@
 # TSan checks data races, so the TSan tree runs only the unit tests that
 # start threads: those declared TEST_THREADS (tests/unit/testlib.h).  The
 # rule cannot miss one: every tree's runner counts the threads each case

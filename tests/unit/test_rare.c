@@ -54,8 +54,10 @@ static double walk_exact_rate(const struct walk *w)
  * standard error from the thirty estimates' own spread), at least 24 of
  * the 30 95% intervals hold it (nominal coverage 95%; measured over 60
  * seeds: 90-93%, the Student interval from 10 replicas being slightly
- * optimistic), and the flux agrees with the stationary walk. */
-TEST_THREADS(rare_toy_walk_matches_the_closed_form_down_to_1e12)
+ * optimistic), and the flux agrees with the stationary walk.  On one
+ * thread: the estimate does not depend on the thread count
+ * (rare_job_threads_give_the_same_estimate, the threaded run under TSan). */
+TEST(rare_toy_walk_matches_the_closed_form_down_to_1e12)
 {
     int Ls[2] = {10, 31}; /* rates 4.8e-5 and 8.9e-13 per step */
     for (int i = 0; i < 2; i++) {
@@ -71,6 +73,7 @@ TEST_THREADS(rare_toy_walk_matches_the_closed_form_down_to_1e12)
             cfg.z0 = 1.0 / w.L; /* the level: x >= 1 */
             cfg.phase1_steps = 50000;
             cfg.seed = (uint64_t)seed;
+            cfg.threads = 1;
             struct rare_result r;
             CHECK(rare_estimate(&sys, &cfg, &r) == 0);
             sum += r.rate;
@@ -133,8 +136,9 @@ static void brute_rate(const struct model_params *p, double sigma, const struct 
 
 /* AMS against brute force at the paper's parameters, A -> B, at sigma =
  * 0.008, 0.010, 0.035: they agree within 2.58 combined standard errors
- * (99%; the AMS error from its 95% interval on log k). */
-TEST_THREADS(rare_gear_agrees_with_brute_force)
+ * (99%; the AMS error from its 95% interval on log k).  On one thread, as
+ * above. */
+TEST(rare_gear_agrees_with_brute_force)
 {
     struct model_params p = model_paper_params();
     struct attr_set set;
@@ -149,6 +153,7 @@ TEST_THREADS(rare_gear_agrees_with_brute_force)
         rare_gear_system(&gm, &st, &sys);
         struct rare_config cfg = rare_default_config();
         cfg.seed = 3;
+        cfg.threads = 1;
         struct rare_result r;
         CHECK(rare_estimate(&sys, &cfg, &r) == 0);
         double bf, bse;

@@ -201,8 +201,10 @@ static int cmp_u64(const void *a, const void *b)
  * The levels are those a default run certifies on these grids (A -> B at
  * 0.0009 on 16384, B -> A at 0.001 on 8192), where the cover of each image
  * is its thin affine sliver, not its box: a cover that missed a cell the
- * map really reaches would show here. */
-TEST_THREADS(safe_certificate_invariant_under_dense_sampling)
+ * map really reaches would show here.  On one thread: the region does not
+ * depend on the thread count (safe_job_threads_give_the_same_result, which
+ * also runs the threaded growth under TSan). */
+TEST(safe_certificate_invariant_under_dense_sampling)
 {
     const struct attr_set *set = paper_set();
     struct model_params p = model_paper_params();
@@ -212,7 +214,7 @@ TEST_THREADS(safe_certificate_invariant_under_dense_sampling)
         uint64_t *cells = 0;
         long nc = 0;
         char why[96];
-        int rc = safe_certify(&p, set, from, 1 - from, sigma, n, 2, 0, 300000, 0, &cells, &nc,
+        int rc = safe_certify(&p, set, from, 1 - from, sigma, n, 2, 1, 300000, 0, &cells, &nc,
                               why, sizeof why);
         CHECK_MSG(rc == 1, "certificate %d at sigma %g on grid %d: %s", from, sigma, n, why);
         if (rc != 1)
@@ -264,8 +266,9 @@ TEST_THREADS(safe_certificate_invariant_under_dense_sampling)
 }
 
 /* A finer grid never widens the bracket, and the bracket is ordered: the
- * run on grids 1024..2048 against the run on 1024 alone. */
-TEST_THREADS(safe_finer_grid_never_widens_the_bracket)
+ * run on grids 1024..2048 against the run on 1024 alone.  On one thread, as
+ * above. */
+TEST(safe_finer_grid_never_widens_the_bracket)
 {
     const struct attr_set *set = paper_set();
     struct model_params p = model_paper_params();
@@ -274,6 +277,7 @@ TEST_THREADS(safe_finer_grid_never_widens_the_bracket)
     cfg.grid = 1024;
     cfg.time_limit = 60;
     cfg.target_ratio = 1; /* refine through every grid */
+    cfg.threads = 1;
     struct safe_result coarse, fine;
     CHECK(safe_run(&p, set, 1, 0, &cfg, 0, 0, &coarse) == 0);
     cfg.grid = 2048;

@@ -326,9 +326,11 @@ TEST_THREADS(tui_render_screens)
      * finished state is drawn at every size in braille and at 100x30 in
      * ASCII (the jobs' results do not depend on the glyph mode, and each
      * finish costs a full job).  Under a sanitizer the jobs are finished
-     * once, at the first size in braille.  The onset view's jobs (a safe
-     * bracket and the AMS curve, about 12 CPU-s) are never finished here:
-     * test_tui_onset.c runs them to the end and checks the finished view. */
+     * once, at the first size in braille; under TSan only that size and
+     * mode is drawn (the same jobs and frames: the races are theirs).  The
+     * onset view's jobs (a safe bracket and the AMS curve, about 12 CPU-s)
+     * are never finished here: test_tui_onset.c runs them to the end and
+     * checks the finished view. */
     struct engine_config cfg = paper_cfg();
     struct engine_view ev;
     engine_view_init(&ev, 4096);
@@ -340,10 +342,11 @@ TEST_THREADS(tui_render_screens)
     ui_options_default(&uo);
     uo.threads = 1;
     static const int sizes[][2] = {{40, 12}, {100, 30}, {160, 48}, {30, 8}};
-    for (int mode = 0; mode < 2; mode++) {
+    const size_t nsizes = TEST_TSAN ? 1 : sizeof sizes / sizeof sizes[0];
+    for (int mode = 0; mode < (TEST_TSAN ? 1 : 2); mode++) {
         struct ui *u = ui_create(&cfg, &uo, mode ? CANVAS_ASCII : CANVAS_BRAILLE, CANVAS_DEPTH_256, &ev);
         struct canvas *c = canvas_create(1, 1, mode ? CANVAS_ASCII : CANVAS_BRAILLE);
-        for (size_t k = 0; k < sizeof sizes / sizeof sizes[0]; k++) {
+        for (size_t k = 0; k < nsizes; k++) {
             for (int v = -1; v < ui_view_count; v++) {
                 ui_select(u, v < 0 ? "dashboard" : ui_view_table[v]->name);
                 int finish = TEST_SANITIZED ? mode == 0 && k == 0 : mode == 0 || k == 1;

@@ -55,6 +55,21 @@ int test_case_failures(void);
 #endif
 #define TEST_SAMPLE(n) (TEST_SANITIZED ? ((n) / 10 > 0 ? (n) / 10 : 1) : (n))
 
+/* TEST_TSAN is 1 in the ThreadSanitizer tree.  A threaded case that repeats
+ * one threaded path over several sizes or glyph modes runs it once there:
+ * the races are the path's, and the repetitions (which check the drawing)
+ * run in the plain and ASan trees. */
+#if defined(__SANITIZE_THREAD__)
+#define TEST_TSAN 1
+#elif defined(__has_feature)
+#if __has_feature(thread_sanitizer)
+#define TEST_TSAN 1
+#endif
+#endif
+#ifndef TEST_TSAN
+#define TEST_TSAN 0
+#endif
+
 #define TEST_CASE_(name, threads)                                           \
     static void name(void);                                                 \
     __attribute__((constructor)) static void test_reg_##name(void)          \
