@@ -100,6 +100,19 @@ for t in tests/cli/test_*.sh; do
     esac
 done
 
+# Start order: the longest suites first (their CPU seconds from make test,
+# build/test-logs/NAME.cpu), so that none starts late and holds up the end,
+# then the rest in the order added.  It is also the order make builds the
+# trees in: plain first (it unlocks unit and the explorer's suites, which
+# mostly wait on tmux and so overlap the other trees' compiles), then ASan,
+# then TSan.
+first="unit unit-asan cli-safe tui-explorer unit-tsan screenshots cli-hop-onset"
+awk -v first="$first" 'BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) rank[f[i]] = i }
+    { line[NR] = $0; name[NR] = $1 }
+    END { for (i = 1; i <= n; i++) for (k = 1; k <= NR; k++) if (name[k] == f[i]) print line[k]
+          for (k = 1; k <= NR; k++) if (!(name[k] in rank)) print line[k] }' "$list" >"$list.new"
+mv "$list.new" "$list"
+
 if [ $# -gt 0 ]; then
     for want in "$@"; do grep -F -- "$want" "$list" | cut -d' ' -f1; done | sort -u >"$list.want"
     awk 'NR == FNR { w[$1] = 1; next } ($1 in w)' "$list.want" "$list" >"$list.new"
