@@ -136,6 +136,18 @@ build/libfuzzer/fuzz_%: tests/fuzz/fuzz_%.c $(LIB_SRC)
 # --- TSan (threads: engine, jobs) --------------------------------------------
 TSAN_FLAGS := -fsanitize=thread -fno-omit-frame-pointer
 TSAN_OPT   := -O1
+# The numerical core (src/core: no globals, no threads, it reads and writes
+# only what its caller passes) is compiled without TSan's instrumentation,
+# which slows its arithmetic several times over (the TSan suite: 61 CPU-s
+# instrumented, 25 not): races are checked on every access of the code that
+# shares memory between threads (jobs, engine, views, tests), not on the
+# core's own accesses to a caller's buffers.  TSAN_CORE=1 instruments the
+# core too (after make clean: the objects are the same files).
+TSAN_CORE ?=
+$(TSAN_DIR)/src/core/%.o: src/core/%.c | build/.deps-ok
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC tsan $<")
+	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_OPT) $(SAN_DEBUG) $(if $(TSAN_CORE),$(TSAN_FLAGS),-fno-omit-frame-pointer) -MMD -MP -c $< -o $@
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC tsan $<")
