@@ -20,10 +20,9 @@
 #
 # Suites (logs in build/test-logs/NAME.txt):
 #   unit        build/test_unit             (all unit tests, -O2)
-#   unit-asan   build/asan/test_unit        (ASan + UBSan)
-#   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: tests named *thread*, *engine*, *job*)
-#   unit-clang  build/clang/test_numerics   (built by clang -Werror, when clang is installed:
-#                                           the core, canvas and hop tests)
+#   unit-asan   build/asan/test_unit        (ASan + UBSan, built by clang -Werror when
+#                                           clang is installed, else by cc)
+#   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: the TEST_THREADS cases)
 #   cli-*       tests/cli/test_*.sh against ./rattle and build/asan/rattle
 #   tui-*       tests/tui/test_*.sh: the explorer in a detached tmux
 #   golden      tests/golden/test_golden.sh: screens against tests/golden/*.txt
@@ -89,7 +88,7 @@ for t in tests/tui/test_*.sh; do
     case "$t" in */test_explorer.sh) continue ;; esac
     n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "tui-$n" "$PLAIN" sh "$t"
 done
-add unit-tsan build/tsan/test_unit build/tsan/test_unit thread engine job
+add unit-tsan build/tsan/test_unit build/tsan/test_unit --threads
 add screenshots "$PLAIN" sh tests/screenshots.sh --check
 add golden "$PLAIN" sh tests/golden/test_golden.sh
 for t in tests/cli/test_*.sh; do
@@ -100,11 +99,19 @@ for t in tests/cli/test_*.sh; do
     *) add "cli-$n" "$BOTH" sh "$t" ;;
     esac
 done
-# clang's point is its warnings: make test passes every source through its
-# front end with -Werror, and builds and runs the numerical core's, the
-# canvas's and the hop tracker's tests (the compiler-sensitive arithmetic and
-# formatting) as build/clang/test_numerics
-if [ -n "${CLANG:-}" ]; then add unit-clang build/clang/test_numerics build/clang/test_numerics; fi
+
+# Start order: the longest suites first (their CPU seconds from make test,
+# build/test-logs/NAME.cpu), so that none starts late and holds up the end,
+# then the rest in the order added.  It is also the order make builds the
+# trees in: plain first (it unlocks unit and the explorer's suites, which
+# mostly wait on tmux and so overlap the other trees' compiles), then ASan,
+# then TSan.
+first="unit unit-asan cli-safe tui-explorer unit-tsan screenshots cli-hop-onset"
+awk -v first="$first" 'BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) rank[f[i]] = i }
+    { line[NR] = $0; name[NR] = $1 }
+    END { for (i = 1; i <= n; i++) for (k = 1; k <= NR; k++) if (name[k] == f[i]) print line[k]
+          for (k = 1; k <= NR; k++) if (!(name[k] in rank)) print line[k] }' "$list" >"$list.new"
+mv "$list.new" "$list"
 
 if [ $# -gt 0 ]; then
     for want in "$@"; do grep -F -- "$want" "$list" | cut -d' ' -f1; done | sort -u >"$list.want"
@@ -143,8 +150,8 @@ summary() {
         total_skip=$((total_skip + s))
     done
     if [ -z "${CLANG:-}" ] && [ "$filtered" -eq 0 ]; then
-        echo "== unit-clang"
-        echo "skip clang is not installed (sudo apt-get install clang): no clang build"
+        echo "== clang"
+        echo "skip clang is not installed (sudo apt-get install clang): the ASan tree was built by cc, no clang build"
         total_skip=$((total_skip + 1))
     fi
     echo
