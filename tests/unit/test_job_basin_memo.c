@@ -52,7 +52,7 @@ static struct basin_spec spec_of(int w, int h)
     return s;
 }
 
-TEST(job_basin_memo_thread_independent)
+TEST_THREADS(job_basin_memo_thread_independent)
 {
     const struct attr_set *set = paper_set();
     REQUIRE(set != 0);
@@ -74,7 +74,7 @@ TEST(job_basin_memo_thread_independent)
  * the lattice (0.4 % here, 0.5 % at 300 x 300: README; at most 2 % is
  * allowed); a broken lookup (a block taken as uniform without its
  * neighbours) shows as 39 %.  The memo never takes more impacts than the exact rule. */
-TEST(job_basin_memo_close_to_exact)
+TEST_THREADS(job_basin_memo_close_to_exact)
 {
     const struct attr_set *set = paper_set();
     REQUIRE(set != 0);
@@ -113,7 +113,7 @@ TEST(job_basin_memo_close_to_exact)
 
 /* A memo run cancelled while it runs returns -1, or 0 only with every
  * cell done. */
-TEST(job_basin_memo_cancel_never_claims_complete)
+TEST_THREADS(job_basin_memo_cancel_never_claims_complete)
 {
     const struct attr_set *set = paper_set();
     REQUIRE(set != 0);
@@ -152,7 +152,7 @@ static void on_report(void *ctx, uint64_t done, uint64_t total)
  * threads, exact at the lattice of level 0, close to exact elsewhere (9 %
  * of the cells of this coarse grid differ, at most 15 % allowed; a lookup
  * that ignores where in the block the state lies: 30 %). */
-TEST(job_basin_hop_grid_levels_and_memo)
+TEST_THREADS(job_basin_hop_grid_levels_and_memo)
 {
     const struct attr_set *set = paper_set();
     REQUIRE(set != 0);
