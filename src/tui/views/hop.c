@@ -150,12 +150,12 @@ static void hv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
              ev->status.ramp_active ? "  [ramp]" : "");
     line(ctx, c, r, 0, t, fg);
     if (st->hops > 0)
-        snprintf(t, sizeof t, "hops %llu  returns %llu (left, came back)  hop rate %.3g per impact",
-                 (unsigned long long)st->hops, (unsigned long long)st->returns, st->hop_rate);
+        snprintf(t, sizeof t, "hops %llu  hop rate %.3g per impact  returns %llu (left, came back)",
+                 (unsigned long long)st->hops, st->hop_rate, (unsigned long long)st->returns);
     else
-        snprintf(t, sizeof t, "hops 0  returns %llu (left, came back)  hop rate < %.3g per impact (95%%, %llu impacts)",
-                 (unsigned long long)st->returns, st->hop_rate_upper95,
-                 (unsigned long long)st->impacts);
+        snprintf(t, sizeof t, "hops 0  hop rate < %.3g per impact (95%%, %llu impacts)  returns %llu (left, came back)",
+                 st->hop_rate_upper95, (unsigned long long)st->impacts,
+                 (unsigned long long)st->returns);
     line(ctx, c, r, 1, t, fg);
     size_t k = (size_t)snprintf(t, sizeof t, "mean residence");
     for (int a = 0; a < na && k + 60 < sizeof t; a++) {
