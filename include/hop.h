@@ -209,6 +209,9 @@ void hop_grid_free(struct hop_grid *g);
  * distinct threads at once. */
 uint64_t hop_grid_cells(const struct hop_grid *g);
 void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i);
+/* The pre-impact state at the centre of cell i (i < hop_grid_cells(g)):
+ * the one hop_grid_fill_cell classifies. */
+struct map_state hop_grid_cell_state(const struct hop_grid *g, uint64_t i);
 /* Basin label of a pre-impact state: the attractor index of its cell if
  * the cell and its (up to eight) neighbours share it (the phase wrapping
  * round, v clipped at the grid's ends), else HOP_BASIN_UNCERTAIN (boundary

@@ -311,19 +311,24 @@ static void cell_coords(const struct hop_grid *g, uint64_t i, int *w, int *iv, i
     *ip = (int)(r % (uint64_t)g->nphase);
 }
 
-void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i)
+struct map_state hop_grid_cell_state(const struct hop_grid *g, uint64_t i)
 {
     int w, iv, ip;
-    if (i >= hop_grid_cells(g))
-        return;
     cell_coords(g, i, &w, &iv, &ip);
     double v = ((double)iv + 0.5) / g->nv * g->vmax;
-    struct map_state x = {
+    return (struct map_state){
         .phase = ((double)ip + 0.5) / g->nphase * MODEL_TWO_PI,
         .periods = 0,
         .s = w == 0 ? 0.0 : -1.0,
         .v = w == 0 ? v : -v,
     };
+}
+
+void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i)
+{
+    if (i >= hop_grid_cells(g))
+        return;
+    struct map_state x = hop_grid_cell_state(g, i);
     int r = attr_classify_state(set, &x, g->max_impacts, 0, 0, 0);
     g->cell[i] = (int8_t)(r >= 0 && r < HOP_MAX_ATTR ? r : HOP_BASIN_UNCERTAIN);
 }

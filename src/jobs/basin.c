@@ -716,16 +716,7 @@ static void hop_item(void *ctx, uint64_t k, int worker)
         hop_grid_fill_cell(g, F->set, i);
         return;
     }
-    uint64_t per = (uint64_t)g->nv * (uint64_t)g->nphase;
-    int w = (int)(i / per), iv = (int)(i % per / (uint64_t)g->nphase),
-        ip = (int)(i % (uint64_t)g->nphase);
-    double v = ((double)iv + 0.5) / g->nv * g->vmax;
-    struct map_state x = {
-        .phase = ((double)ip + 0.5) / g->nphase * MODEL_TWO_PI,
-        .periods = 0,
-        .s = w == 0 ? 0.0 : -1.0,
-        .v = w == 0 ? v : -v,
-    };
+    struct map_state x = hop_grid_cell_state(g, i);
     struct hop_memo m = {F, 0, 0};
     struct attr_hook hook = {hop_memo_hook, &m, MEMO_WINDOW};
     int r = attr_classify_state_hook(F->set, &x, g->max_impacts, 0, &hook);
