@@ -213,6 +213,43 @@ static int may_repeat(const struct map_state *ring, int H, int newest, int qmax,
     return 0;
 }
 
+/* Sticking cycles.  The state after a release depends only on the
+ * release: the same state after an earlier release closes a sticking cycle
+ * of the impacts in between (any q <= CYCLE_MAX_Q, whatever qmax), found at
+ * once.  nx is the state after the release of impact n1 (counted from 1).
+ * Returns a verdict for classify (an attractor index, ATTR_NEW_CYCLE, or
+ * ATTR_UNRESOLVED with *lyap1 = -inf for a cycle longer than a cycle can
+ * hold: periodic, never "chaotic") or NO_VERDICT, having remembered nx. */
+#define NO_VERDICT (-1000)
+struct stick_memo {
+    struct map_state x[STICK_MEMO]; /* states after recent releases */
+    int n[STICK_MEMO];              /* their impact numbers */
+    int count;                      /* slots in use, at most STICK_MEMO; once all
+                                     * are, the newest state takes slot 0 */
+};
+
+static int stick_verdict(const struct attr_set *set, struct stick_memo *m,
+                         const struct map_state *nx, int n1, struct cycle *found, double *lyap1)
+{
+    int q = 0;
+    for (int i = 0; i < m->count && !q; i++)
+        if (cycle_state_distance(&m->x[i], nx) <= set->cfg.detect_tol)
+            q = n1 - m->n[i];
+    if (q > CYCLE_MAX_Q) {
+        if (lyap1)
+            *lyap1 = -HUGE_VAL;
+        return ATTR_UNRESOLVED;
+    }
+    struct cycle c;
+    if (q > 0 && cycle_refine(&set->p, nx, q, &c) == 0 && c.stable)
+        return known_or_new(set, &c, found);
+    m->x[m->count % STICK_MEMO] = *nx;
+    m->n[m->count % STICK_MEMO] = n1;
+    if (m->count < STICK_MEMO)
+        m->count++;
+    return NO_VERDICT;
+}
+
 static int classify(const struct attr_set *set, const struct map_state *x0, int max_impacts,
                     int *impacts, struct cycle *found, double *lyap1,
                     const struct attr_hook *hook)
@@ -228,8 +265,7 @@ static int classify(const struct attr_set *set, const struct map_state *x0, int 
     struct map_state cur = *x0, nx;
     struct map_step_info info;
     int candidate = -1, run = 0;   /* known attractor being confirmed */
-    struct map_state stick[STICK_MEMO]; /* states after recent releases */
-    int stick_n[STICK_MEMO], nstick = 0;
+    struct stick_memo sticks = {.count = 0};
     struct lyap ly;
     lyap_init(&ly);
     int tail_start = max_impacts - ATTR_LYAP_TAIL;
@@ -292,34 +328,12 @@ static int classify(const struct attr_set *set, const struct map_state *x0, int 
             }
         }
         if (st == MAP_STUCK && candidate < 0) {
-            /* the state after a release depends only on the release: the
-             * same state after an earlier release closes a sticking cycle
-             * of the impacts in between (any q <= CYCLE_MAX_Q, whatever
-             * qmax), found at once */
-            int q = 0;
-            for (int i = 0; i < nstick && !q; i++)
-                if (cycle_state_distance(&stick[i], &nx) <= cfg->detect_tol)
-                    q = n + 1 - stick_n[i];
-            if (q > CYCLE_MAX_Q) {
-                /* periodic, but longer than a cycle can hold: no verdict
-                 * (never "chaotic": its exponents are -inf) */
-                if (impacts)
-                    *impacts = n + 1;
-                if (lyap1)
-                    *lyap1 = -HUGE_VAL;
-                return ATTR_UNRESOLVED;
-            }
-            struct cycle c;
-            if (q > 0 && cycle_refine(p, &nx, q, &c) == 0 && c.stable) {
-                int r = known_or_new(set, &c, found);
+            int r = stick_verdict(set, &sticks, &nx, n + 1, found, lyap1);
+            if (r != NO_VERDICT) {
                 if (impacts)
                     *impacts = n + 1;
                 return r;
             }
-            stick[nstick % STICK_MEMO] = nx;
-            stick_n[nstick % STICK_MEMO] = n + 1;
-            if (nstick < STICK_MEMO)
-                nstick++;
         }
         if (n >= tail_start) {
             double J[2][2];
