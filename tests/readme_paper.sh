@@ -37,6 +37,9 @@ fA=$(jnum "$A" basin_fraction)
 fB=$(jnum "$B" basin_fraction)
 
 BIF=$(run bifurcation --alpha-min 1.94 --alpha-max 1.99 --columns 51 --summary)
+# the birth of A: the first fold of its branch continued down from 1.985
+CONT=$(run continue --from A --to 1.95 --json)
+fold=$(printf '%s' "$CONT" | grep -o '"type":"fold","param":[-0-9.eE+]*' | head -n 1 | sed 's/.*://')
 # last column without a cycle, and the first of the final run of period-5 columns
 lastchaos=$(printf '%s\n' "$BIF" | awk -F, 'NR > 1 && $2 == 0 { a = $1 } END { print a }')
 first5=$(printf '%s\n' "$BIF" | awk -F, -v lc="$lastchaos" 'NR > 1 && $1 > lc && $2 == 5 { print $1; exit }')
@@ -90,6 +93,8 @@ echo
 echo "**Fig. 2** (\`rattle bifurcation --alpha-min 1.94 --alpha-max 1.99 --columns 51 --summary\`):"
 echo "the last column without a cycle is α = $(g "$lastchaos"), and from α = $(g "$first5") on every"
 echo "column is the period-1 orbit with 5 impacts: the boundary crisis lies between them."
+echo "Continued down from α = 1.985 (\`rattle continue --from A --to 1.95 --json\`), A is born"
+echo "at a fold (saddle-node) at α = $(g "$fold" %.7f), located to 1e-11: the crisis itself."
 echo
 echo "**Fig. 3** (\`rattle attractors --json\`, α = 1.985): A has $qA impacts per period,"
 echo "Lyapunov exponents ($(printf '%s' "$lyA" | awk -F, '{printf "%.4f, %.4f", $1, $2}')), basin fraction $(g "$fA" %.3f);"
@@ -133,7 +138,8 @@ echo "- **Crisis.** MODEL.md places the boundary crisis near α ≈ 1.96; rattle
 echo "  chaotic column at α = $(g "$lastchaos"). A column just past a crisis may still sit in its long"
 echo "  chaotic transient after the 2000 discarded impacts (and one just before it may already have"
 echo "  left the attractor's neighbourhood), so the summary brackets the crisis only to the step and"
-echo "  the transient length; the paper read it off a picture."
+echo "  the transient length; the paper read it off a picture. The fold of A's branch puts the crisis"
+echo "  at α = $(g "$fold" %.7f), below 1.96."
 echo "- **Onset.** The paper sees clear alternation \"past a threshold of the order of 1%\"; rattle's"
 echo "  onset_sigma = $(g "$onset") is the smallest σ of the list with a hop within 3 × 20000 impacts."
 echo "  The onset is not a sharp property of the gearbox: a hop rate ρ shows only once ρN ≳ 1, so a"
