@@ -1,6 +1,7 @@
 /* cmd_explore.c: `rattle [options]`: the ncurses explorer (src/tui/).
  * Parses the options (and the RATTLE_* environment), then hands over to
  * ui_run.  --help prints the same key list as the ? overlay (ui_help_line). */
+#include <errno.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -14,6 +15,7 @@ struct explore_args {
     struct cli_common c;
     int ascii, light, depth, no_mouse, paused;
     long long fps, frames, threads, transient;
+    int basin_grid; /* 0: the default; -1: none */
     const char *speed, *snapshot_dir;
     double max_rate;
 };
@@ -29,6 +31,26 @@ static int parse_speed(const char *cmd, const char *arg, void *dst)
                          &d))
         return 2;
     *(const char **)dst = arg;
+    return 0;
+}
+
+/* --basin-grid: 0 (no grid) or 2 .. 4096 cells per side and wall */
+#define BASIN_GRID_ALLOWED "allowed: 0 (no grid) or 2 to 4096"
+static int parse_basin_grid(const char *cmd, const char *arg, void *dst)
+{
+    char *end;
+    errno = 0;
+    long long n = strtoll(arg, &end, 10);
+    char lead = *arg == '-' ? arg[1] : *arg;
+    if (end == arg || *end || !(lead >= '0' && lead <= '9')) {
+        cli_bad(cmd, "--basin-grid '%s': not a whole number (" BASIN_GRID_ALLOWED ")", arg);
+        return 2;
+    }
+    if (errno || n < 0 || n == 1 || n > 4096) {
+        cli_bad(cmd, "--basin-grid '%s': out of range (" BASIN_GRID_ALLOWED ")", arg);
+        return 2;
+    }
+    *(int *)dst = n == 0 ? -1 : (int)n;
     return 0;
 }
 
@@ -49,6 +71,10 @@ static const struct cli_opt opts[] = {
     {"transient", CLI_COUNT, A(transient), "N", "1000",
      "impacts of each epoch kept out of the statistics (section, density, Lyapunov; 0: none)",
      .lo = 0, .hi = ENGINE_TRANSIENT_MAX},
+    {"basin-grid", CLI_CUSTOM, A(basin_grid), "N", "256",
+     "cells per side of the background basin grid that labels every impact "
+     "(2 x N x N cells, lowest priority; 0: none)",
+     .allowed = "0, or 2 to 4096", .parse = parse_basin_grid},
     CLI_OPT_THREADS(A(threads)),
     {"no-mouse", CLI_FLAG, A(no_mouse), 0, 0, "do not capture the mouse", .flags = 0},
     {"snapshot-dir", CLI_DIR, A(snapshot_dir), "D", ".",
@@ -110,6 +136,8 @@ int cli_explore_main(int argc, char **argv)
     if (a.speed)
         cfg.speed = strcmp(a.speed, "max") ? strtod(a.speed, 0) : ENGINE_SPEED_MAX;
     cfg.paused = a.paused;
+    if (a.basin_grid)
+        cfg.basin_grid = a.basin_grid;
     cfg.transient = a.transient > 0 ? a.transient : -1; /* the engine's -1: none */
     cfg.p = a.c.p;
     cfg.sigma = a.c.sigma;

@@ -395,6 +395,11 @@ snapshot-dir /etc/hostname not a directory|explore|--snapshot-dir|/etc/hostname|
 max-rate -1 allowed|explore|--max-rate|-1|
 frames 0 allowed|explore|--frames|0|
 transient -1 allowed 0 1000000000|explore|--transient|-1|
+basin-grid 1 allowed 0 (no grid) or 2 to 4096|explore|--basin-grid|1|
+basin-grid 4097 allowed|explore|--basin-grid|4097|
+basin-grid -3 allowed|explore|--basin-grid|-3|
+basin-grid 2.5 whole allowed|explore|--basin-grid|2.5|
+basin-grid allowed|explore|--basin-grid||
 transient 1.5 whole allowed|--transient|1.5|
 transient 1000000001 allowed|explore|--transient|1000000001|
 fps RATTLE_FPS 500 allowed|env:RATTLE_FPS=500|explore|

@@ -9,7 +9,7 @@ SUITE=tui-basins
 . tests/tui/lib.sh
 
 # ---- 6: the basin map --------------------------------------------------------------
-start main 96 30 "./rattle --threads 2 --speed 2000"
+start main 96 30 "./rattle --threads 2 --speed 2000 --basin-grid 0"
 check "the explorer starts" wait_for main 'n=[0-9]'
 keys main '6'
 check "6 shows the basin view" wait_for main 'basins of attraction'
@@ -56,7 +56,7 @@ check "q exits with status 0" wait_for main 'EXIT=0'
 tm kill-session -t main
 
 # ---- ASCII mode ---------------------------------------------------------------------
-start ascii 96 30 "./rattle --ascii --threads 2 --speed 2000"
+start ascii 96 30 "./rattle --ascii --threads 2 --speed 2000 --basin-grid 0"
 wait_for ascii 'n=[0-9]' >/dev/null
 keys ascii '6'
 check "--ascii: the basin view draws to 100%" wait_for ascii '[0-9]x[0-9]* 100%' 90

@@ -8,7 +8,7 @@ SUITE=tui-explorer
 . tests/tui/lib.sh
 
 # ---- starts and draws braille -------------------------------------------
-start main 160 48 "./rattle --speed 2000"
+start main 160 48 "./rattle --speed 2000 --basin-grid 0"
 check "starts and draws braille plots" wait_for main "$BRAILLE"
 check "status line shows the paper's alpha" wait_for main 'α=1.985 '
 check "status line shows n=<count>" wait_for main 'n=[0-9]'
@@ -97,7 +97,7 @@ check "the shell is usable afterwards (echo on, line mode)" wait_for snap 'READY
 check "... and typed text is echoed" wait_for snap 'echo READY\$\(\(40\+2\)\)'
 
 # ---- signals restore the terminal ----------------------------------------------
-start sig 100 30 "./rattle --speed 2000"
+start sig 100 30 "./rattle --speed 2000 --basin-grid 0"
 wait_for sig 'n=[0-9]' >/dev/null
 keys sig C-c
 check "Ctrl-C ends it (status 130)" wait_for sig 'EXIT=130'
@@ -105,7 +105,7 @@ keys sig 'echo CTRLC$((1+1))' Enter
 check "... and the shell is usable" wait_for sig 'CTRLC2'
 tm kill-session -t sig
 
-start term 100 30 "./rattle --speed 2000"
+start term 100 30 "./rattle --speed 2000 --basin-grid 0"
 wait_for term 'n=[0-9]' >/dev/null
 ppid=$(tm list-panes -t term -F '#{pane_pid}')
 rpid=$(ps -o pid= --ppid "$ppid" 2>/dev/null | head -n 1 | tr -d ' ')
@@ -120,7 +120,7 @@ else
 fi
 tm kill-session -t term
 
-start segv 100 30 "ulimit -c 0; ./rattle --speed 2000"
+start segv 100 30 "ulimit -c 0; ./rattle --speed 2000 --basin-grid 0"
 wait_for segv 'n=[0-9]' >/dev/null
 ppid=$(tm list-panes -t segv -F '#{pane_pid}')
 rpid=$(ps -o pid= --ppid "$ppid" 2>/dev/null | head -n 1 | tr -d ' ')
@@ -135,7 +135,7 @@ fi
 tm kill-session -t segv
 
 # ---- ASCII mode -------------------------------------------------------------------
-start ascii 120 40 "./rattle --ascii --speed 2000"
+start ascii 120 40 "./rattle --ascii --speed 2000 --basin-grid 0"
 wait_for ascii 'n=[0-9]' >/dev/null
 check "--ascii draws" wait_for ascii 'alpha=1.985'
 check "--ascii: no byte above 127 on the screen" sh -c "
@@ -145,7 +145,7 @@ keys ascii q
 check "--ascii quits with 0" wait_for ascii 'EXIT=0'
 tm kill-session -t ascii
 
-start cloc 100 30 "LANG=C LC_ALL=C ./rattle --speed 2000"
+start cloc 100 30 "LANG=C LC_ALL=C ./rattle --speed 2000 --basin-grid 0"
 check "a non-UTF-8 locale falls back to ASCII" wait_for cloc 'alpha=1.985'
 check "... with no byte above 127" sh -c "
     tmux -L $SOCK capture-pane -p -t cloc > $TMPD/cloc.txt

@@ -15,6 +15,12 @@ check "explorer starts" wait_for main 'n=[0-9]'
 keys main 8 z
 check "8 shows the hop view" wait_for main 'basin hopping: residences and hops'
 check "hop view shows the counters" wait_all main 30 'hop rate' 'mean residence' 'transient'
+check "the default basin grid (2 x 256 x 256) is filled in the running explorer" \
+    wait_for main 'basin grid ready' 120
+start nogrid 120 40 "$RATTLE --basin-grid 0 --speed 2000"
+keys nogrid 8
+check "--basin-grid 0: the hop view says the grid is off" wait_for nogrid 'basin grid off' 30
+tm kill-session -t nogrid 2>/dev/null
 check "no hops without noise: rate shown as a 95% bound" wait_for main 'hops 0 .*95%' 30
 keys main ':sigma 0.02' Enter
 check ":sigma 0.02 gives hops > 0" wait_for main 'hops [1-9]' 40

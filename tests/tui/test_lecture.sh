@@ -14,7 +14,7 @@ SUITE=tui-lecture
 UTF="TERM=xterm-256color LANG=C.UTF-8 LC_ALL=C.UTF-8"
 start() { # NAME W H ENV OPTIONS (the environment varies here, so not lib.sh's start)
     tm new-session -d -s "$1" -x "$2" -y "$3" \
-        "env $4 sh -c '$RATTLE $5; echo EXIT=\$?; exec sleep 600'"
+        "env $4 sh -c '$RATTLE --basin-grid 0 $5; echo EXIT=\$?; exec sleep 600'"
     tm set-option -s exit-empty off 2>/dev/null
 }
 gone() { wait_gone "$@"; } # NAME PATTERN [SECONDS]: the pane stops showing PATTERN
