@@ -209,6 +209,10 @@ void hop_grid_free(struct hop_grid *g);
  * distinct threads at once. */
 uint64_t hop_grid_cells(const struct hop_grid *g);
 void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i);
+/* The same with a hook on the classification (attr.h: attr_classify_state_hook;
+ * hook may be NULL): the basin memo's fill (basin.h). */
+void hop_grid_fill_cell_hook(struct hop_grid *g, const struct attr_set *set, uint64_t i,
+                             const struct attr_hook *hook);
 /* The pre-impact state at the centre of cell i (i < hop_grid_cells(g)):
  * the one hop_grid_fill_cell classifies. */
 struct map_state hop_grid_cell_state(const struct hop_grid *g, uint64_t i);

@@ -324,13 +324,19 @@ struct map_state hop_grid_cell_state(const struct hop_grid *g, uint64_t i)
     };
 }
 
-void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i)
+void hop_grid_fill_cell_hook(struct hop_grid *g, const struct attr_set *set, uint64_t i,
+                             const struct attr_hook *hook)
 {
     if (i >= hop_grid_cells(g))
         return;
     struct map_state x = hop_grid_cell_state(g, i);
-    int r = attr_classify_state(set, &x, g->max_impacts, 0, 0, 0);
+    int r = attr_classify_state_hook(set, &x, g->max_impacts, 0, hook);
     g->cell[i] = (int8_t)(r >= 0 && r < HOP_MAX_ATTR ? r : HOP_BASIN_UNCERTAIN);
+}
+
+void hop_grid_fill_cell(struct hop_grid *g, const struct attr_set *set, uint64_t i)
+{
+    hop_grid_fill_cell_hook(g, set, i, 0);
 }
 
 /* The label of cell (w, iv, ip) if it and its neighbours share it, else

@@ -626,15 +626,6 @@ struct hop_fill {
     atomic_uint_fast64_t lookups, hits;
 };
 
-static int hop_cell_level(int iv, int ip)
-{
-    int s = BASIN_COARSE_STRIDE;
-    for (int L = 0; L < BASIN_LEVELS - 1; L++, s >>= 1)
-        if (iv % s == 0 && ip % s == 0)
-            return L;
-    return BASIN_LEVELS - 1;
-}
-
 /* The uniform label at the lattice point (w, iv, ip) of stride s: the
  * cell's label if it is an attractor and its 8 lattice neighbours carry it
  * too (the phase wraps around; a neighbour beyond the v range: -1). */
@@ -716,11 +707,9 @@ static void hop_item(void *ctx, uint64_t k, int worker)
         hop_grid_fill_cell(g, F->set, i);
         return;
     }
-    struct map_state x = hop_grid_cell_state(g, i);
     struct hop_memo m = {F, 0, 0};
     struct attr_hook hook = {hop_memo_hook, &m, MEMO_WINDOW};
-    int r = attr_classify_state_hook(F->set, &x, g->max_impacts, 0, &hook);
-    g->cell[i] = (int8_t)(r >= 0 && r < HOP_MAX_ATTR ? r : HOP_BASIN_UNCERTAIN);
+    hop_grid_fill_cell_hook(g, F->set, i, &hook);
     atomic_fetch_add_explicit(&F->lookups, m.looks, memory_order_relaxed);
     if (m.hit)
         atomic_fetch_add_explicit(&F->hits, 1, memory_order_relaxed);
@@ -747,7 +736,7 @@ int basin_hop_grid_fill(struct hop_grid *g, const struct attr_set *set, int memo
     F.uniform = xmalloc((size_t)n);
     uint64_t count[BASIN_LEVELS] = {0};
     for (uint64_t i = 0; i < n; i++)
-        count[hop_cell_level((int)(i % ((uint64_t)g->nv * (uint64_t)g->nphase) /
+        count[cell_level((int)(i % ((uint64_t)g->nv * (uint64_t)g->nphase) /
                                    (uint64_t)g->nphase),
                              (int)(i % (uint64_t)g->nphase))]++;
     F.level_start[0] = 0;
@@ -756,7 +745,7 @@ int basin_hop_grid_fill(struct hop_grid *g, const struct attr_set *set, int memo
     uint64_t fill[BASIN_LEVELS];
     memcpy(fill, F.level_start, sizeof fill);
     for (uint64_t i = 0; i < n; i++) {
-        int L = hop_cell_level((int)(i % ((uint64_t)g->nv * (uint64_t)g->nphase) /
+        int L = cell_level((int)(i % ((uint64_t)g->nv * (uint64_t)g->nphase) /
                                      (uint64_t)g->nphase),
                                (int)(i % (uint64_t)g->nphase));
         F.order[fill[L]++] = (uint32_t)i;
