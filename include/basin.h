@@ -240,7 +240,7 @@ const char *basin_code_name(const struct basin_meta *meta, int code);
  * (0: one per core), in levels as the basin grid (per wall, strides 16, 8,
  * 4, 2, 1 over (iv, iphase), each level after the coarser ones are
  * complete), so that it fills coarse first.  memo = 0: every cell is
- * hop_grid_fill_cell's (the same grid as hopsweep_grid_fill).  memo = M in
+ * hop_grid_fill_cell's.  memo = M in
  * 1 .. 4: as the basin memo, a cell of level L >= M whose orbit (one of its first
  * 100 pre-impact states) lands inside a cell of the lattice of the levels
  * before L whose 8 lattice neighbours share its attractor label (the phase

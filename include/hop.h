@@ -56,8 +56,8 @@
  * takes a pre-impact state: attr_classify_state) on a grid over
  * (v, phase) per wall, filled cell by cell from cell centres (each cell
  * costs one classification, ~60 us of CPU at the paper's parameters; fill
- * it on a worker: hopsweep_grid_fill in hopsweep.h, or coarse first and
- * with the basin memo, basin_hop_grid_fill in basin.h).  The basins are mixed
+ * it on a worker: basin_hop_grid_fill in basin.h, coarse first, with or
+ * without the basin memo).  The basins are mixed
  * at scales of 0.01-0.03 even next to the cycle points, so the grid needs
  * 2 x 256 x 256 cells over |v| <= 2.5 (about 8 CPU-seconds exact) to be useful:
  * then 99% of the states of a noisy orbit at sigma 0.005 get a confident

@@ -120,9 +120,4 @@ int hopsweep_runs_done(const struct hopsweep *hs);
 /* Impacts done over all runs so far (updated every 4096 impacts). */
 uint64_t hopsweep_impacts_done(const struct hopsweep *hs);
 
-/* Fills a basin grid (hop.h) on `threads` workers, cell by cell.  Returns 0,
- * or -1 if cancelled (unfilled cells read as uncertain). */
-int hopsweep_grid_fill(struct hop_grid *g, const struct attr_set *set, int threads,
-                       const struct job_sink *sink, atomic_int *cancel);
-
 #endif

@@ -323,21 +323,3 @@ uint64_t hopsweep_impacts_done(const struct hopsweep *hs)
     struct hopsweep *m = (struct hopsweep *)(uintptr_t)hs;
     return (uint64_t)atomic_load(&m->impacts_done);
 }
-
-struct grid_job {
-    struct hop_grid *g;
-    const struct attr_set *set;
-};
-
-static void grid_item(void *ctx, uint64_t i, int worker)
-{
-    struct grid_job *gj = ctx;
-    hop_grid_fill_cell(gj->g, gj->set, i);
-}
-
-int hopsweep_grid_fill(struct hop_grid *g, const struct attr_set *set, int threads,
-                       const struct job_sink *sink, atomic_int *cancel)
-{
-    struct grid_job gj = {g, set};
-    return jobs_parallel_for(hop_grid_cells(g), threads, grid_item, &gj, sink, cancel);
-}

@@ -12,6 +12,7 @@
 #include <stdio.h>
 
 #include "attr.h"
+#include "basin.h"
 #include "hop.h"
 #include "hopsweep.h"
 #include "orbit.h"
@@ -153,7 +154,7 @@ BENCH(bench_hop_basin_grid)
     struct hop_grid g;
     hop_grid_init(&g, NV, NP, VMAX, 3000);
     double t0 = bench_now();
-    hopsweep_grid_fill(&g, set, 0, 0, 0);
+    basin_hop_grid_fill(&g, set, 0, 0, 0, 0, 0);
     double t = bench_now() - t0;
     uint64_t cells = hop_grid_cells(&g);
     bench_report("basin grid 2x128x128 fill, all cores", t, "s", "");

@@ -10,6 +10,7 @@
 #include <time.h>
 
 #include "attr.h"
+#include "basin.h"
 #include "hopsweep.h"
 
 /* one attractor set for all tests (attr_find costs ~0.1 s) */
@@ -252,8 +253,8 @@ TEST_THREADS(job_hop_grid_fill_threads)
     struct hop_grid g1, g2;
     hop_grid_init(&g1, 6, 10, 3.0, 2000);
     hop_grid_init(&g2, 6, 10, 3.0, 2000);
-    CHECK(hopsweep_grid_fill(&g1, paper_set(), 1, 0, 0) == 0);
-    CHECK(hopsweep_grid_fill(&g2, paper_set(), 2, 0, 0) == 0);
+    CHECK(basin_hop_grid_fill(&g1, paper_set(), 0, 1, 0, 0, 0) == 0);
+    CHECK(basin_hop_grid_fill(&g2, paper_set(), 0, 2, 0, 0, 0) == 0);
     CHECK(memcmp(g1.cell, g2.cell, (size_t)hop_grid_cells(&g1)) == 0);
     int known = 0;
     for (uint64_t i = 0; i < hop_grid_cells(&g1); i++)
