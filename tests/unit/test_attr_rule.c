@@ -13,6 +13,7 @@
 #include "attr.h"
 #include "lyap.h"
 #include "rng.h"
+#include "fixtures.h"
 #include "testlib.h"
 
 #define REF_DETECT_EVERY 16 /* attr.c's DETECT_EVERY */
@@ -112,20 +113,6 @@ static int ref_classify(const struct attr_set *set, const struct map_state *x0, 
     return l[0] > ATTR_CHAOS_LYAP ? ATTR_CHAOS : ATTR_UNRESOLVED;
 }
 
-static const struct attr_set *paper_set(void)
-{
-    static struct attr_set set;
-    static int done;
-    if (!done) {
-        struct model_params p = model_paper_params();
-        struct attr_config cfg = attr_default_config();
-        if (attr_find(&p, &cfg, &set) != 0)
-            return 0;
-        done = 1;
-    }
-    return &set;
-}
-
 /* Compares both on n states; returns the disagreements (each printed). */
 static int compare_states(const struct attr_set *set, const struct map_state *xs, int n,
                           int budget)
@@ -174,7 +161,7 @@ static int draw_states(const struct attr_set *set, struct map_state *xs, int n)
 
 TEST(attr_rule_fast_tests_match_plain_rule)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 2 && set->a[0].trap.q > 0);
     enum { N = 600 };
     static struct map_state xs[N];
@@ -186,7 +173,7 @@ TEST(attr_rule_fast_tests_match_plain_rule)
 
 TEST(attr_rule_without_traps_match_plain_rule)
 {
-    const struct attr_set *paper = paper_set();
+    const struct attr_set *paper = fixture_paper_set();
     REQUIRE(paper != 0);
     static struct attr_set set;
     set = *paper;
@@ -202,7 +189,7 @@ TEST(attr_rule_without_traps_match_plain_rule)
  * cycle), at the impact the detection first succeeds. */
 TEST(attr_rule_new_cycle_detected_as_plain_rule)
 {
-    const struct attr_set *paper = paper_set();
+    const struct attr_set *paper = fixture_paper_set();
     REQUIRE(paper != 0 && paper->n >= 2 && paper->a[1].kind == ATTR_PERIODIC);
     static struct attr_set set;
     set = *paper;

@@ -3,6 +3,7 @@
  * brief that are properties rather than numbers (no hop without noise,
  * leaving A with strong noise, robustness to tol and K).  Also run under
  * ThreadSanitizer (the name contains "job"); sizes are kept small. */
+#include "fixtures.h"
 #include "testlib.h"
 
 #include <pthread.h>
@@ -14,19 +15,6 @@
 #include "hopsweep.h"
 
 /* one attractor set for all tests (attr_find costs ~0.1 s) */
-static const struct attr_set *paper_set(void)
-{
-    static struct attr_set set;
-    static int done;
-    if (!done) {
-        struct model_params p = model_paper_params();
-        struct attr_config cfg = attr_default_config();
-        attr_find(&p, &cfg, &set);
-        done = 1;
-    }
-    return &set;
-}
-
 static struct hopsweep *make(const double *sig, int nsig, int seeds, uint64_t impacts,
                              double tol, int K, int threads)
 {
@@ -40,7 +28,7 @@ static struct hopsweep *make(const double *sig, int nsig, int seeds, uint64_t im
     cfg.rule.confirm = K;
     cfg.threads = threads;
     char err[256];
-    struct hopsweep *hs = hopsweep_create(&cfg, paper_set(), err, sizeof err);
+    struct hopsweep *hs = hopsweep_create(&cfg, fixture_paper_set(), err, sizeof err);
     CHECK_MSG(hs != 0, "hopsweep_create: %s", err);
     return hs;
 }
@@ -231,20 +219,20 @@ TEST(job_hop_bad_config)
     cfg.sigma = sig;
     cfg.nsigma = 1;
     cfg.start = "C";
-    CHECK(hopsweep_create(&cfg, paper_set(), err, sizeof err) == 0);
+    CHECK(hopsweep_create(&cfg, fixture_paper_set(), err, sizeof err) == 0);
     CHECK_MSG(strstr(err, "no periodic attractor C") != 0, "err: %s", err);
     cfg.start = "A";
     cfg.seeds = 0;
-    CHECK(hopsweep_create(&cfg, paper_set(), err, sizeof err) == 0);
+    CHECK(hopsweep_create(&cfg, fixture_paper_set(), err, sizeof err) == 0);
     cfg.seeds = 1;
     cfg.impacts = 0;
-    CHECK(hopsweep_create(&cfg, paper_set(), err, sizeof err) == 0);
+    CHECK(hopsweep_create(&cfg, fixture_paper_set(), err, sizeof err) == 0);
     cfg.impacts = 10;
     cfg.sigma = badsig;
-    CHECK(hopsweep_create(&cfg, paper_set(), err, sizeof err) == 0);
+    CHECK(hopsweep_create(&cfg, fixture_paper_set(), err, sizeof err) == 0);
     cfg.sigma = sig;
     cfg.rule.tol = 0;
-    CHECK(hopsweep_create(&cfg, paper_set(), err, sizeof err) == 0);
+    CHECK(hopsweep_create(&cfg, fixture_paper_set(), err, sizeof err) == 0);
 }
 
 /* The grid job gives the same cells on 1 and 2 threads. */
@@ -253,8 +241,8 @@ TEST_THREADS(job_hop_grid_fill_threads)
     struct hop_grid g1, g2;
     hop_grid_init(&g1, 6, 10, 3.0, 2000);
     hop_grid_init(&g2, 6, 10, 3.0, 2000);
-    CHECK(basin_hop_grid_fill(&g1, paper_set(), 0, 1, 0, 0, 0) == 0);
-    CHECK(basin_hop_grid_fill(&g2, paper_set(), 0, 2, 0, 0, 0) == 0);
+    CHECK(basin_hop_grid_fill(&g1, fixture_paper_set(), 0, 1, 0, 0, 0) == 0);
+    CHECK(basin_hop_grid_fill(&g2, fixture_paper_set(), 0, 2, 0, 0, 0) == 0);
     CHECK(memcmp(g1.cell, g2.cell, (size_t)hop_grid_cells(&g1)) == 0);
     int known = 0;
     for (uint64_t i = 0; i < hop_grid_cells(&g1); i++)

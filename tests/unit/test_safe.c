@@ -10,20 +10,8 @@
 #include "map.h"
 #include "rng.h"
 #include "safe.h"
+#include "fixtures.h"
 #include "testlib.h"
-
-static const struct attr_set *paper_set(void)
-{
-    static struct attr_set set;
-    static int done;
-    if (!done) {
-        struct model_params p = model_paper_params();
-        struct attr_config cfg = attr_default_config();
-        attr_find(&p, &cfg, &set);
-        done = 1;
-    }
-    return &set;
-}
 
 /* Interval sin/cos contain sin/cos of every point of the interval (mesh of
  * 2001 points, the ends included) and are no wider than needed by 1e-9. */
@@ -60,7 +48,7 @@ TEST(safe_interval_trig_contains_dense_samples)
  * alpha) and c, r the centre and radius of the box of p. */
 TEST(safe_enclosure_contains_sampled_images)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     struct model_params p = model_paper_params();
     struct rng g;
     rng_seed(&g, 5, 1);
@@ -145,7 +133,7 @@ TEST(safe_enclosure_contains_sampled_images)
  * images lie within it. */
 TEST(safe_affine_form_is_tight_on_certificate_cells)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     struct model_params p = model_paper_params();
     const double hv = 8.0 / 32768, hp = MODEL_TWO_PI / 32768, sig = 0.0013;
     struct rng g;
@@ -206,7 +194,7 @@ static int cmp_u64(const void *a, const void *b)
  * also runs the threaded growth under TSan). */
 TEST(safe_certificate_invariant_under_dense_sampling)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     struct model_params p = model_paper_params();
     for (int from = 0; from < 2; from++) {
         const int n = from == 0 ? 16384 : 8192;
@@ -270,7 +258,7 @@ TEST(safe_certificate_invariant_under_dense_sampling)
  * above. */
 TEST(safe_finer_grid_never_widens_the_bracket)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     struct model_params p = model_paper_params();
     struct safe_config cfg = safe_default_config();
     cfg.grid_start = 1024;
@@ -300,7 +288,7 @@ TEST(safe_finer_grid_never_widens_the_bracket)
  * region, cell for cell, and the same witness. */
 TEST_THREADS(safe_job_threads_give_the_same_result)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     struct model_params p = model_paper_params();
     uint64_t *c1 = 0, *c2 = 0;
     long n1 = 0, n2 = 0;

@@ -8,22 +8,9 @@
 #include <string.h>
 
 #include "attr.h"
+#include "fixtures.h"
 #include "testlib.h"
 #include "trap.h"
-
-static const struct attr_set *paper_set(void)
-{
-    static struct attr_set set;
-    static int done;
-    if (!done) {
-        struct model_params p = model_paper_params();
-        struct attr_config cfg = attr_default_config();
-        if (attr_find(&p, &cfg, &set) != 0)
-            return 0;
-        done = 1;
-    }
-    return &set;
-}
 
 /* The norm y of x about cycle point j (trap.h), with the phase difference
  * taken mod 2 pi. */
@@ -85,7 +72,7 @@ static int dense_violations(const struct model_params *p, const struct attractor
 
 TEST(trap_paper_attractors_certified)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 2);
     for (int i = 0; i < 2; i++) {
         const struct attractor *a = &set->a[i];
@@ -106,7 +93,7 @@ TEST(trap_paper_attractors_certified)
  * itself, by at least the certified factor, as the finder computes it. */
 TEST(trap_dense_samples_contract)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 2);
     for (int i = 0; i < 2; i++)
         for (int j = 0; j < set->a[i].trap.q; j++) {
@@ -124,7 +111,7 @@ TEST(trap_dense_samples_contract)
  * same check finds samples that are not contracted by kappa. */
 TEST(trap_dense_check_finds_uncertified_region)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 1);
     const struct attractor *a = &set->a[0];
     REQUIRE(a->trap.q > 0 && a->trap.r[0] > 0);
@@ -137,7 +124,7 @@ TEST(trap_dense_check_finds_uncertified_region)
  * neighbourhoods) as the cycle's attractor, within trap.confirm impacts. */
 TEST(trap_samples_confirmed_within_bound)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 2);
     static struct attr_set plain;
     plain = *set;
@@ -190,7 +177,7 @@ static void grid_same_labels(const struct attr_set *set, int n, int *early)
 
 TEST(trap_grid_labels_identical_paper)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 2);
     int early;
     grid_same_labels(set, 48, &early);
@@ -217,7 +204,7 @@ TEST(trap_grid_labels_identical_after_crisis)
  * cycle, or a bad tolerance. */
 TEST(trap_refuses_bad_cycles)
 {
-    const struct attr_set *set = paper_set();
+    const struct attr_set *set = fixture_paper_set();
     REQUIRE(set && set->n >= 1);
     struct trap t;
     static struct cycle c;
