@@ -11,6 +11,7 @@
 #include <string.h>
 #include <time.h>
 #include "map.h"
+#include "ab_median.h"
 enum map_status old_map_step(const struct model_params *p, double alpha_eff,
                              const struct map_state *pre, struct map_state *next,
                              struct map_step_info *info);
@@ -21,8 +22,6 @@ enum map_status old_map_first_impact(const struct model_params *p, double alpha_
                                  const struct map_state *ic, struct map_state *next,
                                  struct map_step_info *info);
 static double now(void) { struct timespec t; clock_gettime(CLOCK_MONOTONIC, &t); return t.tv_sec + 1e-9 * t.tv_nsec; }
-static int cmp(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return x < y ? -1 : x > y; }
-static double med(double *x, int n) { qsort(x, n, sizeof *x, cmp); return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]); }
 volatile double sink;
 static double batch(int old, double alpha, int jac, struct map_state *st, int n)
 {
@@ -131,7 +130,7 @@ int main(int argc, char **argv)
                 else { n[b] = batch(0, alphas[a], jac, &sn, N); o[b] = batch(1, alphas[a], jac, &so, N); }
                 r[b] = n[b] / o[b];
             }
-            double mo = med(o, B), mn = med(n, B), mr = med(r, B);
+            double mo = ab_median(o, B), mn = ab_median(n, B), mr = ab_median(r, B);
             printf("alpha %.3f %-13s old %7.1f ns/impact  new %7.1f ns/impact  median ratio new/old %.4f  (%d paired batches of %d impacts)\n",
                    alphas[a], jac ? "with Jacobian" : "map only", mo, mn, mr, B, N);
             free(o); free(n); free(r);

@@ -5,20 +5,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "ab_median.h"
+
 double side_batch(int which, int n);
 double old_side_batch(int which, int n);
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double med(double *x, int n)
-{
-    qsort(x, (size_t)n, sizeof *x, cmp);
-    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 int main(int argc, char **argv)
 {
@@ -38,7 +28,7 @@ int main(int argc, char **argv)
             }
             r[b] = n[b] / o[b];
         }
-        double mo = med(o, B), mn = med(n, B), mr = med(r, B);
+        double mo = ab_median(o, B), mn = ab_median(n, B), mr = ab_median(r, B);
         printf("%s old %7.1f ns/impact  new %7.1f ns/impact  median ratio new/old %.4f  "
                "(%d paired batches of %d impacts)\n", names[w], mo, mn, mr, B, N);
         free(o);

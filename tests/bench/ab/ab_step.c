@@ -5,20 +5,10 @@
 #include <stdio.h>
 #include <stdlib.h>
 
+#include "ab_median.h"
+
 double side_step_batch(int mode, int n);
 double old_side_step_batch(int mode, int n);
-
-static int cmp(const void *a, const void *b)
-{
-    double x = *(const double *)a, y = *(const double *)b;
-    return x < y ? -1 : x > y;
-}
-
-static double med(double *x, int n)
-{
-    qsort(x, (size_t)n, sizeof *x, cmp);
-    return n % 2 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
-}
 
 int main(int argc, char **argv)
 {
@@ -41,15 +31,15 @@ int main(int argc, char **argv)
     for (int w = 0; w < 4; w++) {
         for (int b = 0; b < B; b++)
             r[b] = n[w * B + b] / o[w * B + b];
-        double mr = med(r, B);
+        double mr = ab_median(r, B);
         for (int b = 0; b < B; b++)
             r[b] = o[w * B + b] / o[b]; /* over the same batch's orbit_advance */
-        double ro = med(r, B);
+        double ro = ab_median(r, B);
         for (int b = 0; b < B; b++)
             r[b] = n[w * B + b] / n[b];
-        double rn = med(r, B);
-        mo[w] = med(o + w * B, B);
-        mn[w] = med(n + w * B, B);
+        double rn = ab_median(r, B);
+        mo[w] = ab_median(o + w * B, B);
+        mn[w] = ab_median(n + w * B, B);
         printf("%s old %6.1f  new %6.1f ns/impact  new/old %.4f   over orbit_advance: old %+5.1f%% "
                "new %+5.1f%%\n", names[w], mo[w], mn[w], mr, 100 * (ro - 1), 100 * (rn - 1));
     }

@@ -24,8 +24,11 @@ fi
 make -s -j2 ./rattle
 CC=${CC:-cc}
 FL="-std=c17 -O2 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -D_XOPEN_SOURCE_EXTENDED"
+# a tree's library objects, those of its current sources only (a build
+# directory may keep objects of files since removed)
 objs() { find "$1/build/obj/src" -name '*.o' ! -path '*/src/main.o' ! -path '*/src/tui/*' \
-    ! -path '*/src/cli/*' ! -path '*/src/canvas/*' | sort; }
+    ! -path '*/src/cli/*' ! -path '*/src/canvas/*' | sort |
+    while read -r o; do c=${o#"$1/build/obj/"}; [ -f "$1/${c%.o}.c" ] && echo "$o"; done; }
 mkdir -p "$D/old" "$D/new"
 i=0
 for o in $(objs "$OLD"); do i=$((i + 1)); cp "$o" "$D/old/$i.o"; done
