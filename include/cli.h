@@ -216,6 +216,10 @@ int cli_parse_double(const char *cmd, const char *opt, const char *arg, double l
                      double *out);
 int cli_parse_count(const char *cmd, const char *opt, const char *arg, long long min,
                     long long max, long long *out);
+/* The same with the message's "allowed" text given (NULL: "MIN to MAX"),
+ * for a count with more to it than its range. */
+int cli_parse_count_allowed(const char *cmd, const char *opt, const char *arg, long long min,
+                            long long max, const char *allowed, long long *out);
 /* "LO:HI" with finite LO < HI and |LO|, |HI| <= lim (exit-2 message as above). */
 int cli_parse_range(const char *cmd, const char *opt, const char *arg, double lim,
                     double *lo, double *hi);

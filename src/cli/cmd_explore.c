@@ -1,7 +1,6 @@
 /* cmd_explore.c: `rattle [options]`: the ncurses explorer (src/tui/).
  * Parses the options (and the RATTLE_* environment), then hands over to
  * ui_run.  --help prints the same key list as the ? overlay (ui_help_line). */
-#include <errno.h>
 #include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -35,21 +34,15 @@ static int parse_speed(const char *cmd, const char *arg, void *dst)
 }
 
 /* --basin-grid: 0 (no grid) or 2 .. 4096 cells per side and wall */
-#define BASIN_GRID_ALLOWED "allowed: 0 (no grid) or 2 to 4096"
+#define BASIN_GRID_ALLOWED "0 (no grid) or 2 to 4096"
 static int parse_basin_grid(const char *cmd, const char *arg, void *dst)
 {
-    char *end;
-    errno = 0;
-    long long n = strtoll(arg, &end, 10);
-    char lead = *arg == '-' ? arg[1] : *arg;
-    if (end == arg || *end || !(lead >= '0' && lead <= '9')) {
-        cli_bad(cmd, "--basin-grid '%s': not a whole number (" BASIN_GRID_ALLOWED ")", arg);
+    long long n;
+    if (cli_parse_count_allowed(cmd, "basin-grid", arg, 0, 4096, BASIN_GRID_ALLOWED, &n))
         return 2;
-    }
-    if (errno || n < 0 || n == 1 || n > 4096) {
-        cli_bad(cmd, "--basin-grid '%s': out of range (" BASIN_GRID_ALLOWED ")", arg);
-        return 2;
-    }
+    if (n == 1)
+        return cli_bad(cmd, "--basin-grid '%s': out of range (allowed: " BASIN_GRID_ALLOWED ")",
+                       arg);
     *(int *)dst = n == 0 ? -1 : (int)n;
     return 0;
 }
@@ -74,7 +67,7 @@ static const struct cli_opt opts[] = {
     {"basin-grid", CLI_CUSTOM, A(basin_grid), "N", "256",
      "cells per side of the background basin grid that labels every impact "
      "(2 x N x N cells, lowest priority; 0: none)",
-     .allowed = "0, or 2 to 4096", .parse = parse_basin_grid},
+     .allowed = BASIN_GRID_ALLOWED, .parse = parse_basin_grid},
     CLI_OPT_THREADS(A(threads)),
     {"no-mouse", CLI_FLAG, A(no_mouse), 0, 0, "do not capture the mouse", .flags = 0},
     {"snapshot-dir", CLI_DIR, A(snapshot_dir), "D", ".",

@@ -123,9 +123,14 @@ int cli_parse_double(const char *cmd, const char *opt, const char *arg, double l
     return 0;
 }
 
-int cli_parse_count(const char *cmd, const char *opt, const char *arg, long long min,
-                    long long max, long long *out)
+int cli_parse_count_allowed(const char *cmd, const char *opt, const char *arg, long long min,
+                            long long max, const char *allowed, long long *out)
 {
+    char range[64];
+    if (!allowed) {
+        snprintf(range, sizeof range, "%lld to %lld", min, max);
+        allowed = range;
+    }
     char *end = 0;
     errno = 0;
     long long x = 0;
@@ -134,15 +139,21 @@ int cli_parse_count(const char *cmd, const char *opt, const char *arg, long long
         x = strtoll(arg, &end, 10);
         ok = end != arg && *end == '\0';
         if (ok && errno == ERANGE)
-            return cli_bad(cmd, "--%s '%s': out of range (allowed: %lld to %lld)", opt, arg, min, max);
+            return cli_bad(cmd, "--%s '%s': out of range (allowed: %s)", opt, arg, allowed);
     }
     if (!ok)
-        return cli_bad(cmd, "--%s '%s': not a whole number (allowed: %lld to %lld)", opt,
-                       arg ? arg : "", min, max);
+        return cli_bad(cmd, "--%s '%s': not a whole number (allowed: %s)", opt, arg ? arg : "",
+                       allowed);
     if (x < min || x > max)
-        return cli_bad(cmd, "--%s '%s': out of range (allowed: %lld to %lld)", opt, arg, min, max);
+        return cli_bad(cmd, "--%s '%s': out of range (allowed: %s)", opt, arg, allowed);
     *out = x;
     return 0;
+}
+
+int cli_parse_count(const char *cmd, const char *opt, const char *arg, long long min,
+                    long long max, long long *out)
+{
+    return cli_parse_count_allowed(cmd, opt, arg, min, max, 0, out);
 }
 
 int cli_parse_u64(const char *cmd, const char *opt, const char *arg, uint64_t *out)
