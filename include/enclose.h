@@ -116,7 +116,9 @@ struct enc_image {
 enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
                               struct enc_iv PH, struct enc_iv AL, struct enc_image *out);
 
-/* Interval helpers (outward widened as above), exported for the tests. */
+/* Interval sin and cos (outward widened as above), exported for the
+ * tests: enc_sincos gives both (*s and *c), enc_sin and enc_cos one. */
+void enc_sincos(struct enc_iv x, struct enc_iv *s, struct enc_iv *c);
 struct enc_iv enc_sin(struct enc_iv x);
 struct enc_iv enc_cos(struct enc_iv x);
 

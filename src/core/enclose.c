@@ -10,45 +10,114 @@
 
 #define EXTREMUM_SLACK 1e-9
 #define AFFINE_ROUND 0x1p-48 /* the rounding of a generator m r, relative (> 1 ulp) */
+#define SC_NARROW 1e-9       /* sin, cos of narrower intervals: the mean-value form */
+#define SC_ARG_MAX 1e5       /* sin, cos of intervals reaching beyond: [-1, 1] */
+#define TWO_OVER_PI 0.63661977236758134308
 
-static iv sym(double r) { return (iv){-r, r}; } /* [-r, r], r >= 0 exact */
-
-/* Is some x0 + 2 pi k within the slack of [a, b]? */
-static int has_point(double a, double b, double x0)
+/* sin and cos of an interval together (enclose.h, ROUNDING).  Method: for
+ * x narrower than SC_NARROW, sin m -+ (r + e) with m the midpoint, r an
+ * upper bound of the half-width (|sin'| <= 1) and e = 2^-50 |sin m| +
+ * 2^-1000 the error of flight_sincos (below 1 ulp, flight.h); the same for
+ * cos.  Wider: flight_sincos at both ends, each widened by iv_make (4 ulp),
+ * their hull, and an extremum wherever a multiple k pi/2 lies within
+ * EXTREMUM_SLACK of x (k mod 4 = 0: cos 1, 1: sin 1, 2: cos -1, 3: sin -1).
+ * k is bracketed by ceil((x.lo - slack) 2/pi) and floor((x.hi + slack)
+ * 2/pi); for |x| <= SC_ARG_MAX their rounding (below 1e-10 in k) is far
+ * inside the slack (6e-10 in k), so no extremum is missed.  Beyond
+ * SC_ARG_MAX, width >= 2 pi or NaN: [-1, 1].  Results are clipped to
+ * [-1, 1]. */
+static void sincos_iv(iv x, iv *s_out, iv *c_out)
 {
-    double k = ceil((a - EXTREMUM_SLACK - x0) / MODEL_TWO_PI);
-    double x = x0 + k * MODEL_TWO_PI;
-    return x <= b + EXTREMUM_SLACK;
+    if (!(x.hi - x.lo < MODEL_TWO_PI) || !(x.lo >= -SC_ARG_MAX && x.hi <= SC_ARG_MAX)) {
+        *s_out = *c_out = (iv){-1, 1};
+        return;
+    }
+    iv s, c;
+    if (x.hi - x.lo < SC_NARROW) {
+        double m = 0.5 * (x.lo + x.hi), sm, cm;
+        flight_sincos(m, &sm, &cm);
+        double r = iv_up(iv_max2(m - x.lo, x.hi - m));
+        double rs = iv_up(r + (fabs(sm) * IV_REL + IV_ABS));
+        double rc = iv_up(r + (fabs(cm) * IV_REL + IV_ABS));
+        s = (iv){iv_down(sm - rs), iv_up(sm + rs)};
+        c = (iv){iv_down(cm - rc), iv_up(cm + rc)};
+    } else {
+        double sa, ca, sb, cb;
+        flight_sincos(x.lo, &sa, &ca);
+        flight_sincos(x.hi, &sb, &cb);
+        s = iv_make(iv_min2(sa, sb), iv_max2(sa, sb));
+        c = iv_make(iv_min2(ca, cb), iv_max2(ca, cb));
+        double k0 = ceil((x.lo - EXTREMUM_SLACK) * TWO_OVER_PI);
+        double k1 = floor((x.hi + EXTREMUM_SLACK) * TWO_OVER_PI);
+        if (k1 - k0 >= 3) {
+            s = c = (iv){-1, 1};
+        } else {
+            for (double k = k0; k <= k1; k++) {
+                switch ((long)k & 3) {
+                case 0: c.hi = 1; break;
+                case 1: s.hi = 1; break;
+                case 2: c.lo = -1; break;
+                default: s.lo = -1; break;
+                }
+            }
+        }
+    }
+    s.lo = s.lo < -1 ? -1 : s.lo;
+    s.hi = s.hi > 1 ? 1 : s.hi;
+    c.lo = c.lo < -1 ? -1 : c.lo;
+    c.hi = c.hi > 1 ? 1 : c.hi;
+    *s_out = s;
+    *c_out = c;
 }
+
+void enc_sincos(struct enc_iv x, struct enc_iv *s, struct enc_iv *c) { sincos_iv(x, s, c); }
 
 struct enc_iv enc_sin(struct enc_iv x)
 {
-    if (!(x.hi - x.lo < MODEL_TWO_PI))
-        return (iv){-1, 1};
-    double a = sin(x.lo), b = x.hi == x.lo ? a : sin(x.hi);
-    iv r = iv_make(iv_min2(a, b), iv_max2(a, b));
-    if (has_point(x.lo, x.hi, 0.5 * M_PI))
-        r.hi = 1;
-    if (has_point(x.lo, x.hi, -0.5 * M_PI))
-        r.lo = -1;
-    r.lo = fmax(r.lo, -1);
-    r.hi = fmin(r.hi, 1);
-    return r;
+    iv s, c;
+    sincos_iv(x, &s, &c);
+    return s;
 }
 
 struct enc_iv enc_cos(struct enc_iv x)
 {
-    if (!(x.hi - x.lo < MODEL_TWO_PI))
-        return (iv){-1, 1};
-    double a = cos(x.lo), b = x.hi == x.lo ? a : cos(x.hi);
-    iv r = iv_make(iv_min2(a, b), iv_max2(a, b));
-    if (has_point(x.lo, x.hi, 0))
-        r.hi = 1;
-    if (has_point(x.lo, x.hi, M_PI))
-        r.lo = -1;
-    r.lo = fmax(r.lo, -1);
-    r.hi = fmin(r.hi, 1);
-    return r;
+    iv s, c;
+    sincos_iv(x, &s, &c);
+    return c;
+}
+
+/* e^{-beta t} - 1 at one time t >= 0: one expm1, widened twice by iv_make
+ * (8 ulp).  That covers libm's error (4 ulp, enclose.h) and the rounding of
+ * x = beta t (relative 2^-53), whose effect e^{-x} x 2^-53 is at most
+ * |e^{-x} - 1| 2^-53 (as x e^{-x} <= 1 - e^{-x}), 1 ulp of the result. */
+static iv em_at(double beta, double t)
+{
+    double em = expm1(-(beta * t));
+    iv r = iv_make(em, em);
+    return iv_make(r.lo, r.hi);
+}
+
+/* A two-entry memo of em_at (the march asks for the ends of consecutive
+ * slabs: a slab's end is the next one's start, a failed slab's start is
+ * its successor's); least recently used entry replaced. */
+struct emcache {
+    double t[2];
+    iv v[2];
+    int last;
+};
+
+static iv em_cached(struct emcache *m, double beta, double t)
+{
+    for (int i = 0; i < 2; i++)
+        if (m->t[i] == t) {
+            m->last = i;
+            return m->v[i];
+        }
+    int i = m->last ^ 1;
+    m->t[i] = t;
+    m->v[i] = em_at(beta, t);
+    m->last = i;
+    return m->v[i];
 }
 
 /* The flight and its first partial derivatives over a box: t in T and
@@ -60,7 +129,9 @@ struct enc_iv enc_cos(struct enc_iv x)
  *   ds_v0 = phi,  ds_th = alpha (cos(th+t) - cos th) + alpha sin th phi,
  *   ds_al = sin(th+t) - sin th - cos th phi
  *   v_v0 = E,  v_th = -alpha sin(th+t) + alpha sin th E,
- *   v_al = cos(th+t) - cos th E. */
+ *   v_al = cos(th+t) - cos th E.
+ * E and phi are monotone in t >= 0: over T they are the hull of their
+ * values at the ends. */
 struct fbox {
     iv ds, v, acc;
     iv ds_i[3], v_i[3];
@@ -72,10 +143,24 @@ struct ctx {
     double s0;
 };
 
-/* the box (P) and its centre (pc), with sin and cos of their phases */
-struct trig {
-    iv s, c;
+/* One side of the evaluation: the box (intervals) or its centre (points),
+ * with what does not depend on t. */
+struct side {
+    iv V0, TH, AL;
+    iv st, ct;  /* sin, cos of TH */
+    iv c;       /* V0 - AL ct - gamma/beta */
+    iv ALst;    /* AL st */
 };
+
+static void side_init(const struct ctx *k, struct side *sd, iv V0, iv TH, iv AL)
+{
+    sd->V0 = V0;
+    sd->TH = TH;
+    sd->AL = AL;
+    sincos_iv(TH, &sd->st, &sd->ct);
+    sd->c = iv_sub(iv_sub(V0, iv_mul(AL, sd->ct)), k->gob);
+    sd->ALst = iv_mul(AL, sd->st);
+}
 
 /* which parts of a struct fbox to compute (the others are left unset) */
 #define FB_DS 1
@@ -85,77 +170,102 @@ struct trig {
 #define FB_VI 16
 #define FB_ALL 31
 
-/* st, ct: enc_sin and enc_cos of TH (the caller computes them once) */
-static void fbox_eval(const struct ctx *k, iv T, iv V0, iv TH, iv st, iv ct, iv AL, int what,
-                      struct fbox *o)
+/* The flight of side sd over T (T.lo >= 0), e^{-beta t} - 1 from the memo. */
+static void fbox_eval(const struct ctx *k, const struct side *sd, iv T, struct emcache *em,
+                      int what, struct fbox *o)
 {
-    iv ang = iv_add(TH, T);
-    iv S = enc_sin(ang), C = enc_cos(ang);
-    /* E and phi are monotone in t (t >= 0) */
-    double bl = iv_down(k->beta * T.lo), bh = iv_up(k->beta * T.hi);
-    double eml = expm1(-bh), emh = expm1(-bl); /* e^{-bt} - 1, increasing in -t */
-    iv EM = iv_make(eml, emh);
+    iv S, C;
+    sincos_iv(iv_add(sd->TH, T), &S, &C);
+    iv em_lo = em_cached(em, k->beta, T.lo);
+    iv em_hi = T.hi == T.lo ? em_lo : em_cached(em, k->beta, T.hi);
+    iv EM = {em_hi.lo, em_lo.hi}; /* decreasing in t */
     iv E = iv_add(iv_point(1.0), EM);
-    iv PHI = iv_div(iv_neg(EM), iv_point(k->beta));
-    iv c = iv_sub(iv_sub(V0, iv_mul(AL, ct)), k->gob);
+    iv PHI = iv_div_pos(iv_neg(EM), k->beta);
+    iv Sst = iv_sub(S, sd->st);
     if (what & FB_DS)
-        o->ds = iv_add(iv_add(iv_mul(AL, iv_sub(S, st)), iv_mul(k->gob, T)), iv_mul(c, PHI));
-    iv cE = iv_mul(c, E);
-    if (what & FB_V)
-        o->v = iv_add(iv_add(iv_mul(AL, C), k->gob), cE);
-    if (what & FB_ACC)
-        o->acc = iv_sub(iv_neg(iv_mul(AL, S)), iv_mul(iv_point(k->beta), cE));
+        o->ds = iv_add(iv_add(iv_mul_nn(Sst, sd->AL), iv_mul_nn(k->gob, T)),
+                       iv_mul_nn(sd->c, PHI));
+    if (what & (FB_V | FB_ACC)) {
+        iv cE = iv_mul_nn(sd->c, E);
+        if (what & FB_V)
+            o->v = iv_add(iv_add(iv_mul_nn(C, sd->AL), k->gob), cE);
+        if (what & FB_ACC)
+            o->acc = iv_sub(iv_neg(iv_mul_nn(S, sd->AL)), iv_scale_pos(cE, k->beta));
+    }
     if (what & FB_DSI) {
         o->ds_i[0] = PHI;
-        o->ds_i[1] = iv_add(iv_mul(AL, iv_sub(C, ct)), iv_mul(iv_mul(AL, st), PHI));
-        o->ds_i[2] = iv_sub(iv_sub(S, st), iv_mul(ct, PHI));
+        o->ds_i[1] = iv_add(iv_mul_nn(iv_sub(C, sd->ct), sd->AL), iv_mul_nn(sd->ALst, PHI));
+        o->ds_i[2] = iv_sub(Sst, iv_mul_nn(sd->ct, PHI));
     }
     if (what & FB_VI) {
         o->v_i[0] = E;
-        o->v_i[1] = iv_add(iv_neg(iv_mul(AL, S)), iv_mul(iv_mul(AL, st), E));
-        o->v_i[2] = iv_sub(C, iv_mul(ct, E));
+        o->v_i[1] = iv_add(iv_neg(iv_mul_nn(S, sd->AL)), iv_mul_nn(sd->ALst, E));
+        o->v_i[2] = iv_sub(C, iv_mul_nn(sd->ct, E));
     }
 }
 
 struct box {
     iv P[3];      /* V0, TH, AL */
     double c[3];  /* centre */
-    iv dP[3];     /* P - centre (symmetric, widened) */
-    struct trig tP, tc; /* sin, cos of P[1] and of c[1] */
+    double rad[3]; /* P - centre in [-rad, rad] (widened) */
+    struct side sP, sc; /* the box and its centre */
+    struct emcache em;  /* e^{-beta t} - 1 at recent times */
+    double ds_t;  /* the centre's ds at time ds_t (s_slab's memo) */
+    iv ds_c;
 };
 
-/* the flight over T x P, and at T for the centre */
-static void fbox_P(const struct ctx *k, const struct box *b, iv T, int what, struct fbox *o)
+/* the flight over T x P, and over T for the centre */
+static void fbox_P(const struct ctx *k, struct box *b, iv T, int what, struct fbox *o)
 {
-    fbox_eval(k, T, b->P[0], b->P[1], b->tP.s, b->tP.c, b->P[2], what, o);
+    fbox_eval(k, &b->sP, T, &b->em, what, o);
 }
-static void fbox_c(const struct ctx *k, const struct box *b, iv T, int what, struct fbox *o)
+static void fbox_c(const struct ctx *k, struct box *b, iv T, int what, struct fbox *o)
 {
-    fbox_eval(k, T, iv_point(b->c[0]), iv_point(b->c[1]), b->tc.s, b->tc.c, iv_point(b->c[2]), what, o);
+    fbox_eval(k, &b->sc, T, &b->em, what, o);
 }
 
-/* s(T, P) - s0 by the mean-value form from the centre at t1 = T.lo */
-static iv s_slab(const struct ctx *k, const struct box *b, iv T)
+/* sum_i d_i dP_i added to s */
+static iv add_spread(const struct box *b, iv s, const iv d[3])
 {
-    struct fbox fc, fb;
-    fbox_c(k, b, iv_point(T.lo), FB_DS, &fc);
-    fbox_P(k, b, T, FB_V | FB_DSI, &fb);
-    iv s = iv_add(fc.ds, iv_mul(fb.v, iv_make(0, T.hi - T.lo)));
     for (int i = 0; i < 3; i++)
-        s = iv_add(s, iv_mul(fb.ds_i[i], b->dP[i]));
+        s = iv_add(s, iv_mul_sym(d[i], b->rad[i]));
     return s;
+}
+
+/* the centre's ds at time t (memo of one entry: a refused march slab is
+ * followed by a shorter one from the same start) */
+static iv centre_ds(const struct ctx *k, struct box *b, double t)
+{
+    if (b->ds_t != t) {
+        struct fbox fc;
+        fbox_c(k, b, iv_point(t), FB_DS, &fc);
+        b->ds_t = t;
+        b->ds_c = fc.ds;
+    }
+    return b->ds_c;
+}
+
+/* s(T, P) - s0 by the mean-value form from the centre at t1 = T.lo, with
+ * fb the flight over T x P (v and ds_i) */
+static iv s_slab_from(const struct ctx *k, struct box *b, iv T, const struct fbox *fb)
+{
+    iv s = iv_add(centre_ds(k, b, T.lo), iv_mul(fb->v, iv_make(0, T.hi - T.lo)));
+    return add_spread(b, s, fb->ds_i);
+}
+
+static iv s_slab(const struct ctx *k, struct box *b, iv T)
+{
+    struct fbox fb;
+    fbox_P(k, b, T, FB_V | FB_DSI, &fb);
+    return s_slab_from(k, b, T, &fb);
 }
 
 /* s(t, P) - s0 at one time t */
-static iv s_at(const struct ctx *k, const struct box *b, double t)
+static iv s_at(const struct ctx *k, struct box *b, double t)
 {
-    struct fbox fc, fb;
-    fbox_c(k, b, iv_point(t), FB_DS, &fc);
+    struct fbox fb;
     fbox_P(k, b, iv_point(t), FB_DSI, &fb);
-    iv s = fc.ds;
-    for (int i = 0; i < 3; i++)
-        s = iv_add(s, iv_mul(fb.ds_i[i], b->dP[i]));
-    return s;
+    return add_spread(b, centre_ds(k, b, t), fb.ds_i);
 }
 
 /* strictly inside (-1, 0) with the margin, as absolute s = s0 + ds */
@@ -183,9 +293,9 @@ static enum enc_status check_input(const struct model_params *p, iv V, iv PH, iv
     return ENC_OK;
 }
 
-/* The launch box (-r V, PH, AL) as centre +- radius, with the sines and
- * cosines of its phases. */
-static void box_init(struct box *b, double r, iv V, iv PH, iv AL)
+/* The launch box (-r V, PH, AL) as centre +- radius, its two sides and
+ * empty memos. */
+static void box_init(const struct ctx *k, struct box *b, double r, iv V, iv PH, iv AL)
 {
     b->P[0] = iv_mul(iv_point(-r), V);
     b->P[1] = PH;
@@ -193,12 +303,14 @@ static void box_init(struct box *b, double r, iv V, iv PH, iv AL)
     for (int i = 0; i < 3; i++) {
         b->c[i] = 0.5 * (b->P[i].lo + b->P[i].hi);
         double rad = fmax(iv_up(b->c[i] - b->P[i].lo), iv_up(b->P[i].hi - b->c[i]));
-        b->dP[i] = sym(rad);
+        b->rad[i] = rad;
         /* the box actually used: centre +- rad (contains P) */
         b->P[i] = iv_make(b->c[i] - rad, b->c[i] + rad);
     }
-    b->tP = (struct trig){enc_sin(b->P[1]), enc_cos(b->P[1])};
-    b->tc = (struct trig){enc_sin(iv_point(b->c[1])), enc_cos(iv_point(b->c[1]))};
+    side_init(k, &b->sP, b->P[0], b->P[1], b->P[2]);
+    side_init(k, &b->sc, iv_point(b->c[0]), iv_point(b->c[1]), iv_point(b->c[2]));
+    b->em = (struct emcache){{NAN, NAN}, {{0, 0}, {0, 0}}, 0};
+    b->ds_t = NAN;
 }
 
 /* (1) the Taylor start: a time h0 before which no flight from the box
@@ -245,13 +357,13 @@ static enum enc_status centre_crossing(const struct model_params *p, const struc
 
 /* The spread estimate of the crossing time over the box: the zone's
  * first half-width. */
-static double crossing_spread(const struct ctx *k, const struct box *b, double tc, double vc)
+static double crossing_spread(const struct ctx *k, struct box *b, double tc, double vc)
 {
     struct fbox fc;
     fbox_c(k, b, iv_point(tc), FB_DSI, &fc);
     double spread = 0;
     for (int i = 0; i < 3; i++)
-        spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b->dP[i].hi;
+        spread += fmax(fabs(fc.ds_i[i].lo), fabs(fc.ds_i[i].hi)) * b->rad[i];
     double vabs = fmax(fabs(vc), ENC_VMIN);
     return 2 * spread / vabs + 1e-9;
 }
@@ -260,7 +372,7 @@ static double crossing_spread(const struct ctx *k, const struct box *b, double t
  * doubling after a clear slab and halving after one that is not.
  * Returns ENC_GRAZE when the step falls below ENC_H_MIN or the slabs
  * exceed 100000, else ENC_OK. */
-static enum enc_status march_clear(const struct ctx *k, const struct box *b, double tz_lo,
+static enum enc_status march_clear(const struct ctx *k, struct box *b, double tz_lo,
                                    double *t, double *h, int *slabs)
 {
     while (*t < tz_lo) {
@@ -285,16 +397,14 @@ static enum enc_status march_clear(const struct ctx *k, const struct box *b, dou
  * once in the zone Tz: speed towards it above ENC_VMIN throughout, past
  * it at the zone's end, clear of the other wall?  Fills fz, the flight
  * over Tz x P. */
-static int zone_crosses(const struct ctx *k, const struct box *b, iv Tz, int sg,
+static int zone_crosses(const struct ctx *k, struct box *b, iv Tz, int sg,
                         struct fbox *fz)
 {
     double ta = Tz.lo, tb = Tz.hi;
     struct fbox fca;
     fbox_P(k, b, Tz, FB_ALL, fz);
     fbox_c(k, b, iv_point(ta), FB_V, &fca);
-    iv vz = iv_add(fca.v, iv_mul(fz->acc, iv_make(0, tb - ta)));
-    for (int i = 0; i < 3; i++)
-        vz = iv_add(vz, iv_mul(fz->v_i[i], b->dP[i]));
+    iv vz = add_spread(b, iv_add(fca.v, iv_mul(fz->acc, iv_make(0, tb - ta))), fz->v_i);
     iv svz = sg > 0 ? vz : iv_neg(vz);
     if (!(svz.lo > ENC_VMIN))
         return 0;
@@ -302,7 +412,7 @@ static int zone_crosses(const struct ctx *k, const struct box *b, iv Tz, int sg,
     iv past = sg > 0 ? iv_sub(send, iv_point(0.0)) : iv_sub(iv_point(-1.0), send);
     if (!(past.lo > ENC_MARGIN))
         return 0;
-    iv szone = iv_add(iv_point(k->s0), s_slab(k, b, Tz));
+    iv szone = iv_add(iv_point(k->s0), s_slab_from(k, b, Tz, fz));
     if (sg > 0 ? !(szone.lo > -1 + ENC_MARGIN) : !(szone.hi < -ENC_MARGIN))
         return 0;
     return 1;
@@ -311,7 +421,7 @@ static int zone_crosses(const struct ctx *k, const struct box *b, iv Tz, int sg,
 /* (4) the centre's crossing time enclosed: tc +- eps, verified by the
  * sign change of the centre's distance to wall wc, inside the zone Tz.
  * Returns 0 if not verified. */
-static int centre_crossing_enclosed(const struct ctx *k, const struct box *b, double tc,
+static int centre_crossing_enclosed(const struct ctx *k, struct box *b, double tc,
                                     double vc, int wc, int sg, iv Tz, iv *Tc)
 {
     double eps = 1e-11 / fmax(fabs(vc), ENC_VMIN) + 1e-13;
@@ -341,7 +451,7 @@ static void affine_form(const struct box *b, const iv cen[2], const iv J[2][3],
         double c = 0.5 * (cen[row].lo + cen[row].hi);
         double rem = fmax(iv_up(c - cen[row].lo), iv_up(cen[row].hi - c));
         for (int i = 0; i < 3; i++) {
-            double ri = b->dP[i].hi;
+            double ri = b->rad[i];
             double m = 0.5 * (J[row][i].lo + J[row][i].hi);
             double rad = fmax(iv_up(m - J[row][i].lo), iv_up(J[row][i].hi - m));
             double g = m * ri;
@@ -370,7 +480,7 @@ static int image_finite(const struct enc_image *out)
  * (fz: the flight over Tz x P), then the affine form.  Returns ENC_SLOW
  * when the image speed may fall below ENC_VMIN, ENC_GRAZE when a bound is
  * not finite, else ENC_OK. */
-static enum enc_status zone_image(const struct ctx *k, const struct box *b,
+static enum enc_status zone_image(const struct ctx *k, struct box *b,
                                   const struct fbox *fz, iv Tc, int sg, int wc, int slabs,
                                   struct enc_image *out)
 {
@@ -385,8 +495,8 @@ static enum enc_status zone_image(const struct ctx *k, const struct box *b,
         iv ti = iv_neg(iv_div(fz->ds_i[i], fz->v));
         J[0][i] = iv_add(fz->v_i[i], iv_mul(fz->acc, ti));
         J[1][i] = i == 1 ? iv_add(iv_point(1.0), ti) : ti;
-        vimg = iv_add(vimg, iv_mul(J[0][i], b->dP[i]));
-        ph = iv_add(ph, iv_mul(J[1][i], b->dP[i]));
+        vimg = iv_add(vimg, iv_mul_sym(J[0][i], b->rad[i]));
+        ph = iv_add(ph, iv_mul_sym(J[1][i], b->rad[i]));
     }
     iv svi = sg > 0 ? vimg : iv_neg(vimg);
     if (!(svi.lo > ENC_VMIN))
@@ -411,7 +521,7 @@ enum enc_status enc_image_box(const struct model_params *p, struct enc_iv V,
     const double beta = p->beta;
     struct ctx k = {.beta = beta, .gob = iv_div(iv_point(p->gamma), iv_point(beta)), .s0 = (double)w};
     struct box b;
-    box_init(&b, p->r, V, PH, AL);
+    box_init(&k, &b, p->r, V, PH, AL);
     double h0 = taylor_start(p, &b, AL, vmin_abs);
     double tc, vc;
     int wc;

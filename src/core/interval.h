@@ -36,6 +36,28 @@ static inline iv iv_mul(iv a, iv b)
     return iv_make(iv_min2(iv_min2(p1, p2), iv_min2(p3, p4)),
                    iv_max2(iv_max2(p1, p2), iv_max2(p3, p4)));
 }
+/* The same products, fewer of them, when the sign of a factor is known:
+ * the results are those of iv_mul, bit for bit (rounding to nearest is
+ * monotone, so for b >= 0 a.lo b <= a.hi b after rounding too, and the
+ * extremes are among a.lo b.lo, a.lo b.hi and a.hi b.lo, a.hi b.hi).
+ * iv_mul_nn takes any b and falls back to iv_mul unless b.lo >= 0. */
+static inline iv iv_mul_nn(iv a, iv b)
+{
+    if (!(b.lo >= 0))
+        return iv_mul(a, b);
+    return iv_make(iv_min2(a.lo * b.lo, a.lo * b.hi), iv_max2(a.hi * b.lo, a.hi * b.hi));
+}
+/* a times the point s > 0, and a divided by it (iv_mul, iv_div with
+ * iv_point(s)) */
+static inline iv iv_scale_pos(iv a, double s) { return iv_make(a.lo * s, a.hi * s); }
+static inline iv iv_div_pos(iv a, double s) { return iv_make(a.lo / s, a.hi / s); }
+/* a times [-r, r], r >= 0 (iv_mul with (iv){-r, r}: the extremes are
+ * -+ max(|a.lo|, |a.hi|) r, and a NaN bound stays a NaN) */
+static inline iv iv_mul_sym(iv a, double r)
+{
+    double m = iv_up(iv_max2(fabs(a.lo), fabs(a.hi)) * r);
+    return (iv){-m, m};
+}
 static inline iv iv_div(iv a, iv b)
 {
     double p1 = a.lo / b.lo, p2 = a.lo / b.hi, p3 = a.hi / b.lo, p4 = a.hi / b.hi;
