@@ -76,8 +76,8 @@
 #define ENC_VMIN 1e-3          /* speeds below this (launch or arrival): refused */
 #define ENC_MARGIN 1e-12       /* wall clearance and image widening */
 #define ENC_H_MIN 1e-6         /* shortest marching slab before a refusal */
-#define ENC_H_START 0.0625     /* first marching slab */
-#define ENC_H_MAX 0.25         /* longest marching slab */
+#define ENC_H_START 0.5        /* first marching slab */
+#define ENC_H_MAX 1.0          /* longest marching slab */
 #define ENC_START_FRAC 0.5     /* h0 = this * r |v|min / M (the Taylor start) */
 #define ENC_ZONE_TRIES 6       /* doublings of the crossing zone's half-width */
 #define ENC_T_MAX 100.0        /* longest flight enclosed (else ENC_LONG) */

@@ -97,27 +97,41 @@ static iv em_at(double beta, double t)
     return iv_make(r.lo, r.hi);
 }
 
-/* A two-entry memo of em_at (the march asks for the ends of consecutive
- * slabs: a slab's end is the next one's start, a failed slab's start is
- * its successor's); least recently used entry replaced. */
-struct emcache {
+/* A two-entry memo of a function of time (the march asks for the ends of
+ * consecutive slabs: a slab's end is the next one's start, a refused
+ * slab's start is its successor's); the least recently used entry is
+ * replaced.  memo_find returns the entry of t, or -1 and the slot to fill. */
+struct memo {
     double t[2];
     iv v[2];
     int last;
 };
 
-static iv em_cached(struct emcache *m, double beta, double t)
+static const struct memo MEMO_EMPTY = {{NAN, NAN}, {{0, 0}, {0, 0}}, 0};
+
+static int memo_find(struct memo *m, double t, int *slot)
 {
     for (int i = 0; i < 2; i++)
         if (m->t[i] == t) {
             m->last = i;
-            return m->v[i];
+            return i;
         }
-    int i = m->last ^ 1;
-    m->t[i] = t;
-    m->v[i] = em_at(beta, t);
-    m->last = i;
-    return m->v[i];
+    *slot = m->last ^ 1;
+    return -1;
+}
+
+static iv memo_put(struct memo *m, int slot, double t, iv v)
+{
+    m->t[slot] = t;
+    m->v[slot] = v;
+    m->last = slot;
+    return v;
+}
+
+static iv em_cached(struct memo *m, double beta, double t)
+{
+    int slot, i = memo_find(m, t, &slot);
+    return i >= 0 ? m->v[i] : memo_put(m, slot, t, em_at(beta, t));
 }
 
 /* The flight and its first partial derivatives over a box: t in T and
@@ -171,7 +185,7 @@ static void side_init(const struct ctx *k, struct side *sd, iv V0, iv TH, iv AL)
 #define FB_ALL 31
 
 /* The flight of side sd over T (T.lo >= 0), e^{-beta t} - 1 from the memo. */
-static void fbox_eval(const struct ctx *k, const struct side *sd, iv T, struct emcache *em,
+static void fbox_eval(const struct ctx *k, const struct side *sd, iv T, struct memo *em,
                       int what, struct fbox *o)
 {
     iv S, C;
@@ -209,9 +223,8 @@ struct box {
     double c[3];  /* centre */
     double rad[3]; /* P - centre in [-rad, rad] (widened) */
     struct side sP, sc; /* the box and its centre */
-    struct emcache em;  /* e^{-beta t} - 1 at recent times */
-    double ds_t;  /* the centre's ds at time ds_t (s_slab's memo) */
-    iv ds_c;
+    struct memo em;     /* e^{-beta t} - 1 at recent times */
+    struct memo ds;     /* the centre's ds at recent times */
 };
 
 /* the flight over T x P, and over T for the centre */
@@ -232,25 +245,32 @@ static iv add_spread(const struct box *b, iv s, const iv d[3])
     return s;
 }
 
-/* the centre's ds at time t (memo of one entry: a refused march slab is
- * followed by a shorter one from the same start) */
+/* the centre's ds at time t */
 static iv centre_ds(const struct ctx *k, struct box *b, double t)
 {
-    if (b->ds_t != t) {
-        struct fbox fc;
-        fbox_c(k, b, iv_point(t), FB_DS, &fc);
-        b->ds_t = t;
-        b->ds_c = fc.ds;
-    }
-    return b->ds_c;
+    int slot, i = memo_find(&b->ds, t, &slot);
+    if (i >= 0)
+        return b->ds.v[i];
+    struct fbox fc;
+    fbox_c(k, b, iv_point(t), FB_DS, &fc);
+    return memo_put(&b->ds, slot, t, fc.ds);
 }
 
-/* s(T, P) - s0 by the mean-value form from the centre at t1 = T.lo, with
- * fb the flight over T x P (v and ds_i) */
+/* s(T, P) - s0 for T = [t1, t2], with fb the flight over T x P (v and
+ * ds_i): the mean-value form from the centre at t1 intersected with the
+ * one from the centre at t2,
+ *     s(t1, p_c) + v(T x P) [0, h] + sum_i s_i(T x P) dP_i
+ *     s(t2, p_c) - v(T x P) [0, h] + sum_i s_i(T x P) dP_i,
+ * both of which hold for every (t, p) in T x P.  While v keeps one sign
+ * the pair is nearly the hull of s(t1, P) and s(t2, P): a slab may end
+ * close to a wall that the flight approaches. */
 static iv s_slab_from(const struct ctx *k, struct box *b, iv T, const struct fbox *fb)
 {
-    iv s = iv_add(centre_ds(k, b, T.lo), iv_mul(fb->v, iv_make(0, T.hi - T.lo)));
-    return add_spread(b, s, fb->ds_i);
+    double h = T.hi - T.lo;
+    iv sp = add_spread(b, iv_point(0.0), fb->ds_i);
+    iv s1 = iv_add(iv_add(centre_ds(k, b, T.lo), iv_mul(fb->v, iv_make(0, h))), sp);
+    iv s2 = iv_add(iv_add(centre_ds(k, b, T.hi), iv_mul(fb->v, iv_make(-h, 0))), sp);
+    return (iv){iv_max2(s1.lo, s2.lo), iv_min2(s1.hi, s2.hi)};
 }
 
 static iv s_slab(const struct ctx *k, struct box *b, iv T)
@@ -309,8 +329,8 @@ static void box_init(const struct ctx *k, struct box *b, double r, iv V, iv PH, 
     }
     side_init(k, &b->sP, b->P[0], b->P[1], b->P[2]);
     side_init(k, &b->sc, iv_point(b->c[0]), iv_point(b->c[1]), iv_point(b->c[2]));
-    b->em = (struct emcache){{NAN, NAN}, {{0, 0}, {0, 0}}, 0};
-    b->ds_t = NAN;
+    b->em = MEMO_EMPTY;
+    b->ds = MEMO_EMPTY;
 }
 
 /* (1) the Taylor start: a time h0 before which no flight from the box
