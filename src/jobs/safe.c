@@ -158,37 +158,63 @@ static uint64_t item_cell(const struct cert_item *it, int i)
     return i < 64 ? it->cells[i] : it->extra[i - 64];
 }
 
-/* Does the cell with signed-v centre qv, phase centre qp and half-sizes
- * av, ap meet the affine enclosure (enclose.h (6)) with centre (cv, cp)
- * (phase already shifted to the cell's frame)?  The enclosure widened by
+/* Does the cell with signed-v centre (qv, qp) meet the affine enclosure
+ * (enclose.h (6)) of an image, given to zono_init with its centre (cv, cp)
+ * (phase already shifted to the cells' frame) and the cells' half-sizes
+ * av, ap?  The enclosure widened by
  * the cell is the zonotope of the three generators and the two axis
  * vectors (rem + half-size); a point lies in a plane zonotope iff, along
  * the normal of every generator, its offset is at most the zonotope's
  * support.  The test errs on the side of "meets": ZONO_SLACK of every
  * support and of the offset's magnitude covers the rounding. */
 #define ZONO_SLACK 1e-9
-static int zono_meets(const struct enc_image *im, double cv, double cp, double qv, double qp,
+
+/* What the test needs of one image and one cell size, computed once per
+ * image: the centre, the box half-widths and, per generator, its normal
+ * and the support along it (each bound already times 1 + ZONO_SLACK). */
+struct zono {
+    double cv, cp;
+    double sv, sp;
+    int nn;                  /* normals kept (a zero generator has none) */
+    double nv[3], np[3], sup[3];
+};
+
+static void zono_init(struct zono *z, const struct enc_image *im, double cv, double cp,
                       double av, double ap)
 {
-    double dv = qv - cv, dp = qp - cp;
     double rv = av + im->rem[0], rp = ap + im->rem[1];
     double sv = rv, sp = rp;
     for (int j = 0; j < 3; j++) {
         sv += fabs(im->gen[0][j]);
         sp += fabs(im->gen[1][j]);
     }
-    if (fabs(dv) > sv * (1 + ZONO_SLACK) || fabs(dp) > sp * (1 + ZONO_SLACK))
-        return 0;
+    z->cv = cv;
+    z->cp = cp;
+    z->sv = sv * (1 + ZONO_SLACK);
+    z->sp = sp * (1 + ZONO_SLACK);
+    z->nn = 0;
     for (int j = 0; j < 3; j++) {
         double nv = -im->gen[1][j], np = im->gen[0][j];
         if (nv == 0 && np == 0)
             continue;
-        double off = fabs(nv * dv + np * dp);
         double sup = fabs(nv) * rv + fabs(np) * rp;
         for (int k = 0; k < 3; k++)
             sup += fabs(nv * im->gen[0][k] + np * im->gen[1][k]);
-        double mag = fabs(nv * dv) + fabs(np * dp);
-        if (off > sup * (1 + ZONO_SLACK) + mag * ZONO_SLACK)
+        z->nv[z->nn] = nv;
+        z->np[z->nn] = np;
+        z->sup[z->nn++] = sup * (1 + ZONO_SLACK);
+    }
+}
+
+static int zono_meets(const struct zono *z, double qv, double qp)
+{
+    double dv = qv - z->cv, dp = qp - z->cp;
+    if (fabs(dv) > z->sv || fabs(dp) > z->sp)
+        return 0;
+    for (int j = 0; j < z->nn; j++) {
+        double a = z->nv[j] * dv, b = z->np[j] * dp;
+        double off = fabs(a + b), mag = fabs(a) + fabs(b);
+        if (off > z->sup[j] + mag * ZONO_SLACK)
             return 0;
     }
     return 1;
@@ -231,10 +257,12 @@ static int image_cells(int n, const struct enc_image *im, struct cert_item *it)
     double sgn = im->wall == 0 ? 1 : -1;
     double av = 0.5 * hv * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
     double ap = 0.5 * hph * (1 + ZONO_SLACK) + PHASE_SHIFT_SLACK;
+    struct zono z;
+    zono_init(&z, im, im->centre[0], cp, av, ap);
     for (long i = i0; i <= i1; i++) {
         double qv = sgn * (i + 0.5) * hv;
         for (long j = j0; j <= j1; j++) {
-            if (!zono_meets(im, im->centre[0], cp, qv, (j + 0.5) * hph, av, ap))
+            if (!zono_meets(&z, qv, (j + 0.5) * hph))
                 continue;
             if (it->ncells >= SAFE_MAX_IMAGE_CELLS)
                 return -1;
