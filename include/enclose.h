@@ -16,11 +16,16 @@
  *     |R| <= M t^2 / 2, M = |alpha| + beta |c| >= |s''| (flight.h), so with
  *     h0 = ENC_START_FRAC r |v|min / M and h0 (|v0|max + M) <= 1/2 the tooth
  *     is strictly inside the gap on (0, h0].
- * (2) March.  For a slab T = [t1, t1 + h] the mean-value theorem gives
- *         s(T, P) in s(t1, p_c) + s_t(T x P) [0, h] + sum_i s_i(T x P) dP_i,
+ * (2) March.  For a slab T = [t1, t2], h = t2 - t1, the mean-value
+ *     theorem, from the centre at either end, gives
+ *         s(T, P) in s(t1, p_c) + s_t(T x P) [0, h] + sum_i s_i(T x P) dP_i
+ *         s(T, P) in s(t2, p_c) - s_t(T x P) [0, h] + sum_i s_i(T x P) dP_i,
  *     with s_t = v and the partial derivatives s_i enclosed by interval
- *     arithmetic over T x P.  A slab whose enclosure lies strictly inside
- *     (-1, 0) holds no crossing for any p.  The march goes from h0 to
+ *     arithmetic over T x P; s(T, P) lies in their intersection (while v
+ *     keeps its sign it is nearly the hull of s(t1, P) and s(t2, P), so a
+ *     slab may end close to the wall the flight approaches).  A slab whose
+ *     enclosure lies strictly inside (-1, 0) holds no crossing for any p.
+ *     The march goes from h0 to
  *     ta = t_c - d, t_c the centre's crossing, d a spread estimate; a slab
  *     that cannot be cleared down to ENC_H_MIN is a refusal (ENC_GRAZE: a
  *     part of the box may touch a wall early, e.g. a grazing flight).
@@ -57,11 +62,19 @@
  *
  * ROUNDING (what is assumed).  Interval bounds are computed in IEEE-754
  * double with round-to-nearest, and every operation's result is widened
- * outward by 2^-50 relative plus 2^-1000 absolute: this covers the 1/2 ulp
- * of +, -, *, / and the errors of libm's sin, cos, exp, expm1, which are
- * assumed below 4 ulp (glibc documents at most 1 ulp for these on x86-64).
- * Interval sin and cos include an extremum whenever its abscissa lies
- * within 1e-9 of the interval (an overestimate, never an underestimate).
+ * outward by 2^-50 relative plus 2^-1000 absolute (at least 4 ulp): this
+ * covers the 1/2 ulp of +, -, *, / and the errors of libm's exp and expm1,
+ * which are assumed below 4 ulp (glibc documents at most 1 ulp for these
+ * on x86-64).  e^{-beta t} - 1 at a time t is one expm1 widened twice (8
+ * ulp: its error and the rounding of beta t, at most 1 ulp more); over a
+ * slab it is the hull of its values at the ends (it is monotone).  Sin
+ * and cos are flight_sincos (flight.h), assumed below 1 ulp (measured
+ * below 0.78 ulp against long double) for |x| <= 1e5, beyond which the
+ * enclosure is [-1, 1]: at the ends of an interval, each widened by 4
+ * ulp, or for an interval narrower than 1e-9 at its midpoint, widened by
+ * the half-width (|sin'|, |cos'| <= 1) and 4 ulp.  Interval sin and cos
+ * include an extremum whenever its abscissa lies within 1e-9 of the
+ * interval (an overestimate, never an underestimate).
  * The wall comparisons keep ENC_MARGIN (1e-12) clear; the image box is
  * widened by ENC_MARGIN in v and phase (covers the rounding of the box's
  * corners and of a later reduction of the phase mod 2 pi).  Nothing else
