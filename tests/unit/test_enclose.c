@@ -4,7 +4,6 @@
  * it encloses), and the march of enc_image_box against map_step (the
  * impact finder of map.c, a different code path) on boxes whose flights
  * graze a wall. */
-#include <float.h>
 #include <math.h>
 
 #include "enclose.h"
