@@ -368,8 +368,10 @@ static enum enc_status centre_crossing(const struct model_params *p, const struc
     for (int it = 0; it < 3; it++) {
         struct flight_point fp;
         flight_eval(&f, tc, &fp);
-        if (fabs(fp.v) > 0)
-            tc -= ((double)w + fp.ds - (double)*wc) / fp.v;
+        double next = fabs(fp.v) > 0 ? tc - ((double)w + fp.ds - (double)*wc) / fp.v : tc;
+        if (next == tc)
+            break; /* a fixed point: the remaining steps would repeat this one */
+        tc = next;
     }
     *tc_out = tc;
     return ENC_OK;
