@@ -107,7 +107,7 @@ struct memo {
     int last;
 };
 
-static const struct memo MEMO_EMPTY = {{NAN, NAN}, {{0, 0}, {0, 0}}, 0};
+static const struct memo MEMO_EMPTY = {{(double)NAN, (double)NAN}, {{0, 0}, {0, 0}}, 0};
 
 static int memo_find(struct memo *m, double t, int *slot)
 {

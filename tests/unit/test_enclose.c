@@ -42,9 +42,9 @@ static void check_trig(struct enc_iv x, struct trig_check *c)
         else if (i == -3)
             t = x.hi;
         else if (i == -2)
-            t = fmin(nextafter(x.lo, INFINITY), x.hi);
+            t = fmin(nextafter(x.lo, HUGE_VAL), x.hi);
         else if (i == -1)
-            t = fmax(nextafter(x.hi, -INFINITY), x.lo);
+            t = fmax(nextafter(x.hi, -HUGE_VAL), x.lo);
         else
             t = fmin(x.lo + w * i / mesh, x.hi);
         long double st = sinl((long double)t), ct = cosl((long double)t);
@@ -63,7 +63,7 @@ static void check_trig(struct enc_iv x, struct trig_check *c)
             (m == 3 && s.lo != -1))
             c->missed_ext++;
     }
-    double step = w / mesh, slack = 1e-9 + 0.5 * step * step;
+    long double step = (long double)w / mesh, slack = 1e-9L + 0.5L * step * step;
     if ((long double)s.hi > smax + slack || (long double)s.lo < smin - slack ||
         (long double)co.hi > cmax + slack || (long double)co.lo < cmin - slack)
         c->too_wide++;
@@ -97,7 +97,7 @@ TEST(enclose_sincos_contains_long_double_samples)
             check_trig((struct enc_iv){x0, x0 + w}, &c);
             check_trig((struct enc_iv){x0 - w, x0}, &c);
             /* beside it: the extremum just outside, within the slack */
-            double b = nextafter(nextafter(x0, INFINITY), INFINITY);
+            double b = nextafter(nextafter(x0, HUGE_VAL), HUGE_VAL);
             check_trig((struct enc_iv){b, b + w}, &c);
         }
     }
@@ -108,7 +108,7 @@ TEST(enclose_sincos_contains_long_double_samples)
               c.too_wide, n);
     /* NaN, width >= 2 pi and arguments beyond 1e5 give [-1, 1] */
     struct enc_iv s, co;
-    enc_sincos((struct enc_iv){NAN, 1}, &s, &co);
+    enc_sincos((struct enc_iv){(double)NAN, 1}, &s, &co);
     CHECK(s.lo == -1 && s.hi == 1 && co.lo == -1 && co.hi == 1);
     enc_sincos((struct enc_iv){1, 1 + 6.3}, &s, &co);
     CHECK(s.lo == -1 && s.hi == 1 && co.lo == -1 && co.hi == 1);
