@@ -5,10 +5,11 @@
  * rounds to nearest and then widens its result outward by IV_REL relative
  * plus IV_ABS absolute: at least 4 ulp, which covers the rounding of the
  * operation itself, libm's exp and expm1 (within 4 ulp on glibc) and
- * flight_sincos (within 1 ulp); the assumptions are stated in enclose.h.  min and max propagate a NaN (fmin
- * and fmax would drop it): a NaN anywhere ends as a NaN bound, which the
- * callers refuse, never as a narrow interval.  Division requires a divisor
- * that does not contain 0 (the callers check). */
+ * flight_sincos (within 1 ulp); the assumptions are stated in enclose.h.
+ * min and max propagate a NaN (fmin and fmax would drop it): a NaN
+ * anywhere ends as a NaN bound, which the callers refuse, never as a
+ * narrow interval.  Division requires a divisor that does not contain 0
+ * (the callers check). */
 #ifndef RATTLE_INTERVAL_H
 #define RATTLE_INTERVAL_H
 

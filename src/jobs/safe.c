@@ -378,7 +378,30 @@ static int stop_now(double deadline, atomic_int *cancel)
     return (deadline > 0 && jobs_now() > deadline) || (cancel && atomic_load(cancel));
 }
 
+/* Keys lately met in R, direct-mapped by their hash: neighbouring cells'
+ * images share most of their cells (on the paper's pairs 87% of the keys
+ * merged are found here), and a key found here is in R without a look-up
+ * in R's table.  UINT64_MAX marks an empty slot (bit 63 of a key is never
+ * set).  recent_seen: 1 if key was met (it is in R), else 0, and the key
+ * is remembered (the caller adds it to R). */
 #define RECENT_CELLS 4096 /* a power of two */
+
+static uint64_t *recent_new(void)
+{
+    uint64_t *r = xmalloc(sizeof(uint64_t) * RECENT_CELLS);
+    for (int i = 0; i < RECENT_CELLS; i++)
+        r[i] = UINT64_MAX;
+    return r;
+}
+
+static int recent_seen(uint64_t *recent, uint64_t key)
+{
+    uint64_t *slot = &recent[mix(key) & (RECENT_CELLS - 1)];
+    if (*slot == key)
+        return 1;
+    *slot = key;
+    return 0;
+}
 
 /* safe_certify, which cancel also stops (as the deadline: -1). */
 static int certify(const struct model_params *p, const struct attr_set *set, int from, int to,
@@ -388,13 +411,7 @@ static int certify(const struct model_params *p, const struct attr_set *set, int
 {
     struct kset R;
     kset_init(&R);
-    /* keys lately met in R, direct-mapped by their hash: neighbouring
-     * cells' images share most of their cells (here 87% of the keys are
-     * found), and a key found here need not be looked up in R's table
-     * (UINT64_MAX: no key, bit 63 of a key is never set) */
-    uint64_t *recent = xmalloc(sizeof(uint64_t) * RECENT_CELLS);
-    for (int i = 0; i < RECENT_CELLS; i++)
-        recent[i] = UINT64_MAX;
+    uint64_t *recent = recent_new();
     long cap = 1024, nall = 0;
     uint64_t *all = xmalloc(sizeof(uint64_t) * (size_t)cap); /* R in order of addition */
     const struct cycle *X = &set->a[from].cyc, *Y = &set->a[to].cyc;
@@ -428,11 +445,7 @@ static int certify(const struct model_params *p, const struct attr_set *set, int
             }
             for (int j = 0; j < it->ncells; j++) {
                 uint64_t key = item_cell(it, j);
-                uint64_t *rc_slot = &recent[mix(key) & (RECENT_CELLS - 1)];
-                if (*rc_slot == key)
-                    continue; /* in R already */
-                *rc_slot = key;
-                if (!kset_add(&R, key))
+                if (recent_seen(recent, key) || !kset_add(&R, key))
                     continue;
                 if (cell_holds_cycle(n, key, Y)) {
                     snprintf(why, whylen, "the region reaches Y's cycle (sigma %.6g, grid %d)",

@@ -56,7 +56,8 @@ static void check_trig(struct enc_iv x, struct trig_check *c)
         cmin = fminl(cmin, ct);
         cmax = fmaxl(cmax, ct);
     }
-    long k0 = (long)ceill((long double)x.lo / (PI_L / 2)), k1 = (long)floorl((long double)x.hi / (PI_L / 2));
+    long k0 = (long)ceill((long double)x.lo / (PI_L / 2));
+    long k1 = (long)floorl((long double)x.hi / (PI_L / 2));
     for (long k = k0; k <= k1 && k1 - k0 < 8; k++) {
         long m = ((k % 4) + 4) % 4;
         if ((m == 0 && co.hi != 1) || (m == 1 && s.hi != 1) || (m == 2 && co.lo != -1) ||
