@@ -25,10 +25,10 @@
  *     keeps its sign it is nearly the hull of s(t1, P) and s(t2, P), so a
  *     slab may end close to the wall the flight approaches).  A slab whose
  *     enclosure lies strictly inside (-1, 0) holds no crossing for any p.
- *     The march goes from h0 to
- *     ta = t_c - d, t_c the centre's crossing, d a spread estimate; a slab
- *     that cannot be cleared down to ENC_H_MIN is a refusal (ENC_GRAZE: a
- *     part of the box may touch a wall early, e.g. a grazing flight).
+ *     The march goes from h0 to ta = t_c - d, t_c the centre's crossing,
+ *     d a spread estimate; a slab that cannot be cleared down to ENC_H_MIN
+ *     is a refusal (ENC_GRAZE: a part of the box may touch a wall early,
+ *     e.g. a grazing flight).
  * (3) Crossing zone Tz = [ta, tb], tb = t_c + d, crossing wall w' (the
  *     centre's), sg = +1 for w' = 0 and -1 for w' = -1.  Checked: sg v > 
  *     ENC_VMIN on Tz x P (mean-value enclosure of v with s'' = v_t); s(tb,
