@@ -141,13 +141,11 @@ TSAN_OPT   := -O1
 # which slows its arithmetic several times over (the TSan suite: 61 CPU-s
 # instrumented, 25 not): races are checked on every access of the code that
 # shares memory between threads (jobs, engine, views, tests), not on the
-# core's own accesses to a caller's buffers.  TSAN_CORE=1 instruments the
-# core too (after make clean: the objects are the same files).
+# core's own accesses to a caller's buffers.  Uninstrumented, the core's
+# objects are the plain tree's (build/obj): the TSan tree links those
+# instead of compiling the core a second time.  TSAN_CORE=1 instruments the
+# core too (into build/tsan/src/core; make clean when switching).
 TSAN_CORE ?=
-$(TSAN_DIR)/src/core/%.o: src/core/%.c | build/.deps-ok
-	@mkdir -p $(dir $@)
-	@$(if $(Q),echo "  CC tsan $<")
-	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_OPT) $(SAN_DEBUG) $(if $(TSAN_CORE),$(TSAN_FLAGS),-fno-omit-frame-pointer) -MMD -MP -c $< -o $@
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC tsan $<")
@@ -167,7 +165,10 @@ TSAN_SRC  := $(filter-out src/cli/%,$(LIB_SRC)) src/cli/basin_files.c src/cli/op
 THREADS_MARK := ^TEST_THREADS(
 TSAN_TESTS:= $(filter-out tests/unit/test_%,$(TEST_SRC)) \
              $(shell grep -l '$(THREADS_MARK)' $(filter tests/unit/test_%,$(TEST_SRC)) /dev/null)
-$(TSAN_DIR)/test_unit: $(call objs,$(TSAN_DIR),$(TSAN_SRC) $(TSAN_TESTS))
+TSAN_OBJS  = $(if $(TSAN_CORE),$(call objs,$(TSAN_DIR),$(TSAN_SRC)), \
+               $(call objs,$(OBJ_DIR),$(filter src/core/%,$(TSAN_SRC))) \
+               $(call objs,$(TSAN_DIR),$(filter-out src/core/%,$(TSAN_SRC))))
+$(TSAN_DIR)/test_unit: $(TSAN_OBJS) $(call objs,$(TSAN_DIR),$(TSAN_TESTS))
 	@$(if $(Q),echo "  LD      $@")
 	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
 
