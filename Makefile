@@ -144,7 +144,7 @@ TSAN_OPT   := -O1
 # core's own accesses to a caller's buffers.  Uninstrumented, the core's
 # objects are the plain tree's (build/obj): the TSan tree links those
 # instead of compiling the core a second time.  TSAN_CORE=1 instruments the
-# core too (into build/tsan/src/core; make clean when switching).
+# core too (into build/tsan/src/core).
 TSAN_CORE ?=
 $(TSAN_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
@@ -168,9 +168,13 @@ TSAN_TESTS:= $(filter-out tests/unit/test_%,$(TEST_SRC)) \
 TSAN_OBJS  = $(if $(TSAN_CORE),$(call objs,$(TSAN_DIR),$(TSAN_SRC)), \
                $(call objs,$(OBJ_DIR),$(filter src/core/%,$(TSAN_SRC))) \
                $(call objs,$(TSAN_DIR),$(filter-out src/core/%,$(TSAN_SRC))))
-$(TSAN_DIR)/test_unit: $(TSAN_OBJS) $(call objs,$(TSAN_DIR),$(TSAN_TESTS))
+# (a stamp names the core's mode, so that switching TSAN_CORE relinks)
+TSAN_MODE := $(TSAN_DIR)/.core-$(if $(TSAN_CORE),instrumented,plain)
+$(TSAN_MODE):
+	@mkdir -p $(dir $@) && rm -f $(TSAN_DIR)/.core-* && touch $@
+$(TSAN_DIR)/test_unit: $(TSAN_OBJS) $(call objs,$(TSAN_DIR),$(TSAN_TESTS)) $(TSAN_MODE)
 	@$(if $(Q),echo "  LD      $@")
-	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $^ -o $@ $(LDLIBS_ALL)
+	$(Q)$(CC) $(CFLAGS_ALL) $(TSAN_FLAGS) $(LDFLAGS) $(TEST_LINK) $(filter %.o,$^) -o $@ $(LDLIBS_ALL)
 
 # --- clang (a second compiler's warnings; always -Werror) -------------------
 # make test builds the ASan tree with clang (above); make clang builds a
