@@ -78,7 +78,8 @@ static imat step_jacobian(const struct model_params *p, iv V, iv PH, iv V1, iv P
     iv D = iv_sub(PH1, PH);
     iv E = ivexp(iv_neg(iv_mul(be, D)));
     iv phi1 = iv_div(iv_sub(iv_point(1.0), E), be);
-    iv s0 = enc_sin(PH), c0 = enc_cos(PH), s1 = enc_sin(PH1);
+    iv s0, c0, s1 = enc_sin(PH1);
+    enc_sincos(PH, &s0, &c0);
     iv w = iv_add(iv_add(iv_mul(r, V), iv_mul(al, c0)), gob);
     /* a0 = -alpha sin tau + alpha beta cos tau + gamma: the free
      * acceleration at launch.  map_jacobian's G_tau = -alpha c0 - gamma/beta
