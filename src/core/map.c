@@ -5,6 +5,7 @@
 #include <math.h>
 
 #include "flight.h"
+#include "march.h"
 
 /* fmin/fmax are library calls at -O2 (NaN rules); these are not, and
  * nothing here is NaN once the inputs are checked. */
@@ -277,152 +278,203 @@ struct march_end {
     double sn, E;
 };
 
+/* One point of the march of ln's flight: the flight evaluated at ln->t (its
+ * state there inside the gap).  Either the impact is located (MAP_OK, with
+ * ln->t_imp, ln->v_imp, ln->wall, ln->steps and the by-products ln->end_sn,
+ * ln->end_E) or the work bound is hit (MAP_STALLED), or the certified step
+ * is taken: ln->t is the next point to evaluate (MARCH_MORE). */
+static inline int march_point_inline(struct map_lane *ln, const struct flight_point *pt)
+{
+    const struct flight *f = &ln->f;
+    struct near_point np;
+    double t = ln->t, h = ln->h;
+    const int k = ln->k;
+    const double far0 = ln->far0, far1 = ln->far1, al = ln->al, b3 = ln->b3;
+    const double b1a = ln->b1a, b2a = ln->b2a, b4a = ln->b4a;
+    const int exp_series = ln->exp_series;
+    /* distances to the walls; exact for the launch wall (far = 0) */
+    double d_up = far0 - pt->ds, d_lo = far1 + pt->ds;
+    double v = pt->v;
+    int hit = -2; /* -2: none; else the wall hit */
+    if (d_up <= MAP_WALL_TOL && v >= 0 && !(d_lo <= MAP_WALL_TOL && v <= 0))
+        hit = 0;
+    else if (d_lo <= MAP_WALL_TOL && v <= 0)
+        hit = -1;
+    if (hit != -2) {
+        /* The crossing within MAP_WALL_TOL of here, polished on the
+         * exact flight (d may be slightly negative: a rounded step
+         * onto the wall); a slower arrival keeps this point. */
+        double d = hit == 0 ? d_up : d_lo, speed = fabs(v), dt = 0;
+        double sg = hit == 0 ? 1.0 : -1.0;
+        int done = 0;
+        np = (struct near_point){0, v, pt->sn, pt->cs, pt->E};
+        if (speed > 1e-8) {
+            double M = al + b1a * pt->E, J = al + b2a * pt->E;
+            double vmin = speed - 2.0 * M * MAP_WALL_TOL / speed; /* on |u| <= 2 tol/speed */
+            double S = al + b4a * pt->E;
+            double rv = M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
+            double lim = 2.0 * MAP_WALL_TOL / speed;
+            dt = d / speed;
+            done = vmin > 0 &&
+                   polish(f, pt, sg, d, t, C, 0.5 * rv, S / (120.0 * vmin), -lim, lim,
+                          exp_series, &dt, &np) &&
+                   sg * np.v >= 0;
+        }
+        if (!done && d > 0) {
+            /* the parabola d - speed u - ap u^2/2 with the exact
+             * acceleration ap towards the wall: if it turns before
+             * reaching the wall (speed^2 < 2 |ap| d, a touch within the
+             * tolerance) the contact is its apex, with speed 0; else
+             * its root, with the speed it has there (never the
+             * extrapolation d / speed, whose velocity may point away) */
+            double ap = sg * pt->acc, disc = speed * speed + 2.0 * ap * d;
+            if (disc <= 0) {
+                dt = ap < 0 ? speed / -ap : 0;
+                near_eval(f, pt, dt, exp_series, &np);
+                np.v = 0;
+            } else {
+                double sq = sqrt(disc);
+                dt = 2.0 * d / (speed + sq);
+                near_eval(f, pt, dt, exp_series, &np);
+                if (!(sg * np.v >= 0))
+                    np.v = sg * sq;
+            }
+        } else if (!done) {
+            dt = 0;
+            np = (struct near_point){0, v, pt->sn, pt->cs, pt->E};
+        }
+        ln->t_imp = t + dt;
+        ln->wall = hit;
+        ln->steps = k;
+        goto located;
+    }
+    /* Certified step (see map.h). */
+    struct local L;
+    L.dd_up = dmax(d_up - MARCH_MARGIN, 0.0);
+    L.dd_lo = dmax(d_lo - MARCH_MARGIN, 0.0);
+    L.v = v;
+    L.A = pt->acc;
+    L.qb = pt->jerk * (1.0 / 3);
+    L.qc = (f->alpha * pt->sn - b3 * f->c * pt->E) * (1.0 / 12);
+    L.S60 = (al + b4a * pt->E) * (1.0 / 60);
+    L.M = al + b1a * pt->E;
+    double Kup, Klo, step, r_up = HUGE_VAL, r_lo = HUGE_VAL;
+    k_bounds(&L, h, &Kup, &Klo);
+    int whole = cert_step(&L, h, Kup, Klo, &step, &r_up, &r_lo);
+    if (whole) {
+        h = dmin(2.0 * h, H_MAX);
+    } else {
+        int w_app = r_up <= r_lo ? 0 : -1;
+        if (step <= 0.75 * LOCAL_U) {
+            double u;
+            if (endgame(f, pt, &L, w_app, w_app == 0 ? d_up : d_lo, t, step, al + b2a * pt->E,
+                        exp_series, &u, &np)) {
+                ln->t_imp = t + u;
+                ln->wall = w_app;
+                ln->steps = k + 1;
+                goto located;
+            }
+        }
+        if (step < 1e-4) {
+            /* Certified bracket: no crossing before `step`; if the
+             * opposite bound (the latest possible arrival) also lands
+             * within the interval and within BRACKET_TOL of the earliest
+             * (both from the true distance, without the march margin),
+             * a crossing lies in [early, late] (up to the rounding of d,
+             * ~1e-15/|v| in time), none before `step`. */
+            double early = w_app == 0 ? first_root(d_up, v, Kup) : first_root(d_lo, -v, -Klo);
+            double late = w_app == 0 ? first_root(d_up, v, Klo) : first_root(d_lo, -v, -Kup);
+            if (step < h && late <= h && late - early <= BRACKET_TOL) {
+                double u = 0.5 * (early + late);
+                near_eval(f, pt, u, exp_series, &np);
+                ln->t_imp = t + u;
+                ln->wall = w_app;
+                ln->steps = k + 1;
+                goto located;
+            }
+        }
+        h = dmax(2.0 * step, 1e-300);
+    }
+    double tn = t + step;
+    if (!(tn > t)) {
+        /* a step below the resolution of t: nudge by one ulp so the
+         * march cannot freeze; the work bound still applies. */
+        tn = nextafter(t, HUGE_VAL);
+    }
+    t = tn;
+    if (t > ln->t_max || !isfinite(t)) {
+        ln->steps = k;
+        ln->t = t;
+        return MAP_STALLED;
+    }
+    ln->t = t;
+    ln->h = h;
+    if (++ln->k >= MAP_MAX_STEPS) {
+        ln->steps = MAP_MAX_STEPS;
+        return MAP_STALLED;
+    }
+    return MARCH_MORE;
+located:
+    /* an arrival never points away from its wall: a velocity of the wrong
+     * sign can only be the rounding of a touch (speed ~0), reported as 0 */
+    if (ln->wall == 0 ? np.v < 0 : np.v > 0)
+        np.v = 0;
+    ln->v_imp = np.v;
+    ln->end_sn = np.sn;
+    ln->end_E = np.E;
+    return MAP_OK;
+}
+
+int map_lane_point(struct map_lane *L, const struct flight_point *pt)
+{
+    return march_point_inline(L, pt);
+}
+
+/* The lane of a march of flight *f from time t0. */
+static inline void lane_init(struct map_lane *L, const struct flight *f, double t0, double t_max)
+{
+    L->f = *f;
+    L->t = t0;
+    L->h = H_FIRST;
+    L->t_max = t_max;
+    L->k = 0;
+    L->far0 = -f->s0; /* launch distances to 0 and -1 */
+    L->far1 = f->s0 + 1.0;
+    /* derivative bounds (flight.h): |s^(k)| <= |alpha| + beta^(k-1) |c| E */
+    L->al = fabs(f->alpha);
+    L->b3 = f->beta * f->beta * f->beta;
+    L->b1a = f->beta * fabs(f->c);
+    L->b2a = f->beta * L->b1a;
+    L->b4a = L->b3 * L->b1a;
+    L->exp_series = f->beta * LOCAL_U <= LOCAL_X; /* g2 by its series */
+}
+
 /* The march of a flight from time t0 (the flight's state there must lie
  * inside the gap).  On MAP_OK: *t_imp, *v_imp, *wall of the first impact. */
 static enum map_status march(const struct flight *f, double t0, double t_max,
                              double *t_imp, double *v_imp, int *wall, int *steps,
                              struct march_end *end)
 {
+    struct map_lane L;
     struct flight_point pt;
-    struct near_point np;
-    double t = t0, h = H_FIRST;
-    const double far0 = -f->s0, far1 = f->s0 + 1.0; /* launch distances to 0 and -1 */
-    /* derivative bounds (flight.h): |s^(k)| <= |alpha| + beta^(k-1) |c| E */
-    const double al = fabs(f->alpha), b3 = f->beta * f->beta * f->beta;
-    const double b1a = f->beta * fabs(f->c), b2a = f->beta * b1a, b4a = b3 * b1a;
-    const int exp_series = f->beta * LOCAL_U <= LOCAL_X; /* g2 by its series */
-    int k;
-    flight_eval_inline(f, t, &pt);
-    for (k = 0; k < MAP_MAX_STEPS; k++) {
-        /* distances to the walls; exact for the launch wall (far = 0) */
-        double d_up = far0 - pt.ds, d_lo = far1 + pt.ds;
-        double v = pt.v;
-        int hit = -2; /* -2: none; else the wall hit */
-        if (d_up <= MAP_WALL_TOL && v >= 0 && !(d_lo <= MAP_WALL_TOL && v <= 0))
-            hit = 0;
-        else if (d_lo <= MAP_WALL_TOL && v <= 0)
-            hit = -1;
-        if (hit != -2) {
-            /* The crossing within MAP_WALL_TOL of here, polished on the
-             * exact flight (d may be slightly negative: a rounded step
-             * onto the wall); a slower arrival keeps this point. */
-            double d = hit == 0 ? d_up : d_lo, speed = fabs(v), dt = 0;
-            double sg = hit == 0 ? 1.0 : -1.0;
-            int done = 0;
-            np = (struct near_point){0, v, pt.sn, pt.cs, pt.E};
-            if (speed > 1e-8) {
-                double M = al + b1a * pt.E, J = al + b2a * pt.E;
-                double vmin = speed - 2.0 * M * MAP_WALL_TOL / speed; /* on |u| <= 2 tol/speed */
-                double S = al + b4a * pt.E;
-                double rv = M / vmin, C = J / (6.0 * vmin) + 0.5 * rv * rv;
-                double lim = 2.0 * MAP_WALL_TOL / speed;
-                dt = d / speed;
-                done = vmin > 0 &&
-                       polish(f, &pt, sg, d, t, C, 0.5 * rv, S / (120.0 * vmin), -lim, lim,
-                              exp_series, &dt, &np) &&
-                       sg * np.v >= 0;
-            }
-            if (!done && d > 0) {
-                /* the parabola d - speed u - ap u^2/2 with the exact
-                 * acceleration ap towards the wall: if it turns before
-                 * reaching the wall (speed^2 < 2 |ap| d, a touch within the
-                 * tolerance) the contact is its apex, with speed 0; else
-                 * its root, with the speed it has there (never the
-                 * extrapolation d / speed, whose velocity may point away) */
-                double ap = sg * pt.acc, disc = speed * speed + 2.0 * ap * d;
-                if (disc <= 0) {
-                    dt = ap < 0 ? speed / -ap : 0;
-                    near_eval(f, &pt, dt, exp_series, &np);
-                    np.v = 0;
-                } else {
-                    double sq = sqrt(disc);
-                    dt = 2.0 * d / (speed + sq);
-                    near_eval(f, &pt, dt, exp_series, &np);
-                    if (!(sg * np.v >= 0))
-                        np.v = sg * sq;
-                }
-            } else if (!done) {
-                dt = 0;
-                np = (struct near_point){0, v, pt.sn, pt.cs, pt.E};
-            }
-            *t_imp = t + dt;
-            *wall = hit;
-            *steps = k;
-            goto located;
-        }
-        /* Certified step (see map.h). */
-        struct local L;
-        L.dd_up = dmax(d_up - MARCH_MARGIN, 0.0);
-        L.dd_lo = dmax(d_lo - MARCH_MARGIN, 0.0);
-        L.v = v;
-        L.A = pt.acc;
-        L.qb = pt.jerk * (1.0 / 3);
-        L.qc = (f->alpha * pt.sn - b3 * f->c * pt.E) * (1.0 / 12);
-        L.S60 = (al + b4a * pt.E) * (1.0 / 60);
-        L.M = al + b1a * pt.E;
-        double Kup, Klo, step, r_up = HUGE_VAL, r_lo = HUGE_VAL;
-        k_bounds(&L, h, &Kup, &Klo);
-        int whole = cert_step(&L, h, Kup, Klo, &step, &r_up, &r_lo);
-        if (whole) {
-            h = dmin(2.0 * h, H_MAX);
-        } else {
-            int w_app = r_up <= r_lo ? 0 : -1;
-            if (step <= 0.75 * LOCAL_U) {
-                double u;
-                if (endgame(f, &pt, &L, w_app, w_app == 0 ? d_up : d_lo, t, step, al + b2a * pt.E,
-                            exp_series, &u, &np)) {
-                    *t_imp = t + u;
-                    *wall = w_app;
-                    *steps = k + 1;
-                    goto located;
-                }
-            }
-            if (step < 1e-4) {
-                /* Certified bracket: no crossing before `step`; if the
-                 * opposite bound (the latest possible arrival) also lands
-                 * within the interval and within BRACKET_TOL of the earliest
-                 * (both from the true distance, without the march margin),
-                 * a crossing lies in [early, late] (up to the rounding of d,
-                 * ~1e-15/|v| in time), none before `step`. */
-                double early = w_app == 0 ? first_root(d_up, v, Kup) : first_root(d_lo, -v, -Klo);
-                double late = w_app == 0 ? first_root(d_up, v, Klo) : first_root(d_lo, -v, -Kup);
-                if (step < h && late <= h && late - early <= BRACKET_TOL) {
-                    double u = 0.5 * (early + late);
-                    near_eval(f, &pt, u, exp_series, &np);
-                    *t_imp = t + u;
-                    *wall = w_app;
-                    *steps = k + 1;
-                    goto located;
-                }
-            }
-            h = dmax(2.0 * step, 1e-300);
-        }
-        double tn = t + step;
-        if (!(tn > t)) {
-            /* a step below the resolution of t: nudge by one ulp so the
-             * march cannot freeze; the work bound still applies. */
-            tn = nextafter(t, HUGE_VAL);
-        }
-        t = tn;
-        if (t > t_max || !isfinite(t)) {
-            *steps = k;
-            return MAP_STALLED;
-        }
-        flight_eval_inline(f, t, &pt);
+    lane_init(&L, f, t0, t_max);
+    int r;
+    for (;;) {
+        flight_eval_inline(&L.f, L.t, &pt);
+        if ((r = march_point_inline(&L, &pt)) != MARCH_MORE)
+            break;
     }
-    *steps = MAP_MAX_STEPS;
-    return MAP_STALLED;
-located:
-    /* an arrival never points away from its wall: a velocity of the wrong
-     * sign can only be the rounding of a touch (speed ~0), reported as 0 */
-    if (*wall == 0 ? np.v < 0 : np.v > 0)
-        np.v = 0;
-    *v_imp = np.v;
-    if (end) {
-        end->sn = np.sn;
-        end->E = np.E;
+    *steps = L.steps;
+    if (r == MAP_OK) {
+        *t_imp = L.t_imp;
+        *v_imp = L.v_imp;
+        *wall = L.wall;
+        if (end) {
+            end->sn = L.end_sn;
+            end->E = L.end_E;
+        }
     }
-    return MAP_OK;
+    return (enum map_status)r;
 }
 
 enum map_status map_find_impact(const struct model_params *p, double alpha_eff,
@@ -521,9 +573,7 @@ static double settle_release(const struct model_params *p, double alpha, int w, 
  * inside the gap, so it cannot report the launch point itself as an impact
  * (a zero-length flight).  A tangential release (B ~ 0 too, measure zero)
  * starts from DEPART_MIN. */
-static enum map_status fly_from_rest(const struct flight *f, int w, double t_max,
-                                     double *t_imp, double *v_imp, int *wall,
-                                     int *steps)
+static double depart_time(const struct flight *f, int w)
 {
     double sg = w == 0 ? 1.0 : -1.0; /* into the wall */
     double B = -f->alpha * f->cos0 + f->beta * f->beta * f->c; /* third derivative at 0 */
@@ -541,10 +591,10 @@ static enum map_status fly_from_rest(const struct flight *f, int w, double t_max
     u = dmin(u, dmin(0.5, 1.0 / sqrt(M))); /* far wall: M u^2/2 < 1/2 */
     if (!(u >= DEPART_MIN))
         u = DEPART_MIN;
-    return march(f, u, t_max, t_imp, v_imp, wall, steps, 0);
+    return u;
 }
 
-static enum map_status finish(const struct map_state *from, double launch_abs,
+static enum map_status finish(double from_phase, long long from_periods, double launch_abs,
                               double t_imp, double v_imp, int w, struct map_state *next,
                               struct map_step_info *info)
 {
@@ -552,10 +602,10 @@ static enum map_status finish(const struct map_state *from, double launch_abs,
     double raw = launch_abs + t_imp;
     double ph = model_reduce_phase(raw, &k);
     next->phase = ph;
-    next->periods = from->periods + k;
+    next->periods = from_periods + k;
     next->s = w;
     next->v = v_imp;
-    info->delta = raw - from->phase;
+    info->delta = raw - from_phase;
     return info->status;
 }
 
@@ -570,13 +620,13 @@ static inline void info_clear(struct map_step_info *info)
     info->sin_launch = info->cos_launch = info->sin_arrival = info->E_arrival = 0;
 }
 
-enum map_status map_step(const struct model_params *p, double alpha_eff,
-                         const struct map_state *pre, struct map_state *next,
-                         struct map_step_info *info)
+/* The part of map_step before the march: the reset, the chatter decision,
+ * sticking and the release.  Returns MARCH_MORE with *L ready to march
+ * (from L->t), or the step's final status with *next and *info written. */
+static inline int step_begin(const struct model_params *p, double alpha_eff,
+                             const struct map_state *pre, struct map_state *next,
+                             struct map_step_info *info, struct map_lane *L)
 {
-    struct map_step_info dummy;
-    if (!info)
-        info = &dummy;
     info_clear(info);
     info->status = MAP_BAD_INPUT;
     if (!isfinite(alpha_eff) || !isfinite(pre->phase) || !isfinite(pre->v) ||
@@ -614,9 +664,8 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
         }
     }
     struct flight f;
-    double t_imp = 0, v_imp = 0;
-    int wall = 0, steps = 0;
-    enum map_status st;
+    L->from_phase = pre->phase;
+    L->from_periods = pre->periods;
     if (chatter || pre->v == 0) {
         if (chatter) {
             if (forever) {
@@ -644,13 +693,10 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
         info->launch_phase = th_rel;
         info->launch_v = 0;
         info->launch_s = w;
-        st = fly_from_rest(&f, w, MAP_MAX_FLIGHT, &t_imp, &v_imp, &wall, &steps);
-        info->steps = steps;
-        if (st != MAP_OK) {
-            info->status = st;
-            return st;
-        }
-        return finish(pre, th_rel, t_imp, v_imp, wall, next, info);
+        lane_init(L, &f, depart_time(&f, w), MAP_MAX_FLIGHT);
+        L->launch_abs = th_rel;
+        L->normal = 0;
+        return MARCH_MORE;
     }
     double vout = -r * pre->v;
     flight_init(&f, alpha_eff, beta, gamma, pre->phase, w, vout);
@@ -658,20 +704,64 @@ enum map_status map_step(const struct model_params *p, double alpha_eff,
     info->launch_v = vout;
     info->launch_s = w;
     info->status = MAP_OK;
-    struct march_end end;
-    st = march(&f, 0.0, MAP_MAX_FLIGHT, &t_imp, &v_imp, &wall, &steps, &end);
-    info->steps = steps;
-    if (st != MAP_OK) {
-        info->status = st;
-        return st;
-    }
-    info->trig_valid = 1;
-    info->sin_launch = f.sin0;
-    info->cos_launch = f.cos0;
-    info->sin_arrival = end.sn;
-    info->E_arrival = end.E;
-    return finish(pre, pre->phase, t_imp, v_imp, wall, next, info);
+    lane_init(L, &f, 0.0, MAP_MAX_FLIGHT);
+    L->launch_abs = pre->phase;
+    L->normal = 1;
+    return MARCH_MORE;
 }
+
+/* The part of map_step after the march of L ended with status st. */
+static inline enum map_status step_end(const struct map_lane *L, int st, struct map_state *next,
+                                       struct map_step_info *info)
+{
+    info->steps = L->steps;
+    if (st != MAP_OK) {
+        info->status = (enum map_status)st;
+        return (enum map_status)st;
+    }
+    if (L->normal) {
+        info->trig_valid = 1;
+        info->sin_launch = L->f.sin0;
+        info->cos_launch = L->f.cos0;
+        info->sin_arrival = L->end_sn;
+        info->E_arrival = L->end_E;
+    }
+    return finish(L->from_phase, L->from_periods, L->launch_abs, L->t_imp, L->v_imp, L->wall,
+                  next, info);
+}
+
+int map_step_begin(const struct model_params *p, double alpha_eff, const struct map_state *pre,
+                   struct map_state *next, struct map_step_info *info, struct map_lane *L)
+{
+    return step_begin(p, alpha_eff, pre, next, info, L);
+}
+
+enum map_status map_step_end(const struct map_lane *L, int st, struct map_state *next,
+                             struct map_step_info *info)
+{
+    return step_end(L, st, next, info);
+}
+
+enum map_status map_step(const struct model_params *p, double alpha_eff,
+                         const struct map_state *pre, struct map_state *next,
+                         struct map_step_info *info)
+{
+    struct map_step_info dummy;
+    if (!info)
+        info = &dummy;
+    struct map_lane L;
+    int r = step_begin(p, alpha_eff, pre, next, info, &L);
+    if (r != MARCH_MORE)
+        return (enum map_status)r;
+    struct flight_point pt;
+    for (;;) {
+        flight_eval_inline(&L.f, L.t, &pt);
+        if ((r = march_point_inline(&L, &pt)) != MARCH_MORE)
+            break;
+    }
+    return step_end(&L, r, next, info);
+}
+
 
 enum map_status map_first_impact(const struct model_params *p, double alpha_eff,
                                  const struct map_state *ic, struct map_state *next,
@@ -704,7 +794,7 @@ enum map_status map_first_impact(const struct model_params *p, double alpha_eff,
     info->status = st;
     if (st != MAP_OK)
         return st;
-    return finish(&from, ph, t_imp, v_imp, wall, next, info);
+    return finish(from.phase, from.periods, ph, t_imp, v_imp, wall, next, info);
 }
 
 int map_jacobian(const struct model_params *p, double alpha_eff,
