@@ -12,6 +12,10 @@
 static inline double dmin(double a, double b) { return a < b ? a : b; }
 static inline double dmax(double a, double b) { return a > b ? a : b; }
 
+/* map_step's march written once (march_point_inline) but compiled into
+ * map_step as if written there: a call per march point would cost ~5 %. */
+#define INLINE_ALWAYS __attribute__((always_inline))
+
 /* The march stops this far short of a wall, above the rounding error of the
  * distance (terms of size <= ~10, 2.2e-16 each), so that a rounded step can
  * never carry the computed path across a wall unseen. */
@@ -283,7 +287,7 @@ struct march_end {
  * ln->t_imp, ln->v_imp, ln->wall, ln->steps and the by-products ln->end_sn,
  * ln->end_E) or the work bound is hit (MAP_STALLED), or the certified step
  * is taken: ln->t is the next point to evaluate (MARCH_MORE). */
-static inline int march_point_inline(struct map_lane *ln, const struct flight_point *pt)
+static inline INLINE_ALWAYS int march_point_inline(struct map_lane *ln, const struct flight_point *pt)
 {
     const struct flight *f = &ln->f;
     struct near_point np;
@@ -623,9 +627,9 @@ static inline void info_clear(struct map_step_info *info)
 /* The part of map_step before the march: the reset, the chatter decision,
  * sticking and the release.  Returns MARCH_MORE with *L ready to march
  * (from L->t), or the step's final status with *next and *info written. */
-static inline int step_begin(const struct model_params *p, double alpha_eff,
-                             const struct map_state *pre, struct map_state *next,
-                             struct map_step_info *info, struct map_lane *L)
+static inline INLINE_ALWAYS int step_begin(const struct model_params *p, double alpha_eff,
+                                           const struct map_state *pre, struct map_state *next,
+                                           struct map_step_info *info, struct map_lane *L)
 {
     info_clear(info);
     info->status = MAP_BAD_INPUT;

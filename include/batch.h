@@ -1,0 +1,52 @@
+/* batch: several independent impact-map steps advanced in lockstep.
+ *
+ * Each lane holds one step of map_step (map.h), for its own state and
+ * effective alpha.  map_batch_run marches every running lane one certified
+ * step per round: the flight evaluations of all lanes (sin, cos and the
+ * flight formulas) are computed together, as vector operations over the
+ * lanes, then each lane takes its own step (bounds, end game, root) from
+ * its own point.  A lane's result is bit for bit the step map_step gives
+ * from the same state: the lane runs map_step's own code (src/core/march.h)
+ * and its evaluations are the same floating-point operations as
+ * flight_eval, in the same order (IEEE arithmetic, no contraction), only
+ * several at a time.  So the no-miss guarantee, the chatter and sticking
+ * rules and the work bound are map_step's.
+ *
+ * Use: map_batch_start a step in every lane, then repeatedly map_batch_run,
+ * read each finished lane with map_batch_result and start its next step
+ * (or leave it idle).  Lanes are independent: which lanes run together
+ * never changes any lane's result.
+ *
+ * Thread safety: a batch belongs to one thread; batches share nothing. */
+#ifndef RATTLE_BATCH_H
+#define RATTLE_BATCH_H
+
+#include "map.h"
+
+#define MAP_BATCH_MAX 8 /* lanes per batch at most */
+
+struct map_batch;
+
+/* A batch of `lanes` lanes (1 .. MAP_BATCH_MAX) for parameters *p (copied;
+ * alpha of p is ignored, each step has its own alpha_eff).  All lanes idle.
+ * NULL for a bad lane count.  Free with map_batch_free. */
+struct map_batch *map_batch_new(const struct model_params *p, int lanes);
+void map_batch_free(struct map_batch *b);
+
+/* Starts the step of lane i (idle, 0 <= i < lanes) from *pre with
+ * alpha_eff.  A step that needs no march (bad input, stuck forever) is
+ * finished at once: the next map_batch_run reports it. */
+void map_batch_start(struct map_batch *b, int lane, double alpha_eff,
+                     const struct map_state *pre);
+
+/* Marches the running lanes until at least one has finished its step.
+ * Returns the bit mask of the lanes finished since the last call (now idle,
+ * their results ready); 0 when no lane is running or finished. */
+unsigned map_batch_run(struct map_batch *b);
+
+/* The finished step of lane i, as map_step returns it: *next and *info
+ * (info may be NULL) and the status. */
+enum map_status map_batch_result(const struct map_batch *b, int lane, struct map_state *next,
+                                 struct map_step_info *info);
+
+#endif
