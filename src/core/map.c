@@ -16,15 +16,6 @@ static inline double dmax(double a, double b) { return a > b ? a : b; }
  * map_step as if written there: a call per march point would cost ~5 %. */
 #define INLINE_ALWAYS __attribute__((always_inline))
 
-/* The march stops this far short of a wall, above the rounding error of the
- * distance (terms of size <= ~10, 2.2e-16 each), so that a rounded step can
- * never carry the computed path across a wall unseen. */
-#define MARCH_MARGIN 8e-15
-/* First trial interval of a flight, and the largest one.  Any value is
- * safe; these only set the speed (the trial doubles after a clean step, and
- * is twice the last step after a shortened one). */
-#define H_FIRST 1.25
-#define H_MAX 4.0
 /* A release whose fourth-order departure step would be shorter than this is
  * a (measure-zero) tangential release: the march proceeds from it anyway. */
 #define DEPART_MIN 1e-12
@@ -78,8 +69,6 @@ static inline double sup_q(double b, double c, double h)
  * for |u| <= LOCAL_U, sin u with u - sin u (to u^19), and 1 - cos u (to
  * u^20): truncation below 1e-22 relative; for 0 <= x <= LOCAL_X, g2(x) =
  * (e^{-x} - 1 + x)/x^2 (to x^10: below 1e-22 relative). */
-#define LOCAL_U 0.5
-#define LOCAL_X 0.0625
 static inline double sin_small(double u, double *u_minus_sin)
 {
     double z = u * u, z2 = z * z, z4 = z2 * z2;
@@ -170,11 +159,6 @@ static inline int cert_step(const struct local *L, double h, double Kup, double 
     return 0;
 }
 
-/* A Newton correction this small (in time) is finished on the local
- * Taylor polynomial instead of another evaluation (see polish). */
-#define POLY_DL 1e-4
-/* Convergence: the error bound of the root, relative to the flight time. */
-#define POLISH_TOL 1e-17
 
 /* Newton's method with its second-order correction on the exact flight
  * (near_eval) for the zero of the distance d - sg incr(u) to a wall
@@ -369,7 +353,7 @@ static inline INLINE_ALWAYS int march_point_inline(struct map_lane *ln, const st
         h = dmin(2.0 * h, H_MAX);
     } else {
         int w_app = r_up <= r_lo ? 0 : -1;
-        if (step <= 0.75 * LOCAL_U) {
+        if (step <= ENDGAME_STEP) {
             double u;
             if (endgame(f, pt, &L, w_app, w_app == 0 ? d_up : d_lo, t, step, al + b2a * pt->E,
                         exp_series, &u, &np)) {
@@ -379,7 +363,7 @@ static inline INLINE_ALWAYS int march_point_inline(struct map_lane *ln, const st
                 goto located;
             }
         }
-        if (step < 1e-4) {
+        if (step < BRACKET_STEP) {
             /* Certified bracket: no crossing before `step`; if the
              * opposite bound (the latest possible arrival) also lands
              * within the interval and within BRACKET_TOL of the earliest

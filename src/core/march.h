@@ -16,6 +16,30 @@
 #include "flight.h"
 #include "map.h"
 
+/* The march's constants (map.c; batch.c computes the same steps). */
+/* The march stops this far short of a wall, above the rounding error of the
+ * distance (terms of size <= ~10, 2.2e-16 each), so that a rounded step can
+ * never carry the computed path across a wall unseen. */
+#define MARCH_MARGIN 8e-15
+/* First trial interval of a flight, and the largest one.  Any value is
+ * safe; these only set the speed (the trial doubles after a clean step, and
+ * is twice the last step after a shortened one). */
+#define H_FIRST 1.25
+#define H_MAX 4.0
+/* The local series of the end game: sin and cos of offsets |u| <= LOCAL_U,
+ * g2(x) for 0 <= x <= LOCAL_X (map.c, "Series for small arguments"). */
+#define LOCAL_U 0.5
+#define LOCAL_X 0.0625
+/* The end game starts after a shortened step at most this long. */
+#define ENDGAME_STEP (0.75 * LOCAL_U)
+/* Below this shortened step the certified bracket is tried. */
+#define BRACKET_STEP 1e-4
+/* A Newton correction this small (in time) is finished on the local
+ * Taylor polynomial instead of another evaluation (see polish). */
+#define POLY_DL 1e-4
+/* Convergence: the error bound of the root, relative to the flight time. */
+#define POLISH_TOL 1e-17
+
 /* map_step_begin / map_lane_point: the march goes on (L->t is next). */
 #define MARCH_MORE (-1)
 
