@@ -33,6 +33,12 @@ struct map_batch;
 struct map_batch *map_batch_new(const struct model_params *p, int lanes);
 void map_batch_free(struct map_batch *b);
 
+/* Doubles per vector of the batch's round: 4 where the processor has AVX2
+ * (the default there), else 2 (SSE2).  map_batch_set_width chooses (2, or
+ * 4 with AVX2: returns 0; -1 otherwise); results are the same bits. */
+int map_batch_set_width(struct map_batch *b, int width);
+int map_batch_width(const struct map_batch *b);
+
 /* Starts the step of lane i (idle, 0 <= i < lanes) from *pre with
  * alpha_eff.  A step that needs no march (bad input, stuck forever) is
  * finished at once: the next map_batch_run reports it. */

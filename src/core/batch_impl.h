@@ -1,0 +1,62 @@
+/* batch_impl.h: the lockstep batch's state, shared by batch.c and its
+ * vector rounds (batch_v2.c, batch_v4.c); private to src/core. */
+#ifndef RATTLE_BATCH_IMPL_H
+#define RATTLE_BATCH_IMPL_H
+
+#include "batch.h"
+#include "march.h"
+
+#define BATCH_N MAP_BATCH_MAX
+
+/* Each lane's march state and flight constants are kept as arrays over
+ * the lanes (whole vectors load from them); L[i] holds the rest of the
+ * lane (map_step_begin's), in step with them whenever map_lane_point
+ * takes a lane's step. */
+struct map_batch {
+    struct model_params p;
+    int lanes, width;         /* lanes; doubles per vector of the round */
+    unsigned running, vector, finished; /* bit masks: marching; by the vector
+                                           round (g2 by its series); done */
+    void (*round)(struct map_batch *b);
+    _Alignas(32) double t[BATCH_N];
+    _Alignas(32) double h[BATCH_N];
+    _Alignas(32) double k[BATCH_N];
+    _Alignas(32) double t_max[BATCH_N];
+    _Alignas(32) double al[BATCH_N];
+    _Alignas(32) double b1a[BATCH_N];
+    _Alignas(32) double b2a[BATCH_N];
+    _Alignas(32) double b3[BATCH_N];
+    _Alignas(32) double b4a[BATCH_N];
+    _Alignas(32) double far0[BATCH_N];
+    _Alignas(32) double far1[BATCH_N];
+    _Alignas(32) double alpha[BATCH_N];
+    _Alignas(32) double beta[BATCH_N];
+    _Alignas(32) double gamma[BATCH_N];
+    _Alignas(32) double c[BATCH_N];
+    _Alignas(32) double theta0[BATCH_N];
+    _Alignas(32) double sin0[BATCH_N];
+    _Alignas(32) double cos0[BATCH_N];
+    _Alignas(32) double gob[BATCH_N];
+    _Alignas(32) double cob[BATCH_N];
+    _Alignas(32) double v0[BATCH_N];
+    struct map_lane L[BATCH_N];
+    struct map_state next[BATCH_N];
+    struct map_step_info info[BATCH_N];
+    int status[BATCH_N];
+};
+
+/* Lane i's step taken by map_lane_point from the point *pt (the flight at
+ * b->t[i]); the lane is finished if its march ended. */
+void batch_lane_point(struct map_batch *b, int i, const struct flight_point *pt);
+
+/* Lane i's impact, located by the vector round as the march locates it
+ * (the march's epilogue and map_step_end follow). */
+void batch_lane_impact(struct map_batch *b, int i, double t_imp, int wall, int steps, double v,
+                       double sn, double E);
+
+/* One round over the lanes of b->vector & b->running: every such lane's
+ * flight at its point, then its march step; 2 or 4 doubles per vector. */
+void batch_round_v2(struct map_batch *b);
+void batch_round_v4(struct map_batch *b);
+
+#endif
