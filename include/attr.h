@@ -119,6 +119,13 @@ int attr_classify_ic(const struct attr_set *set, double s0, double v0, double ta
                      int max_impacts, int *impacts, struct cycle *found,
                      double *lyap1);
 
+/* attr_classify_ic for n initial conditions (s0, v0[k], tau0[k]): codes[k]
+ * and impacts[k] are exactly attr_classify_ic's for each (found and lyap1
+ * not reported).  The orbits are stepped several at a time in a lockstep
+ * batch (batch.h), whose steps are map_step's bit for bit. */
+void attr_classify_ic_batch(const struct attr_set *set, double s0, const double *v0,
+                            const double *tau0, int n, int max_impacts, int *codes, int *impacts);
+
 /* The same with a hook (found and lyap1 not reported): after each step
  * n < hook->window that did not fail (st MAP_OK or MAP_STUCK), before the
  * rule looks at the new state, fn(ctx, next, info, st) may end the

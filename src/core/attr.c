@@ -3,10 +3,13 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
+#include "batch.h"
 #include "lyap.h"
 #include "rng.h"
+#include "xalloc.h"
 
 /* How often (in impacts) a running classification looks for a new cycle. */
 #define DETECT_EVERY 16
@@ -250,105 +253,162 @@ static int stick_verdict(const struct attr_set *set, struct stick_memo *m,
     return NO_VERDICT;
 }
 
+/* One running classification (the rule of attr.h), as a state: impact n
+ * of the walk from x0 is walk_before (the tests on cur), the step of cur,
+ * then walk_after (the tests on the new state), so that several walks can
+ * share one lockstep batch of steps (attr_classify_ic_batch) and still run
+ * exactly as classify runs one. */
+#define WALK_STEP (-2000) /* no verdict yet: step w->cur */
+struct walk {
+    const struct attr_set *set;
+    int max_impacts, qmax, H;
+    struct map_state hist[2 * CYCLE_MAX_Q], ring[2 * CYCLE_MAX_Q];
+    int nring, pos;               /* states written; next slot of the ring */
+    struct near_table near;
+    struct map_state cur;
+    int candidate, run;           /* known attractor being confirmed */
+    struct stick_memo sticks;
+    struct lyap ly;
+    int tail_start, n;
+    int used;                     /* impacts used, with the verdict */
+    struct cycle *found;
+    double *lyap1;
+    const struct attr_hook *hook;
+};
+
+static void walk_init(struct walk *w, const struct attr_set *set, const struct map_state *x0,
+                      int max_impacts, struct cycle *found, double *lyap1,
+                      const struct attr_hook *hook)
+{
+    const struct attr_config *cfg = &set->cfg;
+    w->set = set;
+    w->max_impacts = max_impacts;
+    w->qmax = cfg->qmax < CYCLE_MAX_Q ? cfg->qmax : CYCLE_MAX_Q;
+    w->H = 2 * w->qmax;           /* history window for detection */
+    w->nring = w->pos = 0;
+    near_build(set, cfg->match_tol, &w->near);
+    w->cur = *x0;
+    w->candidate = -1;
+    w->run = 0;
+    w->sticks.count = 0;
+    lyap_init(&w->ly);
+    w->tail_start = max_impacts - ATTR_LYAP_TAIL;
+    if (w->tail_start < max_impacts / 2)
+        w->tail_start = max_impacts / 2;
+    w->n = 0;
+    w->used = 0;
+    w->found = found;
+    w->lyap1 = lyap1;
+    w->hook = hook;
+}
+
+/* Impact n (w->n) up to its step: a verdict (w->used set) or WALK_STEP. */
+static int walk_before(struct walk *w)
+{
+    const struct attr_set *set = w->set;
+    const struct model_params *p = &set->p;
+    const struct attr_config *cfg = &set->cfg;
+    int n = w->n, H = w->H;
+    if (n >= w->max_impacts) {
+        w->used = n;
+        double l[2];
+        lyap_exponents(&w->ly, l);
+        if (w->lyap1)
+            *w->lyap1 = l[0];
+        return l[0] > ATTR_CHAOS_LYAP ? ATTR_CHAOS : ATTR_UNRESOLVED;
+    }
+    /* inside a certified neighbourhood: the confirmation below is
+     * certain within trap.confirm impacts (attr.h, trap.h) */
+    int trapped;
+    int k = near_test(set, &w->near, &w->cur, cfg->match_tol, n, w->max_impacts, &trapped);
+    if (trapped >= 0) {
+        w->used = n;
+        return trapped;
+    }
+    /* confirmation against known cycles */
+    if (k >= 0 && k == w->candidate) {
+        if (++w->run > set->a[k].cyc.q) {
+            w->used = n;
+            return k;
+        }
+    } else {
+        w->candidate = k;
+        w->run = k >= 0;
+    }
+    /* history ring of the last H states; put in time order only when
+     * a detection is due */
+    int newest = w->pos;
+    w->ring[w->pos] = w->cur;
+    w->pos = w->pos + 1 == H ? 0 : w->pos + 1;
+    w->nring++;
+    if (w->nring >= H && n % DETECT_EVERY == 0 && w->candidate < 0 &&
+        may_repeat(w->ring, H, newest, w->qmax, cfg->detect_tol)) {
+        for (int i = 0; i < H; i++)
+            w->hist[i] = w->ring[(w->pos + i) % H];
+        int q = cycle_detect(w->hist, H, w->qmax, cfg->detect_tol);
+        if (q > 0) {
+            struct cycle c;
+            if (cycle_refine(p, &w->cur, q, &c) == 0 && c.stable) {
+                w->used = n;
+                return known_or_new(set, &c, w->found);
+            }
+        }
+    }
+    return WALK_STEP;
+}
+
+/* Impact n after its step (status st, to *nx): a verdict or WALK_STEP
+ * (then impact n + 1 is next). */
+static int walk_after(struct walk *w, enum map_status st, const struct map_state *nx,
+                      const struct map_step_info *info)
+{
+    const struct attr_set *set = w->set;
+    int n = w->n;
+    if (st != MAP_OK && st != MAP_STUCK) {
+        w->used = n;
+        return ATTR_FAILED;
+    }
+    if (w->hook && n < w->hook->window) {
+        int h = w->hook->fn(w->hook->ctx, nx, info, st);
+        if (h >= 0) {
+            w->used = n + 1;
+            return h;
+        }
+    }
+    if (st == MAP_STUCK && w->candidate < 0) {
+        int r = stick_verdict(set, &w->sticks, nx, n + 1, w->found, w->lyap1);
+        if (r != NO_VERDICT) {
+            w->used = n + 1;
+            return r;
+        }
+    }
+    if (n >= w->tail_start) {
+        double J[2][2];
+        int ok = map_jacobian(&set->p, set->p.alpha, &w->cur, nx, info, J);
+        lyap_add(&w->ly, J, ok, info->delta);
+    }
+    w->cur = *nx;
+    w->n = n + 1;
+    return WALK_STEP;
+}
+
 static int classify(const struct attr_set *set, const struct map_state *x0, int max_impacts,
                     int *impacts, struct cycle *found, double *lyap1,
                     const struct attr_hook *hook)
 {
-    const struct model_params *p = &set->p;
-    const struct attr_config *cfg = &set->cfg;
-    int qmax = cfg->qmax < CYCLE_MAX_Q ? cfg->qmax : CYCLE_MAX_Q;
-    int H = 2 * qmax;              /* history window for detection */
-    struct map_state hist[2 * CYCLE_MAX_Q], ring[2 * CYCLE_MAX_Q];
-    int nring = 0, pos = 0;      /* states written; next slot of the ring */
-    struct near_table near;
-    near_build(set, cfg->match_tol, &near);
-    struct map_state cur = *x0, nx;
-    struct map_step_info info;
-    int candidate = -1, run = 0;   /* known attractor being confirmed */
-    struct stick_memo sticks = {.count = 0};
-    struct lyap ly;
-    lyap_init(&ly);
-    int tail_start = max_impacts - ATTR_LYAP_TAIL;
-    if (tail_start < max_impacts / 2)
-        tail_start = max_impacts / 2;
-    int n;
-    for (n = 0; n < max_impacts; n++) {
-        /* inside a certified neighbourhood: the confirmation below is
-         * certain within trap.confirm impacts (attr.h, trap.h) */
-        int trapped;
-        int k = near_test(set, &near, &cur, cfg->match_tol, n, max_impacts, &trapped);
-        if (trapped >= 0) {
-            if (impacts)
-                *impacts = n;
-            return trapped;
-        }
-        /* confirmation against known cycles */
-        if (k >= 0 && k == candidate) {
-            if (++run > set->a[k].cyc.q) {
-                if (impacts)
-                    *impacts = n;
-                return k;
-            }
-        } else {
-            candidate = k;
-            run = k >= 0;
-        }
-        /* history ring of the last H states; put in time order only when
-         * a detection is due */
-        int newest = pos;
-        ring[pos] = cur;
-        pos = pos + 1 == H ? 0 : pos + 1;
-        nring++;
-        if (nring >= H && n % DETECT_EVERY == 0 && candidate < 0 &&
-            may_repeat(ring, H, newest, qmax, cfg->detect_tol)) {
-            for (int i = 0; i < H; i++)
-                hist[i] = ring[(pos + i) % H];
-            int q = cycle_detect(hist, H, qmax, cfg->detect_tol);
-            if (q > 0) {
-                struct cycle c;
-                if (cycle_refine(p, &cur, q, &c) == 0 && c.stable) {
-                    if (impacts)
-                        *impacts = n;
-                    return known_or_new(set, &c, found);
-                }
-            }
-        }
-        enum map_status st = map_step(p, p->alpha, &cur, &nx, &info);
-        if (st != MAP_OK && st != MAP_STUCK) {
-            if (impacts)
-                *impacts = n;
-            return ATTR_FAILED;
-        }
-        if (hook && n < hook->window) {
-            int h = hook->fn(hook->ctx, &nx, &info, st);
-            if (h >= 0) {
-                if (impacts)
-                    *impacts = n + 1;
-                return h;
-            }
-        }
-        if (st == MAP_STUCK && candidate < 0) {
-            int r = stick_verdict(set, &sticks, &nx, n + 1, found, lyap1);
-            if (r != NO_VERDICT) {
-                if (impacts)
-                    *impacts = n + 1;
-                return r;
-            }
-        }
-        if (n >= tail_start) {
-            double J[2][2];
-            int ok = map_jacobian(p, p->alpha, &cur, &nx, &info, J);
-            lyap_add(&ly, J, ok, info.delta);
-        }
-        cur = nx;
+    struct walk w;
+    walk_init(&w, set, x0, max_impacts, found, lyap1, hook);
+    int r;
+    while ((r = walk_before(&w)) == WALK_STEP) {
+        struct map_state nx;
+        struct map_step_info info;
+        enum map_status st = map_step(&set->p, set->p.alpha, &w.cur, &nx, &info);
+        if ((r = walk_after(&w, st, &nx, &info)) != WALK_STEP)
+            break;
     }
     if (impacts)
-        *impacts = n;
-    double l[2];
-    lyap_exponents(&ly, l);
-    if (lyap1)
-        *lyap1 = l[0];
-    return l[0] > ATTR_CHAOS_LYAP ? ATTR_CHAOS : ATTR_UNRESOLVED;
+        *impacts = w.used;
+    return r;
 }
 
 int attr_classify_state(const struct attr_set *set, const struct map_state *x0,
@@ -403,6 +463,87 @@ int attr_classify_ic(const struct attr_set *set, double s0, double v0, double ta
 
 /* Impacts over which the spectrum of a chaotic attractor is measured. */
 #define CHAOS_RUN 100000
+
+/* The initial conditions of attr_classify_ic_batch, one per lane of a
+ * lockstep batch: each lane walks its own classification, and a lane whose
+ * verdict is in takes the next initial condition. */
+#define BATCH_LANES 4
+
+/* The first impact of initial condition k and its walk: 0 with *w ready
+ * (and its first step wanted), or 1 with the verdict in codes[k] and
+ * impacts[k] (attr_classify_ic's). */
+static int ic_begin(const struct attr_set *set, double s0, double v0, double tau0,
+                    int max_impacts, struct walk *w, int *code, int *used)
+{
+    struct map_state ic = {.phase = model_reduce_phase(tau0, 0), .periods = 0, .s = s0, .v = v0};
+    struct map_state first;
+    struct map_step_info info;
+    if (map_first_impact(&set->p, set->p.alpha, &ic, &first, &info) != MAP_OK) {
+        *code = ATTR_FAILED;
+        *used = 0;
+        return 1;
+    }
+    first.periods = 0;
+    walk_init(w, set, &first, max_impacts, 0, 0, 0);
+    int r = walk_before(w);
+    if (r == WALK_STEP)
+        return 0;
+    *code = r;
+    *used = w->used + 1;
+    return 1;
+}
+
+void attr_classify_ic_batch(const struct attr_set *set, double s0, const double *v0,
+                            const double *tau0, int n, int max_impacts, int *codes, int *impacts)
+{
+    struct map_batch *b = map_batch_new(&set->p, BATCH_LANES);
+    struct walk *w = xmalloc(BATCH_LANES * sizeof *w);
+    int cell[BATCH_LANES], next = 0;
+    /* lane i takes initial conditions until one needs a step */
+    for (int i = 0; i < BATCH_LANES; i++) {
+        cell[i] = -1;
+        while (next < n) {
+            int k = next++;
+            if (ic_begin(set, s0, v0[k], tau0[k], max_impacts, &w[i], &codes[k], &impacts[k]) == 0) {
+                cell[i] = k;
+                map_batch_start(b, i, set->p.alpha, &w[i].cur);
+                break;
+            }
+        }
+    }
+    unsigned done;
+    while ((done = map_batch_run(b)) != 0) {
+        for (int i = 0; i < BATCH_LANES; i++) {
+            if (!(done >> i & 1))
+                continue;
+            struct map_state nx;
+            struct map_step_info info;
+            enum map_status st = map_batch_result(b, i, &nx, &info);
+            int r = walk_after(&w[i], st, &nx, &info);
+            if (r == WALK_STEP)
+                r = walk_before(&w[i]);
+            if (r == WALK_STEP) {
+                map_batch_start(b, i, set->p.alpha, &w[i].cur);
+                continue;
+            }
+            int k = cell[i];
+            codes[k] = r;
+            impacts[k] = w[i].used + 1;
+            cell[i] = -1;
+            while (next < n) {
+                k = next++;
+                if (ic_begin(set, s0, v0[k], tau0[k], max_impacts, &w[i], &codes[k],
+                             &impacts[k]) == 0) {
+                    cell[i] = k;
+                    map_batch_start(b, i, set->p.alpha, &w[i].cur);
+                    break;
+                }
+            }
+        }
+    }
+    free(w);
+    map_batch_free(b);
+}
 
 static void chaos_spectrum(const struct model_params *p, double s0, double v0,
                            double tau0, int transient, double out[2])

@@ -366,14 +366,57 @@ static void basin_cell(struct basin_job *J, uint64_t k, int L)
     atomic_fetch_add_explicit(&J->level_done[L], 1, memory_order_release);
 }
 
+/* Level of item k of the order. */
+static int item_level(const struct basin_job *J, uint64_t k)
+{
+    int L = 0;
+    while (L < BASIN_LEVELS - 1 && k >= J->level_start[L + 1])
+        L++;
+    return L;
+}
+
+/* The exact classification by the attractor set runs in groups of this
+ * many consecutive items, classified together in a lockstep batch
+ * (attr_classify_ic_batch: each cell's code and impacts are exactly
+ * attr_classify_ic's, so the grid does not depend on the grouping or the
+ * thread count).  The group's first item does the group and the others
+ * nothing: enough cells per group that the batch's lanes are seldom idle
+ * at its end, few enough that cancel and progress stay prompt (64 cells of
+ * ~245 impacts: a few ms). */
+#define BASIN_GROUP 64
+
+static void basin_group(struct basin_job *J, uint64_t k0)
+{
+    uint64_t k1 = k0 + BASIN_GROUP < J->total ? k0 + BASIN_GROUP : J->total;
+    int n = (int)(k1 - k0), W = J->spec.width;
+    double v0[BASIN_GROUP] = {0}, tau0[BASIN_GROUP] = {0};
+    int code[BASIN_GROUP], used[BASIN_GROUP];
+    for (int g = 0; g < n; g++) {
+        uint32_t c = J->order[k0 + (uint64_t)g];
+        v0[g] = basin_cell_v0(&J->spec, (int)(c % (uint32_t)W));
+        tau0[g] = basin_cell_tau0(&J->spec, J->row0 + (int)(c / (uint32_t)W));
+    }
+    attr_classify_ic_batch(J->actx.set, J->actx.s0, v0, tau0, n, J->actx.max_impacts, code, used);
+    for (int g = 0; g < n; g++) {
+        uint32_t c = J->order[k0 + (uint64_t)g];
+        int cd = code[g] < -127 || code[g] > 127 ? ATTR_FAILED : code[g];
+        J->impacts[c] = used[g];
+        atomic_store_explicit(&J->code[c], (signed char)cd, memory_order_release);
+        atomic_fetch_add_explicit(&J->level_done[item_level(J, k0 + (uint64_t)g)], 1,
+                                  memory_order_release);
+    }
+}
+
 static void basin_item(void *ctx, uint64_t k, int worker)
 {
     (void)worker;
     struct basin_job *J = ctx;
-    int L = 0;
-    while (L < BASIN_LEVELS - 1 && k >= J->level_start[L + 1])
-        L++;
-    basin_cell(J, k, L);
+    if (J->classify == basin_attr_classify) {
+        if (k % BASIN_GROUP == 0)
+            basin_group(J, k);
+        return;
+    }
+    basin_cell(J, k, item_level(J, k));
 }
 
 /* The memo's run: one level at a time, so a level sees only complete
