@@ -226,7 +226,7 @@ TEST(batch_rejects_bad_lane_counts_and_widths)
     CHECK_INT(map_batch_width(b), 2);
     CHECK_INT(map_batch_run(b), 0); /* nothing started */
     /* a bad state finishes at once, with map_step's status */
-    struct map_state bad = {.phase = NAN, .periods = 0, .s = 0, .v = 1}, nx;
+    struct map_state bad = {.phase = (double)NAN, .periods = 0, .s = 0, .v = 1}, nx;
     map_batch_start(b, 1, p.alpha, &bad);
     CHECK_INT(map_batch_run(b), 2);
     CHECK_INT(map_batch_result(b, 1, &nx, 0), MAP_BAD_INPUT);
