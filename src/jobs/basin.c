@@ -380,10 +380,11 @@ static int item_level(const struct basin_job *J, uint64_t k)
  * (attr_classify_ic_batch: each cell's code and impacts are exactly
  * attr_classify_ic's, so the grid does not depend on the grouping or the
  * thread count).  The group's first item does the group and the others
- * nothing: enough cells per group that the batch's lanes are seldom idle
- * at its end, few enough that cancel and progress stay prompt (64 cells of
- * ~245 impacts: a few ms). */
-#define BASIN_GROUP 64
+ * nothing (so progress runs ahead by at most a group per worker): enough
+ * cells per group that the batch's lanes are seldom idle at its end (a
+ * cell may take up to max_impacts), few enough that cancel stays prompt
+ * (256 cells of ~245 impacts: about 15 ms). */
+#define BASIN_GROUP 256
 
 static void basin_group(struct basin_job *J, uint64_t k0)
 {

@@ -1,6 +1,7 @@
 /* Lockstep batch against map_step: ns per impact per orbit on the chaotic
  * attractor (alpha 1.95) and on A (alpha 1.985), for batches of 2, 4 and 8
- * lanes, each figure beside map_step on the same orbits in the same run
+ * lanes and vectors of 2 doubles (SSE2) and 4 (AVX2, where the processor
+ * has it), each figure beside map_step on the same orbits in the same run
  * (short rounds alternated, thread CPU time, median of the paired ratios:
  * the machine is shared and noisy).  The batch's orbits are checked
  * against map_step's on the way (they must be the same bit for bit). */
@@ -89,7 +90,7 @@ static double run_batch(struct map_batch *b, const struct model_params *p, struc
     return cpu_now() - t0;
 }
 
-static void compare(double alpha, int lanes, int jac)
+static void compare(double alpha, int lanes, int width, int jac)
 {
     struct model_params p = model_paper_params();
     p.alpha = alpha;
@@ -97,6 +98,10 @@ static void compare(double alpha, int lanes, int jac)
     starts(&p, xs);
     memcpy(xb, xs, sizeof xs);
     struct map_batch *b = map_batch_new(&p, lanes);
+    if (map_batch_set_width(b, width) != 0) {
+        map_batch_free(b);
+        return; /* no AVX2 here */
+    }
     double ts[ROUNDS], tb[ROUNDS], ratio[ROUNDS];
     int same = 1;
     for (int r = 0; r < ROUNDS; r++) {
@@ -117,7 +122,7 @@ static void compare(double alpha, int lanes, int jac)
     char name[64], note[96];
     double ms = bench_median(ts, ROUNDS), mb = bench_median(tb, ROUNDS);
     double mr = bench_median(ratio, ROUNDS);
-    snprintf(name, sizeof name, "alpha=%.3f %d lanes%s: batch", alpha, lanes,
+    snprintf(name, sizeof name, "alpha=%.3f %d lanes x%d%s: batch", alpha, lanes, width,
              jac ? " +Jacobian" : "");
     snprintf(note, sizeof note, "map_step %.1f ns; ratio %.3f (median of %d)%s", ms, mr, ROUNDS,
              same ? "" : "  ORBITS DIFFER");
@@ -127,8 +132,9 @@ static void compare(double alpha, int lanes, int jac)
 BENCH(bench_batch_lockstep)
 {
     static const int lanes[] = {2, 4, 8};
-    for (int i = 0; i < 3; i++)
-        compare(1.95, lanes[i], 0);
-    compare(1.95, 4, 1);
-    compare(1.985, 4, 0);
+    for (int w = 2; w <= 4; w += 2)
+        for (int i = 0; i < 3; i++)
+            compare(1.95, lanes[i], w, 0);
+    compare(1.95, 4, 4, 1);
+    compare(1.985, 4, 4, 0);
 }
