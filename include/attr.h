@@ -121,8 +121,9 @@ int attr_classify_ic(const struct attr_set *set, double s0, double v0, double ta
 
 /* attr_classify_ic for n initial conditions (s0, v0[k], tau0[k]): codes[k]
  * and impacts[k] are exactly attr_classify_ic's for each (found and lyap1
- * not reported).  The orbits are stepped several at a time in a lockstep
- * batch (batch.h), whose steps are map_step's bit for bit. */
+ * not reported).  Where the processor has AVX2 the orbits are stepped
+ * four at a time in a lockstep batch (batch.h), whose steps are map_step's
+ * bit for bit; elsewhere one at a time. */
 void attr_classify_ic_batch(const struct attr_set *set, double s0, const double *v0,
                             const double *tau0, int n, int max_impacts, int *codes, int *impacts);
 

@@ -465,8 +465,9 @@ int attr_classify_ic(const struct attr_set *set, double s0, double v0, double ta
 #define CHAOS_RUN 100000
 
 /* The initial conditions of attr_classify_ic_batch, one per lane of a
- * lockstep batch: each lane walks its own classification, and a lane whose
- * verdict is in takes the next initial condition. */
+ * lockstep batch of this many lanes, on vectors of as many doubles (AVX2):
+ * each lane walks its own classification, and a lane whose verdict is in
+ * takes the next initial condition. */
 #define BATCH_LANES 4
 
 /* The first impact of initial condition k and its walk: 0 with *w ready
@@ -497,6 +498,14 @@ void attr_classify_ic_batch(const struct attr_set *set, double s0, const double 
                             const double *tau0, int n, int max_impacts, int *codes, int *impacts)
 {
     struct map_batch *b = map_batch_new(&set->p, BATCH_LANES);
+    if (map_batch_width(b) < BATCH_LANES) {
+        /* without AVX2 the batch is slower than map_step (README,
+         * Performance): one orbit at a time, the same results */
+        map_batch_free(b);
+        for (int k = 0; k < n; k++)
+            codes[k] = attr_classify_ic(set, s0, v0[k], tau0[k], max_impacts, &impacts[k], 0, 0);
+        return;
+    }
     struct walk *w = xmalloc(BATCH_LANES * sizeof *w);
     int cell[BATCH_LANES], next = 0;
     /* lane i takes initial conditions until one needs a step */
