@@ -9,36 +9,41 @@
 #define BATCH_N MAP_BATCH_MAX
 
 /* Each lane's march state and flight constants are kept as arrays over
- * the lanes (whole vectors load from them); L[i] holds the rest of the
- * lane (map_step_begin's), in step with them whenever map_lane_point
- * takes a lane's step. */
+ * the lanes (whole vectors load from them, unaligned); L[i] holds the
+ * whole lane as map_step_begin leaves it, in step with the arrays whenever
+ * map_lane_point takes a lane's step. */
 struct map_batch {
     struct model_params p;
     int lanes, width;         /* lanes; doubles per vector of the round */
-    unsigned running, vector, finished; /* bit masks: marching; by the vector
-                                           round (g2 by its series); done */
+    /* bit masks of lanes: started but not begun; marching; marched by the
+     * vector round (g2 by its series); finished, not yet reported */
+    unsigned pending, running, vector, finished;
+    int params_ok;            /* model_params_check(p) passed */
+    int exp_series;           /* g2 by its series (march.h): beta LOCAL_U <= LOCAL_X */
     void (*round)(struct map_batch *b);
-    _Alignas(32) double t[BATCH_N];
-    _Alignas(32) double h[BATCH_N];
-    _Alignas(32) double k[BATCH_N];
-    _Alignas(32) double t_max[BATCH_N];
-    _Alignas(32) double al[BATCH_N];
-    _Alignas(32) double b1a[BATCH_N];
-    _Alignas(32) double b2a[BATCH_N];
-    _Alignas(32) double b3[BATCH_N];
-    _Alignas(32) double b4a[BATCH_N];
-    _Alignas(32) double far0[BATCH_N];
-    _Alignas(32) double far1[BATCH_N];
-    _Alignas(32) double alpha[BATCH_N];
-    _Alignas(32) double beta[BATCH_N];
-    _Alignas(32) double gamma[BATCH_N];
-    _Alignas(32) double c[BATCH_N];
-    _Alignas(32) double theta0[BATCH_N];
-    _Alignas(32) double sin0[BATCH_N];
-    _Alignas(32) double cos0[BATCH_N];
-    _Alignas(32) double gob[BATCH_N];
-    _Alignas(32) double cob[BATCH_N];
-    _Alignas(32) double v0[BATCH_N];
+    struct map_state pre[BATCH_N]; /* the states of the pending steps */
+    double aeff[BATCH_N];          /* and their alpha_eff */
+    double t[BATCH_N];
+    double h[BATCH_N];
+    double k[BATCH_N];
+    double t_max[BATCH_N];
+    double al[BATCH_N];
+    double b1a[BATCH_N];
+    double b2a[BATCH_N];
+    double b3[BATCH_N];
+    double b4a[BATCH_N];
+    double far0[BATCH_N];
+    double far1[BATCH_N];
+    double alpha[BATCH_N];
+    double beta[BATCH_N];
+    double gamma[BATCH_N];
+    double c[BATCH_N];
+    double theta0[BATCH_N];
+    double sin0[BATCH_N];
+    double cos0[BATCH_N];
+    double gob[BATCH_N];
+    double cob[BATCH_N];
+    double v0[BATCH_N];
     struct map_lane L[BATCH_N];
     struct map_state next[BATCH_N];
     struct map_step_info info[BATCH_N];
