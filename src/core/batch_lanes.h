@@ -11,13 +11,16 @@
  * operation for operation (IEEE add, subtract, multiply, divide and
  * square root give the same bits on vectors; -std=c17 forbids contraction
  * into FMA, and neither target enables FMA), and every branch is a select
- * by a mask, so each lane gets the bits map_step gives it.  The short form
- * of the flight is flight_eval_inline's, per lane; expm1 is libm's, per
- * lane.  A lane in any other case (a wall within the tolerance, the
+ * by a mask (a blend selects bits: the same values), so each lane gets
+ * the bits map_step gives it.  The short form of the flight is
+ * flight_eval_inline's, per lane; expm1 is libm's, per lane.  A lane in any other case (a wall within the tolerance, the
  * certified bracket, a step below the resolution of t, the work bound) is
  * left as it was and stepped by map_lane_point (batch_lane_point). */
 
 #include <emmintrin.h>
+#if BATCH_VW == 4
+#include <immintrin.h>
+#endif
 #include <float.h>
 #include <math.h>
 #include <stdint.h>
@@ -36,7 +39,11 @@ typedef int64_t vi __attribute__((vector_size(BATCH_VW * sizeof(double)))); /* m
  * sqrt), and "any element set". */
 static inline vd sel(vi m, vd a, vd b)
 {
+#if BATCH_VW == 4
+    return (vd)_mm256_blendv_pd((__m256d)b, (__m256d)a, (__m256d)m);
+#else
     return (vd)(((vu)m & (vu)a) | (~(vu)m & (vu)b));
+#endif
 }
 static inline vd vmin(vd a, vd b) { return sel(a < b, a, b); }
 static inline vd vmax(vd a, vd b) { return sel(a > b, a, b); }
@@ -54,10 +61,21 @@ static inline vd vsqrt(vd x)
 }
 static inline int any(vi m)
 {
-    int64_t o = 0;
-    for (int j = 0; j < BATCH_VW; j++)
-        o |= m[j];
-    return o != 0;
+#if BATCH_VW == 4
+    return _mm256_movemask_pd((__m256d)m) != 0;
+#else
+    return _mm_movemask_pd((__m128d)m) != 0;
+#endif
+}
+/* The mask of the lanes whose bits are set in cm. */
+static inline vi mask_of(unsigned cm)
+{
+    vi bits, c;
+    for (int j = 0; j < BATCH_VW; j++) {
+        bits[j] = (int64_t)1 << j;
+        c[j] = cm;
+    }
+    return (c & bits) != 0;
 }
 static inline vd splat(double x)
 {
@@ -253,9 +271,7 @@ void BATCH_ROUND(struct map_batch *b)
         unsigned cm = act >> c0 & ((1u << BATCH_VW) - 1);
         if (!cm)
             continue;
-        vi valid;
-        for (int j = 0; j < BATCH_VW; j++)
-            valid[j] = cm >> j & 1 ? -1 : 0;
+        vi valid = mask_of(cm);
         struct vlanes P;
         vd t = P.t = vld(b->t + c0), h = P.h = vld(b->h + c0);
         vd kk = vld(b->k + c0);
