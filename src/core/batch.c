@@ -113,7 +113,7 @@ static void begin_plain(struct map_batch *b, int i)
     struct flight *f = &L->f;
     double sn0, cs0;
     flight_sincos(ph, &sn0, &cs0);
-    double s0 = pre->s > -0.5 ? 0.0 : -1.0;
+    double s0 = (double)(pre->s > -0.5) - 1.0; /* the wall, 0 or -1, without a branch */
     double vout = -r * pre->v;
     double gob = gamma / beta;
     double c = vout - a * cs0 - gob;
@@ -225,9 +225,6 @@ void batch_lane_impact(struct map_batch *b, int i, double t_imp, int wall, int s
                        double sn, double E)
 {
     struct map_lane *L = &b->L[i];
-    /* the march's epilogue: an arrival never points away from its wall */
-    if (wall == 0 ? v < 0 : v > 0)
-        v = 0;
     L->t_imp = t_imp;
     L->wall = wall;
     L->steps = steps;

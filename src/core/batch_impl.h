@@ -55,7 +55,7 @@ struct map_batch {
 void batch_lane_point(struct map_batch *b, int i, const struct flight_point *pt);
 
 /* Lane i's impact, located by the vector round as the march locates it
- * (the march's epilogue and map_step_end follow). */
+ * (v after the march's epilogue; map_step_end follows). */
 void batch_lane_impact(struct map_batch *b, int i, double t_imp, int wall, int steps, double v,
                        double sn, double E);
 

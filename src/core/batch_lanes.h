@@ -36,7 +36,7 @@ typedef int64_t vi __attribute__((vector_size(BATCH_VW * sizeof(double)))); /* m
 /* Elementwise helpers, each the exact vector form of its scalar: a select
  * by a mask (all ones / zero per element), map.c's dmin and dmax (the same
  * comparisons), fabs (the sign bit cleared), sqrt (correctly rounded, as
- * sqrt), and "any element set". */
+ * sqrt), the bits of the set elements, and "any element set". */
 static inline vd sel(vi m, vd a, vd b)
 {
 #if BATCH_VW == 4
@@ -59,14 +59,15 @@ static inline vd vsqrt(vd x)
     }
     return r;
 }
-static inline int any(vi m)
+static inline unsigned movemask(vi m)
 {
 #if BATCH_VW == 4
-    return _mm256_movemask_pd((__m256d)m) != 0;
+    return (unsigned)_mm256_movemask_pd((__m256d)m);
 #else
-    return _mm_movemask_pd((__m128d)m) != 0;
+    return (unsigned)_mm_movemask_pd((__m128d)m);
 #endif
 }
+static inline int any(vi m) { return movemask(m) != 0; }
 /* The mask of the lanes whose bits are set in cm. */
 static inline vi mask_of(unsigned cm)
 {
@@ -380,15 +381,19 @@ void BATCH_ROUND(struct map_batch *b)
         vst(b->t + c0, sel(stp, t1, t));
         vst(b->h + c0, sel(stp, hn, h));
         vst(b->k + c0, sel(stp, kk + 1.0, kk));
-        if (any(scal | imp))
-            for (int j = 0; j < BATCH_VW; j++) {
-                if (imp[j]) {
-                    batch_lane_impact(b, c0 + j, t[j] + u[j], w0[j] ? 0 : -1, (int)kk[j] + 1,
-                                      np.v[j], np.sn[j], np.E[j]);
-                } else if (scal[j]) {
-                    struct flight_point q = {ds[j], v[j], acc[j], jerk[j], E[j], sn[j], cs[j]};
-                    batch_lane_point(b, c0 + j, &q);
-                }
-            }
+        /* the march's epilogue: an arrival never points away from its wall */
+        vi away = (w0 & (np.v < 0.0)) | (~w0 & (np.v > 0.0));
+        vd vimp = sel(away, splat(0.0), np.v);
+        vd timp = t + u;
+        for (unsigned m = movemask(imp); m; m &= m - 1) {
+            int j = __builtin_ctz(m);
+            batch_lane_impact(b, c0 + j, timp[j], (int)(-1 - w0[j]), (int)kk[j] + 1, vimp[j],
+                              np.sn[j], np.E[j]);
+        }
+        for (unsigned m = movemask(scal); m; m &= m - 1) {
+            int j = __builtin_ctz(m);
+            struct flight_point q = {ds[j], v[j], acc[j], jerk[j], E[j], sn[j], cs[j]};
+            batch_lane_point(b, c0 + j, &q);
+        }
     }
 }
