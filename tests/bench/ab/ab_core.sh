@@ -15,6 +15,10 @@ mkdir -p "$D/old"
 for f in include/map.h include/model.h include/flight.h src/core/map.c src/core/flight.c src/core/model.c; do
     git show "$REV:$f" >"$D/old/$(basename "$f")"
 done
+# the core's private headers (src/core/*.h), where REV has them
+for f in $(git ls-tree --name-only "$REV" src/core/ | grep '\.h$'); do
+    git show "$REV:$f" >"$D/old/$(basename "$f")"
+done
 CC=${CC:-cc}
 FL="-std=c17 -O2 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE"
 for f in map flight model; do

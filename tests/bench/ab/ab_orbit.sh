@@ -16,6 +16,10 @@ mkdir -p "$D/old/include" "$D/old/src" "$D/new"
 git archive "$REV" include | tar -x -C "$D/old"
 CORE="orbit lyap map flight model rng"
 for f in $CORE; do git show "$REV:src/core/$f.c" >"$D/old/src/$f.c"; done
+# the core's private headers (src/core/*.h), where REV has them
+for f in $(git ls-tree --name-only "$REV" src/core/ | grep '\.h$'); do
+    git show "$REV:$f" >"$D/old/src/$(basename "$f")"
+done
 CC=${CC:-cc}
 FL="-std=c17 -O2 -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE"
 for f in $CORE; do
