@@ -2,15 +2,18 @@
  *
  * Each lane holds one step of map_step (map.h), for its own state and
  * effective alpha.  map_batch_run marches every running lane one certified
- * step per round: the flight evaluations of all lanes (sin, cos and the
- * flight formulas) are computed together, as vector operations over the
- * lanes, then each lane takes its own step (bounds, end game, root) from
- * its own point.  A lane's result is bit for bit the step map_step gives
- * from the same state: the lane runs map_step's own code (src/core/march.h)
- * and its evaluations are the same floating-point operations as
- * flight_eval, in the same order (IEEE arithmetic, no contraction), only
- * several at a time.  So the no-miss guarantee, the chatter and sticking
- * rules and the work bound are map_step's.
+ * step per round, all lanes together as vector operations over the lanes:
+ * the flight evaluation (sin, cos and the flight formulas), the derivative
+ * bounds, the certified step and the end game, every branch of the march
+ * a select by a mask; the rare cases (a wall within the tolerance, the
+ * certified bracket, the short form of the flight, ...) are taken lane by
+ * lane by map_step's own code (src/core/march.h).  Every expression is
+ * map_step's, operation for operation (IEEE arithmetic, no contraction),
+ * so a lane's result is bit for bit the step map_step gives from the same
+ * state, and the no-miss guarantee, the chatter and sticking rules and the
+ * work bound are map_step's.  The round runs on 4 doubles where the
+ * processor has AVX2 (there 4 lanes take about 0.7 of map_step's time per
+ * impact), else on 2 (SSE2: no faster than map_step).
  *
  * Use: map_batch_start a step in every lane, then repeatedly map_batch_run,
  * read each finished lane with map_batch_result and start its next step
@@ -39,9 +42,10 @@ void map_batch_free(struct map_batch *b);
 int map_batch_set_width(struct map_batch *b, int width);
 int map_batch_width(const struct map_batch *b);
 
-/* Starts the step of lane i (idle, 0 <= i < lanes) from *pre with
- * alpha_eff.  A step that needs no march (bad input, stuck forever) is
- * finished at once: the next map_batch_run reports it. */
+/* Starts the step of lane i (idle, 0 <= i < lanes) from *pre (copied)
+ * with alpha_eff; the step begins in the next map_batch_run.  A step that
+ * needs no march (bad input, stuck forever) is finished at once: that
+ * map_batch_run reports it. */
 void map_batch_start(struct map_batch *b, int lane, double alpha_eff,
                      const struct map_state *pre);
 
