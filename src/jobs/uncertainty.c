@@ -145,24 +145,87 @@ struct unc_job *unc_job_new(const struct unc_config *cfg, basin_classify_fn clas
     return J;
 }
 
-static void unc_item(void *ctx, uint64_t index, int worker)
+/* The initial condition of slot s of sample i: the sample itself (s = 0),
+ * or v0 -+ eps_k (s = 2k + 1, 2k + 2). */
+static double slot_v0(const struct unc_job *J, uint64_t i, int s)
 {
-    (void)worker;
-    struct unc_job *J = ctx;
-    uint64_t i = index / (uint64_t)J->slots;
-    int s = (int)(index % (uint64_t)J->slots);
     double v0 = J->v0[i];
     if (s > 0) {
         double e = J->eps[(s - 1) / 2];
         v0 = s % 2 ? v0 - e : v0 + e;
     }
-    int used = 0;
-    int code = J->classify(J->ctx, v0, J->tau0[i], &used);
+    return v0;
+}
+
+static void store_code(struct unc_job *J, uint64_t index, int code)
+{
     if (code < -127 || code > 127)
         code = ATTR_FAILED;
     atomic_store_explicit(&J->code[index], (signed char)code, memory_order_relaxed);
+}
+
+static void unc_item_one(struct unc_job *J, uint64_t index)
+{
+    uint64_t i = index / (uint64_t)J->slots;
+    int s = (int)(index % (uint64_t)J->slots);
+    int used = 0;
+    store_code(J, index, J->classify(J->ctx, slot_v0(J, i, s), J->tau0[i], &used));
     atomic_fetch_add_explicit(&J->slots_done[i], 1, memory_order_release);
     atomic_fetch_add_explicit(&J->impacts, (uint64_t)(used > 0 ? used : 0), memory_order_relaxed);
+}
+
+/* With the real map (classify is basin_attr_classify) the initial
+ * conditions go through attr_classify_ic_batch (its lanes step as map_step
+ * does, bit for bit, so the codes are attr_classify_ic's) in groups of
+ * whole samples, at most UNC_GROUP_ICS initial conditions: the job's items
+ * stay one per initial condition, and the first item of a group classifies
+ * the group (the others have nothing left to do). */
+#define UNC_GROUP_ICS 256
+
+static int group_samples(const struct unc_job *J)
+{
+    int g = UNC_GROUP_ICS / J->slots;
+    return g > 0 ? g : 1;
+}
+
+static void unc_group(struct unc_job *J, uint64_t i0)
+{
+    uint64_t i1 = i0 + (uint64_t)group_samples(J);
+    if (i1 > (uint64_t)J->cfg.samples)
+        i1 = (uint64_t)J->cfg.samples;
+    int n = (int)(i1 - i0) * J->slots;
+    double *v0 = xmalloc(2 * (size_t)n * sizeof *v0), *tau0 = v0 + n;
+    int *code = xmalloc(2 * (size_t)n * sizeof *code), *used = code + n;
+    for (int k = 0; k < n; k++) {
+        uint64_t i = i0 + (uint64_t)(k / J->slots);
+        v0[k] = slot_v0(J, i, k % J->slots);
+        tau0[k] = J->tau0[i];
+    }
+    const struct basin_attr_ctx *a = J->ctx;
+    attr_classify_ic_batch(a->set, a->s0, v0, tau0, n, a->max_impacts, code, used);
+    uint64_t total = 0;
+    for (int k = 0; k < n; k++) {
+        store_code(J, i0 * (uint64_t)J->slots + (uint64_t)k, code[k]);
+        total += (uint64_t)(used[k] > 0 ? used[k] : 0);
+    }
+    for (uint64_t i = i0; i < i1; i++)
+        atomic_fetch_add_explicit(&J->slots_done[i], J->slots, memory_order_release);
+    atomic_fetch_add_explicit(&J->impacts, total, memory_order_relaxed);
+    free(v0);
+    free(code);
+}
+
+static void unc_item(void *ctx, uint64_t index, int worker)
+{
+    (void)worker;
+    struct unc_job *J = ctx;
+    if (J->classify != basin_attr_classify || !J->ctx) {
+        unc_item_one(J, index);
+        return;
+    }
+    uint64_t per = (uint64_t)group_samples(J) * (uint64_t)J->slots;
+    if (index % per == 0)
+        unc_group(J, index / (uint64_t)J->slots);
 }
 
 static int unc_work(struct job *job, void *arg, int threads)
