@@ -6,7 +6,11 @@
  * on X's cycle, every flight has |alpha_eff / alpha - 1| <= the sigma_hop
  * the message names, and map_step driven by it, then continued without
  * noise, ends on Y (attr_classify_state of the attractors attr_find finds
- * at the same parameters). */
+ * at the same parameters).  The view runs its jobs here with a coarser
+ * safe grid and only the AMS point at the current sigma
+ * (ui_onset_test_sizes): what is checked holds for the witness and the
+ * bracket of any grid (the certificate itself, and the AMS rates, are
+ * checked in test_safe.c and test_rare.c). */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -21,10 +25,17 @@
 #include "tui_feed.h"
 #include "tui_view.h"
 
-/* Not in the sanitizer trees: it runs the view's jobs to the end (about 12
- * CPU-s plain, four times that under ASan); the safe and AMS code they run
- * is under the sanitizers in test_safe.c and test_rare.c, the view's own in
- * tui_onset_jobs_only_while_shown and tui_render_screens. */
+#include "../../src/tui/views/onset_test_hook.h"
+
+/* The safe job's finest grid here: a witness and a bracket (no
+ * certificate closes at the paper's parameters below grid 8192) in a few
+ * tenths of a CPU-second instead of the view's ~5 at grid 8192. */
+#define ONSET_TEST_GRID 1024
+
+/* Not in the sanitizer trees: it runs the view's jobs to the end; the safe
+ * and AMS code they run is under the sanitizers in test_safe.c and
+ * test_rare.c, the view's own in tui_onset_jobs_only_while_shown and
+ * tui_render_screens. */
 #if !TEST_SANITIZED
 TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
 {
@@ -59,6 +70,7 @@ TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
     x.threads = 2;
     x.focused = 1;
     x.state = v->create();
+    ui_onset_test_sizes(x.state, ONSET_TEST_GRID, 0);
     const struct canvas_rect r = {0, 0, 100, 30};
     CHECK(v->handle_key(&x, 'x') == UI_PASS);
     v->update(&x, r);
@@ -85,9 +97,10 @@ TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
     CHECK_MSG(st.script != NULL && st.script_n > 0, "no script: '%s'", st.message);
     REQUIRE(st.script != NULL && st.script_n > 0);
     double sigma_hop = 0;
+    char hop_text[32] = "";
     const char *u = strstr(st.message, "|u| <= ");
     CHECK_MSG(u != NULL, "message '%s'", st.message);
-    REQUIRE(u && sscanf(u + 7, "%lf", &sigma_hop) == 1);
+    REQUIRE(u && sscanf(u + 7, "%lf", &sigma_hop) == 1 && sscanf(u + 7, "%31[^;]", hop_text) == 1);
     struct attr_set set;
     struct attr_config ac = attr_default_config();
     REQUIRE(attr_find(&cfg.p, &ac, &set) == 0);
@@ -122,7 +135,11 @@ TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
     CHECK_INT(v->jobs_started(x.state), 2);
     /* a sigma far enough away for a new range: new jobs, but the bracket
      * (which depends on alpha, beta, gamma, r only) is there in the very
-     * first frame, long before a safe run could have ended (seconds) */
+     * first frame, long before a safe run could have ended (tenths of a
+     * second at this grid): the sentence of a finished safe job for the
+     * same pair, with the sigma_hop of the witness when no certificate
+     * closed (the brute-force sentence the view shows until then names no
+     * pair) */
     struct canvas *cs = canvas_create(100, 30, CANVAS_BRAILLE);
     REQUIRE(cs != NULL);
     ev.status.sigma *= 2;
@@ -130,10 +147,13 @@ TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
     CHECK_INT(v->jobs_started(x.state), 4);
     v->draw(&x, cs, r);
     int shown = 0;
-    char row[4096];
+    char row[4096], certified[64], open_bracket[128];
+    snprintf(certified, sizeof certified, "%s -> %s: hopping impossible below σ = ", from, to);
+    snprintf(open_bracket, sizeof open_bracket,
+             "%s -> %s: no certificate closed (hopping possible above σ = %s)", from, to, hop_text);
     for (int yy = 0; yy < 30; yy++) {
         canvas_row_utf8(cs, yy, row, sizeof row);
-        shown |= strstr(row, "hopping impossible below") != NULL;
+        shown |= strstr(row, certified) != NULL || strstr(row, open_bracket) != NULL;
     }
     CHECK_MSG(shown, "the bracket is not shown at once after a new sigma range");
     canvas_free(cs);

@@ -67,6 +67,7 @@
 #include "hop.h"
 #include "hopsweep.h"
 #include "jobs.h"
+#include "onset_test_hook.h"
 #include "rare.h"
 #include "safe.h"
 #include "tui_view.h"
@@ -93,6 +94,7 @@ struct ov_wit {
     char from[8];             /* the engine's current attractor's label */
     int x, y;                 /* indices in set (valid once safe_done) */
     double sigma_now, hi;     /* first AMS point (0: none), top of the range */
+    int grid, nrange;         /* safe grid, AMS points over the range (ov_state's) */
     atomic_int cancel, hold;
     struct job *job;
     /* results */
@@ -110,6 +112,7 @@ struct ov_state {
     struct hopsweep *hs;
     int made;                /* a range was made (p, centre, sigma[] valid) */
     int started_jobs;        /* sweeps and safe + rare jobs started (tests) */
+    int safe_grid, nrange;   /* OV_SAFE_GRID, OV_NRARE (smaller: ui_onset_test_sizes) */
     struct model_params p;   /* the job's parameters */
     double centre;           /* the sigma the range was made for */
     double sigma[OV_NSIGMA];
@@ -128,7 +131,19 @@ struct ov_state {
 
 static void *ov_create(void)
 {
-    return xcalloc(1, sizeof(struct ov_state));
+    struct ov_state *s = xcalloc(1, sizeof *s);
+    s->safe_grid = OV_SAFE_GRID;
+    s->nrange = OV_NRARE;
+    return s;
+}
+
+void ui_onset_test_sizes(void *state, int grid, int nrare)
+{
+    struct ov_state *s = state;
+    if (grid >= 64 && grid <= OV_SAFE_GRID)
+        s->safe_grid = grid;
+    if (nrare >= 0 && nrare <= OV_NRARE)
+        s->nrange = nrare;
 }
 
 static void drop_job(struct ov_state *s)
@@ -147,8 +162,8 @@ static void wit_wait_hold(struct ov_wit *w)
         nanosleep(&ts, 0);
 }
 
-/* The AMS sigma values: the current sigma, then OV_NRARE from the top of
- * the range down to sigma_hop. */
+/* The AMS sigma values: the current sigma, then nrange (OV_NRARE) from
+ * the top of the range down to sigma_hop (one: sigma_hop). */
 static void plan_rare(struct ov_wit *w)
 {
     int n = 0;
@@ -157,8 +172,8 @@ static void plan_rare(struct ov_wit *w)
             w->rs[n++] = w->sigma_now;
         double lo = isfinite(w->safe.sigma_hop) ? w->safe.sigma_hop : OV_LO;
         double hi = w->hi > 1.5 * lo ? w->hi : 4 * lo;
-        for (int k = 0; k < OV_NRARE; k++)
-            w->rs[n++] = hi * pow(lo / hi, (double)k / (OV_NRARE - 1)); /* cheap ones first */
+        for (int k = 0; k < w->nrange; k++) /* cheap ones first */
+            w->rs[n++] = hi * pow(lo / hi, w->nrange > 1 ? (double)k / (w->nrange - 1) : 1);
     }
     w->nr = n;
 }
@@ -184,7 +199,9 @@ static int wit_safe(struct ov_wit *w, int threads)
     if (w->y >= 0 && w->set.a[w->x].kind == ATTR_PERIODIC && !atomic_load(&w->cancel)) {
         wit_wait_hold(w);
         struct safe_config cfg = safe_default_config();
-        cfg.grid = OV_SAFE_GRID;
+        cfg.grid = w->grid;
+        if (cfg.grid_start > cfg.grid)
+            cfg.grid_start = cfg.grid;
         cfg.threads = threads;
         cfg.time_limit = OV_SAFE_TIME;
         w->safe_ok = safe_run(&w->p, &w->set, w->x, w->y, &cfg, 0, &w->cancel, &w->safe) == 0;
@@ -299,6 +316,8 @@ static void wit_start(struct view_ctx *ctx, struct ov_state *s)
                  ? ev->attrs.a[cur].label : "A");
     w->sigma_now = ev->status.sigma;
     w->hi = s->sigma[OV_NSIGMA - 1];
+    w->grid = s->safe_grid;
+    w->nrange = s->nrange;
     int reused = take_bracket(w, s->w ? s->w : s->old);
     wit_drop(s);
     atomic_init(&w->cancel, 0);
