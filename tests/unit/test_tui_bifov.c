@@ -158,7 +158,29 @@ static int count_glyph(const struct canvas *c, uint32_t g)
     return n;
 }
 
-TEST_THREADS(tui_bifurcation_branches_at_the_orbit_cells)
+/* Draws the settled view of b again in mode and depth (the view's jobs
+ * and state do not depend on either: they set only how it is drawn) into
+ * a new canvas of that mode (the caller frees it); b's context keeps mode
+ * and depth. */
+static struct canvas *bench_redraw(struct bench *b, enum canvas_mode mode, enum canvas_depth depth)
+{
+    b->x.mode = mode;
+    b->x.depth = depth;
+    b->st.ascii = mode == CANVAS_ASCII;
+    struct canvas *c = canvas_create(b->r.w, b->r.h, mode);
+    if (c) {
+        canvas_set_depth(c, depth);
+        b->v->update(&b->x, b->r);
+        b->v->draw(&b->x, c, b->r);
+    }
+    return c;
+}
+
+/* One view settled once (its jobs, about half a CPU-second plain, are
+ * the case's cost), then: in braille without colour, the branches at the
+ * orbits' cells; in ASCII with colour, the ASCII glyphs; in braille with
+ * colour, the cursor's continuation of A; last, `b` hides the branches. */
+TEST_THREADS(tui_bifurcation_branches_and_cursor)
 {
     struct bench b;
     bench_open(&b, CANVAS_BRAILLE, CANVAS_DEPTH_NONE);
@@ -209,38 +231,30 @@ TEST_THREADS(tui_bifurcation_branches_at_the_orbit_cells)
         legend += strstr(row, "● stable") != NULL || strstr(row, "○ unstable") != NULL;
     }
     CHECK_INT(legend, 2);
-    /* b hides them */
-    CHECK_INT(b.v->handle_key(&b.x, 'b'), UI_REDRAW);
-    bench_frame(&b);
-    CHECK_INT(count_glyph(b.c, 0x25CF), 0);
-    bench_close(&b);
-}
 
-TEST_THREADS(tui_bifurcation_branches_ascii)
-{
-    struct bench b;
-    bench_open(&b, CANVAS_ASCII, CANVAS_DEPTH_256);
-    bench_settle(&b);
-    CHECK(count_glyph(b.c, '@') > 50);
-    CHECK(count_glyph(b.c, 'o') > 50);
+    /* ASCII (with colour: the branches are cell glyphs in ASCII whatever
+     * the depth): '@' stable, 'o' unstable, no glyph above 127 */
+    struct canvas *ca = bench_redraw(&b, CANVAS_ASCII, CANVAS_DEPTH_256);
+    REQUIRE(ca != NULL);
+    CHECK(count_glyph(ca, '@') > 50);
+    CHECK(count_glyph(ca, 'o') > 50);
     int high = 0;
-    for (int y = 0; y < canvas_height(b.c); y++)
-        for (int x = 0; x < canvas_width(b.c); x++)
-            high += glyph_at(b.c, x, y) > 127;
+    for (int y = 0; y < canvas_height(ca); y++)
+        for (int x = 0; x < canvas_width(ca); x++)
+            high += glyph_at(ca, x, y) > 127;
     CHECK_INT(high, 0);
-    bench_close(&b);
-}
+    canvas_free(ca);
 
-TEST_THREADS(tui_bifurcation_cursor_continues_a)
-{
-    struct bench b;
-    bench_open(&b, CANVAS_BRAILLE, CANVAS_DEPTH_256);
-    bench_settle(&b);
+    /* braille with colour for the cursor's continuation */
+    b.x.mode = CANVAS_BRAILLE;
+    b.x.depth = CANVAS_DEPTH_256;
+    b.st.ascii = 0;
+    canvas_set_depth(b.c, CANVAS_DEPTH_256);
+    bench_frame(&b);
     /* the cursor starts at (1.985, pi); A has an impact at tau 2.925: the
      * arrows move the cursor one braille row each, down to it */
-    const struct canvas_map *m = &b.x.last_map;
-    double row = (m->y1 - m->y0) / (4.0 * m->area.h);
-    int downs = (int)lround((0.5 * MODEL_TWO_PI - 2.925069) / row);
+    double pixel_row = (m->y1 - m->y0) / (4.0 * m->area.h);
+    int downs = (int)lround((0.5 * MODEL_TWO_PI - 2.925069) / pixel_row);
     b.st.ncmds = 0;
     for (int k = 0; k < downs; k++)
         CHECK_INT(b.v->handle_key(&b.x, UI_KEY_DOWN), UI_REDRAW);
@@ -262,6 +276,15 @@ TEST_THREADS(tui_bifurcation_cursor_continues_a)
     double closed = (2 * log(PAPER.r) - MODEL_TWO_PI * PAPER.beta / 5) / 2;
     CHECK_NEAR(closed, -0.114125, 1e-6);
     CHECK_NEAR(lam, closed, 1e-6);
+
+    /* b hides the branches (without colour, where they are cell glyphs) */
+    b.x.depth = CANVAS_DEPTH_NONE;
+    canvas_set_depth(b.c, CANVAS_DEPTH_NONE);
+    bench_frame(&b);
+    CHECK(count_glyph(b.c, 0x25CF) > 50);
+    CHECK_INT(b.v->handle_key(&b.x, 'b'), UI_REDRAW);
+    bench_frame(&b);
+    CHECK_INT(count_glyph(b.c, 0x25CF), 0);
     bench_close(&b);
 }
 
