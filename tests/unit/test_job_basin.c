@@ -206,12 +206,23 @@ TEST(job_basin_progressive_peek)
     basin_job_free(j);
 }
 
+/* a classifier a tenth as slow: the job of 64 x 40 cells still runs for
+ * hundreds of rounds of reads (under TSan; thousands in the plain tree) */
+static int brisk_classify(const void *ctx, double v0, double tau0, int *impacts)
+{
+    volatile double acc = 0;
+    for (int k = 0; k < 2000; k++)
+        acc += sin(k * 1e-3);
+    (void)acc;
+    return synth_classify(ctx, v0, tau0, impacts);
+}
+
 /* reading cells from another thread while the job runs (TSan checks the
  * publication protocol) */
 TEST_THREADS(job_basin_background_read_while_running)
 {
     struct basin_spec s = small_spec(64, 40);
-    struct basin_job *j = basin_job_new(0, &s, 0, 0, slow_classify, 0);
+    struct basin_job *j = basin_job_new(0, &s, 0, 0, brisk_classify, 0);
     CHECK_INT(job_start(basin_lifecycle(j), 2, 0), 0);
     int seen_partial = 0;
     while (!job_finished(basin_lifecycle(j))) {
@@ -240,7 +251,7 @@ TEST_THREADS(job_basin_background_read_while_running)
     (void)seen_partial;
     basin_job_free(j);
     /* freeing a running background job cancels and joins it */
-    j = basin_job_new(0, &s, 0, 0, slow_classify, 0);
+    j = basin_job_new(0, &s, 0, 0, brisk_classify, 0);
     CHECK_INT(job_start(basin_lifecycle(j), 2, 0), 0);
     basin_job_free(j);
 }

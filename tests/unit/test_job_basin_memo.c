@@ -149,14 +149,18 @@ static void on_report(void *ctx, uint64_t done, uint64_t total)
 
 /* The wall grid: without the memo, basin_hop_grid_fill gives exactly the
  * grid of hop_grid_fill_cell on every cell; with it, the same on 1 and 2
- * threads, exact at the lattice of level 0, close to exact elsewhere (9 %
+ * threads, exact at the lattice of level 0, close to exact elsewhere (3.5 %
  * of the cells of this coarse grid differ, at most 15 % allowed; a lookup
- * that ignores where in the block the state lies: 30 %). */
+ * that ignores where in the block the state lies: 30 %).  In the
+ * sanitizer trees the grid is 32 x 32 per wall (the same levels of the
+ * memo, a quarter of the cells; 0.7 % differ): the four fills run the
+ * same code on both threads there, and the 64 x 64 figure, which carries
+ * the statistical claim, runs in the plain tree. */
 TEST_THREADS(job_basin_hop_grid_levels_and_memo)
 {
     const struct attr_set *set = paper_set();
     REQUIRE(set != 0);
-    const int N = 64;
+    const int N = TEST_SANITIZED ? 32 : 64;
     struct hop_grid ref, ex, m1, m2;
     REQUIRE(hop_grid_init(&ref, N, N, 2.5, 3000) == 0);
     for (uint64_t i = 0; i < hop_grid_cells(&ref); i++)
