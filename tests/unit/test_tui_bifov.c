@@ -366,10 +366,16 @@ TEST_THREADS(tui_bifurcation_job_cancelled_off_screen)
     ui_select(u, "bifurcation");
     ui_render(u, c, 100, 30);
     CHECK(ui_busy(u)); /* continued anew */
-    ui_finish_jobs(u);
-    ui_render(u, c, 100, 30);
-    CHECK(!ui_busy(u));
-    CHECK(count_glyph(c, 0x25CF) > 20);
+    /* and drawn once done; under TSan the new continuation is left to
+     * ui_free to cancel and join (the races are in starting, hiding and
+     * restarting it, run above; a finished view is drawn under TSan by
+     * tui_bifurcation_branches_and_cursor) */
+    if (!TEST_TSAN) {
+        ui_finish_jobs(u);
+        ui_render(u, c, 100, 30);
+        CHECK(!ui_busy(u));
+        CHECK(count_glyph(c, 0x25CF) > 20);
+    }
     canvas_free(c);
     ui_free(u);
     engine_view_free(&ev);
