@@ -9,6 +9,8 @@
 #include "tui_feed.h"
 #include "tui_view.h"
 
+#include "../../src/tui/views/uncertainty_test_hook.h"
+
 static struct engine_config paper_cfg(void)
 {
     struct engine_config c;
@@ -318,6 +320,8 @@ TEST(tui_status_format)
     engine_view_free(&ev);
 }
 
+enum { RENDER_UNC_SAMPLES = 60 };
+
 TEST_THREADS(tui_render_screens)
 {
     /* a real trajectory through the headless feed, every view and the
@@ -325,12 +329,19 @@ TEST_THREADS(tui_render_screens)
      * Each view is drawn while its jobs run and after they finished; the
      * finished state is drawn at every size in braille and at 100x30 in
      * ASCII (the jobs' results do not depend on the glyph mode, and each
-     * finish costs a full job).  Under a sanitizer the jobs are finished
-     * once, at the first size in braille; under TSan only that size and
-     * mode is drawn (the same jobs and frames: the races are theirs).  The
+     * finish costs a full job).  Under ASan the jobs are finished once, at
+     * the first size in braille; under TSan only that size and mode is
+     * drawn, while the jobs run (the same jobs and frames: the races are
+     * theirs; ui_free cancels and joins them; a finished job is joined,
+     * and the views' finish runs under TSan in the bifurcation, basins
+     * and onset tests).  The
      * onset view's jobs (a safe bracket and the AMS curve, about 12 CPU-s)
      * are never finished here: test_tui_onset.c runs them to the end and
-     * checks the finished view. */
+     * checks the finished view.  The uncertainty view's job (which runs on
+     * when the view is hidden) takes 60 samples instead of 600: the same
+     * fit, bootstrap, points and bars are drawn (its numerics are
+     * test_uncertainty.c's). */
+    ui_uncertainty_test_samples(RENDER_UNC_SAMPLES);
     struct engine_config cfg = paper_cfg();
     struct engine_view ev;
     engine_view_init(&ev, 4096);
@@ -349,7 +360,9 @@ TEST_THREADS(tui_render_screens)
         for (size_t k = 0; k < nsizes; k++) {
             for (int v = -1; v < ui_view_count; v++) {
                 ui_select(u, v < 0 ? "dashboard" : ui_view_table[v]->name);
-                int finish = TEST_SANITIZED ? mode == 0 && k == 0 : mode == 0 || k == 1;
+                int finish = TEST_TSAN        ? 0
+                             : TEST_SANITIZED ? mode == 0 && k == 0
+                                              : mode == 0 || k == 1;
                 if (v >= 0 && !strcmp(ui_view_table[v]->name, "onset"))
                     finish = 0;
                 ui_render(u, c, sizes[k][0], sizes[k][1]);
@@ -381,6 +394,7 @@ TEST_THREADS(tui_render_screens)
         canvas_free(c);
     }
     engine_view_free(&ev);
+    ui_uncertainty_test_samples(0);
 }
 
 TEST(tui_help_lists_contract_keys)

@@ -17,6 +17,8 @@
 #include "tui_feed.h"
 #include "tui_view.h"
 
+#include "../../src/tui/views/uncertainty_test_hook.h"
+
 enum { W = 100, H = 30 };
 
 /* 1 when every cell of a and b (same size) agrees. */
@@ -40,6 +42,9 @@ static void draw_into(const struct ui_view_def *v, struct view_ctx *x, struct ca
 
 TEST_THREADS(tui_views_update_apart_from_draw)
 {
+    /* the uncertainty view with 60 samples instead of 600 (the contract
+     * checked here does not depend on the count) */
+    ui_uncertainty_test_samples(60);
     struct engine_config cfg;
     engine_default_config(&cfg);
     cfg.sigma = 0.02;
@@ -100,4 +105,5 @@ TEST_THREADS(tui_views_update_apart_from_draw)
     canvas_free(a);
     canvas_free(b);
     engine_view_free(&ev);
+    ui_uncertainty_test_samples(0);
 }

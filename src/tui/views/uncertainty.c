@@ -23,6 +23,7 @@
 #include "jobs.h"
 #include "tui_view.h"
 #include "uncertainty.h"
+#include "uncertainty_test_hook.h"
 #include "xalloc.h"
 
 #define UV_SAMPLES 600
@@ -49,10 +50,19 @@ struct uv_state {
     char prog[48];                /* this frame's progress text */
 };
 
+/* The samples a new view starts with: UV_SAMPLES, unless a unit test
+ * asked for fewer (ui_uncertainty_test_samples). */
+static int uv_start_samples = UV_SAMPLES;
+
+void ui_uncertainty_test_samples(int n)
+{
+    uv_start_samples = n >= 1 && n <= UV_SAMPLES ? n : UV_SAMPLES;
+}
+
 static void *uv_create(void)
 {
     struct uv_state *s = xcalloc(1, sizeof *s);
-    s->samples = UV_SAMPLES;
+    s->samples = uv_start_samples;
     s->yr[0] = 1;
     s->yr[1] = 0; /* unset */
     return s;
