@@ -261,21 +261,31 @@ TEST_THREADS(tui_bifurcation_branches_and_cursor)
     CHECK_INT(b.st.ncmds, 0); /* the arrows did not nudge the initial condition */
     CHECK_INT(b.v->handle_key(&b.x, UI_KEY_ENTER), UI_REDRAW);
     CHECK(strstr(b.st.message, "looking for") != NULL);
-    bench_settle(&b);
-    const char *msg = b.st.message;
-    CHECK_MSG(strstr(msg, "continued α=1.985 τ=2.925: q=5 m=1 stable") != NULL, "message: %s", msg);
-    /* A's multipliers from the attractor search (cycle_refine), and the
-     * closed form of the exponent of a complex pair */
-    const struct cycle *A = &b.ev.attrs.a[0].cyc;
-    char mu[64];
-    snprintf(mu, sizeof mu, "μ=%.4f±%.4fi", A->mu_re[0], fabs(A->mu_im[0]));
-    CHECK_MSG(strstr(msg, mu) != NULL, "message '%s' lacks %s", msg, mu);
-    const char *e = strstr(msg, "λ=");
-    REQUIRE(e != NULL);
-    double lam = strtod(e + strlen("λ="), NULL);
-    double closed = (2 * log(PAPER.r) - MODEL_TWO_PI * PAPER.beta / 5) / 2;
-    CHECK_NEAR(closed, -0.114125, 1e-6);
-    CHECK_NEAR(lam, closed, 1e-6);
+    /* Under TSan one frame while the search and the new continuation run
+     * (ending them is bench_close's cancel and join): the job is the one
+     * the first settle ran, with the cursor's seed added, whose threaded
+     * search contjob_window_and_cancel runs to the end under TSan; the
+     * message below is numerics, checked in the plain and ASan trees. */
+    if (TEST_TSAN) {
+        bench_frame(&b);
+    } else {
+        bench_settle(&b);
+        const char *msg = b.st.message;
+        CHECK_MSG(strstr(msg, "continued α=1.985 τ=2.925: q=5 m=1 stable") != NULL,
+                  "message: %s", msg);
+        /* A's multipliers from the attractor search (cycle_refine), and the
+         * closed form of the exponent of a complex pair */
+        const struct cycle *A = &b.ev.attrs.a[0].cyc;
+        char mu[64];
+        snprintf(mu, sizeof mu, "μ=%.4f±%.4fi", A->mu_re[0], fabs(A->mu_im[0]));
+        CHECK_MSG(strstr(msg, mu) != NULL, "message '%s' lacks %s", msg, mu);
+        const char *e = strstr(msg, "λ=");
+        REQUIRE(e != NULL);
+        double lam = strtod(e + strlen("λ="), NULL);
+        double closed = (2 * log(PAPER.r) - MODEL_TWO_PI * PAPER.beta / 5) / 2;
+        CHECK_NEAR(closed, -0.114125, 1e-6);
+        CHECK_NEAR(lam, closed, 1e-6);
+    }
 
     /* b hides the branches (without colour, where they are cell glyphs) */
     b.x.depth = CANVAS_DEPTH_NONE;
