@@ -2,7 +2,9 @@
  * sampler, on constructed exact grazings, and on chatter and sticking. */
 #include "testlib.h"
 
+#include <math.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "flight.h"
 #include "map.h"
@@ -12,34 +14,112 @@
 /* Brute force: does the flight leave the gap before time T?  Dense samples
  * (n per flight), and between samples the parabola through three
  * consecutive samples is checked for an extremum beyond a wall, so a graze
- * between samples is seen too.  Returns the first suspicious time or -1. */
-static double dense_first_exit(const struct flight *f, double T, int n, double slack)
+ * between samples is seen too.  Returns the first suspicious time or -1.
+ *
+ * Sample i (1 <= i < n) is checked from samples i - 1, i, i + 1 as the
+ * plain loop does, but only where one of the steps (i - 1, i), (i, i + 1)
+ * is not in a stretch proven to stay inside: by Taylor about the
+ * stretch's first sample a, s(t) lies in s(t_a) +- (|v(t_a)| l + M2 l^2 / 2)
+ * over the stretch (l its length, M2 a bound on |s''|), and a stretch whose
+ * range keeps DENSE_MARGIN plus the parabola's interpolation error (at most
+ * M3 h^3 / (9 sqrt 3), h the sample step, M3 a bound on the third
+ * derivative) inside both walls' limits holds no sample and no parabola
+ * vertex beyond them.  So the result is the plain loop's, sample for
+ * sample; stretches are halved down to one step.  M2, M3 from the closed
+ * form (flight.h's comment): the k-th derivative is at most |alpha| +
+ * beta^(k-1) |c| for t >= 0; twice that here.  skip = 0: the plain loop
+ * (run on every DENSE_FULL_EVERY-th flight as a check of the skipping). */
+#define DENSE_MARGIN 1e-9
+enum { DENSE_FULL_EVERY = 100 };
+
+struct dense_scan {
+    const struct flight *f;
+    double h, lo, hi, M2; /* step; the limits a stretch must keep inside */
+    unsigned char *open;  /* open[i]: step (i, i + 1) not proven inside */
+};
+
+static void dense_stretch(struct dense_scan *d, int i0, int i1)
 {
-    struct flight_point a, b, c;
-    double h = T / n;
-    flight_eval(f, 0, &a);
-    flight_eval(f, h, &b);
-    for (int i = 1; i < n; i++) {
-        double t = (i + 1) * h;
-        flight_eval(f, t, &c);
-        double sb = f->s0 + b.ds;
-        if (sb > slack || sb < -1 - slack)
-            return i * h;
-        /* extremum of the quadratic through (a, b, c) */
-        double sa = f->s0 + a.ds, sc = f->s0 + c.ds;
-        double curv = sa - 2 * sb + sc;
-        if (curv != 0) {
-            double u = 0.5 * (sa - sc) / curv; /* vertex offset from b, in steps */
-            if (u > -1 && u < 1) {
-                double ext = sb - 0.25 * (sa - sc) * u;
-                if (ext > slack || ext < -1 - slack)
-                    return (i + u) * h;
-            }
+    struct flight_point a;
+    flight_eval(d->f, i0 * d->h, &a);
+    double len = (i1 - i0) * d->h;
+    double s = d->f->s0 + a.ds, r = fabs(a.v) * len + 0.5 * d->M2 * len * len;
+    if (s + r < d->hi && s - r > d->lo)
+        return;
+    if (i1 - i0 == 1) {
+        d->open[i0] = 1;
+        return;
+    }
+    int im = i0 + (i1 - i0) / 2;
+    dense_stretch(d, i0, im);
+    dense_stretch(d, im, i1);
+}
+
+/* Sample j's displacement s - s0 at j h (the plain loop's times), from a
+ * cache of the last three (the checks go up in i). */
+struct dense_cache {
+    int j[3];
+    double ds[3];
+};
+
+static double dense_ds(const struct flight *f, double h, int j, struct dense_cache *k)
+{
+    for (int q = 0; q < 3; q++)
+        if (k->j[q] == j)
+            return k->ds[q];
+    struct flight_point p;
+    flight_eval(f, j * h, &p);
+    int q = j % 3;
+    k->j[q] = j;
+    k->ds[q] = p.ds;
+    return p.ds;
+}
+
+/* The plain loop's check of sample i (from i - 1, i, i + 1): the exit
+ * time, or -1. */
+static double dense_check(const struct flight *f, double h, int i, double slack,
+                          struct dense_cache *k)
+{
+    double sa = f->s0 + dense_ds(f, h, i - 1, k), sb = f->s0 + dense_ds(f, h, i, k);
+    double sc = f->s0 + dense_ds(f, h, i + 1, k);
+    if (sb > slack || sb < -1 - slack)
+        return i * h;
+    /* extremum of the quadratic through (a, b, c) */
+    double curv = sa - 2 * sb + sc;
+    if (curv != 0) {
+        double u = 0.5 * (sa - sc) / curv; /* vertex offset from b, in steps */
+        if (u > -1 && u < 1) {
+            double ext = sb - 0.25 * (sa - sc) * u;
+            if (ext > slack || ext < -1 - slack)
+                return (i + u) * h;
         }
-        a = b;
-        b = c;
     }
     return -1;
+}
+
+static double dense_first_exit(const struct flight *f, double T, int n, double slack, int skip)
+{
+    double h = T / n;
+    unsigned char *open = calloc((size_t)n + 1, 1);
+    if (!open)
+        return 0; /* counted as a disagreement */
+    if (skip) {
+        double c = f->v0 - f->alpha * cos(f->theta0) - f->gamma / f->beta;
+        double M2 = 2 * (fabs(f->alpha) + f->beta * fabs(c));
+        double M3 = 2 * (fabs(f->alpha) + f->beta * f->beta * fabs(c));
+        double m = DENSE_MARGIN + M3 * h * h * h / (9 * sqrt(3.0));
+        struct dense_scan d = {f, h, -1 - slack + m, slack - m, M2, open};
+        dense_stretch(&d, 0, n);
+    } else {
+        memset(open, 1, (size_t)n + 1);
+    }
+    double ex = -1;
+    struct dense_cache k = {{-1, -1, -1}, {0, 0, 0}};
+    for (int i = 1; i < n && ex < 0; i++)
+        if (open[i - 1] || open[i])
+            ex = dense_check(f, h, i, slack, &k);
+    free(open);
+    return ex;
 }
 
 TEST(finder_agrees_with_dense_sampler_on_10000_flights)
@@ -47,7 +127,7 @@ TEST(finder_agrees_with_dense_sampler_on_10000_flights)
     struct rng g;
     rng_seed(&g, 2024, 0);
     struct model_params p = model_paper_params();
-    int disagree = 0, stalled = 0, flights = TEST_SAMPLE(10000);
+    int disagree = 0, stalled = 0, flights = TEST_SAMPLE(10000), full = 0, bad_skip = 0;
     for (int k = 0; k < flights; k++) {
         double alpha = 1.5 + rng_uniform(&g);
         double th = MODEL_TWO_PI * rng_uniform(&g);
@@ -77,9 +157,16 @@ TEST(finder_agrees_with_dense_sampler_on_10000_flights)
         /* the impact is on the reported wall, moving into it */
         int ok = fabs(s_end - wall) < 1e-9 && (wall == 0 ? v >= 0 : v <= 0);
         /* and nothing left the gap before it */
-        double ex = dense_first_exit(&f, t * (1 - 1e-9), 3000, 1e-12);
+        double ex = dense_first_exit(&f, t * (1 - 1e-9), 3000, 1e-12, 1);
         if (ex >= 0)
             ok = 0;
+        if (k % DENSE_FULL_EVERY == 0) {
+            full++;
+            double ex_all = dense_first_exit(&f, t * (1 - 1e-9), 3000, 1e-12, 0);
+            if (!(ex_all == ex) && bad_skip++ < 5)
+                test_fail(__FILE__, __LINE__, "flight %d: the sampler skipped an exit (%.17g, "
+                          "every sample %.17g)", k, ex, ex_all);
+        }
         if (!ok) {
             if (disagree < 5)
                 printf("    flight %d: alpha %.6f th %.6f s0 %.6g v0 %.6g -> t %.9g wall %d; dense exit at %.9g, s_end %.3g\n",
@@ -89,6 +176,8 @@ TEST(finder_agrees_with_dense_sampler_on_10000_flights)
     }
     CHECK_INT(disagree, 0);
     CHECK_INT(stalled, 0);
+    CHECK_INT(bad_skip, 0);
+    CHECK(full > 0);
 }
 
 /* The crossing time of the flight (alpha, beta, gamma, th0, s0, v0) with the
