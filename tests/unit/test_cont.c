@@ -258,7 +258,8 @@ TEST(cont_fold_agrees_with_direct_iteration)
     CHECK_MSG(found, "no trajectory settles on A at the fold + %g", off);
     p.alpha = e->param - off;
     int settled = 0;
-    for (int s = 0; s < 4; s++) {
+    /* one start in the sanitizer trees (the same code, 200000 impacts) */
+    for (int s = 0; s < TEST_SAMPLE(4); s++) {
         struct map_state x;
         int q;
         if (settle(&p, -2.5 + 1.3 * s, 0.9 * s + 0.3, 200000, &x, &q) == 0)
