@@ -99,14 +99,17 @@ static int line_classify(const void *ctx, double v0, double tau0, int *impacts)
 }
 
 /* Smooth boundary: f(eps) = P(|v0 - x0| < eps) = 2 eps / (v0 range) exactly
- * in expectation, so the exponent is 1. */
+ * in expectation, so the exponent is 1.  Under TSan (which checks the
+ * job's threads, not its statistics) 5000 samples and only the counts:
+ * the estimates are checked at 50000 in the plain and ASan trees. */
 TEST_THREADS(job_unc_smooth_boundary_exponent_one)
 {
     static struct line_ctx lc;
     lc.x0 = 0.3137;
     atomic_init(&lc.calls, 0);
+    const int N = TEST_TSAN ? 5000 : 50000;
     struct unc_config c = unc_default_config();
-    c.samples = 50000;
+    c.samples = N;
     c.v0_lo = 0, c.v0_hi = 1;
     c.eps_min = 2e-3, c.eps_max = 1e-1; /* >= 200 uncertain at the smallest eps */
     c.eps_count = 7;
@@ -118,18 +121,20 @@ TEST_THREADS(job_unc_smooth_boundary_exponent_one)
     struct unc_result r;
     CHECK_INT(unc_job_result(j, &r), 0);
     /* the central IC is classified once per sample, not per eps */
-    CHECK_INT(atomic_load(&lc.calls), 50000L * (1 + 2 * 7));
-    CHECK_INT(r.samples, 50000);
+    CHECK_INT(atomic_load(&lc.calls), (long)N * (1 + 2 * 7));
+    CHECK_INT(r.samples, N);
     CHECK_INT(r.fit.points, 7);
-    /* (seed 5 gives 1.027 +- 0.016 bootstrap) */
-    CHECK_MSG(fabs(r.fit.slope - 1) < 0.06, "exponent %.4f +- %.4f (bootstrap %.4f)",
-              r.fit.slope, r.fit.slope_err, r.bootstrap_err);
-    CHECK(isfinite(r.bootstrap_err) && r.bootstrap_err > 0 && r.bootstrap_err < 0.05);
     CHECK_INT(r.bootstrap, 50);
-    /* f at the largest eps is near 2 eps = 0.2 (binomial error ~0.002) */
-    CHECK_NEAR(r.fraction[6], 0.2, 0.01);
+    if (!TEST_TSAN) {
+        /* (seed 5 gives 1.027 +- 0.016 bootstrap) */
+        CHECK_MSG(fabs(r.fit.slope - 1) < 0.06, "exponent %.4f +- %.4f (bootstrap %.4f)",
+                  r.fit.slope, r.fit.slope_err, r.bootstrap_err);
+        CHECK(isfinite(r.bootstrap_err) && r.bootstrap_err > 0 && r.bootstrap_err < 0.05);
+        /* f at the largest eps is near 2 eps = 0.2 (binomial error ~0.002) */
+        CHECK_NEAR(r.fraction[6], 0.2, 0.01);
+    }
     for (int k = 0; k < 7; k++)
-        CHECK_NEAR(r.fraction_err[k], sqrt(r.fraction[k] * (1 - r.fraction[k]) / 50000), 1e-15);
+        CHECK_NEAR(r.fraction_err[k], sqrt(r.fraction[k] * (1 - r.fraction[k]) / N), 1e-15);
     unc_job_free(j);
 }
 
