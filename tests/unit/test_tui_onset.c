@@ -7,8 +7,8 @@
  * the message names, and map_step driven by it, then continued without
  * noise, ends on Y (attr_classify_state of the attractors attr_find finds
  * at the same parameters).  The view runs its jobs here with a coarser
- * safe grid and only the AMS point at the current sigma
- * (ui_onset_test_sizes): what is checked holds for the witness and the
+ * safe grid, only the AMS point at the current sigma and shorter sweep
+ * runs (ui_onset_test_sizes): what is checked holds for the witness and the
  * bracket of any grid (the certificate itself, and the AMS rates, are
  * checked in test_safe.c and test_rare.c). */
 #include <math.h>
@@ -31,6 +31,9 @@
  * certificate closes at the paper's parameters below grid 8192) in a few
  * tenths of a CPU-second instead of the view's ~5 at grid 8192. */
 #define ONSET_TEST_GRID 1024
+/* and its sweep's runs: 5000 impacts instead of 50000 (the sweep's points
+ * are drawn; what is checked here is the safe job's) */
+#define ONSET_TEST_IMPACTS 5000
 
 /* Not in the sanitizer trees: it runs the view's jobs to the end; the safe
  * and AMS code they run is under the sanitizers in test_safe.c and
@@ -70,7 +73,7 @@ TEST_THREADS(tui_onset_witness_key_scripts_the_way_out)
     x.threads = 2;
     x.focused = 1;
     x.state = v->create();
-    ui_onset_test_sizes(x.state, ONSET_TEST_GRID, 0);
+    ui_onset_test_sizes(x.state, ONSET_TEST_GRID, 0, ONSET_TEST_IMPACTS);
     const struct canvas_rect r = {0, 0, 100, 30};
     CHECK(v->handle_key(&x, 'x') == UI_PASS);
     v->update(&x, r);

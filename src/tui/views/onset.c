@@ -113,6 +113,7 @@ struct ov_state {
     int made;                /* a range was made (p, centre, sigma[] valid) */
     int started_jobs;        /* sweeps and safe + rare jobs started (tests) */
     int safe_grid, nrange;   /* OV_SAFE_GRID, OV_NRARE (smaller: ui_onset_test_sizes) */
+    int impacts;             /* per sweep run: OV_IMPACTS (fewer: ui_onset_test_sizes) */
     struct model_params p;   /* the job's parameters */
     double centre;           /* the sigma the range was made for */
     double sigma[OV_NSIGMA];
@@ -134,16 +135,19 @@ static void *ov_create(void)
     struct ov_state *s = xcalloc(1, sizeof *s);
     s->safe_grid = OV_SAFE_GRID;
     s->nrange = OV_NRARE;
+    s->impacts = OV_IMPACTS;
     return s;
 }
 
-void ui_onset_test_sizes(void *state, int grid, int nrare)
+void ui_onset_test_sizes(void *state, int grid, int nrare, int impacts)
 {
     struct ov_state *s = state;
     if (grid >= 64 && grid <= OV_SAFE_GRID)
         s->safe_grid = grid;
     if (nrare >= 0 && nrare <= OV_NRARE)
         s->nrange = nrare;
+    if (impacts >= 1000 && impacts <= OV_IMPACTS)
+        s->impacts = impacts;
 }
 
 static void drop_job(struct ov_state *s)
@@ -383,7 +387,7 @@ static void start_job(struct view_ctx *ctx, struct ov_state *s)
     cfg.sigma = s->sigma;
     cfg.nsigma = OV_NSIGMA;
     cfg.seeds = OV_SEEDS;
-    cfg.impacts = OV_IMPACTS;
+    cfg.impacts = s->impacts;
     cfg.lyapunov = 0;
     cfg.threads = ctx->threads;
     cfg.start = attr_by_label(&ev->attrs, "A") >= 0 ? "A" : NULL;
@@ -421,7 +425,7 @@ static void sentence_brute(const struct view_ctx *ctx, const struct ov_state *s,
                            size_t cap)
 {
     const char *sg = ui_txt(ctx, "σ", "sigma");
-    uint64_t total = (uint64_t)OV_SEEDS * OV_IMPACTS;
+    uint64_t total = (uint64_t)OV_SEEDS * (uint64_t)s->impacts;
     double upper0 = hop_poisson_upper95(0) / (double)total;
     int nbelow = 0, done = 0;
     for (int j = 0; j < npt; j++) {
@@ -664,7 +668,7 @@ static void progress_note(struct view_ctx *ctx, const struct ov_state *s)
         snprintf(ctx->note, sizeof ctx->note, "runs %d/%d, %.1f s left", done, nruns, left);
     } else {
         snprintf(ctx->note, sizeof ctx->note, "%d runs: %d seeds x %d impacts", nruns, OV_SEEDS,
-                 OV_IMPACTS);
+                 s->impacts);
     }
 }
 
