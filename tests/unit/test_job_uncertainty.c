@@ -201,10 +201,12 @@ TEST_THREADS(job_unc_real_map_threads_identical)
     CHECK(r1.fraction[0] > 0.1);
 }
 
+/* line_classify, slow enough that the snapshots below overlap the run
+ * (hundreds of rounds under TSan, thousands in the plain tree) */
 static int slow_line(const void *ctx, double v0, double tau0, int *impacts)
 {
     volatile double acc = 0;
-    for (int k = 0; k < 5000; k++)
+    for (int k = 0; k < 500; k++)
         acc += sin(k * 1e-3);
     (void)acc;
     return line_classify(ctx, v0, tau0, impacts);
