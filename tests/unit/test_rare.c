@@ -137,7 +137,8 @@ static void brute_rate(const struct model_params *p, double sigma, const struct 
 /* AMS against brute force at the paper's parameters, A -> B, at sigma =
  * 0.008, 0.010, 0.035: they agree within 2.58 combined standard errors
  * (99%; the AMS error from its 95% interval on log k).  On one thread, as
- * above. */
+ * above.  The sanitizer trees, whose brute force is a tenth as long, skip
+ * 0.008 (the same code as at 0.010, at half the case's cost there). */
 TEST(rare_gear_agrees_with_brute_force)
 {
     struct model_params p = model_paper_params();
@@ -146,7 +147,7 @@ TEST(rare_gear_agrees_with_brute_force)
     CHECK(attr_find(&p, &ac, &set) == 0 && set.n >= 2);
     double sig[3] = {0.008, 0.010, 0.035};
     long long n[3] = {TEST_SAMPLE(3000000), TEST_SAMPLE(1500000), TEST_SAMPLE(300000)};
-    for (int i = 0; i < 3; i++) {
+    for (int i = TEST_SANITIZED ? 1 : 0; i < 3; i++) {
         struct rare_gear gm = {p, sig[i], &set.a[0].cyc, &set.a[1].cyc, 0.1, 10};
         struct rare_gear_state st;
         struct rare_system sys;
