@@ -112,6 +112,12 @@ struct bv_state {
     struct bv_overlay ov;
     double ca, ct;              /* the cursor: alpha, tau */
     double seen_alpha;          /* the engine's alpha the cursor last followed */
+    /* the job's progress as update sampled it (draw shows this frame's
+     * sample, not the live job: two draws of one frame are the same) */
+    int running;
+    uint64_t done;
+    int total;
+    double left;                /* seconds, estimated */
 };
 
 static void *bv_create(void)
@@ -619,8 +625,14 @@ static void bv_update(struct view_ctx *ctx, struct canvas_rect r)
     if (area->w <= 0 || area->h <= 0)
         return;
     sync_job(ctx, s, want_cols);
-    if (s->job)
+    if (s->job) {
         add_columns(ctx, s, &s->ax.map);
+        s->running = job_running(bif_lifecycle(s->job));
+        s->done = bif_done_count(s->job);
+        s->total = bif_ncolumns(s->job);
+        double el = jobs_now() - s->started;
+        s->left = s->done > 0 ? el * (double)(s->total - (int)s->done) / (double)s->done : 0;
+    }
     ov_sync(ctx, s);
 }
 
@@ -646,16 +658,11 @@ static void bv_draw(struct view_ctx *ctx, struct canvas *c, struct canvas_rect r
                         CANVAS_COLOR_DEFAULT, CANVAS_ATTR_BOLD);
     if (s->zoom.editing)
         ui_zoom_draw_box(ctx, c, &ax->map, &s->zoom.edit, 0);
-    const struct job *life = bif_lifecycle(s->job);
-    uint64_t done = bif_done_count(s->job);
-    int n = bif_ncolumns(s->job);
     char range[64];
     snprintf(range, sizeof range, "%s %.4g-%.4g", ui_txt(ctx, "α", "alpha"), b->x0, b->x1);
-    if (job_running(life)) {
-        double el = jobs_now() - s->started;
-        double left = done > 0 ? el * (double)(n - (int)done) / (double)done : 0;
+    if (s->running) {
         snprintf(ctx->note, sizeof ctx->note, "%s  %llu/%d columns, %.1f s left", range,
-                 (unsigned long long)done, n, left);
+                 (unsigned long long)s->done, s->total, s->left);
     } else if (s->zoom.editing) {
         snprintf(ctx->note, sizeof ctx->note, "box: arrows move, + - size, Enter zoom, Esc");
     } else {
