@@ -11,9 +11,10 @@
  * map_step's, operation for operation (IEEE arithmetic, no contraction),
  * so a lane's result is bit for bit the step map_step gives from the same
  * state, and the no-miss guarantee, the chatter and sticking rules and the
- * work bound are map_step's.  The round runs on 4 doubles where the
- * processor has AVX2 (there 4 lanes take about 0.7 of map_step's time per
- * impact), else on 2 (SSE2: no faster than map_step).
+ * work bound are map_step's.  The round runs on 8 doubles where the
+ * processor has AVX-512F (there 8 lanes take about 0.6 of map_step's time
+ * per impact at alpha 1.95, 0.5 on A), on 4 where it has AVX2 (4 lanes:
+ * about 0.7), else on 2 (SSE2: no faster than map_step).
  *
  * Use: map_batch_start a step in every lane, then repeatedly map_batch_run,
  * read each finished lane with map_batch_result and start its next step
@@ -36,11 +37,18 @@ struct map_batch;
 struct map_batch *map_batch_new(const struct model_params *p, int lanes);
 void map_batch_free(struct map_batch *b);
 
-/* Doubles per vector of the batch's round: 4 where the processor has AVX2
- * (the default there), else 2 (SSE2).  map_batch_set_width chooses (2, or
- * 4 with AVX2: returns 0; -1 otherwise); results are the same bits. */
+/* Doubles per vector of the batch's round.  The default is the widest the
+ * processor has (8 with AVX-512F, 4 with AVX2, else 2) that is not above
+ * the lane count (2 at least).  map_batch_set_width chooses (2; 4 with
+ * AVX2; 8 with AVX-512F: returns 0; -1 otherwise); results are the same
+ * bits. */
 int map_batch_set_width(struct map_batch *b, int width);
 int map_batch_width(const struct map_batch *b);
+
+/* The lanes a batch should have to be faster than map_step one orbit at a
+ * time on this processor: 8 with AVX-512F, 4 with AVX2 (bench_batch), 0
+ * without either (there the batch is no faster). */
+int map_batch_preferred_lanes(void);
 
 /* Starts the step of lane i (idle, 0 <= i < lanes) from *pre (copied)
  * with alpha_eff; the step begins in the next map_batch_run.  A step that

@@ -465,10 +465,10 @@ int attr_classify_ic(const struct attr_set *set, double s0, double v0, double ta
 #define CHAOS_RUN 100000
 
 /* The initial conditions of attr_classify_ic_batch, one per lane of a
- * lockstep batch of this many lanes, on vectors of as many doubles (AVX2):
- * each lane walks its own classification, and a lane whose verdict is in
- * takes the next initial condition. */
-#define BATCH_LANES 4
+ * lockstep batch of map_batch_preferred_lanes() lanes (8 with AVX-512F, 4
+ * with AVX2), on vectors of as many doubles: each lane walks its own
+ * classification, and a lane whose verdict is in takes the next initial
+ * condition. */
 
 /* The first impact of initial condition k and its walk: 0 with *w ready
  * (and its first step wanted), or 1 with the verdict in codes[k] and
@@ -497,19 +497,19 @@ static int ic_begin(const struct attr_set *set, double s0, double v0, double tau
 void attr_classify_ic_batch(const struct attr_set *set, double s0, const double *v0,
                             const double *tau0, int n, int max_impacts, int *codes, int *impacts)
 {
-    struct map_batch *b = map_batch_new(&set->p, BATCH_LANES);
-    if (map_batch_width(b) < BATCH_LANES) {
+    const int lanes = map_batch_preferred_lanes();
+    if (lanes < 4) {
         /* without AVX2 the batch is slower than map_step (README,
          * Performance): one orbit at a time, the same results */
-        map_batch_free(b);
         for (int k = 0; k < n; k++)
             codes[k] = attr_classify_ic(set, s0, v0[k], tau0[k], max_impacts, &impacts[k], 0, 0);
         return;
     }
-    struct walk *w = xmalloc(BATCH_LANES * sizeof *w);
-    int cell[BATCH_LANES], next = 0;
+    struct map_batch *b = map_batch_new(&set->p, lanes);
+    struct walk *w = xmalloc((size_t)lanes * sizeof *w);
+    int cell[MAP_BATCH_MAX], next = 0;
     /* lane i takes initial conditions until one needs a step */
-    for (int i = 0; i < BATCH_LANES; i++) {
+    for (int i = 0; i < lanes; i++) {
         cell[i] = -1;
         while (next < n) {
             int k = next++;
@@ -522,7 +522,7 @@ void attr_classify_ic_batch(const struct attr_set *set, double s0, const double 
     }
     unsigned done;
     while ((done = map_batch_run(b)) != 0) {
-        for (int i = 0; i < BATCH_LANES; i++) {
+        for (int i = 0; i < lanes; i++) {
             if (!(done >> i & 1))
                 continue;
             struct map_state nx;

@@ -1,6 +1,7 @@
 /* batch.c: lockstep steps of the impact map; see include/batch.h.  The
  * round over the lanes is batch_lanes.h's, on vectors of 2 doubles
- * (batch_v2.c) or, where the processor has AVX2, 4 (batch_v4.c). */
+ * (batch_v2.c), or where the processor has AVX2 4 (batch_v4.c), or where
+ * it has AVX-512F 8 (batch_v8.c). */
 #include "batch.h"
 
 #include <math.h>
@@ -20,6 +21,15 @@ static int have_avx2(void)
 #endif
 }
 
+static int have_avx512(void)
+{
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+    return __builtin_cpu_supports("avx512f");
+#else
+    return 0;
+#endif
+}
+
 struct map_batch *map_batch_new(const struct model_params *p, int lanes)
 {
     if (lanes < 1 || lanes > MAP_BATCH_MAX)
@@ -29,8 +39,14 @@ struct map_batch *map_batch_new(const struct model_params *p, int lanes)
     b->lanes = lanes;
     b->params_ok = model_params_check(p, 0) == 0;
     b->exp_series = p->beta * LOCAL_U <= LOCAL_X;
-    map_batch_set_width(b, have_avx2() ? 4 : 2);
+    int w = have_avx512() && lanes >= 8 ? 8 : have_avx2() && lanes >= 4 ? 4 : 2;
+    map_batch_set_width(b, w);
     return b;
+}
+
+int map_batch_preferred_lanes(void)
+{
+    return have_avx512() ? 8 : have_avx2() ? 4 : 0;
 }
 
 int map_batch_set_width(struct map_batch *b, int width)
@@ -39,6 +55,8 @@ int map_batch_set_width(struct map_batch *b, int width)
         b->round = batch_round_v2;
     else if (width == 4 && have_avx2())
         b->round = batch_round_v4;
+    else if (width == 8 && have_avx512())
+        b->round = batch_round_v8;
     else
         return -1;
     b->width = width;

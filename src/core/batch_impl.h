@@ -63,5 +63,6 @@ void batch_lane_impact(struct map_batch *b, int i, double t_imp, int wall, int s
  * flight at its point, then its march step; 2 or 4 doubles per vector. */
 void batch_round_v2(struct map_batch *b);
 void batch_round_v4(struct map_batch *b);
+void batch_round_v8(struct map_batch *b);
 
 #endif

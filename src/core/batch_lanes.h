@@ -1,7 +1,8 @@
 /* batch_lanes.h: the vector round of the lockstep batch, written once for
  * a vector of BATCH_VW doubles and compiled by batch_v2.c (SSE2, the
- * baseline) and batch_v4.c (AVX2); private to src/core, included by those
- * two files only, which define BATCH_VW and BATCH_ROUND.
+ * baseline), batch_v4.c (AVX2) and batch_v8.c (AVX-512F); private to
+ * src/core, included by those three files only, which define BATCH_VW and
+ * BATCH_ROUND.
  *
  * The round is march_point_inline (map.c) for BATCH_VW lanes at once,
  * with the flight evaluation before it (flight_eval_inline), in the cases
@@ -9,16 +10,24 @@
  * flight, no wall within MAP_WALL_TOL, the certified step, and the end
  * game after a shortened one.  Every expression is flight.h's or map.c's,
  * operation for operation (IEEE add, subtract, multiply, divide and
- * square root give the same bits on vectors; -std=c17 forbids contraction
- * into FMA, and neither target enables FMA), and every branch is a select
- * by a mask (a blend selects bits: the same values), so each lane gets
- * the bits map_step gives it.  The short form of the flight is
- * flight_eval_inline's, per lane; expm1 is libm's, per lane.  A lane in any other case (a wall within the tolerance, the
+ * square root give the same bits on vectors; nothing is contracted into
+ * FMA: gcc does not under -std=c17, and clang is told so below), and
+ * every branch is a select by a mask (a blend selects bits: the same
+ * values), so each lane gets the bits map_step gives it.  The short form
+ * of the flight is flight_eval_inline's, per lane; expm1 is libm's, per
+ * lane.  A lane in any other case (a wall within the tolerance, the
  * certified bracket, a step below the resolution of t, the work bound) is
  * left as it was and stepped by map_lane_point (batch_lane_point). */
 
+/* No contraction into FMA: AVX-512F has FMA instructions, and clang
+ * contracts a * b + c by default whatever the -std (gcc does not under
+ * -std=c17); a fused result would differ from map_step's bits. */
+#if defined(__clang__)
+#pragma STDC FP_CONTRACT OFF
+#endif
+
 #include <emmintrin.h>
-#if BATCH_VW == 4
+#if BATCH_VW >= 4
 #include <immintrin.h>
 #endif
 #include <float.h>
@@ -61,7 +70,9 @@ static inline vd vsqrt(vd x)
 }
 static inline unsigned movemask(vi m)
 {
-#if BATCH_VW == 4
+#if BATCH_VW == 8
+    return (unsigned)_mm512_cmplt_epi64_mask((__m512i)m, _mm512_setzero_si512());
+#elif BATCH_VW == 4
     return (unsigned)_mm256_movemask_pd((__m256d)m);
 #else
     return (unsigned)_mm_movemask_pd((__m128d)m);

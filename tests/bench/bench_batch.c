@@ -132,9 +132,11 @@ static void compare(double alpha, int lanes, int width, int jac)
 BENCH(bench_batch_lockstep)
 {
     static const int lanes[] = {2, 4, 8};
-    for (int w = 2; w <= 4; w += 2)
+    for (int w = 2; w <= 8; w *= 2)
         for (int i = 0; i < 3; i++)
             compare(1.95, lanes[i], w, 0);
     compare(1.95, 4, 4, 1);
     compare(1.985, 4, 4, 0);
+    compare(1.95, 8, 8, 1);
+    compare(1.985, 8, 8, 0);
 }

@@ -115,7 +115,7 @@ static int orbits_differ(const struct model_params *p, double sigma, int lanes, 
     return bad;
 }
 
-static const int widths[] = {2, 4};
+static const int widths[] = {2, 4, 8};
 
 /* Every case with every lane count and width (width 4 where the processor
  * has AVX2). */
@@ -125,7 +125,7 @@ static void check_orbits(const struct model_params *p, double sigma, int n)
     for (int w = 0; w < 2; w++)
         for (int l = 0; l < 4; l++) {
             int d = orbits_differ(p, sigma, lane_counts[l], widths[w], n);
-            if (d == -1 && widths[w] == 4)
+            if (d == -1 && widths[w] >= 4)
                 continue; /* no AVX2 here */
             CHECK_MSG(d == 0, "alpha %g beta %g sigma %g: %d lanes, width %d: %d steps differ",
                       p->alpha, p->beta, sigma, lane_counts[l], widths[w], d);
@@ -172,7 +172,7 @@ TEST(batch_random_states_step_as_map_step)
     struct rng g;
     rng_seed(&g, 11, 0);
     int n = TEST_SAMPLE(4000), bad = 0, tested = 0;
-    for (int w = 0; w < 2; w++) {
+    for (int w = 0; w < 3; w++) {
         struct map_batch *b = map_batch_new(&p, 4);
         REQUIRE(b);
         if (map_batch_set_width(b, widths[w]) != 0) {
@@ -221,7 +221,7 @@ TEST(batch_rejects_bad_lane_counts_and_widths)
     struct map_batch *b = map_batch_new(&p, 2);
     REQUIRE(b);
     CHECK(map_batch_set_width(b, 3) == -1);
-    CHECK(map_batch_set_width(b, 8) == -1);
+    CHECK(map_batch_set_width(b, 16) == -1);
     CHECK(map_batch_set_width(b, 2) == 0);
     CHECK_INT(map_batch_width(b), 2);
     CHECK_INT(map_batch_run(b), 0); /* nothing started */
