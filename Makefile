@@ -37,6 +37,10 @@ WARN    := -Wall -Wextra -Wshadow -Wstrict-prototypes -Wmissing-prototypes \
            $(if $(filter 1,$(WERROR)),-Werror)
 DEFS    := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -D_XOPEN_SOURCE_EXTENDED
 OPT     ?= -O2
+# the unit tests' own files (tests/unit: references, samplers, fixtures) in
+# the plain tree: -O1 compiles them in about 0.7 of -O2's time; the code
+# under test is OPT's
+TEST_OPT?= -O1
 CURSES_CFLAGS := $(shell pkg-config --cflags ncursesw 2>/dev/null)
 CURSES_LIBS   := $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw)
 CFLAGS_ALL = $(STD) $(OPT) -g $(WARN) $(DEFS) -Iinclude $(CURSES_CFLAGS) $(CFLAGS)
@@ -83,6 +87,10 @@ $(OBJ_DIR)/%.o: %.c | build/.deps-ok
 	@mkdir -p $(dir $@)
 	@$(if $(Q),echo "  CC      $<")
 	$(Q)$(CC) $(CFLAGS_ALL) -MMD -MP -c $< -o $@
+$(OBJ_DIR)/tests/unit/%.o: tests/unit/%.c | build/.deps-ok
+	@mkdir -p $(dir $@)
+	@$(if $(Q),echo "  CC      $<")
+	$(Q)$(CC) $(CFLAGS_ALL) $(TEST_OPT) -MMD -MP -c $< -o $@
 
 ./rattle: $(call objs,$(OBJ_DIR),$(SRC))
 	@$(if $(Q),echo "  LD      $@")
