@@ -7,18 +7,27 @@ cd "$(dirname "$0")/../.." || exit 2
 SUITE=tui-hop-views
 . tests/tui/lib.sh
 
-# threads 1: the onset sweep shares the machine politely
-start main 160 48 "$RATTLE --threads 1 --speed 5000"
+# threads 1: the onset sweep shares the machine politely.  A 2 x 32 x 32
+# basin grid: the worker fills a grid of any size the same way (its cells
+# one by one, then "ready"); the default grid (2 x 256 x 256, ~5 CPU-s to
+# fill) is seen switched on below, in a paused explorer, where its fill
+# waits.
+start main 160 48 "$RATTLE --threads 1 --speed 5000 --basin-grid 32"
 check "explorer starts" wait_for main 'n=[0-9]'
 
 # ---- hop view ----------------------------------------------------------------
 keys main 8 z
 check "8 shows the hop view" wait_for main 'basin hopping: residences and hops'
 check "hop view shows the counters" wait_all main 30 'hop rate' 'mean residence' 'transient'
-check "the default basin grid (2 x 256 x 256) is filled in the running explorer" \
+check "a basin grid (--basin-grid 32) is filled in the running explorer" \
     wait_for main 'basin grid ready' 120
-start nogrid 120 40 "$RATTLE --basin-grid 0 --speed 2000"
-keys nogrid 8
+start dflt 120 40 "$RATTLE --paused"
+keys dflt 8 z
+check "without --basin-grid the explorer has a grid: the hop view says it is filling" \
+    wait_for dflt 'basin grid filling' 30
+tm kill-session -t dflt 2>/dev/null
+start nogrid 120 40 "$RATTLE --basin-grid 0 --paused"
+keys nogrid 8 z
 check "--basin-grid 0: the hop view says the grid is off" wait_for nogrid 'basin grid off' 30
 tm kill-session -t nogrid 2>/dev/null
 check "no hops without noise: rate shown as a 95% bound" wait_for main 'hops 0 .*95%' 30
@@ -27,6 +36,11 @@ check ":sigma 0.02 gives hops > 0" wait_for main 'hops [1-9]' 40
 check "hop view shows the attractor strip" wait_for main 'on: '
 
 # ---- onset view ----------------------------------------------------------------
+# (paused: the brute-force sweep, which these checks read, runs, and the
+# safe-limit and rare-event job waits; the screenshots suite checks that
+# job's results on the onset picture)
+keys main ' '
+check "space pauses before the onset view" wait_for main 'PAUSED'
 keys main 9
 check "9 shows the onset view" wait_for main 'hop onset'
 check "onset view: the onset marker or the safe-noise sentence" \
@@ -36,8 +50,9 @@ check "onset view states the safe-noise sentence" wait_for main 'no hop below σ
 # ---- sigma ramp -------------------------------------------------------------
 # (in the time series: the onset view off the screen cancels its safe-limit
 # and rare-event job, which the checks of the status line do not need)
-keys main 1
+keys main 1 ' '
 check "1 shows the time series" wait_for main 'time series'
+check "space resumes" wait_gone main 'PAUSED' 10
 keys main ':sigma 0.001' Enter
 check "sigma set to 0.001" wait_for main 'σ=0.001 '
 keys main S

@@ -27,9 +27,12 @@ RESTORED="0 1 0 0 0000"
 explorer_pid() { # the pane runs sh -c; its child is rattle (env execs it)
     ps -o pid= --ppid "$(tm list-panes -t "$1" -F '#{pane_pid}')" 2>/dev/null | head -n 1 | tr -d ' '
 }
+# (no basin grid: its worker would compute all through the case, and the
+# terminal's restoration does not depend on it; the engine's thread runs,
+# so a signal can still land on a thread other than the main one)
 start() { # NAME: the explorer in a pane that reports its status afterwards
     tm new-session -d -s "$1" -x 100 -y 30 \
-        "env $ENVS sh -c 'ulimit -c 0; trap \"\" INT QUIT; $RATTLE --speed 2000; echo EXIT=\$?; exec sleep 600'"
+        "env $ENVS sh -c 'ulimit -c 0; trap \"\" INT QUIT; $RATTLE --speed 2000 --basin-grid 0; echo EXIT=\$?; exec sleep 600'"
     tm set-option -s exit-empty off 2>/dev/null # the server outlives each case's session
     wait_for "$1" 'n=[0-9]' >/dev/null
 }
