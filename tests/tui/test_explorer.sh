@@ -69,7 +69,8 @@ keys main 'z'
 
 # ---- snapshot key ----------------------------------------------------------
 tm kill-session -t main
-start snap 120 40 "./rattle --snapshot-dir $TMPD --paused"
+# (no basin grid: the snapshot key and the resizes do not read it)
+start snap 120 40 "./rattle --snapshot-dir $TMPD --paused --basin-grid 0"
 wait_for snap 'n=' >/dev/null
 keys snap 'p'
 check "p saves a snapshot and shows its name" wait_for snap 'snapshot saved: .*rattle-snap-1'
@@ -153,11 +154,12 @@ check "... with no byte above 127" sh -c "
 keys cloc q
 tm kill-session -t cloc
 
-start nocolor 100 30 "NO_COLOR=1 ./rattle --frames 20"
+# (paced, no basin grid: these two check the start-up and exit of a colour mode)
+start nocolor 100 30 "NO_COLOR=1 ./rattle --frames 20 --speed 2000 --basin-grid 0"
 check "NO_COLOR runs and exits 0" wait_for nocolor 'EXIT=0'
 tm kill-session -t nocolor
 
-start light 100 30 "./rattle --theme light --frames 20"
+start light 100 30 "./rattle --theme light --frames 20 --speed 2000 --basin-grid 0"
 check "--theme light runs and exits 0" wait_for light 'EXIT=0'
 tm kill-session -t light
 
@@ -176,7 +178,11 @@ check "snapshot: unknown view is exit 2" sh -c "$RATTLE snapshot nosuch --out $T
 
 # ---- the explorer under ASan + UBSan ------------------------------------------------
 if [ -x "$ASAN_RATTLE" ]; then
-    start asan 160 48 "ASAN_OPTIONS=detect_leaks=1 $ASAN_RATTLE --frames 60"
+    # paced at 40000 impacts/s: the 60 frames (>= 3 s at the 20 fps cap)
+    # still see the 65536-impact ring wrap; a 2 x 16 x 16 basin grid, whose
+    # worker runs and finishes within them (a default one would run all
+    # through them, never to its end)
+    start asan 160 48 "ASAN_OPTIONS=detect_leaks=1 $ASAN_RATTLE --frames 60 --speed 40000 --basin-grid 16"
     check "explorer under ASan/UBSan (--frames 60) exits 0" wait_for asan 'EXIT=0' 90
     tm kill-session -t asan 2>/dev/null
     start asan2 120 40 "ASAN_OPTIONS=detect_leaks=1 $ASAN_RATTLE --frames 40 --sigma 0.03 --fps 60"
