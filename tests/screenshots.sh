@@ -99,7 +99,7 @@ shot basins-sigma0.02 basins 160x48 50000 --sigma 0.02
 shot basins-saddle basins 160x48 20000 --keys s
 shot uncertainty uncertainty 120x36 2000
 shot hop hop 120x36 50000 --sigma 0.01
-shot onset onset 120x36 2000 --sigma 0.01
+shot onset onset 120x36 2000 --sigma 0.01 --threads 1 # the same picture, ~10% less CPU
 shot dashboard-light dashboard 160x48 20000 --theme light --sigma 0.01
 # onset_claims FILE SIGMA: the onset view's safe limit and rare-event curve
 # (src/tui/views/onset.c) in the regenerated onset picture, which is the

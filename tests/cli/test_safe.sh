@@ -192,8 +192,10 @@ END {
 AWK
 # One chart run (the AMS rate levels make it the suite's most expensive
 # command): its CSV on stdout and its picture (--plot) are both checked.
-"$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --quiet --plot "$TMPD/chart.txt" \
-    >"$TMPD/chart.csv"
+# One thread: the same chart (safe.h and rare.h do not depend on the count)
+# for ~15% less CPU than two.
+"$RATTLE" safe --alpha 1.98:1.99:2 --grid 1024 --time-limit 8 --threads 1 --quiet \
+    --plot "$TMPD/chart.txt" >"$TMPD/chart.csv"
 check "safe --plot exits 0 and writes a non-empty text file" \
     test $? -eq 0 -a -s "$TMPD/chart.txt"
 check "chart CSV header" test "$(head -n 1 "$TMPD/chart.csv")" = \
