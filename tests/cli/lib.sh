@@ -21,10 +21,36 @@ SKIP_STATUS=77
 # so that every python3 of the suite (in sh -c strings too) runs it
 # directly rather than through a version manager's shim (a pyenv shim
 # costs about 0.5 CPU-s per call); the suites that run python3 call it
-# once.  Without python3, or when python3 is the interpreter: nothing.
+# once.  A pyenv shim is resolved as pyenv resolves it, without a process:
+# PYENV_VERSION, else the nearest .python-version from here up, else
+# PYENV_ROOT/version; a version that is not an installed directory
+# (an alias, a prefix, "system") is asked of python3 itself.  Without
+# python3, or when python3 is the interpreter: nothing.
 py3_fast() {
     _py=$(command -v python3 2>/dev/null) || return 0
-    _pd=$(python3 -c 'import os, sys; print(os.path.dirname(os.path.realpath(sys.executable)))' 2>/dev/null)
+    _pd=
+    case $_py in
+    */shims/python3)
+        _root=${_py%/shims/python3}
+        _v=${PYENV_VERSION:-}
+        if [ -z "$_v" ]; then
+            _d=$PWD
+            while :; do
+                if [ -f "$_d/.python-version" ]; then
+                    read -r _v _ <"$_d/.python-version"
+                    break
+                fi
+                [ -n "$_d" ] && [ "$_d" != / ] || break
+                _d=${_d%/*}
+            done
+        fi
+        [ -n "$_v" ] || { [ -f "$_root/version" ] && read -r _v _ <"$_root/version"; }
+        _v=${_v%%:*}
+        [ -n "$_v" ] && [ -x "$_root/versions/$_v/bin/python3" ] && _pd=$_root/versions/$_v/bin
+        ;;
+    esac
+    [ -n "$_pd" ] ||
+        _pd=$(python3 -c 'import os, sys; print(os.path.dirname(os.path.realpath(sys.executable)))' 2>/dev/null)
     [ -n "$_pd" ] && [ -x "$_pd/python3" ] && [ "$_pd" != "$(dirname "$_py")" ] || return 0
     PATH=$_pd:$PATH
     export PATH
