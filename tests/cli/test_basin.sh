@@ -97,7 +97,7 @@ check "overwrite replaces the file" cmp -s "$O/m.csv" "$O/m3.csv"
 rm -rf "$O"; mkdir -p "$O"
 $RATTLE basin --width 400 --height 400 --quiet --out "$O/big.pgm" 2>"$TMPD/eint" &
 pid=$!
-sleep 1
+sleep 0.25 # well into the work (the handlers are set at start-up; "says so" below proves they ran)
 kill -INT $pid 2>/dev/null
 wait $pid
 st=$?
