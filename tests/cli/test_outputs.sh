@@ -173,8 +173,16 @@ S="$TMPD/sig"
 rm -rf "$S"; mkdir -p "$S"
 "$R" snapshot time --size 1000x400 --impacts 500 --out "$S/big.svg" 2>/dev/null &
 pid=$!
+# has_tmp DIR: some entry of DIR (dotfiles too) has "tmp" in its name (a
+# glob in the shell: the wait below starts no process but its sleeps)
+has_tmp() {
+    for _f in "$1"/* "$1"/.[!.]* "$1"/..?*; do
+        case ${_f##*/} in *tmp*) [ -e "$_f" ] && return 0 ;; esac
+    done
+    return 1
+}
 i=0
-while [ $i -lt 2000 ] && ! ls -A "$S" | grep -q tmp && kill -0 $pid 2>/dev/null; do
+while [ $i -lt 2000 ] && ! has_tmp "$S" && kill -0 $pid 2>/dev/null; do
     sleep 0.005; i=$((i + 1))
 done
 kill -TERM $pid 2>/dev/null
