@@ -106,7 +106,7 @@ done
 # trees in: plain first (it unlocks unit and the explorer's suites, which
 # mostly wait on tmux and so overlap the other trees' compiles), then ASan,
 # then TSan.
-first="unit unit-asan cli-safe tui-explorer unit-tsan screenshots cli-hop-onset"
+first="unit unit-asan cli-safe tui-explorer unit-tsan screenshots"
 awk -v first="$first" 'BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) rank[f[i]] = i }
     { line[NR] = $0; name[NR] = $1 }
     END { for (i = 1; i <= n; i++) for (k = 1; k <= NR; k++) if (name[k] == f[i]) print line[k]
