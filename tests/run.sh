@@ -19,10 +19,11 @@
 #   sh tests/run.sh --summary     the summary of the last --makefile selection
 #
 # Suites (logs in build/test-logs/NAME.txt):
-#   unit        build/test_unit             (all unit tests, -O2)
-#   unit-asan   build/asan/test_unit        (ASan + UBSan, built by clang -Werror when
+#   unit-K      build/test_unit             (all unit tests, -O2)
+#   unit-asan-K build/asan/test_unit        (ASan + UBSan, built by clang -Werror when
 #                                           clang is installed, else by cc)
-#   unit-tsan   build/tsan/test_unit        (ThreadSanitizer: the TEST_THREADS cases)
+#   unit-tsan-K build/tsan/test_unit        (ThreadSanitizer: the TEST_THREADS cases)
+#               (K = 1, 2: each tree's cases in two shards, test_unit --shard K/2)
 #   cli-*       tests/cli/test_*.sh against ./rattle and build/asan/rattle
 #   tui-*       tests/tui/test_*.sh: the explorer in a detached tmux
 #   golden      tests/golden/test_golden.sh: screens against tests/golden/*.txt
@@ -36,10 +37,12 @@ export ASAN_OPTIONS=detect_leaks=1:abort_on_error=0
 export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
 
 # --one NAME COMMAND...: run one suite into $log/NAME.txt, its exit status
-# into $log/NAME.status, its wall time in seconds into $log/NAME.time
+# into $log/NAME.status, its start (seconds since the epoch) into
+# $log/NAME.start and its wall time in seconds into $log/NAME.time
 if [ "${1:-}" = --one ]; then
     name=$2; shift 2
     t0=$(date +%s)
+    echo "$t0" >"$log/$name.start"
     # with GNU time installed, the suite's CPU seconds (user + system of it
     # and its children; the tmux suites add their server's in cpu-NAME.txt)
     if [ -x /usr/bin/time ]; then
@@ -80,15 +83,17 @@ add() {
 }
 PLAIN=./rattle
 BOTH=./rattle,build/asan/rattle
-add unit-asan build/asan/test_unit build/asan/test_unit
+# each unit tree as two shards (test_unit --shard K/2) that run at once, so
+# that the last tree to link does not leave a core idle at the end
+for k in 1 2; do add unit-asan-$k build/asan/test_unit build/asan/test_unit --shard $k/2; done
 [ -f tests/tui/test_explorer.sh ] && add tui-explorer "$BOTH" sh tests/tui/test_explorer.sh
-add unit build/test_unit build/test_unit
+for k in 1 2; do add unit-$k build/test_unit build/test_unit --shard $k/2; done
 for t in tests/tui/test_*.sh; do
     [ -f "$t" ] || continue
     case "$t" in */test_explorer.sh) continue ;; esac
     n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "tui-$n" "$PLAIN" sh "$t"
 done
-add unit-tsan build/tsan/test_unit build/tsan/test_unit --threads
+for k in 1 2; do add unit-tsan-$k build/tsan/test_unit build/tsan/test_unit --threads --shard $k/2; done
 add screenshots "$PLAIN" sh tests/screenshots.sh --check
 add golden "$PLAIN" sh tests/golden/test_golden.sh
 for t in tests/cli/test_*.sh; do
@@ -106,7 +111,7 @@ done
 # trees in: plain first (it unlocks unit and the explorer's suites, which
 # mostly wait on tmux and so overlap the other trees' compiles), then ASan,
 # then TSan.
-first="unit unit-asan cli-safe tui-explorer unit-tsan screenshots"
+first="unit-1 unit-2 unit-asan-1 unit-asan-2 cli-safe tui-explorer unit-tsan-1 unit-tsan-2 screenshots"
 awk -v first="$first" 'BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) rank[f[i]] = i }
     { line[NR] = $0; name[NR] = $1 }
     END { for (i = 1; i <= n; i++) for (k = 1; k <= NR; k++) if (name[k] == f[i]) print line[k]
@@ -177,7 +182,7 @@ if [ "$mode" = summary ]; then
     exit $?
 fi
 
-for name in $(cut -d' ' -f1 "$list"); do rm -f "$log/$name.txt" "$log/$name.status" "$log/$name.time"; done
+for name in $(cut -d' ' -f1 "$list"); do rm -f "$log/$name.txt" "$log/$name.status" "$log/$name.time" "$log/$name.start"; done
 
 if [ "$mode" = makefile ]; then
     # the clean-up above runs now, not when make starts each suite: a suite

@@ -1,8 +1,12 @@
 /* Runner for the unit tests registered with TEST() (see testlib.h).
  *
- *   test_unit [--threads] [NAME...]
+ *   test_unit [--threads] [--shard K/N] [NAME...]
  *     NAME        run only the cases whose name or file contains a NAME
  *     --threads   run only the TEST_THREADS cases (the TSan tree's run)
+ *     --shard K/N run only every N-th of the selected cases, from the K-th
+ *                 (1 <= K <= N; in the order of file and name): the N shards
+ *                 together run each selected case once (make test runs a
+ *                 tree's cases as two shards at once)
  *   TEST_TIMES=1  print each case's wall and CPU seconds before its line
  */
 #include "testlib.h"
@@ -97,6 +101,19 @@ int main(int argc, char **argv)
         argv++;
         argc--;
     }
+    int shard = 0, nshards = 1;
+    if (argc > 2 && !strcmp(argv[1], "--shard")) {
+        char end = 0;
+        if (sscanf(argv[2], "%d/%d%c", &shard, &nshards, &end) != 2 || nshards < 1 ||
+            shard < 1 || shard > nshards) {
+            fprintf(stderr, "test_unit: --shard %s: expected K/N with 1 <= K <= N\n", argv[2]);
+            return 2;
+        }
+        shard--;
+        argv += 2;
+        argc -= 2;
+    }
+    int selected = 0;
     /* with one core the jobs' default is one thread: a TEST_THREADS case
      * may then start none */
     int multicore = sysconf(_SC_NPROCESSORS_ONLN) > 1;
@@ -112,6 +129,8 @@ int main(int argc, char **argv)
             if (!match)
                 continue;
         }
+        if (selected++ % nshards != shard)
+            continue;
         current_failures = 0;
         int threads0 = atomic_load(&threads_started);
         double w0 = seconds(CLOCK_MONOTONIC), c0 = seconds(CLOCK_PROCESS_CPUTIME_ID);
