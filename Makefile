@@ -203,10 +203,14 @@ $(CLANG_DIR)/rattle: $(call objs,$(CLANG_DIR),$(SRC))
 run: ./rattle
 	./rattle
 
-# make test is one make graph of every tree and every suite: each suite (a
-# phony suite-NAME target from tests/run.sh --makefile) starts as soon as the
-# binaries it runs are linked, while the other trees still compile, so both
-# cores stay busy to the end.  It runs TEST_MAKE_JOBS jobs at once (default:
+# make test builds the plain tree first, then runs one make graph of the
+# other trees and every suite: each suite (a phony suite-NAME target from
+# tests/run.sh --makefile) starts as soon as the binaries it runs are
+# linked, while the other trees still compile, so both cores stay busy to
+# the end.  (In one graph of all three trees make would link none of them
+# before it had started every object of all three: the suites that need
+# only the plain tree, the explorer's mostly waiting on tmux, would start
+# last instead of first.)  It runs TEST_MAKE_JOBS jobs at once (default:
 # cores + 2, as the tmux suites mostly wait on the screen) unless make was
 # already given -j (then the sub-make shares the parent's job slots).
 TEST_BINS := ./rattle build/test_unit $(ASAN_DIR)/test_unit $(ASAN_DIR)/rattle \
@@ -216,6 +220,7 @@ TEST_MAKE_JOBS ?= $(shell echo $$(( $(NPROC) + 2 )))
 test: build/.deps-ok
 	@CLANG="$(CLANG)" sh tests/run.sh --makefile >build/suites.mk
 	@case "$(MAKEFLAGS)" in *-j*|*jobserver*) j= ;; *) j=-j$(TEST_MAKE_JOBS) ;; esac; \
+	  $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) $$j ./rattle build/test_unit; \
 	  $(MAKE) --no-print-directory -f $(firstword $(MAKEFILE_LIST)) -f build/suites.mk $$j test-suites; \
 	  st=$$?; CLANG="$(CLANG)" sh tests/run.sh --summary && exit $$st
 test-build: $(TEST_BINS)

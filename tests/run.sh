@@ -93,7 +93,6 @@ for t in tests/tui/test_*.sh; do
     case "$t" in */test_explorer.sh) continue ;; esac
     n=$(basename "$t" .sh | sed 's/^test_//; s/_/-/g'); add "tui-$n" "$PLAIN" sh "$t"
 done
-for k in 1 2; do add unit-tsan-$k build/tsan/test_unit build/tsan/test_unit --threads --shard $k/2; done
 add screenshots "$PLAIN" sh tests/screenshots.sh --check
 add golden "$PLAIN" sh tests/golden/test_golden.sh
 for t in tests/cli/test_*.sh; do
@@ -105,13 +104,18 @@ for t in tests/cli/test_*.sh; do
     esac
 done
 
+# the TSan tree last: make starts compiling a tree when it reaches the
+# first suite that needs it, and links none before it has started every
+# object it reached, so the ASan tree's suites start sooner this way
+for k in 1 2; do add unit-tsan-$k build/tsan/test_unit build/tsan/test_unit --threads --shard $k/2; done
+
 # Start order: the longest suites first (their CPU seconds from make test,
 # build/test-logs/NAME.cpu), so that none starts late and holds up the end,
-# then the rest in the order added.  It is also the order make builds the
-# trees in: plain first (it unlocks unit and the explorer's suites, which
-# mostly wait on tmux and so overlap the other trees' compiles), then ASan,
-# then TSan.
-first="unit-1 unit-2 unit-asan-1 unit-asan-2 cli-safe tui-explorer unit-tsan-1 unit-tsan-2 screenshots"
+# then the rest in the order added.  make test has built the plain tree
+# before, so its suites come first (the lecture's mostly waits on tmux and
+# overlaps the other trees' compiles); the order is also the one make
+# builds the other trees in: ASan, then TSan.
+first="tui-lecture unit-1 unit-2 screenshots unit-asan-1 unit-asan-2 cli-safe tui-explorer"
 awk -v first="$first" 'BEGIN { n = split(first, f, " "); for (i = 1; i <= n; i++) rank[f[i]] = i }
     { line[NR] = $0; name[NR] = $1 }
     END { for (i = 1; i <= n; i++) for (k = 1; k <= NR; k++) if (name[k] == f[i]) print line[k]
