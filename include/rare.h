@@ -109,6 +109,7 @@ struct rare_gear {
 struct rare_gear_state {
     struct map_state x;
     int streak;
+    double dy;     /* cycle_distance(Y, x), kept by the step for the score */
 };
 /* Fills *sys for the hop g->X -> g->Y (start: X's first point, held in
  * *start, which must outlive sys). */

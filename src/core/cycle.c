@@ -336,6 +336,13 @@ int cycle_nearest(const struct cycle *c, const struct map_state *x)
 
 double cycle_distance(const struct cycle *c, const struct map_state *x)
 {
-    int k = cycle_nearest(c, x);
-    return k < 0 ? HUGE_VAL : state_dist(&c->pts[k], x);
+    /* the nearest point's distance: the least of them (cycle_nearest's
+     * point, without computing its distance twice) */
+    double bd = HUGE_VAL;
+    for (int k = 0; k < c->q; k++) {
+        double d = state_dist(&c->pts[k], x);
+        if (d < bd)
+            bd = d;
+    }
+    return bd;
 }

@@ -167,7 +167,8 @@ static void replica_fn(void *vctx, uint64_t r, int worker)
     for (uint64_t it = 0; it < c->cfg->max_iter && !cancelled(c->cfg); it++) {
         double z = 2;
         for (int i = 0; i < N; i++)
-            z = fmin(z, P[i].qmax);
+            if (P[i].qmax < z) /* fmin without the call (no NaN here) */
+                z = P[i].qmax;
         if (z >= 1.0)
             break;
         int ns = 0, nd = 0;
@@ -404,7 +405,8 @@ static int gear_step(const void *ctx, void *state, struct rng *g)
         return -1;
     y.periods = 0;
     s->x = y;
-    s->streak = cycle_distance(m->Y, &y) < m->tol ? s->streak + 1 : 0;
+    s->dy = cycle_distance(m->Y, &y);
+    s->streak = s->dy < m->tol ? s->streak + 1 : 0;
     return 0;
 }
 
@@ -412,7 +414,7 @@ static double gear_score(const void *ctx, const void *state)
 {
     const struct rare_gear *m = ctx;
     const struct rare_gear_state *s = state;
-    double dx = cycle_distance(m->X, &s->x), dy = cycle_distance(m->Y, &s->x);
+    double dx = cycle_distance(m->X, &s->x), dy = s->dy;
     if (!isfinite(dx))
         dx = 10;
     if (!isfinite(dy))
@@ -434,6 +436,7 @@ void rare_gear_system(const struct rare_gear *g, struct rare_gear_state *start,
     start->x = g->X->pts[0];
     start->x.periods = 0;
     start->streak = 0;
+    start->dy = cycle_distance(g->Y, &start->x);
     *sys = (struct rare_system){.state_size = sizeof *start, .step = gear_step,
                                 .score = gear_score, .in_target = gear_target, .ctx = g,
                                 .start = start};
