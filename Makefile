@@ -39,8 +39,8 @@ DEFS    := -D_POSIX_C_SOURCE=200809L -D_DEFAULT_SOURCE -D_XOPEN_SOURCE_EXTENDED
 OPT     ?= -O2
 # the unit tests' own files (tests/unit: references, samplers, fixtures) in
 # the plain tree: -O1 compiles them in about 0.7 of -O2's time; the code
-# under test is OPT's
-TEST_OPT?= -O1
+# under test is OPT's (and with OPT other than -O2 or -O3, so are they)
+TEST_OPT?= $(if $(filter -O2 -O3,$(OPT)),-O1)
 CURSES_CFLAGS := $(shell pkg-config --cflags ncursesw 2>/dev/null)
 CURSES_LIBS   := $(shell pkg-config --libs ncursesw 2>/dev/null || echo -lncursesw)
 CFLAGS_ALL = $(STD) $(OPT) -g $(WARN) $(DEFS) -Iinclude $(CURSES_CFLAGS) $(CFLAGS)
