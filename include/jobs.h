@@ -126,4 +126,12 @@ double job_seconds(const struct job *job);
  * count into the job's progress (after each batch of a few items).
  * Returns 0 when all ran, -1 if cancelled. */
 int job_for(struct job *job, uint64_t count, int threads, job_item_fn item, void *ctx);
+
+/* The same with the items claimed `chunk` (>= 1) at a time: range(ctx, i0,
+ * i1, worker) does items [i0, i1), i0 a multiple of chunk and i1 - i0 =
+ * chunk but at the end (for work done many items together, such as a
+ * lockstep batch); progress counts items. */
+typedef void (*job_range_fn)(void *ctx, uint64_t i0, uint64_t i1, int worker);
+int job_for_ranges(struct job *job, uint64_t count, uint64_t chunk, int threads,
+                   job_range_fn range, void *ctx);
 #endif

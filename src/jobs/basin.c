@@ -379,16 +379,16 @@ static int item_level(const struct basin_job *J, uint64_t k)
  * many consecutive items, classified together in a lockstep batch
  * (attr_classify_ic_batch: each cell's code and impacts are exactly
  * attr_classify_ic's, so the grid does not depend on the grouping or the
- * thread count).  The group's first item does the group and the others
- * nothing (so progress runs ahead by at most a group per worker): enough
- * cells per group that the batch's lanes are seldom idle at its end (a
+ * thread count; job_for_ranges hands out the groups): enough cells per
+ * group that the batch's lanes are seldom idle at its end (a
  * cell may take up to max_impacts), few enough that cancel stays prompt
  * (256 cells of ~245 impacts: about 15 ms). */
 #define BASIN_GROUP 256
 
-static void basin_group(struct basin_job *J, uint64_t k0)
+static void basin_group(void *ctx, uint64_t k0, uint64_t k1, int worker)
 {
-    uint64_t k1 = k0 + BASIN_GROUP < J->total ? k0 + BASIN_GROUP : J->total;
+    (void)worker;
+    struct basin_job *J = ctx;
     int n = (int)(k1 - k0), W = J->spec.width;
     double v0[BASIN_GROUP] = {0}, tau0[BASIN_GROUP] = {0};
     int code[BASIN_GROUP], used[BASIN_GROUP];
@@ -412,11 +412,6 @@ static void basin_item(void *ctx, uint64_t k, int worker)
 {
     (void)worker;
     struct basin_job *J = ctx;
-    if (J->classify == basin_attr_classify) {
-        if (k % BASIN_GROUP == 0)
-            basin_group(J, k);
-        return;
-    }
     basin_cell(J, k, item_level(J, k));
 }
 
@@ -437,6 +432,8 @@ static void level_item(void *ctx, uint64_t k, int worker)
 static int basin_work(struct job *job, void *arg, int threads)
 {
     struct basin_job *J = arg;
+    if (!J->memo && J->classify == basin_attr_classify)
+        return job_for_ranges(job, J->total, BASIN_GROUP, threads, basin_group, J);
     if (!J->memo)
         return job_for(job, J->total, threads, basin_item, J);
     if (!J->uniform)

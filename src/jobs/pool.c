@@ -35,6 +35,8 @@ int jobs_default_threads(void)
 struct pool {
     uint64_t count;
     job_item_fn item;
+    job_range_fn range;          /* instead of item: `chunk` items per call */
+    uint64_t chunk;              /* items claimed at a time (BATCH for item) */
     void *ctx;
     const struct job_sink *sink;
     atomic_int *cancel[2];
@@ -76,12 +78,16 @@ static void *worker_main(void *arg)
     for (;;) {
         if (pool_cancelled(P))
             break;
-        uint64_t i0 = atomic_fetch_add(&P->next, BATCH);
+        uint64_t step = P->range ? P->chunk : BATCH;
+        uint64_t i0 = atomic_fetch_add(&P->next, step);
         if (i0 >= P->count)
             break;
-        uint64_t i1 = i0 + BATCH < P->count ? i0 + BATCH : P->count;
-        for (uint64_t i = i0; i < i1; i++)
-            P->item(P->ctx, i, w->id);
+        uint64_t i1 = i0 + step < P->count ? i0 + step : P->count;
+        if (P->range)
+            P->range(P->ctx, i0, i1, w->id);
+        else
+            for (uint64_t i = i0; i < i1; i++)
+                P->item(P->ctx, i, w->id);
         atomic_fetch_add(P->done, i1 - i0);
         maybe_report(P, 0);
     }
@@ -297,6 +303,22 @@ int job_for(struct job *J, uint64_t count, int threads, job_item_fn item, void *
     struct pool P = {.count = count, .item = item, .ctx = ctx, .sink = J->sink,
                      .cancel = {&J->cancel, atomic_load(&J->extra)}, .done = &J->done,
                      .report_total = J->total};
+    return pool_run(&P, threads) == count ? 0 : -1;
+}
+
+int job_for_ranges(struct job *J, uint64_t count, uint64_t chunk, int threads,
+                   job_range_fn range, void *ctx)
+{
+    if (chunk < 1)
+        chunk = 1;
+    uint64_t pieces = (count + chunk - 1) / chunk;
+    if (threads <= 0)
+        threads = jobs_default_threads();
+    if ((uint64_t)threads > pieces) /* no worker without a range */
+        threads = pieces ? (int)pieces : 1;
+    struct pool P = {.count = count, .range = range, .chunk = chunk, .ctx = ctx,
+                     .sink = J->sink, .cancel = {&J->cancel, atomic_load(&J->extra)},
+                     .done = &J->done, .report_total = J->total};
     return pool_run(&P, threads) == count ? 0 : -1;
 }
 

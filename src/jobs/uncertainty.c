@@ -177,9 +177,8 @@ static void unc_item_one(struct unc_job *J, uint64_t index)
 /* With the real map (classify is basin_attr_classify) the initial
  * conditions go through attr_classify_ic_batch (its lanes step as map_step
  * does, bit for bit, so the codes are attr_classify_ic's) in groups of
- * whole samples, at most UNC_GROUP_ICS initial conditions: the job's items
- * stay one per initial condition, and the first item of a group classifies
- * the group (the others have nothing left to do). */
+ * whole samples, at most UNC_GROUP_ICS initial conditions (job_for_ranges
+ * hands them out; the job's items stay one per initial condition). */
 #define UNC_GROUP_ICS 256
 
 static int group_samples(const struct unc_job *J)
@@ -188,12 +187,12 @@ static int group_samples(const struct unc_job *J)
     return g > 0 ? g : 1;
 }
 
-static void unc_group(struct unc_job *J, uint64_t i0)
+static void unc_group(void *ctx, uint64_t k0, uint64_t k1, int worker)
 {
-    uint64_t i1 = i0 + (uint64_t)group_samples(J);
-    if (i1 > (uint64_t)J->cfg.samples)
-        i1 = (uint64_t)J->cfg.samples;
-    int n = (int)(i1 - i0) * J->slots;
+    (void)worker;
+    struct unc_job *J = ctx;
+    uint64_t i0 = k0 / (uint64_t)J->slots, i1 = k1 / (uint64_t)J->slots;
+    int n = (int)(k1 - k0);
     double *v0 = xmalloc(2 * (size_t)n * sizeof *v0), *tau0 = v0 + n;
     int *code = xmalloc(2 * (size_t)n * sizeof *code), *used = code + n;
     for (int k = 0; k < n; k++) {
@@ -205,7 +204,7 @@ static void unc_group(struct unc_job *J, uint64_t i0)
     attr_classify_ic_batch(a->set, a->s0, v0, tau0, n, a->max_impacts, code, used);
     uint64_t total = 0;
     for (int k = 0; k < n; k++) {
-        store_code(J, i0 * (uint64_t)J->slots + (uint64_t)k, code[k]);
+        store_code(J, k0 + (uint64_t)k, code[k]);
         total += (uint64_t)(used[k] > 0 ? used[k] : 0);
     }
     for (uint64_t i = i0; i < i1; i++)
@@ -218,20 +217,16 @@ static void unc_group(struct unc_job *J, uint64_t i0)
 static void unc_item(void *ctx, uint64_t index, int worker)
 {
     (void)worker;
-    struct unc_job *J = ctx;
-    if (J->classify != basin_attr_classify || !J->ctx) {
-        unc_item_one(J, index);
-        return;
-    }
-    uint64_t per = (uint64_t)group_samples(J) * (uint64_t)J->slots;
-    if (index % per == 0)
-        unc_group(J, index / (uint64_t)J->slots);
+    unc_item_one(ctx, index);
 }
 
 static int unc_work(struct job *job, void *arg, int threads)
 {
     struct unc_job *J = arg;
     uint64_t total = (uint64_t)J->cfg.samples * (uint64_t)J->slots;
+    if (J->classify == basin_attr_classify && J->ctx)
+        return job_for_ranges(job, total, (uint64_t)group_samples(J) * (uint64_t)J->slots,
+                              threads, unc_group, J);
     return job_for(job, total, threads, unc_item, J);
 }
 

@@ -181,7 +181,7 @@ TEST_THREADS(job_unc_real_map_threads_identical)
     CHECK_INT(attr_find(&p, &ac, &set), 0);
     struct basin_attr_ctx ctx = {.set = &set, .s0 = -0.5, .max_impacts = ac.max_impacts};
     struct unc_config c = unc_default_config();
-    c.samples = 30;
+    c.samples = 80; /* 3 lockstep groups of samples (uncertainty.c): both threads work */
     c.eps_count = 3;
     c.eps_min = 1e-8;
     c.eps_max = 1e-2;
