@@ -24,12 +24,19 @@ static double cpu_now(void)
     return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+/* The attractor set at p (attr_find's defaults); 0 when it holds the two
+ * attractors A and B the safe benchmarks need. */
+static int paper_attractors(const struct model_params *p, struct attr_set *set)
+{
+    struct attr_config ac = attr_default_config();
+    return attr_find(p, &ac, set) == 0 && set->n >= 2 ? 0 : -1;
+}
+
 BENCH(bench_safe_paper)
 {
     struct model_params p = model_paper_params();
     struct attr_set set;
-    struct attr_config ac = attr_default_config();
-    if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
+    if (paper_attractors(&p, &set) != 0)
         return;
     struct safe_config cfg = safe_default_config();
     const double total = 50; /* the command's --time-limit */
@@ -62,8 +69,7 @@ BENCH(bench_safe_grid8192_one_thread)
 {
     struct model_params p = model_paper_params();
     struct attr_set set;
-    struct attr_config ac = attr_default_config();
-    if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
+    if (paper_attractors(&p, &set) != 0)
         return;
     struct safe_config cfg = safe_default_config();
     cfg.grid = 8192;
@@ -90,8 +96,7 @@ BENCH(bench_enc_image_box_cells)
 {
     struct model_params p = model_paper_params();
     struct attr_set set;
-    struct attr_config ac = attr_default_config();
-    if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
+    if (paper_attractors(&p, &set) != 0)
         return;
     const int n = 8192, per_point = 2000;
     const double hv = 8.0 / n, hp = MODEL_TWO_PI / n, sig = 0.001;
@@ -124,8 +129,7 @@ BENCH(bench_rare_sigma_0005)
 {
     struct model_params p = model_paper_params();
     struct attr_set set;
-    struct attr_config ac = attr_default_config();
-    if (attr_find(&p, &ac, &set) != 0 || set.n < 2)
+    if (paper_attractors(&p, &set) != 0)
         return;
     for (int from = 0; from < 2; from++) {
         struct rare_gear g = {p, 0.005, &set.a[from].cyc, &set.a[1 - from].cyc, 0.1, 10};
