@@ -164,8 +164,10 @@ static void store_code(struct unc_job *J, uint64_t index, int code)
     atomic_store_explicit(&J->code[index], (signed char)code, memory_order_relaxed);
 }
 
-static void unc_item_one(struct unc_job *J, uint64_t index)
+static void unc_item(void *ctx, uint64_t index, int worker)
 {
+    (void)worker;
+    struct unc_job *J = ctx;
     uint64_t i = index / (uint64_t)J->slots;
     int s = (int)(index % (uint64_t)J->slots);
     int used = 0;
@@ -212,12 +214,6 @@ static void unc_group(void *ctx, uint64_t k0, uint64_t k1, int worker)
     atomic_fetch_add_explicit(&J->impacts, total, memory_order_relaxed);
     free(v0);
     free(code);
-}
-
-static void unc_item(void *ctx, uint64_t index, int worker)
-{
-    (void)worker;
-    unc_item_one(ctx, index);
 }
 
 static int unc_work(struct job *job, void *arg, int threads)
