@@ -96,4 +96,8 @@ double cycle_state_distance(const struct map_state *a, const struct map_state *b
 /* Index of that nearest point (or -1). */
 int cycle_nearest(const struct cycle *c, const struct map_state *x);
 
+/* cycle_distance(c, x) < tol, with the velocity tested first (no phase
+ * folded for points that it already rules out): for per-impact tests. */
+int cycle_within(const struct cycle *c, const struct map_state *x, double tol);
+
 #endif

@@ -346,3 +346,16 @@ double cycle_distance(const struct cycle *c, const struct map_state *x)
     }
     return bd;
 }
+
+int cycle_within(const struct cycle *c, const struct map_state *x, double tol)
+{
+    int upper = x->s > -0.5;
+    for (int k = 0; k < c->q; k++) {
+        const struct map_state *y = &c->pts[k];
+        if ((y->s > -0.5) != upper || !(fabs(y->v - x->v) < tol))
+            continue;
+        if (fabs(dphase(y->phase, x->phase)) < tol)
+            return 1;
+    }
+    return 0;
+}

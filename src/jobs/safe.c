@@ -540,24 +540,6 @@ static void wit_step_fn(void *vctx, uint64_t index, int worker)
  * attr_classify_state before it ends the search. */
 #define QUICK_TOL 1e-3
 
-/* cycle_distance(c, x) < tol (cycle.h: the same wall, |dv| and the folded
- * |dphase| both below tol for some point), the velocity tested first:
- * quick_label asks it twice per impact. */
-static int near_cycle(const struct cycle *c, const struct map_state *x, double tol)
-{
-    int upper = x->s > -0.5;
-    for (int k = 0; k < c->q; k++) {
-        const struct map_state *y = &c->pts[k];
-        if ((y->s > -0.5) != upper || !(fabs(y->v - x->v) < tol))
-            continue;
-        double d = y->phase - x->phase;
-        d -= MODEL_TWO_PI * floor(d / MODEL_TWO_PI + 0.5);
-        if (fabs(d) < tol)
-            return 1;
-    }
-    return 0;
-}
-
 static int quick_label(const struct model_params *p, const struct cycle *X,
                        const struct cycle *Y, const struct map_state *x0, int budget)
 {
@@ -569,8 +551,8 @@ static int quick_label(const struct model_params *p, const struct cycle *X,
             return -1;
         y.periods = 0;
         x = y;
-        sx = near_cycle(X, &x, QUICK_TOL) ? sx + 1 : 0;
-        sy = near_cycle(Y, &x, QUICK_TOL) ? sy + 1 : 0;
+        sx = cycle_within(X, &x, QUICK_TOL) ? sx + 1 : 0;
+        sy = cycle_within(Y, &x, QUICK_TOL) ? sy + 1 : 0;
         if (sx > X->q)
             return 0;
         if (sy > Y->q)

@@ -7,6 +7,7 @@
 
 #include "attr.h"
 #include "cycle.h"
+#include "fixtures.h"
 #include "jobs.h"
 #include "lyap.h"
 #include "map.h"
@@ -408,4 +409,33 @@ TEST(attractors_do_not_depend_on_a_narrow_sampling_range)
         CHECK(strcmp(a.a[i].label, b.a[i].label) == 0);
         CHECK(cycle_distance(&a.a[i].cyc, &b.a[i].cyc.pts[0]) < 1e-8);
     }
+}
+
+/* cycle_within is its definition, cycle_distance < tol, on states near and
+ * far from A's points: both walls, phases across the 2 pi seam, distances
+ * around tol. */
+TEST(cycle_within_is_cycle_distance_below_tol)
+{
+    const struct attr_set *set = fixture_paper_set();
+    REQUIRE(set != 0 && set->n >= 1);
+    const struct cycle *c = &set->a[0].cyc;
+    struct rng g;
+    rng_seed(&g, 5, 0);
+    int bad = 0, near = 0;
+    const double tol = 0.01;
+    for (int i = 0; i < TEST_SAMPLE(100000); i++) {
+        struct map_state x = c->pts[i % c->q];
+        double scale = i % 3 == 0 ? 3 * tol : i % 3 == 1 ? 0.3 : 4;
+        x.v += scale * (2 * rng_uniform(&g) - 1);
+        x.phase += scale * (2 * rng_uniform(&g) - 1);
+        x.phase = x.phase < 0 ? x.phase + MODEL_TWO_PI
+                              : x.phase >= MODEL_TWO_PI ? x.phase - MODEL_TWO_PI : x.phase;
+        if (i % 7 == 0)
+            x.s = x.s > -0.5 ? -1 : 0; /* the other wall */
+        int want = cycle_distance(c, &x) < tol;
+        near += want;
+        bad += cycle_within(c, &x, tol) != want;
+    }
+    CHECK_INT(bad, 0);
+    CHECK_MSG(near > 100, "only %d states near the cycle", near);
 }
